@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.25)
+# C is enabled because Debian's PCL pulls in VTK, whose MPI target needs it.
+project(uavrecon VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(UAVRECON_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(UAVRECON_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+include(cmake/UavreconTargets.cmake)
+
+# Dependencies, all from Debian 12 packages (deploy/install-deps.sh).
+find_package(Threads REQUIRED)
+find_package(absl CONFIG REQUIRED)
+find_package(Protobuf REQUIRED)
+find_package(gRPC CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(Eigen3 CONFIG REQUIRED)
+
+add_subdirectory(proto)
+add_subdirectory(sim/spec)
+add_subdirectory(client)
+
+if(UAVRECON_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest CONFIG REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()
+
+if(UAVRECON_BUILD_BENCH)
+  find_package(benchmark CONFIG REQUIRED)
+  add_subdirectory(bench)
+endif()

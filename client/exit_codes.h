@@ -1,0 +1,15 @@
+// Exit codes of the `uavrecon` CLI, shared by every subcommand.
+#ifndef UAVRECON_CLIENT_EXIT_CODES_H_
+#define UAVRECON_CLIENT_EXIT_CODES_H_
+
+namespace uavrecon::client {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitMissionFailed = 3;
+inline constexpr int kExitServerUnreachable = 4;
+inline constexpr int kExitNotFound = 5;
+
+}  // namespace uavrecon::client
+
+#endif  // UAVRECON_CLIENT_EXIT_CODES_H_

@@ -1,0 +1,20 @@
+// The `uavrecon` command line: local tools and (later) remote calls to uavrecon-server.
+#include <iostream>
+
+#include "CLI/CLI.hpp"
+#include "client/exit_codes.h"
+#include "client/spec_command.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"uavrecon: autonomous 3D reconstruction with a simulated fully-actuated drone"};
+  app.require_subcommand(1);
+  int exit_code = uavrecon::client::kExitOk;
+  uavrecon::client::AddSpecCommand(app, &exit_code);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    const int code = app.exit(error);
+    return code == 0 ? 0 : uavrecon::client::kExitBadInput;
+  }
+  return exit_code;
+}

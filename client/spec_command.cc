@@ -1,0 +1,55 @@
+#include "client/spec_command.h"
+
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "sim/spec/defaults.h"
+#include "sim/spec/json.h"
+#include "sim/spec/validate.h"
+
+namespace uavrecon::client {
+namespace {
+
+int PrintDefault() {
+  std::cout << spec::MissionSpecToJson(spec::DefaultMissionSpec());
+  return kExitOk;
+}
+
+int Validate(const std::string& path) {
+  auto loaded = spec::LoadMissionSpecFile(path);
+  if (!loaded.ok()) {
+    std::cerr << loaded.status().message() << "\n";
+    return kExitBadInput;
+  }
+  spec::ValidationOptions options;
+  if (path != "-") options.base_dir = std::filesystem::path(path).parent_path();
+  const auto problems = spec::FindSpecProblems(*loaded, options);
+  if (!problems.empty()) {
+    for (const auto& problem : problems) std::cerr << problem.message << "\n";
+    std::cerr << problems.size() << (problems.size() == 1 ? " problem" : " problems") << " in "
+              << (path == "-" ? "<stdin>" : path) << "\n";
+    return kExitBadInput;
+  }
+  std::cout << spec::MissionSpecToJson(*loaded);
+  return kExitOk;
+}
+
+}  // namespace
+
+void AddSpecCommand(CLI::App& app, int* exit_code) {
+  CLI::App* spec = app.add_subcommand("spec", "Print or validate mission specs (JSON)");
+  spec->require_subcommand(1);
+
+  CLI::App* print_default = spec->add_subcommand("default", "Print the default spec as JSON");
+  print_default->callback([exit_code] { *exit_code = PrintDefault(); });
+
+  CLI::App* validate = spec->add_subcommand(
+      "validate", "Validate a spec file and print it filled with defaults (exit 2 on problems)");
+  auto path = std::make_shared<std::string>();
+  validate->add_option("file", *path, "Spec file, or - for standard input")->required();
+  validate->callback([exit_code, path] { *exit_code = Validate(*path); });
+}
+
+}  // namespace uavrecon::client

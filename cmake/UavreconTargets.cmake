@@ -1,0 +1,33 @@
+# Helpers that give every uavrecon target the same shape: one library per folder, named after
+# its path (sim/spec -> uavrecon_sim_spec), includes by path from the repository root, and
+# warnings as errors for our own code (generated code is compiled without -Werror).
+
+function(uavrecon_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Werror)
+endfunction()
+
+# uavrecon_library(NAME SOURCES a.cc b.cc DEPS public_deps... PRIVATE_DEPS private_deps...)
+function(uavrecon_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(${name} STATIC ${ARG_SOURCES})
+  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  uavrecon_warnings(${name})
+endfunction()
+
+# uavrecon_test(NAME SOURCES a_test.cc DEPS libs...): a GoogleTest binary registered with CTest.
+function(uavrecon_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gmock GTest::gtest_main)
+  uavrecon_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+endfunction()
+
+# uavrecon_benchmark(NAME SOURCES a_bench.cc DEPS libs...)
+function(uavrecon_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark)
+  uavrecon_warnings(${name})
+endfunction()

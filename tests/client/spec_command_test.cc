@@ -1,0 +1,74 @@
+// The `uavrecon spec` commands as a user runs them: the real binary, real pipes, exit codes.
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+
+namespace {
+
+using ::testing::HasSubstr;
+
+struct Result {
+  int exit_code = -1;
+  std::string out;
+};
+
+// Runs `command` in a shell; captures stdout (stderr is redirected by the command if needed).
+Result RunShell(const std::string& command) {
+  Result result;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return result;
+  std::array<char, 4096> buffer;
+  size_t n;
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) result.out.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+const std::string kCli = UAVRECON_CLI_PATH;
+
+TEST(SpecCommandTest, DefaultPipedIntoValidateExitsZero) {
+  const Result result = RunShell(kCli + " spec default | " + kCli + " spec validate -");
+  EXPECT_EQ(result.exit_code, 0);
+  EXPECT_THAT(result.out, HasSubstr("\"voxel_resolution_m\": 0.4"));
+  EXPECT_THAT(result.out, HasSubstr("\"strategy\": \"DENSITY_NBV\""));
+}
+
+TEST(SpecCommandTest, FiveMistakesGiveFiveNamedErrorsAndExitTwo) {
+  const std::string path = ::testing::TempDir() + "/five_mistakes.json";
+  std::ofstream(path) << R"({"camera": {"width_px": 0, "frame_rate_hz": 7},
+    "planner": {"voxel_resolution_m": -0.4, "nop_threshold": 0},
+    "vehicle": {"mass_kg": -2}})";
+  const Result result = RunShell(kCli + " spec validate " + path + " 2>&1 >/dev/null");
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_THAT(result.out, HasSubstr("vehicle.mass_kg must be in (0, 1000], got -2"));
+  EXPECT_THAT(result.out, HasSubstr("camera.width_px must be in [16, 4096], got 0"));
+  EXPECT_THAT(result.out, HasSubstr("camera.frame_rate_hz must divide"));
+  EXPECT_THAT(result.out, HasSubstr("planner.voxel_resolution_m must be in (0, 50], got -0.4"));
+  EXPECT_THAT(result.out, HasSubstr("planner.nop_threshold must be in [1, 1000000], got 0"));
+  EXPECT_THAT(result.out, HasSubstr("5 problems in " + path));
+}
+
+TEST(SpecCommandTest, MalformedJsonExitsTwoWithTheReason) {
+  const Result result = RunShell("printf '{\"seed\": ' | " + kCli + " spec validate - 2>&1");
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_THAT(result.out, HasSubstr("<stdin>: spec is not valid JSON at byte"));
+}
+
+TEST(SpecCommandTest, MissingFileExitsTwo) {
+  const Result result = RunShell(kCli + " spec validate /nonexistent/spec.json 2>&1");
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_THAT(result.out, HasSubstr("cannot open spec file /nonexistent/spec.json"));
+}
+
+TEST(SpecCommandTest, UnknownSubcommandExitsTwo) {
+  EXPECT_EQ(RunShell(kCli + " spec frobnicate 2>/dev/null").exit_code, 2);
+}
+
+}  // namespace

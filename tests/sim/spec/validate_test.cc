@@ -1,0 +1,229 @@
+#include "sim/spec/validate.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <string>
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "sim/spec/defaults.h"
+#include "sim/spec/json.h"
+
+namespace uavrecon::spec {
+namespace {
+
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+using ::testing::SizeIs;
+using uavrecon::v1::MissionSpec;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Paths of every problem found, in order.
+std::vector<std::string> ProblemPaths(const MissionSpec& spec,
+                                      const ValidationOptions& options = {}) {
+  std::vector<std::string> paths;
+  for (const auto& problem : FindSpecProblems(spec, options)) paths.push_back(problem.field_path);
+  return paths;
+}
+
+std::string OnlyProblem(const MissionSpec& spec, const ValidationOptions& options = {}) {
+  const auto problems = FindSpecProblems(spec, options);
+  EXPECT_THAT(problems, SizeIs(1));
+  return problems.empty() ? "" : problems.front().message;
+}
+
+TEST(ValidateTest, NegativeVoxelResolutionMessageNamesFieldAndValue) {
+  MissionSpec spec = DefaultMissionSpec();
+  spec.mutable_planner()->set_voxel_resolution_m(-0.4);
+  EXPECT_EQ(OnlyProblem(spec), "planner.voxel_resolution_m must be in (0, 50], got -0.4");
+}
+
+TEST(ValidateTest, ZeroMassIsRejected) {
+  MissionSpec spec = DefaultMissionSpec();
+  spec.mutable_vehicle()->set_mass_kg(0.0);
+  EXPECT_EQ(OnlyProblem(spec), "vehicle.mass_kg must be in (0, 1000], got 0");
+}
+
+TEST(ValidateTest, NaNAndInfinityAreNamed) {
+  MissionSpec spec = DefaultMissionSpec();
+  spec.mutable_planner()->set_angular_velocity_rad_s(kNaN);
+  spec.mutable_camera()->set_baseline_m(kInf);
+  spec.mutable_vehicle()->mutable_wind()->mutable_constant_velocity_m_s()->set_y(-kInf);
+  const auto problems = FindSpecProblems(spec);
+  ASSERT_THAT(problems, SizeIs(3));
+  EXPECT_EQ(problems[0].message,
+            "vehicle.wind.constant_velocity_m_s.y must be a finite number, got -Infinity");
+  EXPECT_EQ(problems[1].message, "camera.baseline_m must be a finite number, got Infinity");
+  EXPECT_EQ(problems[2].message,
+            "planner.angular_velocity_rad_s must be a finite number, got NaN");
+}
+
+TEST(ValidateTest, NaNFromJsonIsCaught) {
+  auto spec = MissionSpecFromJson(R"({"eval": {"recall_threshold_m": "NaN"}})");
+  ASSERT_TRUE(spec.ok()) << spec.status();
+  EXPECT_THAT(ProblemPaths(*spec), ElementsAre("eval.recall_threshold_m"));
+}
+
+TEST(ValidateTest, OutOfRangeValuesAreNamed) {
+  MissionSpec spec = DefaultMissionSpec();
+  spec.mutable_camera()->set_width_px(100000);
+  spec.mutable_scene()->mutable_light()->set_ambient(1.5);
+  spec.mutable_slam()->set_pyramid_scale_factor(1.0);
+  EXPECT_THAT(ProblemPaths(spec),
+              ElementsAre("scene.light.ambient", "camera.width_px", "slam.pyramid_scale_factor"));
+}
+
+TEST(ValidateTest, UnspecifiedEnumsAreRejected) {
+  MissionSpec spec = DefaultMissionSpec();
+  spec.mutable_planner()->set_strategy(uavrecon::v1::PLANNER_STRATEGY_UNSPECIFIED);
+  spec.mutable_scene()->mutable_texture()->set_kind(uavrecon::v1::TEXTURE_KIND_UNSPECIFIED);
+  const auto problems = FindSpecProblems(spec);
+  ASSERT_THAT(problems, SizeIs(2));
+  EXPECT_EQ(problems[0].message, "scene.texture.kind must be set, got TEXTURE_KIND_UNSPECIFIED");
+  EXPECT_EQ(problems[1].message,
+            "planner.strategy must be set, got PLANNER_STRATEGY_UNSPECIFIED");
+}
+
+TEST(ValidateTest, UnknownEnumNumberIsRejected) {
+  auto spec = MissionSpecFromJson(R"({"scene": {"object": {"shape": 42}}})");
+  if (!spec.ok()) {
+    // Either the parser or the validator must refuse it, with the field's name.
+    EXPECT_THAT(std::string(spec.status().message()), HasSubstr("shape"));
+    return;
+  }
+  EXPECT_THAT(ProblemPaths(*spec), ElementsAre("scene.object.shape"));
+}
+
+TEST(ValidateTest, PolarCylinderMustEncloseObjectWithRoomForVehicle) {
+  MissionSpec spec = DefaultMissionSpec();
+  spec.mutable_planner()->set_polar_radius_m(1.5);
+  EXPECT_EQ(OnlyProblem(spec),
+            "planner.polar_radius_m must leave 0.5 m between the vehicle (radius 0.4 m) and the "
+            "object (footprint radius 1 m): need >= 1.9, got 1.5");
+}
+
+TEST(ValidateTest, CuboidFootprintIsItsHalfDiagonal) {
+  MissionSpec spec = DefaultMissionSpec();
+  spec.mutable_scene()->mutable_object()->set_shape(uavrecon::v1::CUBOID);
+  spec.mutable_scene()->mutable_object()->mutable_cuboid()->set_size_x_m(6.0);
+  spec.mutable_scene()->mutable_object()->mutable_cuboid()->set_size_y_m(6.0);
+  // Half-diagonal 4.243 m + 0.4 m + 0.5 m > 4 m; and the start pose is inside the box.
+  EXPECT_THAT(ProblemPaths(spec),
+              ElementsAre("planner.polar_radius_m", "vehicle.start_pose.position_m"));
+}
+
+TEST(ValidateTest, CameraRateMustDividePhysicsRate) {
+  MissionSpec spec = DefaultMissionSpec();
+  spec.mutable_camera()->set_frame_rate_hz(30.0);  // 500 / 30 is not whole.
+  EXPECT_EQ(OnlyProblem(spec),
+            "camera.frame_rate_hz must divide vehicle.physics_rate_hz (500) into a whole number "
+            "of steps, got 30");
+  spec.mutable_camera()->set_frame_rate_hz(20.0);
+  EXPECT_TRUE(FindSpecProblems(spec).empty());
+}
+
+TEST(ValidateTest, VehicleThatCannotHoverIsRejected) {
+  MissionSpec spec = DefaultMissionSpec();
+  spec.mutable_vehicle()->set_max_rotor_thrust_n(4.0);  // 6 * 4 * cos 30 = 20.8 N < 1.25 * 19.6.
+  EXPECT_THAT(OnlyProblem(spec), HasSubstr("vehicle.max_rotor_thrust_n is too low to hover"));
+}
+
+TEST(ValidateTest, CrossFieldOrderingsAreChecked) {
+  MissionSpec spec = DefaultMissionSpec();
+  spec.mutable_slam()->set_fast_threshold_min(30);
+  spec.mutable_planner()->mutable_crop_box()->set_max_z_m(-1.0);
+  EXPECT_THAT(ProblemPaths(spec),
+              ElementsAre("slam.fast_threshold_min", "planner.crop_box.max_z_m"));
+}
+
+TEST(ValidateTest, MeshNeedsAnExistingFileWithAKnownExtension) {
+  MissionSpec spec = DefaultMissionSpec();
+  spec.mutable_scene()->mutable_object()->set_shape(uavrecon::v1::MESH);
+  EXPECT_EQ(OnlyProblem(spec),
+            "scene.object.mesh.path must name a OBJ, PLY or STL mesh file, got an empty path");
+  spec.mutable_scene()->mutable_object()->mutable_mesh()->set_path("statue.fbx");
+  EXPECT_EQ(OnlyProblem(spec),
+            "scene.object.mesh.path must end in .obj, .ply, .stl, got \"statue.fbx\"");
+  spec.mutable_scene()->mutable_object()->mutable_mesh()->set_path("missing/statue.obj");
+  EXPECT_EQ(OnlyProblem(spec),
+            "scene.object.mesh.path names a file that does not exist: \"missing/statue.obj\"");
+}
+
+TEST(ValidateTest, RelativePathsResolveAgainstBaseDir) {
+  const std::filesystem::path dir = ::testing::TempDir();
+  std::ofstream(dir / "statue.OBJ") << "v 0 0 0\n";
+  MissionSpec spec = DefaultMissionSpec();
+  spec.mutable_scene()->mutable_object()->set_shape(uavrecon::v1::MESH);
+  spec.mutable_scene()->mutable_object()->mutable_mesh()->set_path("statue.OBJ");
+  ValidationOptions options;
+  options.base_dir = dir;
+  EXPECT_TRUE(FindSpecProblems(spec, options).empty());
+  options.base_dir = dir / "elsewhere";
+  EXPECT_THAT(ProblemPaths(spec, options), ElementsAre("scene.object.mesh.path"));
+}
+
+TEST(ValidateTest, MeshInspectorFailureAndFootprintAreUsed) {
+  const std::filesystem::path dir = ::testing::TempDir();
+  std::ofstream(dir / "broken.stl") << "not a mesh";
+  MissionSpec spec = DefaultMissionSpec();
+  spec.mutable_scene()->mutable_object()->set_shape(uavrecon::v1::MESH);
+  spec.mutable_scene()->mutable_object()->mutable_mesh()->set_path("broken.stl");
+  ValidationOptions options;
+  options.base_dir = dir;
+  options.inspect_mesh = [](const std::filesystem::path&,
+                            const uavrecon::v1::MeshSpec&) -> absl::StatusOr<MeshFacts> {
+    return absl::InvalidArgumentError("no triangles");
+  };
+  EXPECT_EQ(OnlyProblem(spec, options), "scene.object.mesh.path cannot be loaded: no triangles");
+
+  options.inspect_mesh = [](const std::filesystem::path&,
+                            const uavrecon::v1::MeshSpec&) -> absl::StatusOr<MeshFacts> {
+    return MeshFacts{.footprint_radius_m = 3.7, .top_z_m = 2.0};
+  };
+  EXPECT_THAT(ProblemPaths(spec, options),
+              ElementsAre("planner.polar_radius_m", "vehicle.start_pose.position_m"));
+}
+
+TEST(ValidateTest, ImageTextureNeedsAnImageFile) {
+  MissionSpec spec = DefaultMissionSpec();
+  spec.mutable_scene()->mutable_texture()->set_kind(uavrecon::v1::IMAGE);
+  spec.mutable_scene()->mutable_texture()->set_image_path("wall.gif");
+  EXPECT_EQ(OnlyProblem(spec),
+            "scene.texture.image_path must end in .png, .jpg, .jpeg, got \"wall.gif\"");
+}
+
+TEST(ValidateTest, GroundTextureIsOnlyCheckedWhenGroundIsEnabled) {
+  MissionSpec spec = DefaultMissionSpec();
+  spec.mutable_scene()->mutable_ground()->mutable_texture()->set_tile_size_m(-1.0);
+  EXPECT_THAT(ProblemPaths(spec), ElementsAre("scene.ground.texture.tile_size_m"));
+  spec.mutable_scene()->mutable_ground()->set_enabled(false);
+  EXPECT_TRUE(FindSpecProblems(spec).empty());
+}
+
+TEST(ValidateTest, FiveMistakesGiveFiveNamedErrors) {
+  auto spec = MissionSpecFromJson(R"({
+    "camera": {"width_px": 0},
+    "planner": {"voxel_resolution_m": -0.4, "nop_threshold": 0, "polar_radius_m": 1.2},
+    "limits": {"max_sim_time_s": "-Infinity"}
+  })");
+  ASSERT_TRUE(spec.ok()) << spec.status();
+  EXPECT_THAT(ProblemPaths(*spec),
+              ElementsAre("camera.width_px", "planner.voxel_resolution_m", "planner.nop_threshold",
+                          "planner.polar_radius_m", "limits.max_sim_time_s"));
+  const absl::Status status = ValidateMissionSpec(*spec);
+  EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(std::count(status.message().begin(), status.message().end(), '\n'), 4);
+}
+
+TEST(ValidateTest, LongDisplayNameIsRejected) {
+  MissionSpec spec = DefaultMissionSpec();
+  spec.set_display_name(std::string(300, 'x'));
+  EXPECT_EQ(OnlyProblem(spec), "display_name must be at most 256 bytes, got 300");
+}
+
+}  // namespace
+}  // namespace uavrecon::spec
