@@ -31,6 +31,7 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common octree kdtree search filters fe
 
 add_subdirectory(proto)
 add_subdirectory(sim/spec)
+add_subdirectory(sim/geometry)
 add_subdirectory(sim/world)
 add_subdirectory(sim/camera)
 add_subdirectory(sim/vehicle)

@@ -1,0 +1,1 @@
+uavrecon_test(uavrecon_sim_geometry_test SOURCES geometry_test.cc DEPS uavrecon_sim_geometry)
