@@ -1,1 +1,16 @@
-# (filled by its issue)
+# Coverage planner (issue 6): helix baselines, the thesis's density-NBV method and NBV+.
+# PCL stays private: only voxel_density.cc includes it.
+uavrecon_library(uavrecon_sim_planner
+  SOURCES
+    polar_trajectory.cc
+    voxel_density.cc
+    nbv_positioning.cc
+    nbv_ordering.cc
+    nbv_pipeline.cc
+    termination.cc
+    coverage_planner.cc
+  DEPS uavrecon_sim_spec uavrecon_sim_geometry uavrecon_proto absl::status absl::statusor
+       absl::strings Eigen3::Eigen
+  PRIVATE_DEPS ${PCL_LIBRARIES})
+target_include_directories(uavrecon_sim_planner SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(uavrecon_sim_planner PRIVATE ${PCL_DEFINITIONS})

@@ -1,1 +1,9 @@
-# (filled by its issue)
+uavrecon_test(uavrecon_sim_planner_test
+  SOURCES
+    polar_trajectory_test.cc
+    voxel_density_test.cc
+    nbv_positioning_test.cc
+    nbv_ordering_test.cc
+    termination_test.cc
+    coverage_planner_test.cc
+  DEPS uavrecon_sim_planner)

@@ -1,0 +1,409 @@
+#include "sim/planner/coverage_planner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "sim/geometry/angles.h"
+#include "sim/geometry/pose.h"
+#include "sim/planner/nbv_ordering.h"
+
+namespace uavrecon::planner {
+namespace {
+
+using uavrecon::v1::FlightPhase;
+using uavrecon::v1::PlannerSpec;
+
+// Bearing of a position about the z axis; `fallback_rad` on the axis.
+double Bearing(const Eigen::Vector3d& position_m, double fallback_rad) {
+  return position_m.head<2>().norm() > 1e-9 ? std::atan2(position_m.y(), position_m.x())
+                                            : fallback_rad;
+}
+
+uavrecon::v1::Vector3 ToProto(const Eigen::Vector3d& v) {
+  uavrecon::v1::Vector3 out;
+  out.set_x(v.x());
+  out.set_y(v.y());
+  out.set_z(v.z());
+  return out;
+}
+
+// Appends `w` unless it repeats the previous waypoint (a zero leg would only add a stop).
+void AddLineWaypoint(std::vector<LineWaypoint>& waypoints, const LineWaypoint& w) {
+  if (!waypoints.empty()) {
+    const LineWaypoint& last = waypoints.back();
+    if ((last.position_m - w.position_m).norm() < 1e-6 &&
+        std::abs(geometry::WrapToPi(last.yaw_rad - w.yaw_rad)) < 1e-9 &&
+        std::abs(last.pitch_rad - w.pitch_rad) < 1e-9) {
+      return;
+    }
+  }
+  waypoints.push_back(w);
+}
+
+}  // namespace
+
+absl::Status ValidatePlannerSpec(const PlannerSpec& spec) {
+  std::vector<std::string> problems;
+  const auto check = [&problems](bool ok, const char* field, const char* rule, double value) {
+    if (!ok || !std::isfinite(value)) {
+      problems.push_back(absl::StrCat("planner.", field, " must be ", rule, ", got ", value));
+    }
+  };
+  const int strategy = spec.strategy();
+  if (strategy < uavrecon::v1::HELIX || strategy > uavrecon::v1::DENSITY_NBV_PLUS) {
+    problems.push_back(absl::StrCat("planner.strategy must be set, got ", strategy));
+  }
+  check(spec.polar_radius_m() > 0, "polar_radius_m", "> 0", spec.polar_radius_m());
+  check(spec.angular_velocity_rad_s() > 0, "angular_velocity_rad_s", "> 0",
+        spec.angular_velocity_rad_s());
+  check(spec.vertical_velocity_m_s() > 0, "vertical_velocity_m_s", "> 0",
+        spec.vertical_velocity_m_s());
+  check(spec.initial_height_m() >= 0, "initial_height_m", ">= 0", spec.initial_height_m());
+  check(spec.helix_height_m() > 0, "helix_height_m", "> 0", spec.helix_height_m());
+  check(spec.initial_helix_rotations() > 0, "initial_helix_rotations", "> 0",
+        spec.initial_helix_rotations());
+  check(spec.baseline_helix_rotations() > 0, "baseline_helix_rotations", "> 0",
+        spec.baseline_helix_rotations());
+  check(spec.double_helix_rotations_per_leg() > 0, "double_helix_rotations_per_leg", "> 0",
+        spec.double_helix_rotations_per_leg());
+  check(std::abs(spec.helix_pitch_deg()) < 90, "helix_pitch_deg", "in (-90, 90)",
+        spec.helix_pitch_deg());
+  check(spec.voxel_resolution_m() > 0, "voxel_resolution_m", "> 0", spec.voxel_resolution_m());
+  check(spec.nop_threshold() >= 1, "nop_threshold", ">= 1", spec.nop_threshold());
+  check(std::isfinite(spec.nbv_z_offset_m()), "nbv_z_offset_m", "finite", spec.nbv_z_offset_m());
+  check(std::abs(spec.nbv_pitch_deg()) < 90, "nbv_pitch_deg", "in (-90, 90)",
+        spec.nbv_pitch_deg());
+  check(spec.normal_neighbours() >= 3, "normal_neighbours", ">= 3", spec.normal_neighbours());
+  const auto& crop = spec.crop_box();
+  check(crop.radial_margin_m() >= 0 && crop.radial_margin_m() < spec.polar_radius_m(),
+        "crop_box.radial_margin_m", "in [0, polar_radius_m)", crop.radial_margin_m());
+  check(crop.max_z_m() > crop.min_z_m(), "crop_box.max_z_m", "> crop_box.min_z_m",
+        crop.max_z_m());
+  check(std::isfinite(crop.min_z_m()), "crop_box.min_z_m", "finite", crop.min_z_m());
+  check(spec.dwell_time_s() >= 0, "dwell_time_s", ">= 0", spec.dwell_time_s());
+  check(spec.update_period_s() > 0, "update_period_s", "> 0", spec.update_period_s());
+  const auto& termination = spec.termination();
+  check(termination.points_growth_threshold() >= 0, "termination.points_growth_threshold",
+        ">= 0", termination.points_growth_threshold());
+  check(termination.growth_window_s() > 0, "termination.growth_window_s", "> 0",
+        termination.growth_window_s());
+  check(termination.max_mission_time_s() > 0, "termination.max_mission_time_s", "> 0",
+        termination.max_mission_time_s());
+  if (strategy == uavrecon::v1::DENSITY_NBV_PLUS) {
+    const auto& plus = spec.nbv_plus();
+    check(plus.max_visits_per_voxel() >= 1, "nbv_plus.max_visits_per_voxel", ">= 1",
+          plus.max_visits_per_voxel());
+    check(!plus.adapt_geometry() || plus.standoff_m() > 0, "nbv_plus.standoff_m",
+          "> 0 with adapt_geometry", plus.standoff_m());
+    check(!plus.cover_top() || (plus.top_pitch_deg() > 0 && plus.top_pitch_deg() < 90),
+          "nbv_plus.top_pitch_deg", "in (0, 90) with cover_top", plus.top_pitch_deg());
+  }
+  if (problems.empty()) return absl::OkStatus();
+  return absl::InvalidArgumentError(absl::StrJoin(problems, "; "));
+}
+
+MotionLimits LimitsForRadius(const PlannerSpec& spec, double radius_m) {
+  MotionLimits limits;
+  limits.angular_velocity_rad_s = spec.angular_velocity_rad_s();
+  limits.vertical_velocity_m_s = spec.vertical_velocity_m_s();
+  limits.horizontal_velocity_m_s = spec.angular_velocity_rad_s() * radius_m;
+  limits.yaw_rate_rad_s = spec.angular_velocity_rad_s();
+  limits.pitch_rate_rad_s = spec.angular_velocity_rad_s();
+  const double speed_m_s = std::max(limits.horizontal_velocity_m_s, limits.vertical_velocity_m_s);
+  // A smoothstep from 0 to v over T peaks at 1.5 v / T.
+  limits.blend_time_s = std::max(kMinBlendTime_s, 1.5 * speed_m_s / kMaxBlendAcceleration_m_s2);
+  return limits;
+}
+
+absl::StatusOr<std::unique_ptr<CoveragePlanner>> CoveragePlanner::Create(
+    const PlannerSpec& spec, const Eigen::Vector3d& start_position_m, double start_yaw_rad,
+    double start_time_s) {
+  if (absl::Status status = ValidatePlannerSpec(spec); !status.ok()) return status;
+  if (!start_position_m.allFinite() || !std::isfinite(start_yaw_rad) ||
+      !std::isfinite(start_time_s)) {
+    return absl::InvalidArgumentError("planner start pose and time must be finite");
+  }
+  return std::unique_ptr<CoveragePlanner>(
+      new CoveragePlanner(spec, start_position_m, start_yaw_rad, start_time_s));
+}
+
+CoveragePlanner::CoveragePlanner(const PlannerSpec& spec, const Eigen::Vector3d& start_position_m,
+                                 double start_yaw_rad, double start_time_s)
+    : spec_(spec),
+      start_position_m_(start_position_m),
+      start_yaw_rad_(start_yaw_rad),
+      start_time_s_(start_time_s),
+      radius_m_(spec.polar_radius_m()),
+      crop_radius_m_(spec.polar_radius_m() - spec.crop_box().radial_margin_m()),
+      flight_top_z_m_(spec.initial_height_m() + spec.helix_height_m() +
+                      std::max(spec.nbv_z_offset_m(), 0.0)),
+      limits_(LimitsForRadius(spec, spec.polar_radius_m())),
+      trajectory_([&] {
+        geometry::PoseSetpoint hold;
+        hold.position_m = start_position_m;
+        hold.yaw_rad = geometry::WrapToPi(start_yaw_rad);
+        return hold;
+      }()),
+      growth_(spec.termination().points_growth_threshold(), spec.termination().growth_window_s()) {
+  // Thesis Algorithm 1, U_INIT: lift to H_INIT (eq. 3.3) while turning to face the axis, then
+  // onto the polar cylinder at the start's bearing.
+  const double bearing = Bearing(start_position_m, start_yaw_rad + std::numbers::pi);
+  const double lift_z_m = std::max(start_position_m.z(), spec.initial_height_m());
+  const Eigen::Vector3d on_cylinder(radius_m_ * std::cos(bearing), radius_m_ * std::sin(bearing),
+                                    lift_z_m);
+  const double facing_yaw = geometry::YawFacingAxis(on_cylinder);
+  const double helix_pitch = geometry::DegToRad(spec.helix_pitch_deg());
+  std::vector<LineWaypoint> waypoints;
+  AddLineWaypoint(waypoints, {start_position_m, start_yaw_rad, 0.0});
+  AddLineWaypoint(waypoints, {Eigen::Vector3d(start_position_m.x(), start_position_m.y(), lift_z_m),
+                              facing_yaw, helix_pitch});
+  AddLineWaypoint(waypoints, {on_cylinder, facing_yaw, helix_pitch});
+  trajectory_.Append(LinePath::Through(waypoints, limits_), start_time_s);
+}
+
+std::optional<uavrecon::v1::NbvPlan> CoveragePlanner::TakeNewPlan() {
+  std::optional<uavrecon::v1::NbvPlan> plan = std::move(new_plan_);
+  new_plan_.reset();
+  return plan;
+}
+
+int CoveragePlanner::pending_nbvs() const {
+  return static_cast<int>(std::count_if(tour_.begin(), tour_.end(), [this](const TourStop& stop) {
+    return stop.arrival_s > last_update_s_;
+  }));
+}
+
+bool CoveragePlanner::PhaseFinished(const PlannerInput& input) const {
+  const double end_s = trajectory_.end_time_s();
+  if (input.sim_time_s < end_s) return false;
+  const double miss_m = (input.vehicle_position_m - trajectory_.EndSetpoint().position_m).norm();
+  return miss_m <= kArrivalTolerance_m || input.sim_time_s >= end_s + kArrivalTimeout_s;
+}
+
+void CoveragePlanner::Update(const PlannerInput& input) {
+  last_update_s_ = input.sim_time_s;
+  growth_.Add(input.sim_time_s, static_cast<int64_t>(input.map.size()));
+  switch (phase_) {
+    case uavrecon::v1::TAKEOFF:
+    case uavrecon::v1::HELIX_UP:
+    case uavrecon::v1::HELIX_DOWN:
+    case uavrecon::v1::INSPECTION:
+      // Algorithm 1: every flight phase ends in U_WAIT, remembering itself in S_PREV.
+      if (PhaseFinished(input)) {
+        if (phase_ == uavrecon::v1::INSPECTION) CompleteTour();
+        previous_phase_ = phase_;
+        phase_ = uavrecon::v1::WAIT;
+      }
+      break;
+    case uavrecon::v1::WAIT:
+      LeaveWait(input);
+      break;
+    case uavrecon::v1::RETURN:
+      if (PhaseFinished(input)) phase_ = uavrecon::v1::DONE;
+      break;
+    default:
+      break;
+  }
+}
+
+void CoveragePlanner::LeaveWait(const PlannerInput& input) {
+  const double now_s = input.sim_time_s;
+  const auto strategy = spec_.strategy();
+  switch (previous_phase_) {
+    case uavrecon::v1::TAKEOFF: {
+      const double rotations = strategy == uavrecon::v1::HELIX ? spec_.baseline_helix_rotations()
+                               : strategy == uavrecon::v1::DOUBLE_HELIX
+                                   ? spec_.double_helix_rotations_per_leg()
+                                   : spec_.initial_helix_rotations();
+      StartHelix(now_s, rotations, spec_.helix_height_m(), uavrecon::v1::HELIX_UP);
+      return;
+    }
+    case uavrecon::v1::HELIX_UP:
+      if (strategy == uavrecon::v1::HELIX) {
+        termination_reason_ = uavrecon::v1::PLANNER_DONE;
+        phase_ = uavrecon::v1::DONE;
+      } else if (strategy == uavrecon::v1::DOUBLE_HELIX) {
+        StartHelix(now_s, spec_.double_helix_rotations_per_leg(), -spec_.helix_height_m(),
+                   uavrecon::v1::HELIX_DOWN);
+      } else {
+        if (plus() && spec_.nbv_plus().adapt_geometry()) AdaptGeometry(input);
+        InspectOrTerminate(input);
+      }
+      return;
+    case uavrecon::v1::HELIX_DOWN:
+      termination_reason_ = uavrecon::v1::PLANNER_DONE;
+      phase_ = uavrecon::v1::DONE;
+      return;
+    default:  // after INSPECTION, or still waiting for NBVs
+      InspectOrTerminate(input);
+      return;
+  }
+}
+
+void CoveragePlanner::StartHelix(double now_s, double rotations, double height_m,
+                                 FlightPhase phase) {
+  const geometry::PoseSetpoint& from = trajectory_.EndSetpoint();
+  trajectory_.Append(CylinderPath::Helix(radius_m_, Bearing(from.position_m, 0.0),
+                                         from.position_m.z(), rotations, height_m,
+                                         geometry::DegToRad(spec_.helix_pitch_deg()), limits_),
+                     now_s);
+  phase_ = phase;
+}
+
+void CoveragePlanner::AdaptGeometry(const PlannerInput& input) {
+  // NBV+ (d): the object's extent from the cloud of the initial helix, so the user need not
+  // know its size. Never closer than the cloud's farthest point plus the standoff.
+  const CloudExtent extent = MeasureCloudExtent(CropToPolarBox(
+      input.map, {crop_radius_m_, spec_.crop_box().min_z_m(), spec_.crop_box().max_z_m()}));
+  if (extent.points < spec_.normal_neighbours()) return;  // too little to judge
+  const double standoff_m = spec_.nbv_plus().standoff_m();
+  const double new_radius_m = extent.max_radius_m + standoff_m;
+  flight_top_z_m_ = std::max(extent.max_z_m, spec_.initial_height_m()) +
+                    std::max(spec_.nbv_z_offset_m(), 0.0);
+  if (std::abs(new_radius_m - radius_m_) < 1e-3) return;
+  // Radial move at the current bearing and height onto the new cylinder.
+  const geometry::PoseSetpoint from = trajectory_.EndSetpoint();
+  const Eigen::Vector3d to(from.position_m.x() * new_radius_m / radius_m_,
+                           from.position_m.y() * new_radius_m / radius_m_, from.position_m.z());
+  radius_m_ = new_radius_m;
+  // Keep the crop inside the flight cylinder but never inside the observed object.
+  crop_radius_m_ =
+      radius_m_ - std::min(spec_.crop_box().radial_margin_m(), 0.5 * standoff_m);
+  limits_ = LimitsForRadius(spec_, radius_m_);
+  trajectory_.Append(LinePath::Through({{from.position_m, from.yaw_rad, from.pitch_rad},
+                                        {to, from.yaw_rad, from.pitch_rad}},
+                                       limits_),
+                     input.sim_time_s);
+}
+
+NbvPipelineOptions CoveragePlanner::PipelineOptions() const {
+  NbvPipelineOptions options;
+  options.crop = {crop_radius_m_, spec_.crop_box().min_z_m(), spec_.crop_box().max_z_m()};
+  options.voxel_resolution_m = spec_.voxel_resolution_m();
+  options.nop_threshold = spec_.nop_threshold();
+  options.normal_neighbours = spec_.normal_neighbours();
+  options.placement.polar_radius_m = radius_m_;
+  options.placement.z_offset_m = spec_.nbv_z_offset_m();
+  options.placement.pitch_rad = geometry::DegToRad(spec_.nbv_pitch_deg());
+  options.placement.min_z_m = spec_.initial_height_m();
+  options.placement.max_z_m = flight_top_z_m_;
+  if (plus()) {
+    options.max_visits_per_voxel = spec_.nbv_plus().max_visits_per_voxel();
+    options.cover_top = spec_.nbv_plus().cover_top();
+    options.top_pitch_rad = geometry::DegToRad(spec_.nbv_plus().top_pitch_deg());
+  }
+  options.fallback_theta_rad = Bearing(trajectory_.EndSetpoint().position_m, 0.0);
+  return options;
+}
+
+void CoveragePlanner::InspectOrTerminate(const PlannerInput& input) {
+  const double now_s = input.sim_time_s;
+  // Thesis 3.7, checked between tours (a tour is held until flown, 3.5).
+  if (now_s - start_time_s_ >= spec_.termination().max_mission_time_s()) {
+    StartReturn(now_s, uavrecon::v1::MAX_SIM_TIME);
+    return;
+  }
+  if (growth_.Saturated()) {
+    StartReturn(now_s, uavrecon::v1::POINTS_SATURATED);
+    return;
+  }
+  NbvPipelineResult result = PlanNextBestViews(input.map, PipelineOptions(), visits_);
+  if (result.nbvs.empty()) {
+    if (plus() && spec_.nbv_plus().stop_when_no_nbvs()) {
+      StartReturn(now_s, uavrecon::v1::NO_NBVS_LEFT);  // NBV+ (b)
+    } else {
+      // The thesis waits for points (U_WAIT) until saturation or the time limit; any path
+      // queued by AdaptGeometry is flown as inspection.
+      phase_ = now_s < trajectory_.end_time_s() ? uavrecon::v1::INSPECTION : uavrecon::v1::WAIT;
+      previous_phase_ = uavrecon::v1::WAIT;
+    }
+    return;
+  }
+  StartTour(now_s, std::move(result.nbvs), result.cropped.points);
+}
+
+void CoveragePlanner::StartTour(double now_s, std::vector<NbvCandidate> nbvs,
+                                int64_t cropped_points) {
+  const geometry::PoseSetpoint from = trajectory_.EndSetpoint();
+  const CylinderPoint here{Bearing(from.position_m, 0.0), from.position_m.z()};
+  std::vector<int> order(nbvs.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  if (plus() && spec_.nbv_plus().optimise_order()) {
+    // NBV+ (c): greedy nearest on the cylinder, then 2-opt.
+    std::vector<CylinderPoint> points;
+    points.reserve(nbvs.size());
+    for (const NbvCandidate& nbv : nbvs) {
+      points.push_back({Bearing(nbv.view.position_m, 0.0), nbv.view.position_m.z()});
+    }
+    order = OrderTour(here, points, radius_m_);
+  }
+  // Thesis 3.5: dwell at each NBV; NBV+ (c) flies through without stopping.
+  const double dwell_s = plus() ? 0.0 : spec_.dwell_time_s();
+  std::vector<CylinderWaypoint> waypoints = {{here.theta_rad, here.z_m, from.pitch_rad, 0.0}};
+  for (const int index : order) {
+    const ViewPose& view = nbvs[index].view;
+    const double theta = Bearing(view.position_m, 0.0);
+    // Thesis Algorithm 4: the shorter way round from the previous bearing.
+    const double unwrapped = waypoints.back().theta_rad +
+                             ShorterTurn_rad(waypoints.back().theta_rad, theta);
+    waypoints.push_back({unwrapped, view.position_m.z(), view.pitch_rad, dwell_s});
+  }
+  CylinderPath path = CylinderPath::Through(radius_m_, waypoints, limits_);
+  uavrecon::v1::NbvPlan plan;
+  plan.set_round(++plan_round_);
+  plan.set_map_points(cropped_points);
+  tour_.clear();
+  const double start_s = std::max(now_s, trajectory_.end_time_s());
+  for (size_t k = 0; k < order.size(); ++k) {
+    const NbvCandidate& nbv = nbvs[order[k]];
+    tour_.push_back({nbv.key, start_s + path.ArrivalTime_s(static_cast<int>(k) + 1)});
+    auto* view = plan.add_views();
+    *view->mutable_position_m() = ToProto(nbv.view.position_m);
+    view->set_yaw_deg(geometry::RadToDeg(nbv.view.yaw_rad));
+    view->set_pitch_deg(geometry::RadToDeg(nbv.view.pitch_rad));
+    *view->mutable_voxel_centroid_m() = ToProto(nbv.voxel_centroid_m);
+    view->set_voxel_points(nbv.voxel_points);
+  }
+  trajectory_.Append(std::move(path), now_s);
+  new_plan_ = std::move(plan);
+  phase_ = uavrecon::v1::INSPECTION;
+}
+
+void CoveragePlanner::CompleteTour() {
+  // NBV+ (a) counts visits per voxel key; the thesis's method keeps the count unused.
+  for (const TourStop& stop : tour_) ++visits_[stop.key];
+  tour_.clear();
+}
+
+void CoveragePlanner::StartReturn(double now_s, uavrecon::v1::TerminationReason reason) {
+  termination_reason_ = reason;
+  phase_ = uavrecon::v1::RETURN;
+  // Thesis Algorithm 1, U_REST: along the cylinder (shorter way, Algorithm 4) to the start's
+  // bearing at the lift height, straight in to above the start, then down.
+  const geometry::PoseSetpoint from = trajectory_.EndSetpoint();
+  const double theta_from = Bearing(from.position_m, 0.0);
+  const double theta_start = Bearing(start_position_m_, start_yaw_rad_ + std::numbers::pi);
+  const double lift_z_m = std::max(start_position_m_.z(), spec_.initial_height_m());
+  trajectory_.Append(
+      CylinderPath::Through(radius_m_,
+                            {{theta_from, from.position_m.z(), from.pitch_rad, 0.0},
+                             {theta_from + ShorterTurn_rad(theta_from, theta_start), lift_z_m,
+                              0.0, 0.0}},
+                            limits_),
+      now_s);
+  const geometry::PoseSetpoint on_cylinder = trajectory_.EndSetpoint();
+  std::vector<LineWaypoint> waypoints;
+  AddLineWaypoint(waypoints, {on_cylinder.position_m, on_cylinder.yaw_rad, 0.0});
+  AddLineWaypoint(waypoints, {Eigen::Vector3d(start_position_m_.x(), start_position_m_.y(),
+                                              lift_z_m),
+                              start_yaw_rad_, 0.0});
+  AddLineWaypoint(waypoints, {start_position_m_, start_yaw_rad_, 0.0});
+  if (waypoints.size() > 1) trajectory_.Append(LinePath::Through(waypoints, limits_), now_s);
+}
+
+}  // namespace uavrecon::planner

@@ -1,0 +1,144 @@
+// The coverage planner (thesis chapter 3, Algorithm 1 and the overall algorithm of 3.7): helix
+// baselines (HELIX, DOUBLE_HELIX), the thesis's density-driven NBV method (DENSITY_NBV) and
+// ours, DENSITY_NBV_PLUS (the thesis's future work, 6.2).
+//
+// Inputs are only what a real vehicle has: the SLAM map (points, observation counts) and the
+// vehicle's position. Outputs: pose setpoints with feed-forward (SetpointAt), the flight phase,
+// each new NBV plan once, and the termination reason when done.
+//
+// Usage by the mission loop:
+//   auto planner = CoveragePlanner::Create(spec.planner(), start_position, start_yaw).value();
+//   every physics step:        controller.Track(planner->SetpointAt(t));
+//   every update_period_s:     planner->Update({t, map_points, estimated_position});
+//                              if (auto plan = planner->TakeNewPlan()) Publish(*plan);
+//                              if (planner->done()) ...;
+//
+// Thread-safety: not thread-safe; call from the mission thread. SetpointAt is const, reads no
+// mutable state and may run concurrently with other const calls.
+#ifndef UAVRECON_SIM_PLANNER_COVERAGE_PLANNER_H_
+#define UAVRECON_SIM_PLANNER_COVERAGE_PLANNER_H_
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "sim/geometry/setpoint.h"
+#include "sim/planner/map_point.h"
+#include "sim/planner/nbv_pipeline.h"
+#include "sim/planner/polar_trajectory.h"
+#include "sim/planner/termination.h"
+#include "sim/planner/voxel_density.h"
+#include "uavrecon/v1/mission.pb.h"
+
+namespace uavrecon::planner {
+
+struct PlannerInput {
+  double sim_time_s = 0.0;
+  std::span<const MapPoint> map;  // the whole current SLAM map; only read during the call
+  Eigen::Vector3d vehicle_position_m = Eigen::Vector3d::Zero();  // the SLAM estimate
+};
+
+// Returns OK or INVALID_ARGUMENT naming every bad field of `spec` the planner uses.
+absl::Status ValidatePlannerSpec(const uavrecon::v1::PlannerSpec& spec);
+
+// Motion limits on a cylinder of `radius_m` from the spec's rates: tangential speed
+// omega * radius for straight horizontal moves, and blend windows long enough to keep the peak
+// blend acceleration at or below kMaxBlendAcceleration_m_s2 (at least kMinBlendTime_s).
+MotionLimits LimitsForRadius(const uavrecon::v1::PlannerSpec& spec, double radius_m);
+
+inline constexpr double kMaxBlendAcceleration_m_s2 = 0.5;  // ours: gentle for the controller
+inline constexpr double kMinBlendTime_s = 1.0;             // ours
+// A phase ends when its trajectory has ended and the vehicle is this close to its end, or
+// kArrivalTimeout_s after the trajectory ended (ours: the thesis's H_CUR == H_INIT test).
+inline constexpr double kArrivalTolerance_m = 0.25;
+inline constexpr double kArrivalTimeout_s = 10.0;
+
+class CoveragePlanner {
+ public:
+  // Validates `spec` (INVALID_ARGUMENT on error) and plans the take-off from the start pose
+  // (at rest, pitch 0) at start_time_s: lift to initial_height_m (eq. 3.3), turning to face the
+  // axis, then straight onto the polar cylinder if the start is not on it.
+  static absl::StatusOr<std::unique_ptr<CoveragePlanner>> Create(
+      const uavrecon::v1::PlannerSpec& spec, const Eigen::Vector3d& start_position_m,
+      double start_yaw_rad, double start_time_s = 0.0);
+
+  // The setpoint at `sim_time_s`: position, velocity and acceleration feed-forward, yaw (facing
+  // the axis on the cylinder), yaw rate and pitch. Continuous in time (velocity and
+  // acceleration too); holds the last pose at rest when nothing is planned. O(log n), no
+  // allocation: meant for the physics rate.
+  geometry::PoseSetpoint SetpointAt(double sim_time_s) const { return trajectory_.At(sim_time_s); }
+
+  // Advances the state machine (Algorithm 1) with the current map and vehicle position; call
+  // every update_period_s with non-decreasing times. Map reading and NBV planning happen here.
+  void Update(const PlannerInput& input);
+
+  uavrecon::v1::FlightPhase phase() const { return phase_; }
+  // True in DONE (after the return for the NBV strategies, at the helix end for the helices).
+  bool done() const { return phase_ == uavrecon::v1::DONE; }
+  // Why the planner stopped: PLANNER_DONE (helix finished), POINTS_SATURATED (3.7),
+  // NO_NBVS_LEFT (NBV+ (b)) or MAX_SIM_TIME (planner's max_mission_time_s). UNSPECIFIED until
+  // decided; decided when the return starts.
+  uavrecon::v1::TerminationReason termination_reason() const { return termination_reason_; }
+  // The newest NBV plan not yet taken (each plan is returned once), views in flight order.
+  std::optional<uavrecon::v1::NbvPlan> TakeNewPlan();
+  // NBVs of the current tour not yet reached at the last Update.
+  int pending_nbvs() const;
+
+  // The polar radius and flight envelope top in use (NBV+ (d) adapts them after the helix).
+  double polar_radius_m() const { return radius_m_; }
+  double flight_top_z_m() const { return flight_top_z_m_; }
+  // Visits per voxel (kept for every NBV strategy; only NBV+ acts on it).
+  const std::map<VoxelKey, int>& voxel_visits() const { return visits_; }
+
+ private:
+  CoveragePlanner(const uavrecon::v1::PlannerSpec& spec, const Eigen::Vector3d& start_position_m,
+                  double start_yaw_rad, double start_time_s);
+
+  bool plus() const { return spec_.strategy() == uavrecon::v1::DENSITY_NBV_PLUS; }
+  bool PhaseFinished(const PlannerInput& input) const;
+  void LeaveWait(const PlannerInput& input);
+  void StartHelix(double now_s, double rotations, double height_m,
+                  uavrecon::v1::FlightPhase phase);
+  void AdaptGeometry(const PlannerInput& input);
+  void InspectOrTerminate(const PlannerInput& input);
+  void StartTour(double now_s, std::vector<NbvCandidate> nbvs, int64_t cropped_points);
+  void CompleteTour();
+  void StartReturn(double now_s, uavrecon::v1::TerminationReason reason);
+  NbvPipelineOptions PipelineOptions() const;
+
+  uavrecon::v1::PlannerSpec spec_;
+  Eigen::Vector3d start_position_m_;
+  double start_yaw_rad_;
+  double start_time_s_;
+  double radius_m_;
+  double crop_radius_m_;
+  double flight_top_z_m_;
+  MotionLimits limits_;
+  Trajectory trajectory_;
+  PointGrowthMonitor growth_;
+
+  uavrecon::v1::FlightPhase phase_ = uavrecon::v1::TAKEOFF;
+  uavrecon::v1::FlightPhase previous_phase_ = uavrecon::v1::FLIGHT_PHASE_UNSPECIFIED;
+  uavrecon::v1::TerminationReason termination_reason_ =
+      uavrecon::v1::TERMINATION_REASON_UNSPECIFIED;
+
+  struct TourStop {
+    VoxelKey key;
+    double arrival_s;
+  };
+  std::vector<TourStop> tour_;  // thesis 3.5: held unchanged until flown
+  std::map<VoxelKey, int> visits_;
+  std::optional<uavrecon::v1::NbvPlan> new_plan_;
+  int plan_round_ = 0;
+  double last_update_s_ = 0.0;
+};
+
+}  // namespace uavrecon::planner
+
+#endif  // UAVRECON_SIM_PLANNER_COVERAGE_PLANNER_H_

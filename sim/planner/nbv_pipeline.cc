@@ -1,0 +1,70 @@
+#include "sim/planner/nbv_pipeline.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace uavrecon::planner {
+namespace {
+
+// NBV+ (e): a normal within 45 deg of +z marks a top surface.
+const double kTopNormalMinZ = std::cos(std::numbers::pi / 4.0);
+
+}  // namespace
+
+CloudExtent MeasureCloudExtent(const std::vector<Eigen::Vector3f>& cloud_m) {
+  CloudExtent extent;
+  extent.points = static_cast<int64_t>(cloud_m.size());
+  if (cloud_m.empty()) return extent;
+  extent.max_z_m = -std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3f& p : cloud_m) {
+    extent.max_radius_m = std::max(extent.max_radius_m, double{p.head<2>().norm()});
+    extent.max_z_m = std::max(extent.max_z_m, double{p.z()});
+  }
+  return extent;
+}
+
+NbvPipelineResult PlanNextBestViews(std::span<const MapPoint> map,
+                                    const NbvPipelineOptions& options,
+                                    const std::map<VoxelKey, int>& visits) {
+  NbvPipelineResult result;
+  // Thesis 3.3: crop box, then octree at the voxel resolution.
+  std::vector<Eigen::Vector3f> cloud = CropToPolarBox(map, options.crop);
+  result.cropped = MeasureCloudExtent(cloud);
+  if (cloud.empty()) return result;
+  const DensityOctree octree(std::move(cloud), options.voxel_resolution_m);
+  // Thesis Algorithm 2: centroids of low-density voxels (eq. 3.4), sorted by key.
+  for (const DensityVoxel& voxel : octree.LowDensityVoxels(options.nop_threshold)) {
+    if (options.max_visits_per_voxel > 0) {
+      const auto it = visits.find(voxel.key);
+      if (it != visits.end() && it->second >= options.max_visits_per_voxel) continue;
+    }
+    // Thesis 3.4: the local surface normal from neighbouring map points.
+    const std::vector<Eigen::Vector3f> neighbours =
+        octree.NearestPoints(voxel.centroid_m, options.normal_neighbours);
+    const Eigen::Vector3d horizontal(voxel.centroid_m.x(), voxel.centroid_m.y(), 0.0);
+    const Eigen::Vector3d radial =
+        horizontal.norm() > 1e-9 ? horizontal.normalized() : Eigen::Vector3d::UnitX();
+    const Eigen::Vector3d normal =
+        EstimateSurfaceNormal(neighbours, voxel.centroid_m).value_or(radial);
+    NbvCandidate candidate;
+    candidate.key = voxel.key;
+    candidate.voxel_centroid_m = voxel.centroid_m;
+    candidate.voxel_points = voxel.points;
+    const bool near_top =
+        voxel.centroid_m.z() >= result.cropped.max_z_m - options.voxel_resolution_m;
+    if (options.cover_top && near_top && normal.z() >= kTopNormalMinZ) {
+      candidate.top_view = true;
+      candidate.view = PositionTopView(voxel.centroid_m, options.placement.polar_radius_m,
+                                       options.top_pitch_rad, options.fallback_theta_rad);
+    } else {
+      // Thesis Algorithm 3 and 4.2.
+      candidate.view = PositionNbvOnCylinder(voxel.centroid_m, normal, options.placement);
+    }
+    result.nbvs.push_back(candidate);
+  }
+  return result;
+}
+
+}  // namespace uavrecon::planner

@@ -1,0 +1,63 @@
+// One NBV planning pass over the map (thesis 3.3-3.4, Algorithms 2 and 3): crop box, octree,
+// low-density voxel centroids, surface normals, NBVs on the polar cylinder; plus NBV+'s
+// per-voxel visit limit (a) and top views (e).
+#ifndef UAVRECON_SIM_PLANNER_NBV_PIPELINE_H_
+#define UAVRECON_SIM_PLANNER_NBV_PIPELINE_H_
+
+#include <cstdint>
+#include <map>
+#include <span>
+#include <vector>
+
+#include "sim/planner/map_point.h"
+#include "sim/planner/nbv_positioning.h"
+#include "sim/planner/voxel_density.h"
+
+namespace uavrecon::planner {
+
+struct NbvPipelineOptions {
+  PolarCropBox crop;
+  double voxel_resolution_m = 0.4;
+  int nop_threshold = 5;
+  int normal_neighbours = 20;
+  NbvPlacement placement;
+  // NBV+ (a): voxels visited this many times give no more NBVs; 0 disables (the thesis).
+  int max_visits_per_voxel = 0;
+  // NBV+ (e): low-density voxels with an upward normal (within 45 deg of +z) within one voxel
+  // of the cloud's top become views from above at top_pitch_rad (> 0).
+  bool cover_top = false;
+  double top_pitch_rad = 0.0;
+  double fallback_theta_rad = 0.0;  // bearing for a top centroid on the axis (the vehicle's)
+};
+
+struct NbvCandidate {
+  VoxelKey key{};
+  Eigen::Vector3d voxel_centroid_m = Eigen::Vector3d::Zero();
+  int voxel_points = 0;
+  ViewPose view;
+  bool top_view = false;
+};
+
+// Horizontal and vertical extent of a cloud (NBV+ (d)).
+struct CloudExtent {
+  int64_t points = 0;
+  double max_radius_m = 0.0;  // largest distance from the z axis
+  double max_z_m = 0.0;       // top of the observed points
+};
+
+struct NbvPipelineResult {
+  std::vector<NbvCandidate> nbvs;  // sorted by voxel key
+  CloudExtent cropped;             // of the points after the crop box
+};
+
+// Runs the pass. `visits` counts the visits per voxel (NBV+ (a); ignored when
+// max_visits_per_voxel is 0). Deterministic; thread-safe (pure).
+NbvPipelineResult PlanNextBestViews(std::span<const MapPoint> map,
+                                    const NbvPipelineOptions& options,
+                                    const std::map<VoxelKey, int>& visits);
+
+CloudExtent MeasureCloudExtent(const std::vector<Eigen::Vector3f>& cloud_m);
+
+}  // namespace uavrecon::planner
+
+#endif  // UAVRECON_SIM_PLANNER_NBV_PIPELINE_H_
