@@ -15,6 +15,10 @@ option(UAVRECON_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
 include(cmake/UavreconTargets.cmake)
 
+# Development only: module folders (e.g. "sim/planner") to leave out of this build tree while
+# someone else is mid-change in them. CI and `make` build everything.
+set(UAVRECON_SKIP_MODULES "" CACHE STRING "Module folders to leave out of this build tree")
+
 # Dependencies, all from Debian 12 packages (deploy/install-deps.sh).
 find_package(Threads REQUIRED)
 find_package(absl CONFIG REQUIRED)
@@ -32,10 +36,10 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common octree kdtree search filters fe
 add_subdirectory(proto)
 add_subdirectory(sim/spec)
 add_subdirectory(sim/geometry)
-add_subdirectory(sim/world)
-add_subdirectory(sim/camera)
-add_subdirectory(sim/vehicle)
-add_subdirectory(sim/planner)
+uavrecon_add_module(sim/world)
+uavrecon_add_module(sim/camera)
+uavrecon_add_module(sim/vehicle)
+uavrecon_add_module(sim/planner)
 add_subdirectory(client)
 
 if(UAVRECON_BUILD_TESTS)

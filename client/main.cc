@@ -3,6 +3,7 @@
 
 #include "CLI/CLI.hpp"
 #include "client/exit_codes.h"
+#include "client/render_command.h"
 #include "client/spec_command.h"
 
 int main(int argc, char** argv) {
@@ -10,6 +11,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   int exit_code = uavrecon::client::kExitOk;
   uavrecon::client::AddSpecCommand(app, &exit_code);
+  uavrecon::client::AddRenderCommand(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

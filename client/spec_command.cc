@@ -1,13 +1,12 @@
 #include "client/spec_command.h"
 
-#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
 
 #include "sim/spec/defaults.h"
 #include "sim/spec/json.h"
-#include "sim/spec/validate.h"
+#include "client/spec_loading.h"
 
 namespace uavrecon::client {
 namespace {
@@ -18,21 +17,12 @@ int PrintDefault() {
 }
 
 int Validate(const std::string& path) {
-  auto loaded = spec::LoadMissionSpecFile(path);
-  if (!loaded.ok()) {
-    std::cerr << loaded.status().message() << "\n";
+  auto spec = LoadAndValidateSpec(path);
+  if (!spec.ok()) {
+    std::cerr << spec.status().message() << "\n";
     return kExitBadInput;
   }
-  spec::ValidationOptions options;
-  if (path != "-") options.base_dir = std::filesystem::path(path).parent_path();
-  const auto problems = spec::FindSpecProblems(*loaded, options);
-  if (!problems.empty()) {
-    for (const auto& problem : problems) std::cerr << problem.message << "\n";
-    std::cerr << problems.size() << (problems.size() == 1 ? " problem" : " problems") << " in "
-              << (path == "-" ? "<stdin>" : path) << "\n";
-    return kExitBadInput;
-  }
-  std::cout << spec::MissionSpecToJson(*loaded);
+  std::cout << spec::MissionSpecToJson(*spec);
   return kExitOk;
 }
 

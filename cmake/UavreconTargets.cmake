@@ -31,3 +31,10 @@ function(uavrecon_benchmark name)
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark)
   uavrecon_warnings(${name})
 endfunction()
+
+# add_subdirectory(path) unless path is in UAVRECON_SKIP_MODULES (development only).
+macro(uavrecon_add_module path)
+  if(NOT "${path}" IN_LIST UAVRECON_SKIP_MODULES)
+    add_subdirectory(${path})
+  endif()
+endmacro()

@@ -1,8 +1,8 @@
 # GoogleTest suites, mirroring the source tree.
 add_subdirectory(sim/spec)
 add_subdirectory(sim/geometry)
-add_subdirectory(sim/world)
-add_subdirectory(sim/camera)
-add_subdirectory(sim/vehicle)
-add_subdirectory(sim/planner)
+uavrecon_add_module(sim/world)
+uavrecon_add_module(sim/camera)
+uavrecon_add_module(sim/vehicle)
+uavrecon_add_module(sim/planner)
 add_subdirectory(client)

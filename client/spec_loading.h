@@ -1,0 +1,27 @@
+// Spec loading shared by the CLI's commands: load a JSON file (or "-"), validate it with the
+// mesh inspector of sim/world, and report every problem in one status.
+#ifndef UAVRECON_CLIENT_SPEC_LOADING_H_
+#define UAVRECON_CLIENT_SPEC_LOADING_H_
+
+#include <filesystem>
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "sim/spec/validate.h"
+#include "uavrecon/v1/mission.pb.h"
+
+namespace uavrecon::client {
+
+// Folder that relative paths in the spec file at `path` resolve against ("" for stdin).
+std::filesystem::path SpecBaseDir(const std::string& path);
+
+// Validation options for a spec file at `path`: its folder as base, meshes parsed.
+spec::ValidationOptions CliValidationOptions(const std::string& path);
+
+// The filled, valid spec, or INVALID_ARGUMENT / NOT_FOUND with every problem, one per line,
+// followed by a count line.
+absl::StatusOr<uavrecon::v1::MissionSpec> LoadAndValidateSpec(const std::string& path);
+
+}  // namespace uavrecon::client
+
+#endif  // UAVRECON_CLIENT_SPEC_LOADING_H_

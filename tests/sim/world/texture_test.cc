@@ -1,0 +1,138 @@
+#include "sim/world/texture.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "sim/world/procedural_textures.h"
+
+namespace uavrecon::world {
+namespace {
+
+using ::testing::HasSubstr;
+
+uavrecon::v1::TextureSpec Spec(uavrecon::v1::TextureKind kind, double tile_m = 1.0) {
+  uavrecon::v1::TextureSpec spec;
+  spec.set_kind(kind);
+  spec.set_tile_size_m(tile_m);
+  return spec;
+}
+
+double Mean(const Texture& t, int level_samples = 64) {
+  double sum = 0;
+  for (int y = 0; y < level_samples; ++y)
+    for (int x = 0; x < level_samples; ++x)
+      sum += t.SampleLevel(0, (x + 0.5) / level_samples * t.tile_width_m(), (y + 0.5) / level_samples * t.tile_height_m());
+  return sum / (level_samples * level_samples);
+}
+
+TEST(TextureTest, MipChainHalvesToOneTexelAndKeepsTheMean) {
+  auto texture = Texture::FromSpec(Spec(uavrecon::v1::SCRATCHED_METAL), 1);
+  ASSERT_TRUE(texture.ok()) << texture.status();
+  EXPECT_EQ(texture->width(), kProceduralTextureSize);
+  EXPECT_EQ(texture->level_count(), 11);  // 1024 .. 1
+  double full_mean = 0;
+  for (int y = 0; y < texture->height(); ++y)
+    for (int x = 0; x < texture->width(); ++x) full_mean += texture->Texel(x, y);
+  full_mean /= texture->width() * texture->height();
+  EXPECT_NEAR(texture->SampleLevel(texture->level_count() - 1, 0.3, 0.7), full_mean, 1e-4);
+}
+
+TEST(TextureTest, SamplingIsPeriodicInBothDirectionsIncludingNegative) {
+  auto texture = Texture::FromSpec(Spec(uavrecon::v1::BARK, 0.5), 2);
+  ASSERT_TRUE(texture.ok());
+  for (double u : {0.013, 0.21, 0.49}) {
+    for (double v : {0.001, 0.3}) {
+      const float a = texture->Sample(u, v, 0.002);
+      EXPECT_NEAR(texture->Sample(u + 0.5, v, 0.002), a, 1e-5);
+      EXPECT_NEAR(texture->Sample(u - 1.5, v - 0.5, 0.002), a, 1e-5);
+    }
+  }
+}
+
+TEST(TextureTest, LargerFootprintReadsSmootherLevels) {
+  auto texture = Texture::FromSpec(Spec(uavrecon::v1::SCRATCHED_METAL), 3);
+  ASSERT_TRUE(texture.ok());
+  // Variance of samples along a line falls as the footprint grows: the filter removes detail
+  // that would alias instead of returning arbitrary texels.
+  auto variance = [&](double footprint_m) {
+    double sum = 0, sum2 = 0;
+    const int n = 2000;
+    for (int i = 0; i < n; ++i) {
+      const double s = texture->Sample(i * 0.0137, 0.4 + i * 0.0031, footprint_m);
+      sum += s;
+      sum2 += s * s;
+    }
+    return sum2 / n - (sum / n) * (sum / n);
+  };
+  const double fine = variance(0.001), mid = variance(0.02), coarse = variance(0.3);
+  EXPECT_GT(fine, mid);
+  EXPECT_GT(mid, coarse);
+  EXPECT_LT(coarse, 0.2 * fine);
+}
+
+TEST(TextureTest, ProceduralTexturesAreDeterministicPerSeed) {
+  for (auto kind : {uavrecon::v1::SCRATCHED_METAL, uavrecon::v1::BARK, uavrecon::v1::GRAVEL}) {
+    auto a = GenerateProceduralTexture(kind, 256, 5);
+    auto b = GenerateProceduralTexture(kind, 256, 5);
+    auto c = GenerateProceduralTexture(kind, 256, 6);
+    ASSERT_TRUE(a.ok() && b.ok() && c.ok());
+    EXPECT_EQ(*a, *b);
+    EXPECT_NE(*a, *c);
+  }
+}
+
+TEST(TextureTest, ContrastMatchesTheThesisCharacter) {
+  // Standard deviation of albedo: corner-rich textures are high-contrast, plywood and glass
+  // are low-contrast (thesis 5.1.1).
+  auto stddev = [](uavrecon::v1::TextureKind kind) {
+    auto texels = GenerateProceduralTexture(kind, 256, 1);
+    const double mean = std::accumulate(texels->begin(), texels->end(), 0.0) / texels->size();
+    double sum2 = 0;
+    for (float t : *texels) sum2 += (t - mean) * (t - mean);
+    return std::sqrt(sum2 / texels->size());
+  };
+  const double metal = stddev(uavrecon::v1::SCRATCHED_METAL), bark = stddev(uavrecon::v1::BARK);
+  const double plywood = stddev(uavrecon::v1::PLYWOOD), glass = stddev(uavrecon::v1::GLASS);
+  EXPECT_GT(metal, 2 * plywood);
+  EXPECT_GT(bark, 2 * plywood);
+  EXPECT_GT(metal, 2 * glass);
+  EXPECT_LT(glass, 0.06);
+}
+
+TEST(TextureTest, ImageTextureLoadsAsGreyscalePowerOfTwo) {
+  const std::filesystem::path dir = ::testing::TempDir();
+  cv::Mat image(300, 500, CV_8UC3, cv::Scalar(10, 200, 90));
+  ASSERT_TRUE(cv::imwrite((dir / "wall.png").string(), image));
+  auto spec = Spec(uavrecon::v1::IMAGE, 2.0);
+  spec.set_image_path("wall.png");
+  auto texture = Texture::FromSpec(spec, 0, dir);
+  ASSERT_TRUE(texture.ok()) << texture.status();
+  EXPECT_EQ(texture->width(), 256);
+  EXPECT_EQ(texture->height(), 256);
+  EXPECT_NEAR(texture->tile_width_m(), 2.0, 1e-12);
+  // BGR (10, 200, 90) -> grey 0.299 R + 0.587 G + 0.114 B = 145.5 -> 0.57.
+  EXPECT_NEAR(Mean(*texture), 145.5 / 255.0, 0.01);
+}
+
+TEST(TextureTest, MissingAndBrokenImagesAreClearErrors) {
+  const std::filesystem::path dir = ::testing::TempDir();
+  auto spec = Spec(uavrecon::v1::IMAGE);
+  spec.set_image_path("nope.png");
+  auto missing = Texture::FromSpec(spec, 0, dir);
+  EXPECT_EQ(missing.status().code(), absl::StatusCode::kNotFound);
+  EXPECT_THAT(std::string(missing.status().message()), HasSubstr("nope.png"));
+  std::ofstream(dir / "broken.png") << "not a png";
+  spec.set_image_path("broken.png");
+  auto broken = Texture::FromSpec(spec, 0, dir);
+  EXPECT_EQ(broken.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(broken.status().message()), HasSubstr("broken.png"));
+}
+
+}  // namespace
+}  // namespace uavrecon::world
