@@ -46,19 +46,21 @@ ViewPose PositionNbvOnCylinder(const Eigen::Vector3d& centroid_m, const Eigen::V
                                const NbvPlacement& placement) {
   const double radius_m = placement.polar_radius_m;
   const Eigen::Vector2d c = centroid_m.head<2>();
-  Eigen::Vector3d direction = normal;
-  if (direction.head<2>().norm() < kMinHorizontal || direction.head<2>().dot(c) < 0) {
-    direction = c.norm() > kMinHorizontal ? Eigen::Vector3d(c.x(), c.y(), 0.0).normalized()
-                                          : Eigen::Vector3d::UnitX();
+  // Thesis Algorithm 3 moves the centroid along the surface normal onto the cylinder. We move
+  // along the normal's horizontal part and keep the centroid's height, so the vertical placement
+  // is exactly thesis 4.2's offset: a PCA normal on a curved, one-sided patch (at the object's
+  // rims and hole edges) tilts by 5-10 deg, which would shift NBVs vertically by 0.1-0.2 m.
+  Eigen::Vector2d d = normal.head<2>();
+  if (d.norm() < kMinHorizontal || d.dot(c) < 0) {
+    d = c.norm() > kMinHorizontal ? c : Eigen::Vector2d::UnitX();
   }
-  // Thesis Algorithm 3: the ray c + s * n meets x^2 + y^2 = R^2 at the positive root of
-  // |d|^2 s^2 + 2 (c.d) s + |c|^2 - R^2 = 0 (one positive root, as c is inside).
-  const Eigen::Vector2d d = direction.head<2>();
-  const double a = d.squaredNorm();
+  d.normalize();
+  // The ray c + s * d meets x^2 + y^2 = R^2 at the positive root of
+  // s^2 + 2 (c.d) s + |c|^2 - R^2 = 0 (one positive root, as c is inside).
   const double b = c.dot(d);
   const double q = c.squaredNorm() - radius_m * radius_m;
-  const double s = (-b + std::sqrt(std::max(b * b - a * q, 0.0))) / a;
-  Eigen::Vector3d position = centroid_m + s * direction;
+  const double s = -b + std::sqrt(std::max(b * b - q, 0.0));
+  Eigen::Vector3d position(c.x() + s * d.x(), c.y() + s * d.y(), centroid_m.z());
   // Project exactly onto the cylinder (removes rounding) and apply thesis 4.2's offset.
   position.head<2>() *= radius_m / position.head<2>().norm();
   position.z() = std::clamp(position.z() + placement.z_offset_m, placement.min_z_m,

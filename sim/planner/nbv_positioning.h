@@ -32,10 +32,11 @@ struct NbvPlacement {
   double max_z_m = 1e9;
 };
 
-// Thesis 3.4, Algorithm 3: moves the centroid (inside the cylinder) outward along `normal` to
-// where the ray meets the polar cylinder, then raises it by z_offset_m and sets the pitch
-// (4.2). A normal with no horizontal component cannot reach the cylinder; then (and whenever
-// the normal points inward) the horizontal direction from the axis is used. Requires the
+// Thesis 3.4, Algorithm 3: moves the centroid (inside the cylinder) outward along the
+// horizontal part of `normal` to where it meets the polar cylinder, keeping the centroid's
+// height, then raises it by z_offset_m and sets the pitch (4.2). A normal with no horizontal
+// component cannot reach the cylinder; then (and whenever the normal points inward) the
+// horizontal direction from the axis is used. Requires the
 // centroid strictly inside the cylinder and a unit normal. Thread-safe (pure).
 ViewPose PositionNbvOnCylinder(const Eigen::Vector3d& centroid_m, const Eigen::Vector3d& normal,
                                const NbvPlacement& placement);

@@ -74,7 +74,7 @@ TEST(ShorterTurnDirectionTest, NeverTurnsMoreThanHalfARound) {
 TEST(CylinderDistanceTest, UsesTheShorterArcAndHeight) {
   EXPECT_NEAR(CylinderDistance_m({DegToRad(170), 0}, {DegToRad(-170), 0}, 4.0),
               4.0 * DegToRad(20), 1e-12);
-  EXPECT_NEAR(CylinderDistance_m({0, 1}, {0.75, 4}, 4.0), 5.0, 1e-12);
+  EXPECT_NEAR(CylinderDistance_m({0, 1}, {0.75, 5}, 4.0), 5.0, 1e-12);
 }
 
 TEST(OrderTourTest, VisitsAPermutationAndBeatsTheInputOrder) {

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <map>
 #include <numbers>
-#include <random>
+#include <set>
 
 #include <gtest/gtest.h>
 
@@ -16,20 +16,20 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-// Points on the cylinder r = 1, z in [0.1, 4.5), with two rectangular holes in the surface.
-std::vector<MapPoint> CylinderWithHoles(int count, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> angle(-kPi, kPi);
-  std::uniform_real_distribution<double> height(0.1, 4.5);
+// Points on the cylinder r = 1 on a regular grid (1 deg by 2 cm, z in [0.11, 4.49]) with two
+// rectangular holes in the surface.
+std::vector<MapPoint> CylinderWithHoles(bool holes = true) {
   std::vector<MapPoint> map;
-  while (static_cast<int>(map.size()) < count) {
-    const double a = angle(rng);
-    const double z = height(rng);
-    if (std::abs(a - 0.5) < 0.4 && std::abs(z - 2.0) < 0.5) continue;
-    if (std::abs(a + 2.5) < 0.3 && std::abs(z - 3.5) < 0.4) continue;
-    map.push_back({Eigen::Vector3f(static_cast<float>(std::cos(a)), static_cast<float>(std::sin(a)),
-                                   static_cast<float>(z)),
-                   3});
+  for (int i = 0; i < 360; ++i) {
+    for (int j = 0; j < 220; ++j) {
+      const double a = geometry::DegToRad(i + 0.5) - kPi;
+      const double z = 0.11 + 0.02 * j;
+      if (holes && std::abs(a - 0.5) < 0.4 && std::abs(z - 2.0) < 0.5) continue;
+      if (holes && std::abs(a + 2.5) < 0.3 && std::abs(z - 3.5) < 0.4) continue;
+      map.push_back({Eigen::Vector3f(static_cast<float>(std::cos(a)),
+                                     static_cast<float>(std::sin(a)), static_cast<float>(z)),
+                     3});
+    }
   }
   return map;
 }
@@ -91,11 +91,13 @@ TEST(PositionNbvOnCylinderTest, RayAlongTheNormalMeetsTheCylinder) {
 }
 
 TEST(PlanNextBestViewsTest, CylinderNbvsLieOnThePolarCylinderAtTheCentroidBearing) {
-  const std::vector<MapPoint> map = CylinderWithHoles(8000, 11);
-  const NbvPipelineResult result = PlanNextBestViews(map, Options(4.0), {});
-  ASSERT_GE(result.nbvs.size(), 4u);
-  EXPECT_EQ(result.cropped.points, 8000);
-  int near_holes = 0;
+  // The wall's low-density voxels are the ones it only clips, all round and at the rims.
+  const std::vector<MapPoint> map = CylinderWithHoles(/*holes=*/false);
+  NbvPipelineOptions options = Options(4.0);
+  options.nop_threshold = 100;  // a voxel the wall crosses squarely holds about 400 points
+  const NbvPipelineResult result = PlanNextBestViews(map, options, {});
+  ASSERT_GE(result.nbvs.size(), 10u);
+  EXPECT_EQ(result.cropped.points, static_cast<int64_t>(map.size()));
   for (const NbvCandidate& nbv : result.nbvs) {
     const Eigen::Vector3d& p = nbv.view.position_m;
     const Eigen::Vector3d& c = nbv.voxel_centroid_m;
@@ -103,17 +105,40 @@ TEST(PlanNextBestViewsTest, CylinderNbvsLieOnThePolarCylinderAtTheCentroidBearin
     const double bearing_error_deg = geometry::RadToDeg(
         std::abs(geometry::WrapToPi(std::atan2(p.y(), p.x()) - std::atan2(c.y(), c.x()))));
     EXPECT_LT(bearing_error_deg, 1.0) << c.transpose();
-    EXPECT_NEAR(p.z(), c.z() + 0.5, 0.05) << c.transpose();
+    EXPECT_NEAR(p.z(), c.z() + 0.5, 1e-6) << c.transpose();
     EXPECT_DOUBLE_EQ(nbv.view.pitch_rad, geometry::DegToRad(10.0));
     EXPECT_NEAR(geometry::WrapToPi(nbv.view.yaw_rad - geometry::YawFacingAxis(p)), 0.0, 1e-12);
-    EXPECT_LT(nbv.voxel_points, 5);
-    const double a = std::atan2(c.y(), c.x());
-    if ((std::abs(a - 0.5) < 0.8 && std::abs(c.z() - 2.0) < 0.9) ||
-        (std::abs(a + 2.5) < 0.7 && std::abs(c.z() - 3.5) < 0.8)) {
-      ++near_holes;
-    }
+    EXPECT_LT(nbv.voxel_points, 100);
   }
-  EXPECT_GT(near_holes, 0);
+}
+
+TEST(PlanNextBestViewsTest, HolesInTheWallGiveNbvsFacingThem) {
+  const std::vector<MapPoint> with_holes = CylinderWithHoles();
+  const std::vector<MapPoint> without = CylinderWithHoles(/*holes=*/false);
+  NbvPipelineOptions options = Options(4.0);
+  options.nop_threshold = 100;
+  std::set<VoxelKey> wall;
+  for (const NbvCandidate& nbv : PlanNextBestViews(without, options, {}).nbvs) wall.insert(nbv.key);
+  // The extra NBVs are the holes' (bearings 0.1..0.9 rad at z 1.5..2.5, and
+  // -2.8..-2.2 rad at z 3.1..3.9), and each faces its voxel from the cylinder.
+  int near_first = 0;
+  int near_second = 0;
+  for (const NbvCandidate& nbv : PlanNextBestViews(with_holes, options, {}).nbvs) {
+    if (wall.contains(nbv.key)) continue;
+    const Eigen::Vector3d& c = nbv.voxel_centroid_m;
+    const Eigen::Vector3d& p = nbv.view.position_m;
+    const double a = std::atan2(c.y(), c.x());
+    const bool first = std::abs(a - 0.5) < 0.4 + 0.3 && std::abs(c.z() - 2.0) < 0.5 + 0.3;
+    const bool second = std::abs(a + 2.5) < 0.3 + 0.3 && std::abs(c.z() - 3.5) < 0.4 + 0.3;
+    EXPECT_TRUE(first || second) << c.transpose();
+    near_first += first;
+    near_second += second;
+    EXPECT_NEAR(p.head<2>().norm(), 4.0, 1e-9);
+    EXPECT_NEAR(p.z(), c.z() + 0.5, 1e-6);
+    EXPECT_LT(std::abs(geometry::WrapToPi(std::atan2(p.y(), p.x()) - a)), geometry::DegToRad(10.0));
+  }
+  EXPECT_GT(near_first, 0);
+  EXPECT_GT(near_second, 0);
 }
 
 TEST(PlanNextBestViewsTest, CuboidFaceNbvsSitAlongTheFaceNormal) {
@@ -157,8 +182,9 @@ TEST(PositionTopViewTest, OpticalAxisPassesThroughTheCentroid) {
 }
 
 TEST(PlanNextBestViewsTest, VisitLimitDropsVisitedVoxels) {
-  const std::vector<MapPoint> map = CylinderWithHoles(8000, 11);
+  const std::vector<MapPoint> map = CylinderWithHoles();
   NbvPipelineOptions options = Options(4.0);
+  options.nop_threshold = 100;
   const NbvPipelineResult first = PlanNextBestViews(map, options, {});
   ASSERT_FALSE(first.nbvs.empty());
   std::map<VoxelKey, int> visits;

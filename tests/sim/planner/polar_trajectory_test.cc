@@ -116,8 +116,9 @@ TEST(CylinderPathTest, HelixCoversItsHeightInItsRotationsAtTheAngularVelocity) {
   // Count the turns: unwrap the bearing along the flight.
   double turned_rad = 0.0;
   double previous = 0.0;
-  for (double t = 0.0; t <= helix.duration_s(); t += 0.1) {
-    const Eigen::Vector3d p = helix.Evaluate(t).position_m;
+  const int samples = static_cast<int>(helix.duration_s() / 0.1) + 1;
+  for (int i = 0; i <= samples; ++i) {
+    const Eigen::Vector3d p = helix.Evaluate(std::min(0.1 * i, helix.duration_s())).position_m;
     const double bearing = std::atan2(p.y(), p.x());
     turned_rad += geometry::WrapToPi(bearing - previous);
     previous = bearing;
