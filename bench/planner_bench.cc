@@ -16,21 +16,29 @@ namespace uavrecon::planner {
 namespace {
 
 // The thesis object (Table 5.3): a cylinder of radius 1 m and 4.5 m height, observed as
-// 20,000 map points with 1 cm noise, with three unobserved patches (holes).
+// 20,000 map points with 1 cm noise, with three poorly observed patches (holes keeping 3% of
+// the points, as weak texture leaves them) and a sparsely observed top.
 std::vector<MapPoint> CylinderMapWithHoles() {
   std::mt19937 rng(42);
   std::uniform_real_distribution<double> angle(-std::numbers::pi, std::numbers::pi);
   std::uniform_real_distribution<double> height(0.05, 4.5);
   std::normal_distribution<double> noise(0.0, 0.01);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::vector<MapPoint> map;
+  for (int i = 0; i < 100; ++i) {
+    const double r = 0.95 * std::sqrt(unit(rng));
+    const double a = angle(rng);
+    map.push_back({Eigen::Vector3f(static_cast<float>(r * std::cos(a)),
+                                   static_cast<float>(r * std::sin(a)), 4.5f),
+                   2});
+  }
   while (map.size() < 20000) {
     const double a = angle(rng);
     const double z = height(rng);
-    if ((std::abs(a - 0.5) < 0.35 && std::abs(z - 1.5) < 0.5) ||
-        (std::abs(a + 2.0) < 0.25 && std::abs(z - 3.5) < 0.4) ||
-        (std::abs(a - 2.6) < 0.3 && std::abs(z - 0.6) < 0.3)) {
-      continue;
-    }
+    const bool in_hole = (std::abs(a - 0.5) < 0.35 && std::abs(z - 1.5) < 0.5) ||
+                         (std::abs(a + 2.0) < 0.25 && std::abs(z - 3.5) < 0.4) ||
+                         (std::abs(a - 2.6) < 0.3 && std::abs(z - 0.6) < 0.3);
+    if (in_hole && unit(rng) > 0.03) continue;
     const double r = 1.0 + noise(rng);
     map.push_back({Eigen::Vector3f(static_cast<float>(r * std::cos(a)),
                                    static_cast<float>(r * std::sin(a)), static_cast<float>(z)),
@@ -53,9 +61,11 @@ NbvPipelineOptions DefaultOptions() {
   return options;
 }
 
+// state.range(0): the NoP threshold (5 is the default; 20 makes many more NBVs to order).
 void BM_PlannerUpdate20k(benchmark::State& state) {
   const std::vector<MapPoint> map = CylinderMapWithHoles();
-  const NbvPipelineOptions options = DefaultOptions();
+  NbvPipelineOptions options = DefaultOptions();
+  options.nop_threshold = static_cast<int>(state.range(0));
   const std::map<VoxelKey, int> visits;
   size_t nbvs = 0;
   for (auto _ : state) {
@@ -73,7 +83,7 @@ void BM_PlannerUpdate20k(benchmark::State& state) {
   state.counters["nbvs"] = static_cast<double>(nbvs);
   state.counters["map_points"] = static_cast<double>(map.size());
 }
-BENCHMARK(BM_PlannerUpdate20k)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PlannerUpdate20k)->Arg(5)->Arg(20)->Unit(benchmark::kMillisecond);
 
 // The parts on their own, to see where the time goes.
 void BM_CropAndOctree20k(benchmark::State& state) {
