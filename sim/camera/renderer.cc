@@ -75,53 +75,74 @@ StereoRenderer::StereoRenderer(const uavrecon::v1::CameraSpec& spec, const world
     // Beyond the textured patch the ground is plain, at the texture's mean albedo.
     ground_mean_albedo_ = ground->SampleLevel(ground->level_count() - 1, 0, 0);
   }
+  light_direction_ = scene->light_direction().cast<float>();
 }
 
-float StereoRenderer::ShadeRay(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+float StereoRenderer::ShadeRay(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction,
                                float object_t, uint32_t prim_id, float bary_u, float bary_v,
                                SurfaceClass* surface, float* depth) const {
-  const double direction_norm = direction.norm();
-  double ground_t = kInf;
+  float ground_t = kInf;
   if (scene_->has_ground() && direction.z() < 0 && origin.z() > 0) ground_t = -origin.z() / direction.z();
-  const Eigen::Vector3d& light = scene_->light_direction();
   const float ambient = static_cast<float>(scene_->ambient());
+  const float inverse_fx = static_cast<float>(1.0 / intrinsics_.fx_px);
 
   if (object_t < ground_t) {
     const world::TriangleMesh& mesh = scene_->object_mesh();
     const auto& tri = mesh.triangles[prim_id];
     const float w0 = 1.0f - bary_u - bary_v;
-    const Eigen::Vector3f n_f =
+    const Eigen::Vector3f n =
         (w0 * mesh.normals[tri[0]] + bary_u * mesh.normals[tri[1]] + bary_v * mesh.normals[tri[2]]).normalized();
     const Eigen::Vector2f uv =
         w0 * mesh.uvs_m[tri[0]] + bary_u * mesh.uvs_m[tri[1]] + bary_v * mesh.uvs_m[tri[2]];
-    const Eigen::Vector3d n = n_f.cast<double>();
-    const double cos_incidence = std::abs(n.dot(direction)) / direction_norm;
+    const float cos_incidence = std::abs(n.dot(direction)) / direction.norm();
     // Pixel size on a fronto-parallel plane at this depth, stretched by the incidence (the
     // geometric mean of the two footprint axes: sharp without aliasing at grazing angles).
-    const double footprint_m = object_t / intrinsics_.fx_px / std::sqrt(std::max(cos_incidence, 0.05));
+    const float footprint_m = object_t * inverse_fx / std::sqrt(std::max(cos_incidence, 0.05f));
     const float albedo = scene_->object_texture().Sample(uv.x(), uv.y(), footprint_m);
-    const float diffuse = static_cast<float>(std::max(0.0, n.dot(light)));
+    const float diffuse = std::max(0.0f, n.dot(light_direction_));
     *surface = SurfaceClass::kObject;
     *depth = object_t;
     return albedo * (ambient + (1.0f - ambient) * diffuse);
   }
   if (ground_t < kInf) {
-    const Eigen::Vector3d p = origin + ground_t * direction;
-    const double cos_incidence = -direction.z() / direction_norm;
-    const double footprint_m = ground_t / intrinsics_.fx_px / std::sqrt(std::max(cos_incidence, 0.05));
-    const double half = scene_->ground_half_size_m();
+    const Eigen::Vector3f p = origin + ground_t * direction;
+    const float cos_incidence = -direction.z() / direction.norm();
+    const float footprint_m = ground_t * inverse_fx / std::sqrt(std::max(cos_incidence, 0.05f));
+    const float half = static_cast<float>(scene_->ground_half_size_m());
     float albedo = ground_mean_albedo_;
     if (std::abs(p.x()) <= half && std::abs(p.y()) <= half) {
       albedo = scene_->ground_texture()->Sample(p.x(), p.y(), footprint_m);
     }
-    const float diffuse = static_cast<float>(std::max(0.0, light.z()));
+    const float diffuse = std::max(0.0f, light_direction_.z());
     *surface = SurfaceClass::kGround;
-    *depth = static_cast<float>(ground_t);
+    *depth = ground_t;
     return albedo * (ambient + (1.0f - ambient) * diffuse);
   }
   *surface = SurfaceClass::kSky;
   *depth = kInf;
   return static_cast<float>(scene_->sky_brightness());
+}
+
+void StereoRenderer::ObjectPixelRect(const Eigen::Isometry3d& T_world_camera, int* x0, int* y0,
+                                     int* x1, int* y1) const {
+  const StereoIntrinsics& k = intrinsics_;
+  *x0 = 0, *y0 = 0, *x1 = k.width_px, *y1 = k.height_px;
+  const Eigen::Isometry3d T_camera_world = T_world_camera.inverse();
+  double min_u = std::numeric_limits<double>::infinity(), max_u = -min_u, min_v = min_u, max_v = -min_u;
+  for (int corner = 0; corner < 8; ++corner) {
+    const Eigen::Vector3d p = T_camera_world * object_bounds_.corner(static_cast<Eigen::AlignedBox3d::CornerType>(corner));
+    if (p.z() <= 1e-3) return;  // behind the camera: keep the whole image
+    const Eigen::Vector2d uv = k.Project(p);
+    min_u = std::min(min_u, uv.x());
+    max_u = std::max(max_u, uv.x());
+    min_v = std::min(min_v, uv.y());
+    max_v = std::max(max_v, uv.y());
+  }
+  // The box's projection contains the object's; one pixel of margin covers sub-sample offsets.
+  *x0 = static_cast<int>(std::clamp(std::floor(min_u) - 1, 0.0, static_cast<double>(k.width_px)));
+  *x1 = static_cast<int>(std::clamp(std::ceil(max_u) + 2, 0.0, static_cast<double>(k.width_px)));
+  *y0 = static_cast<int>(std::clamp(std::floor(min_v) - 1, 0.0, static_cast<double>(k.height_px)));
+  *y1 = static_cast<int>(std::clamp(std::ceil(max_v) + 2, 0.0, static_cast<double>(k.height_px)));
 }
 
 float StereoRenderer::TraceAndShade(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
@@ -145,8 +166,8 @@ float StereoRenderer::TraceAndShade(const Eigen::Vector3d& origin, const Eigen::
   rtcIntersect1(scene_->embree_scene(), &context, &rayhit);
   const bool hit = rayhit.hit.geomID != RTC_INVALID_GEOMETRY_ID;
   float depth;
-  return ShadeRay(origin, direction, hit ? rayhit.ray.tfar : kInf, hit ? rayhit.hit.primID : 0,
-                  rayhit.hit.u, rayhit.hit.v, surface, &depth);
+  return ShadeRay(origin.cast<float>(), direction.cast<float>(), hit ? rayhit.ray.tfar : kInf,
+                  hit ? rayhit.hit.primID : 0, rayhit.hit.u, rayhit.hit.v, surface, &depth);
 }
 
 void StereoRenderer::RenderView(const Eigen::Isometry3d& T_world_camera, bool with_depth,
@@ -164,47 +185,64 @@ void StereoRenderer::RenderView(const Eigen::Isometry3d& T_world_camera, bool wi
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
 
+  int rect_x0, rect_y0, rect_x1, rect_y1;
+  ObjectPixelRect(T_world_camera, &rect_x0, &rect_y0, &rect_x1, &rect_y1);
+  const Eigen::Matrix3f rotation_f = rotation.cast<float>();
+  const Eigen::Vector3f origin_f = origin.cast<float>();
+  const float inverse_fx = static_cast<float>(1.0 / k.fx_px), inverse_fy = static_cast<float>(1.0 / k.fy_px);
+
   alignas(64) RTCRayHit16 packet;
   alignas(64) int valid[16];
-  Eigen::Vector3d directions[16];
+  Eigen::Vector3f directions[16];
   for (int ty = 0; ty < height; ty += kTile) {
     for (int tx = 0; tx < width; tx += kTile) {
+      // Tiles outside the object's projected bounds see only ground and sky (analytic).
+      const bool tile_may_see_object =
+          tx + kTile > rect_x0 && tx < rect_x1 && ty + kTile > rect_y0 && ty < rect_y1;
       bool any_object = false;
       for (int i = 0; i < 16; ++i) {
         const int x = tx + i % kTile, y = ty + i / kTile;
         const bool inside = x < width && y < height;
         // Optical-frame direction with z = 1, so the hit distance t is the z-depth.
-        const Eigen::Vector3d d_camera((x - k.cx_px) / k.fx_px, (y - k.cy_px) / k.fy_px, 1.0);
-        directions[i] = rotation * d_camera;
-        valid[i] = inside && RayHitsBox(origin, directions[i], object_bounds_) ? -1 : 0;
+        const Eigen::Vector3f d_camera((x - static_cast<float>(k.cx_px)) * inverse_fx,
+                                       (y - static_cast<float>(k.cy_px)) * inverse_fy, 1.0f);
+        directions[i] = rotation_f * d_camera;
+        valid[i] = inside && tile_may_see_object &&
+                           RayHitsBox(origin, directions[i].cast<double>(), object_bounds_)
+                       ? -1
+                       : 0;
         any_object |= valid[i] != 0;
-        packet.ray.org_x[i] = ox;
-        packet.ray.org_y[i] = oy;
-        packet.ray.org_z[i] = oz;
-        packet.ray.dir_x[i] = static_cast<float>(directions[i].x());
-        packet.ray.dir_y[i] = static_cast<float>(directions[i].y());
-        packet.ray.dir_z[i] = static_cast<float>(directions[i].z());
-        packet.ray.tnear[i] = 0.0f;
-        packet.ray.tfar[i] = kInf;
-        packet.ray.time[i] = 0.0f;
-        packet.ray.mask[i] = 0xffffffffu;
-        packet.ray.id[i] = i;
-        packet.ray.flags[i] = 0;
-        packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
       }
-      if (any_object) rtcIntersect16(valid, scene_->embree_scene(), &context, &packet);
+      if (any_object) {
+        for (int i = 0; i < 16; ++i) {
+          packet.ray.org_x[i] = ox;
+          packet.ray.org_y[i] = oy;
+          packet.ray.org_z[i] = oz;
+          packet.ray.dir_x[i] = directions[i].x();
+          packet.ray.dir_y[i] = directions[i].y();
+          packet.ray.dir_z[i] = directions[i].z();
+          packet.ray.tnear[i] = 0.0f;
+          packet.ray.tfar[i] = kInf;
+          packet.ray.time[i] = 0.0f;
+          packet.ray.mask[i] = 0xffffffffu;
+          packet.ray.id[i] = i;
+          packet.ray.flags[i] = 0;
+          packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+        }
+        rtcIntersect16(valid, scene_->embree_scene(), &context, &packet);
+      }
       for (int i = 0; i < 16; ++i) {
         const int x = tx + i % kTile, y = ty + i / kTile;
         if (x >= width || y >= height) continue;
         const bool hit = valid[i] != 0 && packet.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
         SurfaceClass surface;
         float depth;
-        const float shade = ShadeRay(origin, directions[i], hit ? packet.ray.tfar[i] : kInf,
-                                     hit ? packet.hit.primID[i] : 0, packet.hit.u[i], packet.hit.v[i],
-                                     &surface, &depth);
-        view->image.at<uint8_t>(y, x) = ToGrey(shade);
-        view->surface_class.at<uint8_t>(y, x) = static_cast<uint8_t>(surface);
-        if (with_depth) view->depth_m.at<float>(y, x) = depth;
+        const float shade = ShadeRay(origin_f, directions[i], hit ? packet.ray.tfar[i] : kInf,
+                                     hit ? packet.hit.primID[i] : 0, hit ? packet.hit.u[i] : 0.0f,
+                                     hit ? packet.hit.v[i] : 0.0f, &surface, &depth);
+        view->image.ptr<uint8_t>(y)[x] = ToGrey(shade);
+        view->surface_class.ptr<uint8_t>(y)[x] = static_cast<uint8_t>(surface);
+        if (with_depth) view->depth_m.ptr<float>(y)[x] = depth;
       }
     }
   }

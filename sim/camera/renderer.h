@@ -66,9 +66,12 @@ class StereoRenderer {
   StereoRenderer(const uavrecon::v1::CameraSpec& spec, const world::Scene* scene, uint64_t seed);
 
   // Colour of one ray; sets class and z-depth (ray direction has optical z = 1).
-  float ShadeRay(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, float object_t,
+  float ShadeRay(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float object_t,
                  uint32_t prim_id, float bary_u, float bary_v, SurfaceClass* surface,
                  float* depth) const;
+  // Pixel rectangle [x0, x1) x [y0, y1) that can contain the object for this camera pose;
+  // the whole image when a bound corner lies behind the camera.
+  void ObjectPixelRect(const Eigen::Isometry3d& T_world_camera, int* x0, int* y0, int* x1, int* y1) const;
   // Traces a single ray through the object (for anti-aliasing samples).
   float TraceAndShade(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
                       SurfaceClass* surface) const;
@@ -80,6 +83,7 @@ class StereoRenderer {
   Eigen::Isometry3d T_body_camera_;
   Eigen::AlignedBox3d object_bounds_;
   float ground_mean_albedo_ = 0.5f;
+  Eigen::Vector3f light_direction_;
 };
 
 }  // namespace uavrecon::camera

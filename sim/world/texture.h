@@ -6,6 +6,8 @@
 #ifndef UAVRECON_SIM_WORLD_TEXTURE_H_
 #define UAVRECON_SIM_WORLD_TEXTURE_H_
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <vector>
@@ -30,10 +32,36 @@ class Texture {
   // Albedo in [0, 1] at surface coordinates (u_m, v_m) for a sample that covers `footprint_m`
   // of surface (the pixel's size projected onto the surface). Trilinear: bilinear within the
   // two mip levels that bracket the footprint, blended. Thread-safe (const).
-  float Sample(double u_m, double v_m, double footprint_m) const;
+  float Sample(float u_m, float v_m, float footprint_m) const {
+    // Level of detail: log2 of the texels the footprint covers at level 0.
+    const float texels = std::max(footprint_m * texels_per_m_, 1e-9f);
+    const float lod = std::clamp(std::log2(texels), 0.0f, static_cast<float>(level_count() - 1));
+    const int fine = static_cast<int>(lod);
+    const float blend = lod - fine;
+    const float a = SampleLevel(fine, u_m, v_m);
+    // Blends under 1/64 are below what an 8-bit image can show: skip the second level.
+    if (blend < 1.0f / 64 || fine + 1 >= level_count()) return a;
+    return a + blend * (SampleLevel(fine + 1, u_m, v_m) - a);
+  }
 
   // Bilinear sample of one level (0 = full resolution). Exposed for tests.
-  float SampleLevel(int level, double u_m, double v_m) const;
+  float SampleLevel(int level, float u_m, float v_m) const {
+    const Level& l = levels_[level];
+    // Texel centres sit at half-integers.
+    const float x = u_m * l.texels_per_m - 0.5f;
+    const float y = v_m * l.texels_per_m - 0.5f;
+    const float fx = std::floor(x), fy = std::floor(y);
+    const float ax = x - fx, ay = y - fy;
+    // Masking wraps any (also negative) coordinate: the tile repeats.
+    const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
+    const int x0 = ix & (l.width - 1), x1 = (ix + 1) & (l.width - 1);
+    const int y0 = iy & (l.height - 1), y1 = (iy + 1) & (l.height - 1);
+    const float* row0 = l.texels.data() + y0 * l.width;
+    const float* row1 = l.texels.data() + y1 * l.width;
+    const float top = row0[x0] + ax * (row0[x1] - row0[x0]);
+    const float bottom = row1[x0] + ax * (row1[x1] - row1[x0]);
+    return top + ay * (bottom - top);
+  }
 
   int level_count() const { return static_cast<int>(levels_.size()); }
   int width() const { return levels_.front().width; }
@@ -47,11 +75,12 @@ class Texture {
   struct Level {
     int width;
     int height;
+    float texels_per_m;
     std::vector<float> texels;
   };
   std::vector<Level> levels_;
   double tile_width_m_;
-  double texels_per_m_;  // at level 0, along u
+  float texels_per_m_;  // at level 0, along u
 };
 
 }  // namespace uavrecon::world
