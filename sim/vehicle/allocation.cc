@@ -101,11 +101,17 @@ ThrustCommand ThrustAllocator::Allocate(const WrenchCommand& wrench) const {
     command.correction_scale = 0.0;
     command.torque_scale = *torque_scale;
     thrust = weight + *torque_scale * torque;
+  } else if (const auto weight_scale = LargestFittingScale(torque, weight, max_thrust_n_)) {
+    // The weight cannot be held at this attitude: keep the attitude, give up height.
+    command.correction_scale = 0.0;
+    command.weight_scale = *weight_scale;
+    thrust = torque + *weight_scale * weight;
   } else {
+    // Nothing fits exactly: the nearest thrusts to weight + torque, rotor by rotor.
     command.correction_scale = 0.0;
     command.torque_scale = 0.0;
-    command.weight_scale = LargestFittingScale(Vector6d::Zero(), weight, max_thrust_n_).value_or(0);
-    thrust = command.weight_scale * weight;
+    command.weight_scale = 0.0;
+    thrust = weight + torque;
   }
   command.saturated = command.correction_scale < 1.0 || command.torque_scale < 1.0 ||
                       command.weight_scale < 1.0;
@@ -113,6 +119,34 @@ ThrustCommand ThrustAllocator::Allocate(const WrenchCommand& wrench) const {
     command.thrust_n[i] = std::clamp(thrust(i), 0.0, max_thrust_n_);
   }
   return command;
+}
+
+}  // namespace uavrecon::vehicle
+
+namespace uavrecon::vehicle {
+
+PitchRange HoverPitchRange(const Matrix6d& allocation, double max_thrust_n, double weight_n,
+                           double margin_n) {
+  const Matrix6d inverse = allocation.completeOrthogonalDecomposition().pseudoInverse();
+  const auto fits = [&](double pitch_rad) {
+    // Weight support in the body frame of R = Rz(yaw) Ry(pitch), any yaw.
+    Vector6d wrench;
+    wrench << -weight_n * std::sin(pitch_rad), 0.0, weight_n * std::cos(pitch_rad), 0.0, 0.0, 0.0;
+    const Vector6d thrust = inverse * wrench;
+    return thrust.minCoeff() >= margin_n && thrust.maxCoeff() <= max_thrust_n - margin_n;
+  };
+  PitchRange range;
+  if (!fits(0.0)) return range;
+  for (const double sign : {1.0, -1.0}) {
+    double inside_rad = 0.0;
+    double outside_rad = sign * std::numbers::pi / 2;
+    for (int i = 0; i < 60; ++i) {
+      const double mid_rad = 0.5 * (inside_rad + outside_rad);
+      (fits(mid_rad) ? inside_rad : outside_rad) = mid_rad;
+    }
+    (sign > 0 ? range.max_rad : range.min_rad) = inside_rad;
+  }
+  return range;
 }
 
 }  // namespace uavrecon::vehicle

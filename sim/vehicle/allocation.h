@@ -74,7 +74,9 @@ struct ThrustCommand {
 // fits while the parts above it stay whole:
 //   1. the translational correction (position/velocity feedback and feed-forward),
 //   2. the torque, only when even weight + torque alone do not fit,
-//   3. the weight compensation, only when it alone does not fit (then torque is dropped).
+//   3. the weight compensation, only when it alone does not fit (the commanded attitude is
+//      beyond what the layout can hover at, see HoverPitchRange): the largest share that fits
+//      with the full torque; if none does, weight + torque thrusts clamped rotor by rotor.
 // So attitude control keeps priority over translation, and the vehicle never trades its weight
 // support for a lateral manoeuvre. Scaling keeps each part's direction. Immutable after
 // construction; Allocate is const and thread-safe.
@@ -93,6 +95,19 @@ class ThrustAllocator {
   Matrix6d inverse_;
   double max_thrust_n_;
 };
+
+// Pitch angles (body rotation Rz(yaw) Ry(pitch), any yaw; positive = nose down) at which the
+// rotors hold `weight_n` with zero torque and every thrust within [margin_n, max_thrust_n -
+// margin_n]. For the alternating layout the range is asymmetric: nose down up to about the
+// rotor tilt (two rotors push, four idle), nose up only to about atan(tan(tilt) / 2) (the
+// pattern flips and the two pushing rotors run out first). Both {0, 0} when even level hover
+// does not fit. Pure and thread-safe.
+struct PitchRange {
+  double min_rad = 0.0;  // <= 0
+  double max_rad = 0.0;  // >= 0
+};
+PitchRange HoverPitchRange(const Matrix6d& allocation, double max_thrust_n, double weight_n,
+                           double margin_n);
 
 }  // namespace uavrecon::vehicle
 

@@ -43,7 +43,7 @@ WrenchCommand PoseController::Compute(const RigidBodyState& state,
   // Translation, world frame.
   const Eigen::Vector3d position_error_m = state.position_m - setpoint.position_m;
   const Eigen::Vector3d velocity_error_m_s = state.velocity_m_s - setpoint.velocity_m_s;
-  if (integrate) {
+  if (integrate && position_error_m.norm() < gains_.integral_zone_m) {
     integral_m_s_ = (integral_m_s_ + dt_s * position_error_m)
                         .cwiseMax(-gains_.integral_limit_m_s)
                         .cwiseMin(gains_.integral_limit_m_s);

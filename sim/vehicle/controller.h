@@ -3,8 +3,10 @@
 // flight controller has its own state estimation; ARCHITECTURE.md).
 //
 // Translation (world frame, m = mass, D = linear drag, g = gravity, z = world up):
-//   e_p = p - p_d,   e_v = v - v_d,   i_p = integral of e_p (clamped to +-integral_limit_m_s,
-//   frozen while the correction is scaled down by saturation: anti-windup)
+//   e_p = p - p_d,   e_v = v - v_d,   i_p = integral of e_p (anti-windup: it only integrates
+//   while |e_p| < integral_zone_m and the last command was not saturated, and each component
+//   is clamped to +-integral_limit_m_s; so it trims steady offsets such as a constant wind
+//   without winding up during large manoeuvres)
 //   f_weight     = m g z
 //   f_correction = m (a_d - kp e_p - kv e_v - ki i_p) + D v_d     (drag feed-forward)
 // Both are rotated into the body frame (R^T f): the vehicle is fully actuated, so it does NOT
@@ -41,6 +43,7 @@ struct ControllerGains {
   double velocity_gain_1_s = 6.0;   // kv
   double integral_gain_1_s3 = 2.0;  // ki
   double integral_limit_m_s = 0.5;  // bound of each component of i_p
+  double integral_zone_m = 0.1;     // integrate only while |e_p| is below this
   double attitude_natural_frequency_rad_s = 12.0;
   double attitude_damping_ratio = 1.0;
 };
@@ -67,8 +70,8 @@ class PoseController {
   PoseController(const ControlModel& model, const ControllerGains& gains);
 
   // The body wrench that drives `state` towards `setpoint`. Advances the error integral by
-  // dt_s unless `integrate` is false (the mission passes false while the previous command's
-  // correction was saturated).
+  // dt_s unless `integrate` is false (the vehicle passes false while its previous command was
+  // saturated); the integral also holds while |e_p| >= integral_zone_m..
   WrenchCommand Compute(const RigidBodyState& state, const geometry::PoseSetpoint& setpoint,
                         double dt_s, bool integrate);
 

@@ -169,6 +169,9 @@ Hexarotor::Hexarotor(const VehicleSpec& spec, const ObstacleShape& obstacle, uin
       allocator_(AllocationMatrix(spec.arm_length_m(), geometry::DegToRad(spec.rotor_tilt_deg()),
                                   spec.rotor_drag_torque_m()),
                  spec.max_rotor_thrust_n()),
+      pitch_range_(HoverPitchRange(allocator_.allocation(), spec.max_rotor_thrust_n(),
+                                   spec.mass_kg() * spec::kGravity_m_s2,
+                                   kHoverThrustMarginFraction * spec.max_rotor_thrust_n())),
       controller_(ModelOf(spec), gains),
       wind_(ToEigen(spec.wind().constant_velocity_m_s()), spec.wind().gust_stddev_m_s(),
             spec.wind().gust_time_constant_s(), seed),
@@ -240,7 +243,10 @@ RigidBodyState Hexarotor::ReadBody() const {
   return state;
 }
 
-void Hexarotor::Step(const geometry::PoseSetpoint& setpoint) {
+void Hexarotor::Step(const geometry::PoseSetpoint& requested) {
+  geometry::PoseSetpoint setpoint = requested;
+  setpoint.pitch_rad = std::clamp(requested.pitch_rad, pitch_range_.min_rad, pitch_range_.max_rad);
+  pitch_limited_ = setpoint.pitch_rad != requested.pitch_rad;
   const RigidBodyState body = ReadBody();
   const double time_s = static_cast<double>(step_count_) * step_s_;
 
@@ -329,6 +335,7 @@ VehicleState Hexarotor::state() const {
   state.correction_scale = last_command_.correction_scale;
   state.torque_scale = last_command_.torque_scale;
   state.wind_velocity_m_s = wind_.velocity_m_s();
+  state.pitch_limited = pitch_limited_;
   state.ground_contact = ground_contact_;
   state.energy_j = energy_j_;
   state.path_length_m = path_length_m_;

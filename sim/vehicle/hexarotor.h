@@ -53,6 +53,8 @@ namespace uavrecon::vehicle {
 inline constexpr double kAirDensity_kg_m3 = 1.225;  // ISA sea level
 inline constexpr double kPropellerRadius_m = 0.12;  // 9.5-inch props of a 0.25 m-arm frame
 inline constexpr double kFigureOfMerit = 0.6;       // typical small rotor (rotor and motor)
+// Share of max_rotor_thrust_n kept free on each rotor when the pitch range is computed.
+inline constexpr double kHoverThrustMarginFraction = 0.05;
 
 struct VehicleState {
   double sim_time_s = 0.0;
@@ -66,6 +68,7 @@ struct VehicleState {
   double correction_scale = 1.0;
   double torque_scale = 1.0;
   Eigen::Vector3d wind_velocity_m_s = Eigen::Vector3d::Zero();  // at the vehicle, world
+  bool pitch_limited = false;   // the last setpoint's pitch was clamped to hover_pitch_range()
   bool ground_contact = false;  // the sphere touched the ground in the last step
   double energy_j = 0.0;        // cumulative electrical energy estimate
   double path_length_m = 0.0;   // cumulative distance travelled by the body centre
@@ -98,7 +101,9 @@ class Hexarotor {
   Hexarotor& operator=(const Hexarotor&) = delete;
 
   // Runs the controller on the true state against `setpoint`, updates rotors, drag and wind,
-  // and advances the physics by exactly one step of step_s().
+  // and advances the physics by exactly one step of step_s(). A setpoint pitch outside
+  // hover_pitch_range() is clamped into it (VehicleState::pitch_limited): beyond it the rotors
+  // cannot hold the weight at that attitude, whatever the controller does.
   void Step(const geometry::PoseSetpoint& setpoint);
 
   VehicleState state() const;
@@ -108,6 +113,9 @@ class Hexarotor {
   double step_s() const { return step_s_; }
   int64_t step_count() const { return step_count_; }
   const Matrix6d& allocation() const { return allocator_.allocation(); }
+  // Pitches the vehicle can hover at with kHoverThrustMarginFraction of the thrust range left
+  // on every rotor for control (HoverPitchRange in allocation.h).
+  const PitchRange& hover_pitch_range() const { return pitch_range_; }
 
  private:
   struct Physics;  // Bullet objects, hexarotor.cc
@@ -122,12 +130,14 @@ class Hexarotor {
   double rotor_blend_;  // 1 - exp(-dt / tau)
   double power_per_thrust15_w_;
   ThrustAllocator allocator_;
+  PitchRange pitch_range_;
   PoseController controller_;
   GustWind wind_;
   std::unique_ptr<Physics> physics_;
   int64_t step_count_ = 0;
   std::array<double, kNumRotors> thrusts_n_{};
   ThrustCommand last_command_;
+  bool pitch_limited_ = false;
   bool ground_contact_ = false;
   bool obstacle_contact_ = false;
   double energy_j_ = 0.0;

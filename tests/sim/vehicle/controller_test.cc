@@ -71,11 +71,16 @@ TEST(PoseControllerTest, IntegralIsClampedAndFrozenOnRequest) {
   PoseController controller(TestModel(), ControllerGains{});
   geometry::PoseSetpoint setpoint;
   RigidBodyState state;
-  state.position_m = {10, 0, 0};
+  state.position_m = {0.05, 0, 0};
   for (int i = 0; i < 1000; ++i) controller.Compute(state, setpoint, 0.002, true);
+  EXPECT_NEAR(controller.position_error_integral_m_s().x(), 0.1, 1e-12);
+  for (int i = 0; i < 10000; ++i) controller.Compute(state, setpoint, 0.002, true);
+  EXPECT_DOUBLE_EQ(controller.position_error_integral_m_s().x(), 0.5);  // clamped
+  state.position_m = {-0.05, 0, 0};
+  controller.Compute(state, setpoint, 0.002, false);  // frozen on request
   EXPECT_DOUBLE_EQ(controller.position_error_integral_m_s().x(), 0.5);
-  state.position_m = {-10, 0, 0};
-  controller.Compute(state, setpoint, 0.002, false);
+  state.position_m = {-1.0, 0, 0};
+  controller.Compute(state, setpoint, 0.002, true);  // outside the integral zone
   EXPECT_DOUBLE_EQ(controller.position_error_integral_m_s().x(), 0.5);
 }
 

@@ -139,8 +139,8 @@ TEST(HexarotorCollisionTest, GroundContactAtStartAndLandingIsNotACollision) {
   ASSERT_TRUE(created.ok()) << created.status();
   Hexarotor& vehicle = **created;
   const VehicleState start = vehicle.state();
-  EXPECT_NEAR(start.position_m.z(), 0.4, 1e-9);  // body centre one collision radius up
-  EXPECT_NEAR(start.position_m.x(), 4.0, 1e-9);
+  EXPECT_NEAR(start.position_m.z(), 0.4, 1e-6);  // body centre one collision radius up (float)
+  EXPECT_NEAR(start.position_m.x(), 4.0, 1e-6);
   EXPECT_NEAR(geometry::RadToDeg(testing::YawOf(start.orientation)), 180.0, 1e-6);
   // Rest on the ground for 1 s with idle rotors commanded to stay put.
   for (int i = 0; i < 500; ++i) vehicle.Step(HoldAt({4, 0, 0.4}, std::numbers::pi));

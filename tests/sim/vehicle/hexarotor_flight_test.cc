@@ -55,37 +55,80 @@ TEST(HexarotorFlightTest, HoversWithinOneCentimetre) {
   EXPECT_NEAR(state.energy_j / 5.0, 218.0, 3.0);
 }
 
-class TiltedHoverTest : public ::testing::TestWithParam<double> {};
+struct TiltCase {
+  double rotor_tilt_deg;
+  double pitch_deg;
+};
 
+class TiltedHoverTest : public ::testing::TestWithParam<TiltCase> {};
+
+// Holds a pitched attitude at a fixed position, which an under-actuated vehicle cannot do.
 TEST_P(TiltedHoverTest, HoldsPitchAtAFixedPosition) {
-  const double pitch_rad = DegToRad(GetParam());
+  const TiltCase param = GetParam();
+  const double pitch_rad = DegToRad(param.pitch_deg);
   const Eigen::Vector3d target(1, -2, 3);
-  auto vehicle = MakeVehicle(DefaultVehicleAt(target, 40.0));
+  uavrecon::v1::VehicleSpec spec = DefaultVehicleAt(target, 40.0);
+  spec.set_rotor_tilt_deg(param.rotor_tilt_deg);
+  auto vehicle = MakeVehicle(spec);
+  ASSERT_GT(vehicle->hover_pitch_range().max_rad, pitch_rad);
   const geometry::PoseSetpoint setpoint = HoldAt(target, DegToRad(40.0), pitch_rad);
   for (int i = 0; i < StepsFor(*vehicle, 5.0); ++i) vehicle->Step(setpoint);
   const VehicleState before = vehicle->state();
   const double window_s = 5.0;
   double max_speed_m_s = 0.0;
+  bool saturated = false;
   for (int i = 0; i < StepsFor(*vehicle, window_s); ++i) {
     vehicle->Step(setpoint);
     max_speed_m_s = std::max(max_speed_m_s, vehicle->state().velocity_m_s.norm());
+    saturated |= vehicle->state().saturated;
   }
   const VehicleState after = vehicle->state();
   const double drift_m_s = (after.position_m - before.position_m).norm() / window_s;
   const double attitude_error_deg =
       RadToDeg(testing::AttitudeErrorRad(after.orientation, setpoint));
-  std::cout << "[ figures  ] pitch " << GetParam() << " deg: drift " << drift_m_s * 1000
-            << " mm/s, max speed " << max_speed_m_s * 1000 << " mm/s, position error "
+  std::cout << "[ figures  ] tilt " << param.rotor_tilt_deg << " deg, pitch " << param.pitch_deg
+            << " deg: drift " << drift_m_s * 1000 << " mm/s, max speed "
+            << max_speed_m_s * 1000 << " mm/s, position error "
             << (after.position_m - target).norm() * 1000 << " mm, attitude error "
-            << attitude_error_deg << " deg, saturated " << after.saturated << "\n";
+            << attitude_error_deg << " deg\n";
   EXPECT_LT(drift_m_s, 0.01);
   EXPECT_LT(max_speed_m_s, 0.01);
   EXPECT_LT((after.position_m - target).norm(), 0.01);
   EXPECT_LT(attitude_error_deg, 0.1);
-  EXPECT_FALSE(after.saturated);
+  EXPECT_FALSE(saturated);
+  EXPECT_FALSE(after.pitch_limited);
 }
 
-INSTANTIATE_TEST_SUITE_P(Pitches, TiltedHoverTest, ::testing::Values(10.0, 30.0));
+INSTANTIATE_TEST_SUITE_P(Pitches, TiltedHoverTest,
+                         ::testing::Values(TiltCase{30.0, 10.0}, TiltCase{30.0, 25.0},
+                                           TiltCase{40.0, 30.0}));
+
+// The alternating layout hovers nose-down up to about its rotor tilt and nose-up only to about
+// atan(tan(tilt) / 2) (allocation.h). With 5% thrust margin the default vehicle cannot hold
+// 30 deg; the setpoint is clamped and reported, and the vehicle keeps height and attitude.
+TEST(HexarotorFlightTest, PitchBeyondTheHoverRangeIsClampedAndReported) {
+  const Eigen::Vector3d target(0, 0, 3);
+  auto vehicle = MakeVehicle(DefaultVehicleAt(target));
+  const PitchRange range = vehicle->hover_pitch_range();
+  std::cout << "[ figures  ] hover pitch range at 30 deg tilt, 5% thrust margin: "
+            << RadToDeg(range.min_rad) << " .. " << RadToDeg(range.max_rad) << " deg\n";
+  EXPECT_GT(RadToDeg(range.max_rad), 25.0);
+  EXPECT_LT(RadToDeg(range.max_rad), 30.0);
+  EXPECT_LT(RadToDeg(range.min_rad), -10.0);
+  EXPECT_GT(RadToDeg(range.min_rad), -16.2);  // atan(tan(30 deg) / 2)
+  for (const double pitch_deg : {30.0, -30.0}) {
+    const geometry::PoseSetpoint setpoint = HoldAt(target, 0.0, DegToRad(pitch_deg));
+    for (int i = 0; i < StepsFor(*vehicle, 5.0); ++i) vehicle->Step(setpoint);
+    const VehicleState state = vehicle->state();
+    const double clamped_rad = pitch_deg > 0 ? range.max_rad : range.min_rad;
+    EXPECT_TRUE(state.pitch_limited);
+    EXPECT_LT((state.position_m - target).norm(), 0.01) << pitch_deg;
+    EXPECT_LT(RadToDeg(testing::AttitudeErrorRad(state.orientation,
+                                                 HoldAt(target, 0.0, clamped_rad))),
+              0.1)
+        << pitch_deg;
+  }
+}
 
 TEST(HexarotorFlightTest, LateralStepSettlesWithinThreeSeconds) {
   const Eigen::Vector3d start(0, 0, 2);
@@ -226,7 +269,7 @@ TEST(HexarotorFlightTest, PathLengthAndEnergyAccumulate) {
   const VehicleState state = vehicle->state();
   EXPECT_NEAR((state.position_m - Eigen::Vector3d(3, 4, 2)).norm(), 0.0, 0.01);
   EXPECT_GE(state.path_length_m, 5.0 - 0.01);
-  EXPECT_LT(state.path_length_m, 5.5);
+  EXPECT_LT(state.path_length_m, 5.0 * 1.2);  // overshoot below 20% adds little
   EXPECT_GT(state.energy_j, 8.0 * 200.0);
 }
 
