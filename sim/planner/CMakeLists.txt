@@ -8,6 +8,7 @@ uavrecon_library(uavrecon_sim_planner
     nbv_ordering.cc
     nbv_pipeline.cc
     termination.cc
+    planner_spec.cc
     coverage_planner.cc
   DEPS uavrecon_sim_spec uavrecon_sim_geometry uavrecon_proto absl::status absl::statusor
        absl::strings Eigen3::Eigen

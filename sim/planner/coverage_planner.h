@@ -31,6 +31,7 @@
 #include "sim/geometry/setpoint.h"
 #include "sim/planner/map_point.h"
 #include "sim/planner/nbv_pipeline.h"
+#include "sim/planner/planner_spec.h"
 #include "sim/planner/polar_trajectory.h"
 #include "sim/planner/termination.h"
 #include "sim/planner/voxel_density.h"
@@ -43,21 +44,6 @@ struct PlannerInput {
   std::span<const MapPoint> map;  // the whole current SLAM map; only read during the call
   Eigen::Vector3d vehicle_position_m = Eigen::Vector3d::Zero();  // the SLAM estimate
 };
-
-// Returns OK or INVALID_ARGUMENT naming every bad field of `spec` the planner uses.
-absl::Status ValidatePlannerSpec(const uavrecon::v1::PlannerSpec& spec);
-
-// Motion limits on a cylinder of `radius_m` from the spec's rates: tangential speed
-// omega * radius for straight horizontal moves, and blend windows long enough to keep the peak
-// blend acceleration at or below kMaxBlendAcceleration_m_s2 (at least kMinBlendTime_s).
-MotionLimits LimitsForRadius(const uavrecon::v1::PlannerSpec& spec, double radius_m);
-
-inline constexpr double kMaxBlendAcceleration_m_s2 = 0.5;  // ours: gentle for the controller
-inline constexpr double kMinBlendTime_s = 1.0;             // ours
-// A phase ends when its trajectory has ended and the vehicle is this close to its end, or
-// kArrivalTimeout_s after the trajectory ended (ours: the thesis's H_CUR == H_INIT test).
-inline constexpr double kArrivalTolerance_m = 0.25;
-inline constexpr double kArrivalTimeout_s = 10.0;
 
 class CoveragePlanner {
  public:
