@@ -71,4 +71,23 @@ TEST(SpecCommandTest, UnknownSubcommandExitsTwo) {
   EXPECT_EQ(RunShell(kCli + " spec frobnicate 2>/dev/null").exit_code, 2);
 }
 
+TEST(RenderCommandTest, WritesLeftRightAndDepthImages) {
+  const std::string out = ::testing::TempDir() + "/render_out";
+  const Result result =
+      RunShell("echo '{}' | " + kCli + " render --spec - --pose 4,0,2,180,0 --out " + out + " 2>&1");
+  ASSERT_EQ(result.exit_code, 0) << result.out;
+  for (const char* name : {"/left.png", "/right.png", "/depth.png"}) {
+    std::ifstream file(out + name, std::ios::binary);
+    std::string magic(8, '\0');
+    file.read(magic.data(), 8);
+    EXPECT_EQ(magic, "\x89PNG\r\n\x1a\n") << name;
+  }
+}
+
+TEST(RenderCommandTest, BadPoseExitsTwo) {
+  const Result result = RunShell("echo '{}' | " + kCli + " render --spec - --pose 4,0 --out /tmp/x 2>&1");
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_THAT(result.out, HasSubstr("--pose must have 5 numbers"));
+}
+
 }  // namespace

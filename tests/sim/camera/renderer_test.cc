@@ -111,6 +111,7 @@ TEST(RendererTest, DepthMatchesAnalyticCylinderWithinOneMillimetre) {
     }
     EXPECT_GT(hits, 20000);
     EXPECT_LT(worst_m, 1e-3);
+    RecordProperty("worst_depth_error_m", std::to_string(worst_m));
   }
 }
 
