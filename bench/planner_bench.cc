@@ -11,6 +11,7 @@
 #include "sim/geometry/angles.h"
 #include "sim/planner/nbv_ordering.h"
 #include "sim/planner/nbv_pipeline.h"
+#include "sim/planner/polar_trajectory.h"
 
 namespace uavrecon::planner {
 namespace {
@@ -96,6 +97,29 @@ void BM_CropAndOctree20k(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_CropAndOctree20k)->Unit(benchmark::kMillisecond);
+
+// SetpointAt's work at the physics rate: a 100-waypoint tour on the cylinder, sampled at 500 Hz.
+void BM_CylinderTourSetpoint(benchmark::State& state) {
+  MotionLimits limits;
+  limits.blend_time_s = 2.4;
+  std::vector<CylinderWaypoint> waypoints;
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> step(-1.0, 1.0);
+  double theta = 0.0;
+  for (int i = 0; i <= 100; ++i) {
+    waypoints.push_back({theta, 2.5 + 2.0 * step(rng), 0.17, 0.0});
+    theta += step(rng);
+  }
+  const CylinderPath path = CylinderPath::Through(4.0, waypoints, limits);
+  double t = 0.0;
+  for (auto _ : state) {
+    geometry::PoseSetpoint setpoint = path.Evaluate(t);
+    benchmark::DoNotOptimize(setpoint);
+    t += 0.002;
+    if (t > path.duration_s()) t = 0.0;
+  }
+}
+BENCHMARK(BM_CylinderTourSetpoint);
 
 }  // namespace
 }  // namespace uavrecon::planner
