@@ -212,6 +212,12 @@ TEST(CoveragePlannerTest, NbvPlusStopsRecurringVoxelsThenStopsWhenNoNbvsAreLeft)
   spec.set_polar_radius_m(5.0);  // NBV+ (d) shrinks it to the cloud's 1 m + 3 m standoff
   const FlightLog run = Drive(spec, [&](double) { return cloud; }, 3000.0);
   EXPECT_EQ(run.reason, uavrecon::v1::NO_NBVS_LEFT);
+  EXPECT_EQ(run.phases,
+            (std::vector<FlightPhase>{uavrecon::v1::TAKEOFF, uavrecon::v1::WAIT,
+                                      uavrecon::v1::HELIX_UP, uavrecon::v1::WAIT,
+                                      uavrecon::v1::INSPECTION, uavrecon::v1::WAIT,
+                                      uavrecon::v1::INSPECTION, uavrecon::v1::WAIT,
+                                      uavrecon::v1::RETURN, uavrecon::v1::DONE}));
   ASSERT_EQ(run.plans.size(), 2u);
   std::set<std::pair<double, double>> first;
   std::set<std::pair<double, double>> second;
