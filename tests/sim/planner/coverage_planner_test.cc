@@ -64,6 +64,8 @@ FlightLog Drive(const uavrecon::v1::PlannerSpec& spec, const MapAt& map_at, doub
   FlightLog run;
   run.phases.push_back(planner->phase());
   const double period_s = spec.update_period_s();
+  bool on_adapted_cylinder = spec.strategy() != uavrecon::v1::DENSITY_NBV_PLUS ||
+                             !spec.nbv_plus().adapt_geometry();
   geometry::PoseSetpoint previous = planner->SetpointAt(0.0);
   double t = 0.0;
   for (; t < max_time_s && !planner->done(); t += period_s) {
@@ -75,9 +77,14 @@ FlightLog Drive(const uavrecon::v1::PlannerSpec& spec, const MapAt& map_at, doub
           std::max(run.max_velocity_jump_m_s, (s.velocity_m_s - previous.velocity_m_s).norm());
       run.min_radius_m = std::min(run.min_radius_m, s.position_m.head<2>().norm());
       previous = s;
+      // NBV+ (d) makes one radial move onto the adapted cylinder at the start of inspection.
+      // Samples are checked from the first one on the adapted cylinder.
+      if (phase == uavrecon::v1::INSPECTION && !on_adapted_cylinder &&
+          std::abs(s.position_m.head<2>().norm() - radius_m) < 1e-9) {
+        on_adapted_cylinder = true;
+      }
       if (phase == uavrecon::v1::HELIX_UP || phase == uavrecon::v1::HELIX_DOWN ||
-          (phase == uavrecon::v1::INSPECTION && run.plans.size() > 0 &&
-           std::abs(s.position_m.head<2>().norm() - radius_m) < 0.01)) {
+          (phase == uavrecon::v1::INSPECTION && on_adapted_cylinder)) {
         run.max_cylinder_radius_error_m = std::max(
             run.max_cylinder_radius_error_m, std::abs(s.position_m.head<2>().norm() - radius_m));
         run.max_yaw_error_rad = std::max(
@@ -226,6 +233,8 @@ TEST(CoveragePlannerTest, NbvPlusStopsRecurringVoxelsThenStopsWhenNoNbvsAreLeft)
   EXPECT_EQ(first, second);
   for (const auto& [key, count] : run.visits) EXPECT_EQ(count, 2);
   EXPECT_NEAR(run.final_radius_m, 4.0, 1e-3);
+  EXPECT_LT(run.max_cylinder_radius_error_m, 1e-3);
+  EXPECT_LT(run.max_yaw_error_rad, 1e-9);
   EXPECT_GE(run.min_radius_m, 1.0 + 3.0 - 1e-3);  // never closer than cloud + standoff
   for (const auto& plan : run.plans) {
     for (const auto& view : plan.views()) {
