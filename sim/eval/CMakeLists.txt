@@ -1,0 +1,9 @@
+uavrecon_library(uavrecon_sim_eval
+  SOURCES surface_metrics.cc icp_fitness.cc trajectory_metrics.cc
+  DEPS Eigen3::Eigen absl::statusor
+  PRIVATE_DEPS ${PCL_LIBRARIES} absl::strings)
+target_include_directories(uavrecon_sim_eval SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(uavrecon_sim_eval PRIVATE ${PCL_DEFINITIONS})
+# GCC 12 reports a false -Warray-bounds inside PCL's SVD transformation estimation template
+# (an SSE load of an Eigen::Vector3f), instantiated here.
+set_source_files_properties(icp_fitness.cc PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)
