@@ -1,12 +1,11 @@
 #include "sim/vehicle/allocation.h"
 
-#include <algorithm>
-#include <cmath>
-#include <numbers>
-
 #include <Eigen/Geometry>
 #include <Eigen/QR>
 #include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
 
 namespace uavrecon::vehicle {
 
@@ -113,8 +112,8 @@ ThrustCommand ThrustAllocator::Allocate(const WrenchCommand& wrench) const {
     command.weight_scale = 0.0;
     thrust = weight + torque;
   }
-  command.saturated = command.correction_scale < 1.0 || command.torque_scale < 1.0 ||
-                      command.weight_scale < 1.0;
+  command.saturated =
+      command.correction_scale < 1.0 || command.torque_scale < 1.0 || command.weight_scale < 1.0;
   for (int i = 0; i < kNumRotors; ++i) {
     command.thrust_n[i] = std::clamp(thrust(i), 0.0, max_thrust_n_);
   }

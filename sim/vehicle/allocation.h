@@ -21,10 +21,9 @@
 #ifndef UAVRECON_SIM_VEHICLE_ALLOCATION_H_
 #define UAVRECON_SIM_VEHICLE_ALLOCATION_H_
 
+#include <Eigen/Core>
 #include <array>
 #include <optional>
-
-#include <Eigen/Core>
 
 namespace uavrecon::vehicle {
 

@@ -1,6 +1,14 @@
 #include "sim/vehicle/bullet_obstacle.h"
 
 namespace uavrecon::vehicle::internal {
+namespace {
+
+// Bullet's boxes and cylinders keep their margin inside the given size and round their edges
+// by it; the default 4 cm would move a box corner 1.7 cm inwards. The vehicle sphere's own
+// margin (its radius) keeps GJK robust with a small one here.
+constexpr double kConvexMargin_m = 0.005;
+
+}  // namespace
 
 BulletObstacle MakeBulletObstacle(const ObstacleShape& obstacle) {
   BulletObstacle out;
@@ -11,11 +19,13 @@ BulletObstacle MakeBulletObstacle(const ObstacleShape& obstacle) {
     case Kind::kCylinder:
       out.shape = std::make_unique<btCylinderShapeZ>(
           btVector3(obstacle.radius_m, obstacle.radius_m, 0.5 * obstacle.height_m));
+      out.shape->setMargin(kConvexMargin_m);
       out.transform.setOrigin(btVector3(0, 0, 0.5 * obstacle.height_m));
       break;
     case Kind::kBox:
-      out.shape = std::make_unique<btBoxShape>(btVector3(
-          0.5 * obstacle.size_x_m, 0.5 * obstacle.size_y_m, 0.5 * obstacle.height_m));
+      out.shape = std::make_unique<btBoxShape>(
+          btVector3(0.5 * obstacle.size_x_m, 0.5 * obstacle.size_y_m, 0.5 * obstacle.height_m));
+      out.shape->setMargin(kConvexMargin_m);
       out.transform.setRotation(btQuaternion(btVector3(0, 0, 1), obstacle.yaw_rad));
       out.transform.setOrigin(btVector3(0, 0, 0.5 * obstacle.height_m));
       break;
@@ -27,6 +37,7 @@ BulletObstacle MakeBulletObstacle(const ObstacleShape& obstacle) {
         auto wall = std::make_unique<btCylinderShapeZ>(btVector3(radius_m, radius_m, 0.5 * wall_m));
         btTransform at = btTransform::getIdentity();
         at.setOrigin(btVector3(0, 0, 0.5 * wall_m));
+        wall->setMargin(kConvexMargin_m);
         compound->addChildShape(at, wall.get());
         out.children.push_back(std::move(wall));
       }

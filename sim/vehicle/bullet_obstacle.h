@@ -3,10 +3,10 @@
 #ifndef UAVRECON_SIM_VEHICLE_BULLET_OBSTACLE_H_
 #define UAVRECON_SIM_VEHICLE_BULLET_OBSTACLE_H_
 
+#include <btBulletCollisionCommon.h>
+
 #include <memory>
 #include <vector>
-
-#include <btBulletCollisionCommon.h>
 
 #include "sim/vehicle/obstacle.h"
 
@@ -14,9 +14,9 @@ namespace uavrecon::vehicle::internal {
 
 // Owns every Bullet object the obstacle's shape refers to.
 struct BulletObstacle {
-  std::unique_ptr<btTriangleMesh> mesh;                      // kMesh only
+  std::unique_ptr<btTriangleMesh> mesh;                     // kMesh only
   std::vector<std::unique_ptr<btCollisionShape>> children;  // kDome only
-  std::unique_ptr<btCollisionShape> shape;                   // null for kNone
+  std::unique_ptr<btCollisionShape> shape;                  // null for kNone
   btTransform transform = btTransform::getIdentity();       // shape frame -> world
 };
 
@@ -27,8 +27,8 @@ struct BulletObstacle {
 //              btSphereShape centred on top of the wall; the sphere's lower half lies inside
 //              the wall (or under the ground), so the union is wall + hemispherical cap.
 //   kMesh:     btBvhTriangleMeshShape over a copy of the triangles, identity transform.
-// Bullet's convex shapes keep their collision margin inside the given dimensions (faces are
-// exact, edges rounded by the 4 cm default margin), so contacts land on the true surface.
+// Boxes and cylinders keep their collision margin (set to 5 mm) inside the given dimensions:
+// faces are exact, edges rounded by 5 mm.
 BulletObstacle MakeBulletObstacle(const ObstacleShape& obstacle);
 
 }  // namespace uavrecon::vehicle::internal

@@ -34,7 +34,8 @@ Eigen::Matrix3d PoseController::DesiredRotation(const geometry::PoseSetpoint& se
 
 Eigen::Vector3d PoseController::AttitudeError(const Eigen::Matrix3d& rotation,
                                               const Eigen::Matrix3d& desired_rotation) {
-  return 0.5 * Vee(desired_rotation.transpose() * rotation - rotation.transpose() * desired_rotation);
+  return 0.5 *
+         Vee(desired_rotation.transpose() * rotation - rotation.transpose() * desired_rotation);
 }
 
 WrenchCommand PoseController::Compute(const RigidBodyState& state,
@@ -48,10 +49,9 @@ WrenchCommand PoseController::Compute(const RigidBodyState& state,
                         .cwiseMax(-gains_.integral_limit_m_s)
                         .cwiseMin(gains_.integral_limit_m_s);
   }
-  const Eigen::Vector3d acceleration_m_s2 = setpoint.acceleration_m_s2 -
-                                            gains_.position_gain_1_s2 * position_error_m -
-                                            gains_.velocity_gain_1_s * velocity_error_m_s -
-                                            gains_.integral_gain_1_s3 * integral_m_s_;
+  const Eigen::Vector3d acceleration_m_s2 =
+      setpoint.acceleration_m_s2 - gains_.position_gain_1_s2 * position_error_m -
+      gains_.velocity_gain_1_s * velocity_error_m_s - gains_.integral_gain_1_s3 * integral_m_s_;
   const Eigen::Vector3d correction_world_n =
       model_.mass_kg * acceleration_m_s2 + model_.linear_drag_n_s_m * setpoint.velocity_m_s;
   const Eigen::Vector3d weight_world_n(0.0, 0.0, model_.mass_kg * model_.gravity_m_s2);

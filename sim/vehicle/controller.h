@@ -59,9 +59,9 @@ struct ControlModel {
 
 // True rigid-body state as the controller reads it.
 struct RigidBodyState {
-  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();      // world
-  Eigen::Vector3d velocity_m_s = Eigen::Vector3d::Zero();    // world
-  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();    // body -> world
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();              // world
+  Eigen::Vector3d velocity_m_s = Eigen::Vector3d::Zero();            // world
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();            // body -> world
   Eigen::Vector3d angular_velocity_rad_s = Eigen::Vector3d::Zero();  // body
 };
 

@@ -1,11 +1,11 @@
 #include "sim/vehicle/hexarotor.h"
 
+#include <btBulletDynamicsCommon.h>
+
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-
-#include <Eigen/SVD>
-#include <btBulletDynamicsCommon.h>
 
 #include "absl/strings/str_format.h"
 #include "sim/geometry/angles.h"
@@ -22,6 +22,10 @@ using uavrecon::v1::VehicleSpec;
 constexpr double kMaxPhysicsRate_hz = 100000.0;
 // Steepest tilt the layout supports (validation range of the spec).
 constexpr double kMaxTilt_deg = 60.0;
+// Contact points closer than this count as touching. Bullet's solver stops an approaching body
+// at the surface (speculative contact), so a hit shows up as a distance of about zero, whose
+// sign is float rounding; 0.1 mm is far above that and far below any planning clearance.
+constexpr double kContactTolerance_m = 1e-4;
 // Below this ratio of smallest to largest singular value the allocation counts as singular.
 constexpr double kMinAllocationConditioning = 1e-3;
 
@@ -121,7 +125,8 @@ absl::Status Hexarotor::ValidateSpec(const VehicleSpec& spec) {
     return Invalid("start_pose.pitch_deg", "in (-90, 90)", spec.start_pose().pitch_deg());
   }
   if (spec.wind().gust_stddev_m_s() > 0.0) {
-    if (auto status = CheckPositive("wind.gust_time_constant_s", spec.wind().gust_time_constant_s());
+    if (auto status =
+            CheckPositive("wind.gust_time_constant_s", spec.wind().gust_time_constant_s());
         !status.ok()) {
       return status;
     }
@@ -163,9 +168,9 @@ Hexarotor::Hexarotor(const VehicleSpec& spec, const ObstacleShape& obstacle, uin
       rotor_blend_(spec.rotor_time_constant_s() > 0.0
                        ? -std::expm1(-step_s_ / spec.rotor_time_constant_s())
                        : 1.0),
-      power_per_thrust15_w_(1.0 / (kFigureOfMerit *
-                                   std::sqrt(2.0 * kAirDensity_kg_m3 * std::numbers::pi *
-                                             kPropellerRadius_m * kPropellerRadius_m))),
+      power_per_thrust15_w_(1.0 /
+                            (kFigureOfMerit * std::sqrt(2.0 * kAirDensity_kg_m3 * std::numbers::pi *
+                                                        kPropellerRadius_m * kPropellerRadius_m))),
       allocator_(AllocationMatrix(spec.arm_length_m(), geometry::DegToRad(spec.rotor_tilt_deg()),
                                   spec.rotor_drag_torque_m()),
                  spec.max_rotor_thrust_n()),
@@ -220,9 +225,8 @@ Hexarotor::Hexarotor(const VehicleSpec& spec, const ObstacleShape& obstacle, uin
   constexpr double kOnGroundSlack_m = 1e-6;
   if (start_m.z() > radius_m + kOnGroundSlack_m) {
     WrenchCommand hold;
-    hold.weight_force_n =
-        start_rotation.transpose() *
-        Eigen::Vector3d(0.0, 0.0, spec.mass_kg() * spec::kGravity_m_s2);
+    hold.weight_force_n = start_rotation.transpose() *
+                          Eigen::Vector3d(0.0, 0.0, spec.mass_kg() * spec::kGravity_m_s2);
     thrusts_n_ = allocator_.Allocate(hold).thrust_n;
   } else {
     ground_contact_ = true;
@@ -266,8 +270,8 @@ void Hexarotor::Step(const geometry::PoseSetpoint& requested) {
   const Eigen::Vector3d force_world_n =
       body.rotation * body_wrench.head<3>() - spec_.linear_drag_n_s_m() * air_velocity_m_s;
   const Eigen::Vector3d torque_world_n_m =
-      body.rotation * (body_wrench.tail<3>() -
-                       spec_.angular_drag_n_m_s_rad() * body.angular_velocity_rad_s);
+      body.rotation *
+      (body_wrench.tail<3>() - spec_.angular_drag_n_m_s_rad() * body.angular_velocity_rad_s);
 
   btRigidBody& vehicle = *physics_->vehicle;
   vehicle.applyCentralForce(ToBullet(force_world_n));
@@ -283,14 +287,14 @@ void Hexarotor::Step(const geometry::PoseSetpoint& requested) {
   ScanContacts(time_s, body.position_m);
 }
 
-void Hexarotor::ScanContacts(double detection_time_s,
-                             const Eigen::Vector3d& vehicle_position_m) {
+void Hexarotor::ScanContacts(double detection_time_s, const Eigen::Vector3d& vehicle_position_m) {
   const btCollisionObject* vehicle = physics_->vehicle.get();
   const btCollisionObject* obstacle = physics_->obstacle.get();
   const btCollisionObject* ground = physics_->ground.get();
   btDispatcher& dispatcher = *physics_->world.getDispatcher();
   bool touches_ground = false;
   std::optional<CollisionEvent> deepest;
+  double deepest_distance_m = 0.0;
   for (int m = 0; m < dispatcher.getNumManifolds(); ++m) {
     const btPersistentManifold* manifold = dispatcher.getManifoldByIndexInternal(m);
     const bool vehicle_is_a = manifold->getBody0() == vehicle;
@@ -298,12 +302,13 @@ void Hexarotor::ScanContacts(double detection_time_s,
     if (!vehicle_is_a && manifold->getBody1() != vehicle) continue;
     for (int c = 0; c < manifold->getNumContacts(); ++c) {
       const btManifoldPoint& point = manifold->getContactPoint(c);
-      if (point.getDistance() > 0) continue;
+      if (point.getDistance() > kContactTolerance_m) continue;
       if (other == ground) {
         touches_ground = true;
       } else if (other == obstacle) {
-        const double penetration_m = -point.getDistance();
-        if (!deepest || penetration_m > deepest->penetration_m) {
+        const double penetration_m = std::max(0.0, -static_cast<double>(point.getDistance()));
+        if (!deepest || point.getDistance() < deepest_distance_m) {
+          deepest_distance_m = point.getDistance();
           CollisionEvent event;
           event.sim_time_s = detection_time_s;
           event.contact_point_m =

@@ -10,8 +10,8 @@
 //     rotor_drag_torque_m * T_i with alternating spin.
 //   - Body drag: force -linear_drag_n_s_m (v - wind) in the world frame, torque
 //     -angular_drag_n_m_s_rad * omega. Wind = constant + seeded Gauss-Markov gusts (wind.h).
-//   - Ground plane z = 0 and the obstacle are static Bullet bodies. A contact (penetration
-//     distance <= 0) between the vehicle sphere and the obstacle is a CollisionEvent: one per
+//   - Ground plane z = 0 and the obstacle are static Bullet bodies. A contact (distance
+//     <= 0.1 mm) between the vehicle sphere and the obstacle is a CollisionEvent: one per
 //     contact episode (it starts when the previous step had no such contact). Contact with the
 //     ground (resting at the start, landing) is not a collision.
 //   - Start: spec start_pose; position z is the height of the body centre, raised to at least
@@ -29,14 +29,13 @@
 #ifndef UAVRECON_SIM_VEHICLE_HEXAROTOR_H_
 #define UAVRECON_SIM_VEHICLE_HEXAROTOR_H_
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
@@ -58,11 +57,11 @@ inline constexpr double kHoverThrustMarginFraction = 0.05;
 
 struct VehicleState {
   double sim_time_s = 0.0;
-  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();    // body centre, world
-  Eigen::Vector3d velocity_m_s = Eigen::Vector3d::Zero();  // world
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();              // body centre, world
+  Eigen::Vector3d velocity_m_s = Eigen::Vector3d::Zero();            // world
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();   // body -> world
   Eigen::Vector3d angular_velocity_rad_s = Eigen::Vector3d::Zero();  // body (FLU)
-  std::array<double, kNumRotors> rotor_thrusts_n{};  // actual (lagged) thrusts
+  std::array<double, kNumRotors> rotor_thrusts_n{};                  // actual (lagged) thrusts
   // Saturation of the last command (ThrustCommand in allocation.h).
   bool saturated = false;
   double correction_scale = 1.0;
@@ -76,9 +75,9 @@ struct VehicleState {
 
 struct CollisionEvent {
   double sim_time_s = 0.0;  // sim time of the state in which the contact was found
-  Eigen::Vector3d contact_point_m = Eigen::Vector3d::Zero();  // on the obstacle, world
+  Eigen::Vector3d contact_point_m = Eigen::Vector3d::Zero();     // on the obstacle, world
   Eigen::Vector3d vehicle_position_m = Eigen::Vector3d::Zero();  // body centre at sim_time_s
-  double penetration_m = 0.0;  // >= 0
+  double penetration_m = 0.0;                                    // >= 0
 };
 
 class Hexarotor {
@@ -89,9 +88,10 @@ class Hexarotor {
   // drag or lag; tilt outside [0, 60] deg or too small for a full-rank allocation; too little
   // thrust to hover; non-finite start pose or wind) or obstacle (ValidateObstacle). Never
   // crashes on bad input.
-  static absl::StatusOr<std::unique_ptr<Hexarotor>> Create(
-      const uavrecon::v1::VehicleSpec& spec, const ObstacleShape& obstacle, uint64_t seed,
-      const ControllerGains& gains = {});
+  static absl::StatusOr<std::unique_ptr<Hexarotor>> Create(const uavrecon::v1::VehicleSpec& spec,
+                                                           const ObstacleShape& obstacle,
+                                                           uint64_t seed,
+                                                           const ControllerGains& gains = {});
 
   // The checks Create makes on the spec alone. Thread-safe.
   static absl::Status ValidateSpec(const uavrecon::v1::VehicleSpec& spec);
@@ -120,8 +120,8 @@ class Hexarotor {
  private:
   struct Physics;  // Bullet objects, hexarotor.cc
 
-  Hexarotor(const uavrecon::v1::VehicleSpec& spec, const ObstacleShape& obstacle,
-            uint64_t seed, const ControllerGains& gains);
+  Hexarotor(const uavrecon::v1::VehicleSpec& spec, const ObstacleShape& obstacle, uint64_t seed,
+            const ControllerGains& gains);
   RigidBodyState ReadBody() const;
   void ScanContacts(double detection_time_s, const Eigen::Vector3d& vehicle_position_m);
 

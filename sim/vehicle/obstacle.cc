@@ -66,9 +66,9 @@ absl::Status ValidateObstacle(const ObstacleShape& obstacle) {
       if (auto status = CheckPositive("radius_m", obstacle.radius_m); !status.ok()) return status;
       // A zero wall is a plain hemisphere.
       if (!std::isfinite(obstacle.wall_height_m) || obstacle.wall_height_m < 0.0) {
-        return absl::InvalidArgumentError(absl::StrFormat(
-            "obstacle.wall_height_m must be a finite number >= 0, got %.10g",
-            obstacle.wall_height_m));
+        return absl::InvalidArgumentError(
+            absl::StrFormat("obstacle.wall_height_m must be a finite number >= 0, got %.10g",
+                            obstacle.wall_height_m));
       }
       return absl::OkStatus();
     case ObstacleShape::Kind::kMesh: {
@@ -80,9 +80,9 @@ absl::Status ValidateObstacle(const ObstacleShape& obstacle) {
       }
       for (size_t i = 0; i < num_indices; ++i) {
         if (obstacle.triangle_indices[i] >= obstacle.vertices.size()) {
-          return absl::InvalidArgumentError(absl::StrCat(
-              "obstacle.triangle_indices[", i, "] = ", obstacle.triangle_indices[i],
-              " is out of range for ", obstacle.vertices.size(), " vertices"));
+          return absl::InvalidArgumentError(
+              absl::StrCat("obstacle.triangle_indices[", i, "] = ", obstacle.triangle_indices[i],
+                           " is out of range for ", obstacle.vertices.size(), " vertices"));
         }
       }
       for (size_t i = 0; i < obstacle.vertices.size(); ++i) {

@@ -8,10 +8,9 @@
 #ifndef UAVRECON_SIM_VEHICLE_OBSTACLE_H_
 #define UAVRECON_SIM_VEHICLE_OBSTACLE_H_
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "absl/status/status.h"
 #include "uavrecon/v1/mission.pb.h"
@@ -27,13 +26,13 @@ struct ObstacleShape {
     kMesh,      // triangles in world coordinates
   };
   Kind kind = Kind::kNone;
-  double radius_m = 0.0;       // kCylinder, kDome
-  double height_m = 0.0;       // kCylinder, kBox
-  double wall_height_m = 0.0;  // kDome: the cap's top is at wall_height_m + radius_m
-  double size_x_m = 0.0;       // kBox, along its own x before the yaw
-  double size_y_m = 0.0;       // kBox
-  double yaw_rad = 0.0;        // kBox, about world z
-  std::vector<Eigen::Vector3f> vertices;  // kMesh, world coordinates in metres
+  double radius_m = 0.0;                   // kCylinder, kDome
+  double height_m = 0.0;                   // kCylinder, kBox
+  double wall_height_m = 0.0;              // kDome: the cap's top is at wall_height_m + radius_m
+  double size_x_m = 0.0;                   // kBox, along its own x before the yaw
+  double size_y_m = 0.0;                   // kBox
+  double yaw_rad = 0.0;                    // kBox, about world z
+  std::vector<Eigen::Vector3f> vertices;   // kMesh, world coordinates in metres
   std::vector<uint32_t> triangle_indices;  // kMesh, three per triangle, into `vertices`
 };
 

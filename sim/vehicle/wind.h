@@ -15,10 +15,9 @@
 #ifndef UAVRECON_SIM_VEHICLE_WIND_H_
 #define UAVRECON_SIM_VEHICLE_WIND_H_
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <random>
-
-#include <Eigen/Core>
 
 namespace uavrecon::vehicle {
 

@@ -1,10 +1,9 @@
 #include "sim/vehicle/allocation.h"
 
-#include <cmath>
-#include <iostream>
-
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
+#include <cmath>
+#include <iostream>
 
 #include "gtest/gtest.h"
 #include "sim/geometry/angles.h"

@@ -2,11 +2,10 @@
 #ifndef UAVRECON_TESTS_SIM_VEHICLE_FLIGHT_HELPERS_H_
 #define UAVRECON_TESTS_SIM_VEHICLE_FLIGHT_HELPERS_H_
 
-#include <cmath>
-#include <numbers>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
+#include <numbers>
 
 #include "sim/geometry/angles.h"
 #include "sim/geometry/pose.h"

@@ -14,8 +14,8 @@
 namespace uavrecon::vehicle {
 namespace {
 
-using ::testing::HasSubstr;
 using testing::DefaultVehicleAt;
+using ::testing::HasSubstr;
 using testing::HoldAt;
 
 ObstacleShape DefaultCylinder() {
@@ -53,11 +53,12 @@ TEST(HexarotorCollisionTest, FlyingIntoTheCylinderRaisesAnEventAtItsSurface) {
   const ObstacleShape cylinder = DefaultCylinder();
   ASSERT_EQ(cylinder.kind, ObstacleShape::Kind::kCylinder);
   double touch_s = 0.0;
-  auto vehicle = FlyTowards(cylinder, {4, 0, 1.5}, {-1, 0, 0}, 0.5, 20.0, &touch_s,
-                            1.0 + 0.4, {0, 0, 1.5});
+  auto vehicle =
+      FlyTowards(cylinder, {4, 0, 1.5}, {-1, 0, 0}, 0.5, 20.0, &touch_s, 1.0 + 0.4, {0, 0, 1.5});
   ASSERT_EQ(vehicle->collisions().size(), 1u);
   const CollisionEvent& event = vehicle->collisions().front();
-  const double surface_distance_m = std::hypot(event.contact_point_m.x(), event.contact_point_m.y());
+  const double surface_distance_m =
+      std::hypot(event.contact_point_m.x(), event.contact_point_m.y());
   std::cout << "[ figures  ] cylinder collision at t = " << event.sim_time_s
             << " s (geometric touch " << touch_s << " s, nominal " << (4.0 - 1.4) / 0.5
             << " s), contact point " << event.contact_point_m.transpose() << ", |xy| "
@@ -82,16 +83,17 @@ TEST(HexarotorCollisionTest, YawedBoxEdgeIsHit) {
   box.height_m = 3.0;
   box.yaw_rad = std::numbers::pi / 4;  // a vertical edge points along +x at x = sqrt(2)
   double touch_s = 0.0;
-  auto vehicle = FlyTowards(box, {4, 0, 1.5}, {-1, 0, 0}, 0.5, 20.0, &touch_s,
-                            std::sqrt(2.0) + 0.4, {0, 0, 1.5});
+  auto vehicle = FlyTowards(box, {4, 0, 1.5}, {-1, 0, 0}, 0.5, 20.0, &touch_s, std::sqrt(2.0) + 0.4,
+                            {0, 0, 1.5});
   ASSERT_EQ(vehicle->collisions().size(), 1u);
   const CollisionEvent& event = vehicle->collisions().front();
   std::cout << "[ figures  ] yawed box collision at " << event.contact_point_m.transpose()
             << ", t = " << event.sim_time_s << " s (geometric " << touch_s << " s)\n";
-  // Bullet rounds box edges by its 4 cm margin: the edge sits up to 1.7 cm inside.
-  EXPECT_NEAR(event.contact_point_m.x(), std::sqrt(2.0), 0.03);
-  EXPECT_NEAR(event.contact_point_m.y(), 0.0, 0.02);
-  EXPECT_NEAR(event.sim_time_s, touch_s, 0.05);
+  // Bullet rounds box edges by the 5 mm margin: the edge sits 2 mm inside the sharp corner,
+  // which the vehicle reaches 4 ms (2 steps) after the geometric touch of the sharp box.
+  EXPECT_NEAR(event.contact_point_m.x(), std::sqrt(2.0), 0.005);
+  EXPECT_NEAR(event.contact_point_m.y(), 0.0, 0.005);
+  EXPECT_NEAR(event.sim_time_s, touch_s, 4.0 / 500.0 + 1e-9);
 }
 
 TEST(HexarotorCollisionTest, DomeCapIsHitFromAbove) {
@@ -99,8 +101,7 @@ TEST(HexarotorCollisionTest, DomeCapIsHitFromAbove) {
   object.set_shape(uavrecon::v1::DOME);  // wall 3.5 m + cap of radius 1 m: top at 4.5 m
   const ObstacleShape dome = ObstacleFromObjectSpec(object);
   double touch_s = 0.0;
-  auto vehicle = FlyTowards(dome, {0, 0, 6}, {0, 0, -1}, 0.5, 20.0, &touch_s, 4.5 + 0.4,
-                            {0, 0, 0});
+  auto vehicle = FlyTowards(dome, {0, 0, 6}, {0, 0, -1}, 0.5, 20.0, &touch_s, 4.5 + 0.4, {0, 0, 0});
   ASSERT_EQ(vehicle->collisions().size(), 1u);
   const CollisionEvent& event = vehicle->collisions().front();
   std::cout << "[ figures  ] dome collision at " << event.contact_point_m.transpose()
@@ -120,8 +121,8 @@ TEST(HexarotorCollisionTest, TriangleMeshIsHit) {
   mesh.triangle_indices = {0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4,
                            2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1, 3, 5, 3, 7, 5};
   double touch_s = 0.0;
-  auto vehicle = FlyTowards(mesh, {4, 0.3, 1.2}, {-1, 0, 0}, 0.5, 20.0, &touch_s, 1.0 + 0.4,
-                            {0, 0.3, 1.2});
+  auto vehicle =
+      FlyTowards(mesh, {4, 0.3, 1.2}, {-1, 0, 0}, 0.5, 20.0, &touch_s, 1.0 + 0.4, {0, 0.3, 1.2});
   ASSERT_EQ(vehicle->collisions().size(), 1u);
   const CollisionEvent& event = vehicle->collisions().front();
   std::cout << "[ figures  ] mesh collision at " << event.contact_point_m.transpose()
@@ -194,7 +195,12 @@ TEST(HexarotorCreateTest, RejectsInvalidSpecsWithTheFieldName) {
     EXPECT_THAT(vehicle.status().message(), HasSubstr(c.expected));
   }
   const auto mass = Hexarotor::Create(
-      [&] { auto s = good; s.set_mass_kg(0.0); return s; }(), ObstacleShape{}, 1);
+      [&] {
+        auto s = good;
+        s.set_mass_kg(0.0);
+        return s;
+      }(),
+      ObstacleShape{}, 1);
   EXPECT_EQ(mass.status().message(), "vehicle.mass_kg must be a finite number > 0, got 0");
 }
 

@@ -87,10 +87,9 @@ TEST_P(TiltedHoverTest, HoldsPitchAtAFixedPosition) {
   const double attitude_error_deg =
       RadToDeg(testing::AttitudeErrorRad(after.orientation, setpoint));
   std::cout << "[ figures  ] tilt " << param.rotor_tilt_deg << " deg, pitch " << param.pitch_deg
-            << " deg: drift " << drift_m_s * 1000 << " mm/s, max speed "
-            << max_speed_m_s * 1000 << " mm/s, position error "
-            << (after.position_m - target).norm() * 1000 << " mm, attitude error "
-            << attitude_error_deg << " deg\n";
+            << " deg: drift " << drift_m_s * 1000 << " mm/s, max speed " << max_speed_m_s * 1000
+            << " mm/s, position error " << (after.position_m - target).norm() * 1000
+            << " mm, attitude error " << attitude_error_deg << " deg\n";
   EXPECT_LT(drift_m_s, 0.01);
   EXPECT_LT(max_speed_m_s, 0.01);
   EXPECT_LT((after.position_m - target).norm(), 0.01);
@@ -123,9 +122,9 @@ TEST(HexarotorFlightTest, PitchBeyondTheHoverRangeIsClampedAndReported) {
     const double clamped_rad = pitch_deg > 0 ? range.max_rad : range.min_rad;
     EXPECT_TRUE(state.pitch_limited);
     EXPECT_LT((state.position_m - target).norm(), 0.01) << pitch_deg;
-    EXPECT_LT(RadToDeg(testing::AttitudeErrorRad(state.orientation,
-                                                 HoldAt(target, 0.0, clamped_rad))),
-              0.1)
+    EXPECT_LT(
+        RadToDeg(testing::AttitudeErrorRad(state.orientation, HoldAt(target, 0.0, clamped_rad))),
+        0.1)
         << pitch_deg;
   }
 }
@@ -165,8 +164,7 @@ struct HelixErrors {
   std::vector<VehicleState> trajectory;
 };
 
-HelixErrors FlyHelix(const uavrecon::v1::VehicleSpec& base_spec, uint64_t seed,
-                     double duration_s) {
+HelixErrors FlyHelix(const uavrecon::v1::VehicleSpec& base_spec, uint64_t seed, double duration_s) {
   const Helix helix;
   const geometry::PoseSetpoint start = helix.At(0.0);
   uavrecon::v1::VehicleSpec spec = base_spec;
@@ -187,8 +185,8 @@ HelixErrors FlyHelix(const uavrecon::v1::VehicleSpec& base_spec, uint64_t seed,
     if (state.sim_time_s <= 1.0) continue;
     const geometry::PoseSetpoint reference = helix.At(state.sim_time_s);
     const double position_m = (state.position_m - reference.position_m).norm();
-    const double heading_deg =
-        std::abs(RadToDeg(geometry::WrapToPi(testing::YawOf(state.orientation) - reference.yaw_rad)));
+    const double heading_deg = std::abs(
+        RadToDeg(geometry::WrapToPi(testing::YawOf(state.orientation) - reference.yaw_rad)));
     sum_position += position_m * position_m;
     sum_heading += heading_deg * heading_deg;
     errors.max_position_m = std::max(errors.max_position_m, position_m);
@@ -226,9 +224,9 @@ TEST(HexarotorFlightTest, GustsRaiseTheHelixErrorWithinBounds) {
     max_wind_m_s = std::max(max_wind_m_s, s.wind_velocity_m_s.norm());
   }
   std::cout << "[ figures  ] helix with 2 m/s wind + 3 m/s gusts (tau 0.5 s, max wind "
-            << max_wind_m_s << " m/s): RMS position " << gusty.rms_position_m * 1000
-            << " mm, max " << gusty.max_position_m * 1000 << " mm; RMS heading "
-            << gusty.rms_heading_deg << " deg\n";
+            << max_wind_m_s << " m/s): RMS position " << gusty.rms_position_m * 1000 << " mm, max "
+            << gusty.max_position_m * 1000 << " mm; RMS heading " << gusty.rms_heading_deg
+            << " deg\n";
   EXPECT_GT(gusty.rms_position_m, calm.rms_position_m);
   EXPECT_LT(gusty.max_position_m, 0.15);
   EXPECT_GT(max_wind_m_s, 5.0);
