@@ -117,9 +117,10 @@ void CoveragePlanner::Update(const PlannerInput& input) {
     case uavrecon::v1::HELIX_UP:
     case uavrecon::v1::HELIX_DOWN:
     case uavrecon::v1::INSPECTION:
+      if (phase_ == uavrecon::v1::INSPECTION) StopTourAtTimeLimit(input.sim_time_s);
       // Algorithm 1: every flight phase ends in U_WAIT, remembering itself in S_PREV.
       if (PhaseFinished(input)) {
-        if (phase_ == uavrecon::v1::INSPECTION) CompleteTour();
+        if (phase_ == uavrecon::v1::INSPECTION) CompleteTour(input.sim_time_s);
         previous_phase_ = phase_;
         phase_ = uavrecon::v1::WAIT;
       }
@@ -227,7 +228,8 @@ NbvPipelineOptions CoveragePlanner::PipelineOptions() const {
 
 void CoveragePlanner::InspectOrTerminate(const PlannerInput& input) {
   const double now_s = input.sim_time_s;
-  // Thesis 3.7, checked between tours (a tour is held until flown, 3.5).
+  // Thesis 3.7, checked between tours (a tour is held until flown, 3.5). The time limit also
+  // cuts a tour short (StopTourAtTimeLimit) and ends here.
   if (now_s - start_time_s_ >= spec_.termination().max_mission_time_s()) {
     StartReturn(now_s, uavrecon::v1::MAX_SIM_TIME);
     return;
@@ -298,10 +300,26 @@ void CoveragePlanner::StartTour(double now_s, std::vector<NbvCandidate> nbvs,
   phase_ = uavrecon::v1::INSPECTION;
 }
 
-void CoveragePlanner::CompleteTour() {
-  // NBV+ (a) counts visits per voxel key; the thesis's method keeps the count unused.
-  for (const TourStop& stop : tour_) ++visits_[stop.key];
+void CoveragePlanner::CompleteTour(double now_s) {
+  // NBV+ (a) counts visits per voxel key; the thesis's method keeps the count unused. A tour
+  // cut short by the time limit counts only the NBVs reached.
+  for (const TourStop& stop : tour_) {
+    if (stop.arrival_s <= now_s) ++visits_[stop.key];
+  }
   tour_.clear();
+}
+
+void CoveragePlanner::StopTourAtTimeLimit(double now_s) {
+  // max_mission_time_s is a hard stop of the inspection: a tour still being flown is cut by a
+  // smooth stop on the cylinder (then WAIT sees the limit and returns).
+  if (tour_stopped_ || now_s - start_time_s_ < spec_.termination().max_mission_time_s() ||
+      now_s >= trajectory_.end_time_s()) {
+    return;
+  }
+  const geometry::PoseSetpoint now = trajectory_.At(now_s);
+  if (std::abs(now.position_m.head<2>().norm() - radius_m_) > 1e-6) return;  // radial move
+  trajectory_.ReplaceFrom(now_s, CylinderPath::StopFrom(radius_m_, now, limits_));
+  tour_stopped_ = true;
 }
 
 void CoveragePlanner::StartReturn(double now_s, uavrecon::v1::TerminationReason reason) {

@@ -68,8 +68,10 @@ class CoveragePlanner {
   // True in DONE (after the return for the NBV strategies, at the helix end for the helices).
   bool done() const { return phase_ == uavrecon::v1::DONE; }
   // Why the planner stopped: PLANNER_DONE (helix finished), POINTS_SATURATED (3.7),
-  // NO_NBVS_LEFT (NBV+ (b)) or MAX_SIM_TIME (planner's max_mission_time_s). UNSPECIFIED until
-  // decided; decided when the return starts.
+  // NO_NBVS_LEFT (NBV+ (b)) or MAX_SIM_TIME (planner's max_mission_time_s, counted from
+  // start_time_s; a tour in flight is stopped smoothly at the limit). UNSPECIFIED until
+  // decided; decided when the return starts. Saturation and NO_NBVS_LEFT are checked between
+  // tours.
   uavrecon::v1::TerminationReason termination_reason() const { return termination_reason_; }
   // The newest NBV plan not yet taken (each plan is returned once), views in flight order.
   std::optional<uavrecon::v1::NbvPlan> TakeNewPlan();
@@ -94,7 +96,8 @@ class CoveragePlanner {
   void AdaptGeometry(const PlannerInput& input);
   void InspectOrTerminate(const PlannerInput& input);
   void StartTour(double now_s, std::vector<NbvCandidate> nbvs, int64_t cropped_points);
-  void CompleteTour();
+  void CompleteTour(double now_s);
+  void StopTourAtTimeLimit(double now_s);
   void StartReturn(double now_s, uavrecon::v1::TerminationReason reason);
   NbvPipelineOptions PipelineOptions() const;
 
@@ -123,6 +126,7 @@ class CoveragePlanner {
   std::optional<uavrecon::v1::NbvPlan> new_plan_;
   int plan_round_ = 0;
   double last_update_s_ = 0.0;
+  bool tour_stopped_ = false;
 };
 
 }  // namespace uavrecon::planner

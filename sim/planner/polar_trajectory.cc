@@ -20,8 +20,29 @@ double LegDuration_s(std::initializer_list<double> times_s, double blend_time_s)
 }  // namespace
 
 CylinderPath::CylinderPath(double radius_m, BlendedPolyline<3> path,
-                           std::vector<double> arrival_times_s)
-    : radius_m_(radius_m), path_(std::move(path)), arrival_times_s_(std::move(arrival_times_s)) {}
+                           std::vector<double> arrival_times_s, double time_offset_s)
+    : radius_m_(radius_m),
+      path_(std::move(path)),
+      arrival_times_s_(std::move(arrival_times_s)),
+      time_offset_s_(time_offset_s) {}
+
+CylinderPath CylinderPath::StopFrom(double radius_m, const geometry::PoseSetpoint& from,
+                                    const MotionLimits& limits) {
+  assert(radius_m > 0);
+  const double blend_s = limits.blend_time_s;
+  const Eigen::Vector2d p = from.position_m.head<2>();
+  const double theta = std::atan2(p.y(), p.x());
+  // Angular rate from the tangential velocity: (p x v)_z / r^2.
+  const double theta_rate =
+      (p.x() * from.velocity_m_s.y() - p.y() * from.velocity_m_s.x()) / p.squaredNorm();
+  const Eigen::Vector3d q0(theta, from.position_m.z(), from.pitch_rad);
+  const Eigen::Vector3d rate(theta_rate, from.velocity_m_s.z(), 0.0);
+  // A one-leg polyline whose leg runs at `rate` and whose stop blend begins at local time
+  // blend_s (= knot 1 - blend_s / 2): evaluated from there, it starts at q0 with `rate`.
+  const Eigen::Vector3d end = q0 + 0.5 * blend_s * rate;
+  BlendedPolyline<3> path({end - blend_s * rate, end}, {blend_s}, blend_s);
+  return CylinderPath(radius_m, std::move(path), {0.0, blend_s}, blend_s);
+}
 
 CylinderPath CylinderPath::Through(double radius_m, const std::vector<CylinderWaypoint>& waypoints,
                                    const MotionLimits& limits) {
@@ -79,7 +100,7 @@ CylinderPath CylinderPath::Helix(double radius_m, double theta0_rad, double z0_m
 }
 
 geometry::PoseSetpoint CylinderPath::Evaluate(double t_s) const {
-  const BlendedPolyline<3>::Sample s = path_.Evaluate(t_s);
+  const BlendedPolyline<3>::Sample s = path_.Evaluate(std::max(t_s, 0.0) + time_offset_s_);
   const double theta = s.value.x();
   const double c = std::cos(theta);
   const double sn = std::sin(theta);
@@ -151,6 +172,12 @@ double Trajectory::Append(Path path, double earliest_start_s) {
   end_time_s_ = start_s + duration_s;
   paths_.push_back({start_s, std::move(path)});
   return start_s;
+}
+
+void Trajectory::ReplaceFrom(double t_s, Path path) {
+  while (!paths_.empty() && paths_.back().start_s >= t_s) paths_.pop_back();
+  end_time_s_ = t_s;
+  Append(std::move(path), t_s);
 }
 
 geometry::PoseSetpoint Trajectory::At(double t_s) const {

@@ -94,18 +94,27 @@ class CylinderPath {
   static CylinderPath Helix(double radius_m, double theta0_rad, double z0_m, double rotations,
                             double height_m, double pitch_rad, const MotionLimits& limits);
 
-  double duration_s() const { return path_.duration_s(); }
+  // A stop from `from` (a setpoint on this cylinder, moving) to rest: the rates fall to zero
+  // by the smoothstep blend of limits.blend_time_s, so velocity stays continuous (acceleration
+  // too when `from` has none beyond the centripetal term, i.e. outside a blend window).
+  // The stop covers half the blend time at the initial rates.
+  static CylinderPath StopFrom(double radius_m, const geometry::PoseSetpoint& from,
+                               const MotionLimits& limits);
+
+  double duration_s() const { return path_.duration_s() - time_offset_s_; }
   double radius_m() const { return radius_m_; }
   // Local time at which the vehicle is at input waypoint k (at rest there for a dwell).
   double ArrivalTime_s(int k) const { return arrival_times_s_[k]; }
   geometry::PoseSetpoint Evaluate(double t_s) const;
 
  private:
-  CylinderPath(double radius_m, BlendedPolyline<3> path, std::vector<double> arrival_times_s);
+  CylinderPath(double radius_m, BlendedPolyline<3> path, std::vector<double> arrival_times_s,
+               double time_offset_s = 0.0);
 
   double radius_m_;
   BlendedPolyline<3> path_;  // (theta, z, pitch)
   std::vector<double> arrival_times_s_;
+  double time_offset_s_;  // local time 0 evaluates the polyline at this time
 };
 
 // One waypoint of a straight move. Yaws are unwrapped along the path (shorter turn).
@@ -142,6 +151,9 @@ class Trajectory {
 
   // Appends `path` to start at max(earliest_start_s, end_time_s()); returns its start time.
   double Append(Path path, double earliest_start_s);
+  // Drops everything planned after t_s and flies `path` from t_s instead. `path` must start
+  // in the state At(t_s) (e.g. CylinderPath::StopFrom(At(t_s))) for continuity.
+  void ReplaceFrom(double t_s, Path path);
   // Time at which the last path ends (the hold time if none).
   double end_time_s() const { return end_time_s_; }
   // The final pose, at rest.

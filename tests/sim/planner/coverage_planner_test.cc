@@ -43,6 +43,7 @@ uavrecon::v1::PlannerSpec Spec(uavrecon::v1::PlannerStrategy strategy) {
 
 struct FlightLog {
   std::vector<FlightPhase> phases;  // consecutive duplicates removed
+  std::vector<double> phase_start_s;  // the update time each entry of `phases` began
   std::vector<uavrecon::v1::NbvPlan> plans;
   uavrecon::v1::TerminationReason reason = uavrecon::v1::TERMINATION_REASON_UNSPECIFIED;
   double end_s = 0.0;
@@ -63,6 +64,7 @@ FlightLog Drive(const uavrecon::v1::PlannerSpec& spec, const MapAt& map_at, doub
   auto planner = CoveragePlanner::Create(spec, start, kPi).value();
   FlightLog run;
   run.phases.push_back(planner->phase());
+  run.phase_start_s.push_back(0.0);
   const double period_s = spec.update_period_s();
   bool on_adapted_cylinder = spec.strategy() != uavrecon::v1::DENSITY_NBV_PLUS ||
                              !spec.nbv_plus().adapt_geometry();
@@ -94,7 +96,10 @@ FlightLog Drive(const uavrecon::v1::PlannerSpec& spec, const MapAt& map_at, doub
     }
     const std::vector<MapPoint> map = map_at(t + period_s);
     planner->Update({t + period_s, map, planner->SetpointAt(t + period_s).position_m});
-    if (planner->phase() != run.phases.back()) run.phases.push_back(planner->phase());
+    if (planner->phase() != run.phases.back()) {
+      run.phases.push_back(planner->phase());
+      run.phase_start_s.push_back(t + period_s);
+    }
     if (auto plan = planner->TakeNewPlan()) run.plans.push_back(*plan);
   }
   run.reason = planner->termination_reason();
@@ -209,6 +214,23 @@ TEST(CoveragePlannerTest, DensityNbvRevisitsWeakVoxelsUntilTheTimeLimit) {
   ASSERT_GE(run.plans.size(), 3u);
   EXPECT_EQ(run.plans[0].views_size(), run.plans[2].views_size());
   for (const auto& [key, count] : run.visits) EXPECT_GE(count, 3);
+}
+
+TEST(CoveragePlannerTest, TimeLimitStopsATourInFlightSmoothly) {
+  const std::vector<MapPoint> cloud = CylinderCloud(6000);
+  uavrecon::v1::PlannerSpec spec = Spec(uavrecon::v1::DENSITY_NBV);
+  spec.mutable_termination()->set_max_mission_time_s(50.0);  // inside the first tour
+  const FlightLog run = Drive(spec, [&](double) { return cloud; }, 3000.0);
+  EXPECT_EQ(run.reason, uavrecon::v1::MAX_SIM_TIME);
+  ASSERT_EQ(run.plans.size(), 1u);
+  ASSERT_GE(run.phases.size(), 3u);
+  EXPECT_EQ(run.phases[run.phases.size() - 3], uavrecon::v1::WAIT);
+  EXPECT_EQ(run.phases[run.phases.size() - 2], uavrecon::v1::RETURN);
+  // Stopped at 50 s within one blend window (2.4 s), WAIT at the next update, RETURN after.
+  EXPECT_LE(run.phase_start_s[run.phases.size() - 2], 50.0 + 2.4 + 2.0 + 1e-9);
+  EXPECT_LT(run.max_velocity_jump_m_s, 2.5e-3);
+  EXPECT_LT(run.max_cylinder_radius_error_m, 1e-3);
+  EXPECT_NEAR((run.final_setpoint.position_m - Eigen::Vector3d(4, 0, 0)).norm(), 0.0, 1e-9);
 }
 
 TEST(CoveragePlannerTest, NbvPlusStopsRecurringVoxelsThenStopsWhenNoNbvsAreLeft) {

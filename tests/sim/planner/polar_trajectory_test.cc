@@ -191,5 +191,31 @@ TEST(TrajectoryTest, HoldsBetweenPathsAndJoinsContinuously) {
   ExpectSmooth([&](double t) { return trajectory.At(t); }, trajectory.end_time_s());
 }
 
+TEST(CylinderPathTest, StopFromAMovingSetpointIsSmoothAndComesToRest) {
+  const MotionLimits limits = TestLimits();
+  geometry::PoseSetpoint start;
+  start.position_m = Eigen::Vector3d(4, 0, 0.5);
+  start.yaw_rad = kPi;
+  Trajectory trajectory(start);
+  trajectory.Append(CylinderPath::Helix(4.0, 0.0, 0.5, 3.0, 4.5, 0.1, limits), 0.0);
+  const double cut_s = 40.0;  // cruising
+  const geometry::PoseSetpoint at_cut = trajectory.At(cut_s);
+  trajectory.ReplaceFrom(cut_s, CylinderPath::StopFrom(4.0, at_cut, limits));
+  EXPECT_NEAR(trajectory.end_time_s(), cut_s + limits.blend_time_s, 1e-12);
+  // Half the blend at the cruise rates: 1.2 s * 0.2 rad/s further round.
+  const geometry::PoseSetpoint end = trajectory.EndSetpoint();
+  const double turned_rad = geometry::WrapToPi(std::atan2(end.position_m.y(), end.position_m.x()) -
+                                               std::atan2(at_cut.position_m.y(), at_cut.position_m.x()));
+  EXPECT_NEAR(turned_rad, 0.5 * limits.blend_time_s * 0.2, 1e-9);
+  EXPECT_NEAR(end.position_m.z() - at_cut.position_m.z(),
+              0.5 * limits.blend_time_s * at_cut.velocity_m_s.z(), 1e-9);
+  EXPECT_EQ(end.velocity_m_s.norm(), 0.0);
+  EXPECT_NEAR(end.pitch_rad, 0.1, 1e-12);
+  for (double t = cut_s; t <= trajectory.end_time_s(); t += kStep_s) {
+    ASSERT_NEAR(trajectory.At(t).position_m.head<2>().norm(), 4.0, 1e-9);
+  }
+  ExpectSmooth([&](double t) { return trajectory.At(t); }, trajectory.end_time_s());
+}
+
 }  // namespace
 }  // namespace uavrecon::planner
