@@ -1,0 +1,18 @@
+# Stereo visual SLAM after ORB-SLAM2 (issue 5). Knows nothing of world, vehicle or ground truth.
+uavrecon_library(uavrecon_sim_slam
+  SOURCES
+    orb_extractor.cc
+    stereo_matcher.cc
+    frame.cc
+    map.cc
+    projection_matcher.cc
+    pose_optimizer.cc
+    local_bundle_adjuster.cc
+    local_mapper.cc
+    relocalizer.cc
+    tracking.cc
+    stereo_slam.cc
+  DEPS uavrecon_proto absl::status absl::statusor Eigen3::Eigen opencv_core
+  PRIVATE_DEPS opencv_imgproc opencv_features2d opencv_calib3d Ceres::ceres absl::strings)
+target_include_directories(uavrecon_sim_slam SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_include_directories(uavrecon_sim_slam SYSTEM PRIVATE ${CERES_INCLUDE_DIRS})

@@ -1,0 +1,173 @@
+#include "sim/slam/map.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace uavrecon::slam {
+
+KeyFrame& Map::AddKeyFrame(const Frame& frame) {
+  const int64_t id = next_keyframe_id_++;
+  KeyFrame& kf = keyframes_[id];
+  kf.id = id;
+  kf.frame = frame;
+  return kf;
+}
+
+MapPoint& Map::AddMapPoint(const Eigen::Vector3d& position_world, int64_t keyframe_id, int index,
+                           const PyramidScales& scales) {
+  const int64_t id = next_point_id_++;
+  MapPoint& p = points_[id];
+  p.id = id;
+  p.position_world = position_world;
+  p.first_keyframe_id = keyframe_id;
+  p.reference_keyframe_id = keyframe_id;
+  KeyFrame& kf = keyframes_.at(keyframe_id);
+  p.observations[keyframe_id] = index;
+  kf.frame.map_point_ids[index] = id;
+  UpdatePoint(id, scales);
+  return p;
+}
+
+void Map::AddObservation(int64_t point_id, int64_t keyframe_id, int index) {
+  points_.at(point_id).observations[keyframe_id] = index;
+  keyframes_.at(keyframe_id).frame.map_point_ids[index] = point_id;
+}
+
+void Map::EraseObservation(int64_t point_id, int64_t keyframe_id) {
+  auto it = points_.find(point_id);
+  if (it == points_.end()) return;
+  MapPoint& p = it->second;
+  auto obs = p.observations.find(keyframe_id);
+  if (obs == p.observations.end()) return;
+  auto kf = keyframes_.find(keyframe_id);
+  if (kf != keyframes_.end()) kf->second.frame.map_point_ids[obs->second] = -1;
+  p.observations.erase(obs);
+  if (p.reference_keyframe_id == keyframe_id && !p.observations.empty()) {
+    p.reference_keyframe_id = p.observations.begin()->first;
+  }
+  if (p.observations.size() < 2) EraseMapPoint(point_id);
+}
+
+void Map::EraseMapPoint(int64_t point_id) {
+  auto it = points_.find(point_id);
+  if (it == points_.end()) return;
+  for (const auto& [kf_id, index] : it->second.observations) {
+    auto kf = keyframes_.find(kf_id);
+    if (kf != keyframes_.end() && kf->second.frame.map_point_ids[index] == point_id) {
+      kf->second.frame.map_point_ids[index] = -1;
+    }
+  }
+  points_.erase(it);
+}
+
+void Map::EraseKeyFrame(int64_t keyframe_id) {
+  auto it = keyframes_.find(keyframe_id);
+  if (it == keyframes_.end()) return;
+  const std::vector<int64_t> ids = it->second.frame.map_point_ids;
+  for (int64_t pid : ids) {
+    if (pid >= 0) EraseObservation(pid, keyframe_id);
+  }
+  for (const auto& [other, weight] : it->second.covisibility) {
+    auto o = keyframes_.find(other);
+    if (o != keyframes_.end()) o->second.covisibility.erase(keyframe_id);
+  }
+  keyframes_.erase(keyframe_id);
+}
+
+void Map::UpdatePoint(int64_t point_id, const PyramidScales& scales) {
+  MapPoint& p = points_.at(point_id);
+  if (p.observations.empty()) return;
+  // Distinctive descriptor: least median distance to the others (ORB-SLAM III-C).
+  std::vector<const Descriptor*> descriptors;
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+  for (const auto& [kf_id, index] : p.observations) {
+    const Frame& f = keyframes_.at(kf_id).frame;
+    descriptors.push_back(&f.descriptors[index]);
+    const Eigen::Vector3d ray = p.position_world - f.CameraCentre_world();
+    normal += ray.normalized();
+  }
+  const int n = static_cast<int>(descriptors.size());
+  int best = 0, best_median = 1 << 30;
+  std::vector<int> distances(n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) distances[j] = HammingDistance(*descriptors[i], *descriptors[j]);
+    std::sort(distances.begin(), distances.end());
+    const int median = distances[(n - 1) / 2];
+    if (median < best_median) {
+      best_median = median;
+      best = i;
+    }
+  }
+  p.descriptor = *descriptors[best];
+  p.normal = normal.normalized();
+  const Frame& ref = keyframes_.at(p.reference_keyframe_id).frame;
+  const int level = ref.keypoints[p.observations.at(p.reference_keyframe_id)].octave;
+  const double distance = (p.position_world - ref.CameraCentre_world()).norm();
+  p.max_distance_m = distance * scales.scale[level];
+  p.min_distance_m = p.max_distance_m / scales.scale.back();
+}
+
+void Map::UpdateConnections(int64_t keyframe_id) {
+  KeyFrame& kf = keyframes_.at(keyframe_id);
+  std::map<int64_t, int> counts;
+  for (int64_t pid : kf.frame.map_point_ids) {
+    if (pid < 0) continue;
+    auto it = points_.find(pid);
+    if (it == points_.end()) continue;
+    for (const auto& [other, index] : it->second.observations) {
+      if (other != keyframe_id) ++counts[other];
+    }
+  }
+  for (const auto& [other, weight] : kf.covisibility) {
+    if (!counts.count(other)) {
+      auto o = keyframes_.find(other);
+      if (o != keyframes_.end()) o->second.covisibility.erase(keyframe_id);
+    }
+  }
+  kf.covisibility.clear();
+  for (const auto& [other, weight] : counts) {
+    if (weight < 15) continue;  // ORB-SLAM: edges need at least 15 shared points
+    kf.covisibility[other] = weight;
+    keyframes_.at(other).covisibility[keyframe_id] = weight;
+  }
+  if (kf.covisibility.empty() && !counts.empty()) {
+    // Keep the strongest link so the graph stays connected.
+    auto best = std::max_element(counts.begin(), counts.end(),
+                                 [](const auto& a, const auto& b) { return a.second < b.second; });
+    kf.covisibility[best->first] = best->second;
+    keyframes_.at(best->first).covisibility[keyframe_id] = best->second;
+  }
+}
+
+std::vector<int64_t> Map::BestCovisible(int64_t keyframe_id, int n) const {
+  const KeyFrame& kf = keyframes_.at(keyframe_id);
+  std::vector<std::pair<int, int64_t>> ranked;
+  for (const auto& [other, weight] : kf.covisibility) ranked.push_back({-weight, other});
+  std::sort(ranked.begin(), ranked.end());
+  std::vector<int64_t> out;
+  for (const auto& r : ranked) {
+    if (static_cast<int>(out.size()) >= n) break;
+    out.push_back(r.second);
+  }
+  return out;
+}
+
+int Map::TrackedPoints(int64_t keyframe_id, int min_observations) const {
+  int count = 0;
+  for (int64_t pid : keyframes_.at(keyframe_id).frame.map_point_ids) {
+    if (pid < 0) continue;
+    auto it = points_.find(pid);
+    if (it != points_.end() && static_cast<int>(it->second.observations.size()) >= min_observations) {
+      ++count;
+    }
+  }
+  return count;
+}
+
+int PredictLevel(const MapPoint& point, double distance_m, const PyramidScales& scales) {
+  const double ratio = point.max_distance_m / distance_m;
+  int level = static_cast<int>(std::ceil(std::log(ratio) / scales.log_scale_factor));
+  return std::clamp(level, 0, scales.levels() - 1);
+}
+
+}  // namespace uavrecon::slam

@@ -1,0 +1,85 @@
+// The map: map points, keyframes and the covisibility graph (ORB-SLAM2 section II / ORB-SLAM
+// III). Containers are ordered by id so every pass over the map is deterministic.
+//
+// Not thread-safe: the single-threaded pipeline owns it.
+#ifndef UAVRECON_SIM_SLAM_MAP_H_
+#define UAVRECON_SIM_SLAM_MAP_H_
+
+#include <cstdint>
+#include <map>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "sim/slam/frame.h"
+#include "sim/slam/types.h"
+
+namespace uavrecon::slam {
+
+struct MapPoint {
+  int64_t id = 0;
+  Eigen::Vector3d position_world = Eigen::Vector3d::Zero();
+  Descriptor descriptor{};               // the most distinctive of its observations
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // mean viewing direction (unit)
+  std::map<int64_t, int> observations;   // keyframe id -> keypoint index
+  int visible = 1;                       // frames whose frustum contained it
+  int found = 1;                         // frames that matched it as an inlier
+  int64_t first_keyframe_id = 0;
+  int64_t reference_keyframe_id = 0;
+  double min_distance_m = 0, max_distance_m = 0;  // scale-invariance range
+  // Tracking bookkeeping: last frame that put it in the local map / matched it.
+  int64_t local_map_frame_id = -1;
+  int64_t last_seen_frame_id = -1;
+};
+
+struct KeyFrame {
+  int64_t id = 0;
+  Frame frame;  // keypoints, descriptors, stereo, pose, map point ids (outlier flags unused)
+  std::map<int64_t, int> covisibility;  // other keyframe id -> shared map points
+  // Tracking bookkeeping.
+  int64_t local_map_frame_id = -1;
+};
+
+class Map {
+ public:
+  std::map<int64_t, MapPoint>& points() { return points_; }
+  const std::map<int64_t, MapPoint>& points() const { return points_; }
+  std::map<int64_t, KeyFrame>& keyframes() { return keyframes_; }
+  const std::map<int64_t, KeyFrame>& keyframes() const { return keyframes_; }
+
+  KeyFrame& AddKeyFrame(const Frame& frame);
+  // A new point at `position_world` seen by keypoint `index` of keyframe `keyframe_id`.
+  MapPoint& AddMapPoint(const Eigen::Vector3d& position_world, int64_t keyframe_id, int index,
+                        const PyramidScales& scales);
+
+  void AddObservation(int64_t point_id, int64_t keyframe_id, int index);
+  // Removes one observation; a point left with fewer than 2 observations is erased.
+  void EraseObservation(int64_t point_id, int64_t keyframe_id);
+  void EraseMapPoint(int64_t point_id);
+  void EraseKeyFrame(int64_t keyframe_id);
+
+  // Recomputes the distinctive descriptor, mean normal and distance range of a point.
+  void UpdatePoint(int64_t point_id, const PyramidScales& scales);
+  // Recomputes keyframe `id`'s covisibility weights (and its neighbours' entries for it).
+  void UpdateConnections(int64_t keyframe_id);
+  // Up to `n` neighbours by descending weight (ties: ascending id).
+  std::vector<int64_t> BestCovisible(int64_t keyframe_id, int n) const;
+
+  // Map points of a keyframe that still exist.
+  int TrackedPoints(int64_t keyframe_id, int min_observations) const;
+
+  int64_t next_point_id() const { return next_point_id_; }
+
+ private:
+  std::map<int64_t, MapPoint> points_;
+  std::map<int64_t, KeyFrame> keyframes_;
+  int64_t next_point_id_ = 0;
+  int64_t next_keyframe_id_ = 0;
+};
+
+// Pyramid level at which a point at `distance_m` should be seen, given its max distance.
+int PredictLevel(const MapPoint& point, double distance_m, const PyramidScales& scales);
+
+}  // namespace uavrecon::slam
+
+#endif  // UAVRECON_SIM_SLAM_MAP_H_

@@ -1,0 +1,211 @@
+#include "sim/slam/orb_extractor.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <random>
+
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace uavrecon::slam {
+namespace {
+
+constexpr int kHalfPatch = 15;          // orientation patch radius (ORB: 31x31 patch)
+constexpr int kEdge = 19;               // keypoints keep this margin from the level border
+constexpr int kFastCell_px = 30;        // threshold fallback cells (ORB-SLAM2)
+constexpr int kPatternRadius = 13;      // BRIEF tests stay inside this radius when steered
+
+// Box-Muller from mt19937's exactly specified output: the pattern is the same everywhere.
+double Gaussian(std::mt19937* rng) {
+  const double u1 = ((*rng)() + 1.0) / 4294967297.0;
+  const double u2 = ((*rng)() + 1.0) / 4294967297.0;
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+}
+
+}  // namespace
+
+PyramidScales MakePyramidScales(int levels, double scale_factor) {
+  PyramidScales s;
+  s.scale_factor = scale_factor;
+  s.log_scale_factor = std::log(scale_factor);
+  double scale = 1.0;
+  for (int l = 0; l < levels; ++l) {
+    s.scale.push_back(scale);
+    s.inv_sigma2.push_back(1.0 / (scale * scale));
+    scale *= scale_factor;
+  }
+  return s;
+}
+
+OrbExtractor::OrbExtractor(const OrbExtractorOptions& options)
+    : options_(options), scales_(MakePyramidScales(options.pyramid_levels, options.scale_factor)) {
+  // Features per level fall geometrically with the level's area share (ORB-SLAM).
+  const double factor = 1.0 / options_.scale_factor;
+  double desired = options_.num_features * (1 - factor) /
+                   (1 - std::pow(factor, options_.pyramid_levels));
+  int total = 0;
+  for (int l = 0; l < options_.pyramid_levels - 1; ++l) {
+    features_per_level_.push_back(static_cast<int>(std::lround(desired)));
+    total += features_per_level_.back();
+    desired *= factor;
+  }
+  features_per_level_.push_back(std::max(options_.num_features - total, 0));
+
+  // Gaussian test pattern (BRIEF's G II: sigma^2 = S^2 / 25 for a patch of side S = 31).
+  std::mt19937 rng(0x0123u);
+  const double sigma = 31.0 / 5.0;
+  while (pattern_.size() < 256) {
+    std::array<int8_t, 4> p;
+    bool inside = true;
+    for (int k = 0; k < 4; k += 2) {
+      const int x = static_cast<int>(std::lround(Gaussian(&rng) * sigma));
+      const int y = static_cast<int>(std::lround(Gaussian(&rng) * sigma));
+      if (x * x + y * y > kPatternRadius * kPatternRadius) inside = false;
+      p[k] = static_cast<int8_t>(x);
+      p[k + 1] = static_cast<int8_t>(y);
+    }
+    if (inside && (p[0] != p[2] || p[1] != p[3])) pattern_.push_back(p);
+  }
+  for (int v = 0; v <= kHalfPatch; ++v) {
+    umax_.push_back(static_cast<int>(std::floor(std::sqrt(kHalfPatch * kHalfPatch - v * v + 0.5))));
+  }
+}
+
+OrbFeatures OrbExtractor::Extract(const cv::Mat& image) const {
+  OrbFeatures out;
+  const int levels = options_.pyramid_levels;
+  out.pyramid.resize(levels);
+  out.pyramid[0] = image;
+  for (int l = 1; l < levels; ++l) {
+    const cv::Size size(static_cast<int>(std::lround(image.cols / scales_.scale[l])),
+                        static_cast<int>(std::lround(image.rows / scales_.scale[l])));
+    // Each level straight from the full image (pixel-area averaging), so level coordinates
+    // map to level 0 by one exact ratio per axis.
+    cv::resize(image, out.pyramid[l], size, 0, 0, cv::INTER_AREA);
+  }
+  for (int l = 0; l < levels; ++l) {
+    out.ratio_x.push_back(static_cast<double>(image.cols) / out.pyramid[l].cols);
+    out.ratio_y.push_back(static_cast<double>(image.rows) / out.pyramid[l].rows);
+  }
+
+  for (int l = 0; l < levels; ++l) {
+    const cv::Mat& level = out.pyramid[l];
+    if (level.cols <= 2 * kEdge + 4 || level.rows <= 2 * kEdge + 4) continue;
+    std::vector<cv::KeyPoint> strong, weak;
+    cv::FAST(level, strong, options_.fast_threshold_initial, true);
+    cv::FAST(level, weak, options_.fast_threshold_min, true);
+
+    // Threshold fallback per cell: weak corners only where a cell has no strong one.
+    const int fast_cols = (level.cols + kFastCell_px - 1) / kFastCell_px;
+    const int fast_rows = (level.rows + kFastCell_px - 1) / kFastCell_px;
+    std::vector<char> has_strong(fast_cols * fast_rows, 0);
+    auto inside = [&](const cv::KeyPoint& k) {
+      return k.pt.x >= kEdge && k.pt.y >= kEdge && k.pt.x < level.cols - kEdge &&
+             k.pt.y < level.rows - kEdge;
+    };
+    std::vector<cv::KeyPoint> candidates;
+    for (const auto& k : strong) {
+      if (!inside(k)) continue;
+      has_strong[static_cast<int>(k.pt.y) / kFastCell_px * fast_cols +
+                 static_cast<int>(k.pt.x) / kFastCell_px] = 1;
+      candidates.push_back(k);
+    }
+    for (const auto& k : weak) {
+      if (!inside(k)) continue;
+      if (!has_strong[static_cast<int>(k.pt.y) / kFastCell_px * fast_cols +
+                      static_cast<int>(k.pt.x) / kFastCell_px]) {
+        candidates.push_back(k);
+      }
+    }
+
+    // Even spread: distribution cells sized so there are about as many cells as wanted
+    // features; take every cell's best corner, then every cell's second best, and so on.
+    const int wanted = features_per_level_[l];
+    if (wanted <= 0 || candidates.empty()) continue;
+    const double area = static_cast<double>(level.cols - 2 * kEdge) * (level.rows - 2 * kEdge);
+    const int cell = std::max(8, static_cast<int>(std::sqrt(area / wanted)));
+    const int cols = (level.cols + cell - 1) / cell;
+    const int rows = (level.rows + cell - 1) / cell;
+    std::vector<std::vector<cv::KeyPoint>> cells(cols * rows);
+    for (const auto& k : candidates) {
+      cells[static_cast<int>(k.pt.y) / cell * cols + static_cast<int>(k.pt.x) / cell].push_back(k);
+    }
+    auto stronger = [](const cv::KeyPoint& a, const cv::KeyPoint& b) {
+      if (a.response != b.response) return a.response > b.response;
+      if (a.pt.y != b.pt.y) return a.pt.y < b.pt.y;
+      return a.pt.x < b.pt.x;
+    };
+    size_t max_rank = 0;
+    for (auto& c : cells) {
+      std::sort(c.begin(), c.end(), stronger);
+      max_rank = std::max(max_rank, c.size());
+    }
+    std::vector<cv::KeyPoint> kept;
+    for (size_t rank = 0; rank < max_rank && static_cast<int>(kept.size()) < wanted; ++rank) {
+      std::vector<cv::KeyPoint> round;
+      for (const auto& c : cells) {
+        if (rank < c.size()) round.push_back(c[rank]);
+      }
+      const int room = wanted - static_cast<int>(kept.size());
+      if (static_cast<int>(round.size()) > room) {
+        std::sort(round.begin(), round.end(), stronger);
+        round.resize(room);
+      }
+      kept.insert(kept.end(), round.begin(), round.end());
+    }
+
+    // Orientation by the intensity centroid of a circular patch (ORB, Rublee et al.).
+    cv::Mat blurred;
+    cv::GaussianBlur(level, blurred, cv::Size(7, 7), 2, 2, cv::BORDER_REFLECT_101);
+    const double scale = scales_.scale[l];
+    for (auto& k : kept) {
+      const int cx = static_cast<int>(std::lround(k.pt.x));
+      const int cy = static_cast<int>(std::lround(k.pt.y));
+      int m01 = 0, m10 = 0;
+      const uint8_t* centre = level.ptr<uint8_t>(cy) + cx;
+      for (int u = -kHalfPatch; u <= kHalfPatch; ++u) m10 += u * centre[u];
+      const int step = static_cast<int>(level.step1());
+      for (int v = 1; v <= kHalfPatch; ++v) {
+        int v_sum = 0;
+        const int d = umax_[v];
+        for (int u = -d; u <= d; ++u) {
+          const int plus = centre[u + v * step], minus = centre[u - v * step];
+          v_sum += plus - minus;
+          m10 += u * (plus + minus);
+        }
+        m01 += v * v_sum;
+      }
+      double angle_deg = std::atan2(static_cast<double>(m01), static_cast<double>(m10)) * 180.0 / M_PI;
+      if (angle_deg < 0) angle_deg += 360.0;
+      const double a = angle_deg * M_PI / 180.0;
+      const double ca = std::cos(a), sa = std::sin(a);
+
+      // Steered BRIEF on the smoothed level.
+      Descriptor desc{0, 0, 0, 0};
+      const uint8_t* bc = blurred.ptr<uint8_t>(cy) + cx;
+      const int bstep = static_cast<int>(blurred.step1());
+      auto sample = [&](int x, int y) {
+        const int rx = static_cast<int>(std::lround(ca * x - sa * y));
+        const int ry = static_cast<int>(std::lround(sa * x + ca * y));
+        return bc[ry * bstep + rx];
+      };
+      for (int bit = 0; bit < 256; ++bit) {
+        const auto& p = pattern_[bit];
+        if (sample(p[0], p[1]) < sample(p[2], p[3])) desc[bit >> 6] |= (uint64_t{1} << (bit & 63));
+      }
+      cv::KeyPoint out_kp = k;
+      // cv::resize aligns pixel areas: level pixel x covers level-0 [x s, (x + 1) s).
+      out_kp.pt = cv::Point2f(static_cast<float>((k.pt.x + 0.5) * out.ratio_x[l] - 0.5),
+                              static_cast<float>((k.pt.y + 0.5) * out.ratio_y[l] - 0.5));
+      out_kp.octave = l;
+      out_kp.angle = static_cast<float>(angle_deg);
+      out_kp.size = static_cast<float>(31.0 * scale);
+      out.keypoints.push_back(out_kp);
+      out.descriptors.push_back(desc);
+    }
+  }
+  return out;
+}
+
+}  // namespace uavrecon::slam

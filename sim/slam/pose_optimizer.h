@@ -1,0 +1,21 @@
+// Motion-only bundle adjustment of one frame (ORB-SLAM2 III-B): the frame's pose is refined
+// against its matched map points (fixed) by Levenberg-Marquardt in Ceres with a Huber loss,
+// in 4 rounds; after each round every match is classified by the chi-square test (5.991 for
+// monocular, 7.815 for stereo keypoints) and outliers are left out of the next round.
+#ifndef UAVRECON_SIM_SLAM_POSE_OPTIMIZER_H_
+#define UAVRECON_SIM_SLAM_POSE_OPTIMIZER_H_
+
+#include "sim/slam/frame.h"
+#include "sim/slam/map.h"
+#include "sim/slam/types.h"
+
+namespace uavrecon::slam {
+
+// Refines frame->T_camera_world (from its current value) and sets frame->outlier for every
+// matched keypoint. Returns the number of inliers. Single-threaded, deterministic.
+int OptimizePose(const Map& map, const StereoCameraModel& camera, const PyramidScales& scales,
+                 Frame* frame);
+
+}  // namespace uavrecon::slam
+
+#endif  // UAVRECON_SIM_SLAM_POSE_OPTIMIZER_H_

@@ -1,0 +1,22 @@
+// Relocalisation when tracking is lost (ORB-SLAM V-C; ORB-SLAM2 uses the same): candidate
+// keyframes are scored by descriptor matches between the frame and the keyframe's map points
+// (brute force with a ratio test, standing in for the bag-of-words query), then the best
+// candidates are tried with PnP RANSAC (cv::solvePnPRansac, EPnP), the pose is refined by
+// motion-only BA and, if needed, more matches are searched by projection.
+#ifndef UAVRECON_SIM_SLAM_RELOCALIZER_H_
+#define UAVRECON_SIM_SLAM_RELOCALIZER_H_
+
+#include "sim/slam/frame.h"
+#include "sim/slam/map.h"
+#include "sim/slam/types.h"
+
+namespace uavrecon::slam {
+
+// On success sets frame->T_camera_world and its map point matches (inliers only) and returns
+// true; on failure leaves the frame without matches. Deterministic (fixed RANSAC seed).
+bool Relocalize(const StereoCameraModel& camera, const PyramidScales& scales, Map* map,
+                Frame* frame);
+
+}  // namespace uavrecon::slam
+
+#endif  // UAVRECON_SIM_SLAM_RELOCALIZER_H_

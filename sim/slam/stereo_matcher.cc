@@ -1,0 +1,128 @@
+#include "sim/slam/stereo_matcher.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
+namespace uavrecon::slam {
+namespace {
+
+constexpr int kPatchHalf = 5;   // 11x11 SAD window
+constexpr int kSearchHalf = 5;  // +-5 px on the level around the descriptor match
+// Between ORB-SLAM's high and low descriptor thresholds.
+constexpr int kStereoDescriptorDistance = (kDescriptorDistanceHigh + kDescriptorDistanceLow) / 2;
+
+int PatchSad(const cv::Mat& a, int ax, int ay, const cv::Mat& b, int bx, int by) {
+  int sad = 0;
+  for (int dy = -kPatchHalf; dy <= kPatchHalf; ++dy) {
+    const uint8_t* ra = a.ptr<uint8_t>(ay + dy) + ax;
+    const uint8_t* rb = b.ptr<uint8_t>(by + dy) + bx;
+    for (int dx = -kPatchHalf; dx <= kPatchHalf; ++dx) sad += std::abs(ra[dx] - rb[dx]);
+  }
+  return sad;
+}
+
+}  // namespace
+
+StereoMatches MatchStereo(const OrbFeatures& left, const OrbFeatures& right,
+                          const PyramidScales& scales, const StereoCameraModel& camera) {
+  const int n = static_cast<int>(left.keypoints.size());
+  StereoMatches out;
+  out.u_right.assign(n, -1.0);
+  out.depth_m.assign(n, -1.0);
+  const int rows = camera.height_px;
+  if (n == 0 || rows <= 0) return out;
+
+  // Right keypoints indexed by every image row their band covers.
+  std::vector<std::vector<int>> by_row(rows);
+  for (int j = 0; j < static_cast<int>(right.keypoints.size()); ++j) {
+    const auto& k = right.keypoints[j];
+    const double r = 2.0 * scales.scale[k.octave];
+    const int lo = std::max(0, static_cast<int>(std::floor(k.pt.y - r)));
+    const int hi = std::min(rows - 1, static_cast<int>(std::ceil(k.pt.y + r)));
+    for (int y = lo; y <= hi; ++y) by_row[y].push_back(j);
+  }
+  const double min_disparity = 0.0;
+  const double max_disparity = camera.fx_px;  // depth >= baseline (ORB-SLAM2's minZ)
+
+  std::vector<std::pair<int, int>> sad_of_left;  // (sad, left index)
+  for (int i = 0; i < n; ++i) {
+    const auto& kl = left.keypoints[i];
+    const int row = static_cast<int>(std::lround(kl.pt.y));
+    if (row < 0 || row >= rows) continue;
+    const double ul = kl.pt.x;
+    int best_distance = kStereoDescriptorDistance + 1, best_j = -1;
+    for (int j : by_row[row]) {
+      const auto& kr = right.keypoints[j];
+      if (kr.octave < kl.octave - 1 || kr.octave > kl.octave + 1) continue;
+      const double ur = kr.pt.x;
+      if (ur < ul - max_disparity || ur > ul - min_disparity) continue;
+      const int d = HammingDistance(left.descriptors[i], right.descriptors[j]);
+      if (d < best_distance) {
+        best_distance = d;
+        best_j = j;
+      }
+    }
+    if (best_j < 0) continue;
+
+    // Sub-pixel refinement by SAD on the left keypoint's level.
+    const int level = kl.octave;
+    const cv::Mat& il = left.pyramid[level];
+    const cv::Mat& ir = right.pyramid[level];
+    const double rx = left.ratio_x[level], ry = left.ratio_y[level];
+    const int xl = static_cast<int>(std::lround((ul + 0.5) / rx - 0.5));
+    const int yl = static_cast<int>(std::lround((kl.pt.y + 0.5) / ry - 0.5));
+    const double xr0_exact = (right.keypoints[best_j].pt.x + 0.5) / rx - 0.5;
+    const int xr0 = static_cast<int>(std::lround(xr0_exact));
+    if (yl - kPatchHalf < 0 || yl + kPatchHalf >= il.rows || xl - kPatchHalf < 0 ||
+        xl + kPatchHalf >= il.cols) {
+      continue;
+    }
+    if (xr0 - kSearchHalf - kPatchHalf - 1 < 0 || xr0 + kSearchHalf + kPatchHalf + 1 >= ir.cols) {
+      continue;
+    }
+    int sads[2 * kSearchHalf + 1];
+    int best_sad = 1 << 30, best_inc = 0;
+    for (int inc = -kSearchHalf; inc <= kSearchHalf; ++inc) {
+      const int s = PatchSad(il, xl, yl, ir, xr0 + inc, yl);
+      sads[inc + kSearchHalf] = s;
+      if (s < best_sad) {
+        best_sad = s;
+        best_inc = inc;
+      }
+    }
+    if (best_inc == -kSearchHalf || best_inc == kSearchHalf) continue;
+    const double s1 = sads[best_inc + kSearchHalf - 1], s2 = sads[best_inc + kSearchHalf],
+                 s3 = sads[best_inc + kSearchHalf + 1];
+    const double denominator = 2.0 * (s1 + s3 - 2.0 * s2);
+    if (denominator <= 0) continue;
+    const double delta = (s1 - s3) / denominator;
+    if (delta < -1.0 || delta > 1.0) continue;
+    const double xr_level = xr0 + best_inc + delta;
+    const double ur = (xr_level + 0.5) * rx - 0.5;
+    const double disparity = ul - ur;
+    if (disparity <= 0.0 || disparity >= max_disparity) continue;
+    out.u_right[i] = ur;
+    out.depth_m[i] = camera.bf() / disparity;
+    sad_of_left.push_back({best_sad, i});
+  }
+
+  // Reject correlations far worse than the typical one.
+  if (!sad_of_left.empty()) {
+    std::vector<int> sads;
+    for (const auto& p : sad_of_left) sads.push_back(p.first);
+    std::nth_element(sads.begin(), sads.begin() + sads.size() / 2, sads.end());
+    const double limit = 1.5 * 1.4 * sads[sads.size() / 2];
+    for (const auto& [sad, i] : sad_of_left) {
+      if (sad > limit) {
+        out.u_right[i] = -1.0;
+        out.depth_m[i] = -1.0;
+      } else {
+        ++out.num_matched;
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace uavrecon::slam

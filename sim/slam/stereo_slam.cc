@@ -1,0 +1,102 @@
+#include "sim/slam/stereo_slam.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <set>
+#include <utility>
+
+#include <opencv2/core/utility.hpp>
+
+#include "absl/strings/str_cat.h"
+#include "sim/slam/tracking.h"
+
+namespace uavrecon::slam {
+
+StereoSlam::StereoSlam(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+StereoSlam::~StereoSlam() = default;
+
+absl::StatusOr<std::unique_ptr<StereoSlam>> StereoSlam::Create(
+    const uavrecon::v1::SlamSpec& spec, const StereoCameraModel& camera,
+    const Eigen::Isometry3d& T_world_camera_first) {
+  if (camera.width_px <= 0 || camera.height_px <= 0 || camera.fx_px <= 0 || camera.fy_px <= 0 ||
+      camera.baseline_m <= 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("camera model: size ", camera.width_px, "x", camera.height_px, ", fx ",
+                     camera.fx_px, ", fy ", camera.fy_px, ", baseline_m ", camera.baseline_m,
+                     " must all be positive"));
+  }
+  if (spec.pyramid_levels() < 1 || spec.pyramid_levels() > 16) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("slam.pyramid_levels: ", spec.pyramid_levels(), " is not in 1..16"));
+  }
+  if (spec.pyramid_scale_factor() <= 1.0) {
+    return absl::InvalidArgumentError(absl::StrCat("slam.pyramid_scale_factor: ",
+                                                   spec.pyramid_scale_factor(), " must be > 1"));
+  }
+  if (spec.num_features() < 100) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("slam.num_features: ", spec.num_features(), " must be >= 100"));
+  }
+  if (spec.fast_threshold_initial() < 1 || spec.fast_threshold_initial() > 255 ||
+      spec.fast_threshold_min() < 1 || spec.fast_threshold_min() > 255) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "slam.fast_threshold_initial / fast_threshold_min: ", spec.fast_threshold_initial(), " / ",
+        spec.fast_threshold_min(), " must be in 1..255"));
+  }
+  if (spec.max_depth_baselines() <= 0) {
+    return absl::InvalidArgumentError(absl::StrCat("slam.max_depth_baselines: ",
+                                                   spec.max_depth_baselines(), " must be > 0"));
+  }
+  cv::setNumThreads(1);
+  auto impl = std::make_unique<Impl>(spec, camera, T_world_camera_first);
+  return std::unique_ptr<StereoSlam>(new StereoSlam(std::move(impl)));
+}
+
+FrameResult StereoSlam::Track(const cv::Mat& left, const cv::Mat& right, double timestamp_s) {
+  return impl_->tracker.Track(left, right, timestamp_s);
+}
+
+std::vector<MapPointSnapshot> StereoSlam::MapPoints() const {
+  std::vector<MapPointSnapshot> out;
+  const Map& map = impl_->tracker.map();
+  out.reserve(map.points().size());
+  for (const auto& [id, p] : map.points()) {
+    MapPointSnapshot s;
+    s.id = id;
+    s.position_world_m = p.position_world;
+    std::memcpy(s.descriptor.data(), p.descriptor.data(), 32);
+    s.normal = p.normal;
+    s.observing_keyframes = static_cast<int>(p.observations.size());
+    s.found = p.found;
+    s.visible = p.visible;
+    out.push_back(s);
+  }
+  return out;
+}
+
+std::vector<KeyFrameSnapshot> StereoSlam::KeyFrames() const {
+  std::vector<KeyFrameSnapshot> out;
+  const Map& map = impl_->tracker.map();
+  for (const auto& [id, kf] : map.keyframes()) {
+    KeyFrameSnapshot s;
+    s.id = id;
+    s.timestamp_s = kf.frame.timestamp_s;
+    s.T_world_camera = kf.frame.T_camera_world.inverse();
+    for (int64_t pid : kf.frame.map_point_ids) {
+      if (pid >= 0 && map.points().count(pid)) ++s.map_points;
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+int StereoSlam::num_map_points() const {
+  return static_cast<int>(impl_->tracker.map().points().size());
+}
+int StereoSlam::num_keyframes() const {
+  return static_cast<int>(impl_->tracker.map().keyframes().size());
+}
+uavrecon::v1::TrackingState StereoSlam::state() const { return impl_->tracker.state(); }
+
+}  // namespace uavrecon::slam

@@ -1,0 +1,109 @@
+// Stereo visual SLAM after ORB-SLAM2 (Mur-Artal and Tardos, IEEE T-RO 2017), written from the
+// paper: ORB features on a pyramid, stereo matching along rectified rows, tracking with a
+// constant-velocity model and the local map, Ceres pose optimisation, keyframes and map points
+// by ORB-SLAM2's rules, local bundle adjustment, culling, relocalisation by PnP RANSAC.
+// No loop closing. The map is anchored by the known pose of the first frame, so it lives in
+// the world frame.
+//
+// The facade takes rectified CV_8UC1 stereo pairs with timestamps and the camera model; it
+// knows nothing of the world, the vehicle or ground truth.
+//
+// Threading: one StereoSlam is used from one thread. Local mapping runs inside Track() (the
+// spec's `mapping_thread` is accepted but mapping always runs inline, which keeps the map
+// bit-for-bit deterministic: the same frames give the same map and poses). Stage timings are
+// measured with std::chrono::steady_clock for reporting only; they never influence results.
+#ifndef UAVRECON_SIM_SLAM_STEREO_SLAM_H_
+#define UAVRECON_SIM_SLAM_STEREO_SLAM_H_
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "absl/status/statusor.h"
+#include "sim/slam/types.h"
+#include "uavrecon/v1/mission.pb.h"
+
+namespace uavrecon::slam {
+
+struct StageTimings {
+  double orb_ms = 0;               // both images
+  double stereo_ms = 0;
+  double tracking_ms = 0;          // motion model + local map + pose optimisation (+ reloc)
+  double local_mapping_ms = 0;     // keyframe insertion, culling and BA (0 without keyframe)
+  double bundle_adjustment_ms = 0; // the local BA part of local mapping
+};
+
+struct FrameResult {
+  int64_t frame_index = 0;  // counts Track() calls from 0
+  double timestamp_s = 0;
+  // NOT_INITIALIZED until the first frame with enough stereo points; OK; LOST (no pose);
+  // RELOCALIZED on the frame where relocalisation recovered the pose.
+  uavrecon::v1::TrackingState state = uavrecon::v1::NOT_INITIALIZED;
+  // Valid (and meaningful) only when state is OK or RELOCALIZED.
+  Eigen::Isometry3d T_world_camera = Eigen::Isometry3d::Identity();
+  int keypoints = 0;
+  int stereo_keypoints = 0;
+  int tracked_inliers = 0;
+  bool keyframe_inserted = false;
+  int num_map_points = 0;
+  int num_keyframes = 0;
+  StageTimings timings;
+
+  bool pose_valid() const {
+    return state == uavrecon::v1::OK || state == uavrecon::v1::RELOCALIZED;
+  }
+};
+
+struct MapPointSnapshot {
+  int64_t id = 0;
+  Eigen::Vector3d position_world_m = Eigen::Vector3d::Zero();
+  std::array<uint8_t, 32> descriptor{};  // rBRIEF bits, bit i in byte i / 8, LSB first
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // mean viewing direction (unit)
+  int observing_keyframes = 0;
+  int found = 0;
+  int visible = 0;
+};
+
+struct KeyFrameSnapshot {
+  int64_t id = 0;
+  double timestamp_s = 0;
+  Eigen::Isometry3d T_world_camera = Eigen::Isometry3d::Identity();
+  int map_points = 0;
+};
+
+class StereoSlam {
+ public:
+  // INVALID_ARGUMENT for a camera model or spec that cannot work (non-positive size, focal
+  // length or baseline; fewer than 1 pyramid level, scale factor <= 1, num_features < 100,
+  // FAST thresholds outside 1..255, max_depth_baselines <= 0). `T_world_camera_first` is the
+  // left camera's pose at the first frame: it anchors the map in the world frame.
+  // Calls cv::setNumThreads(1) (process-wide) so OpenCV runs single-threaded.
+  static absl::StatusOr<std::unique_ptr<StereoSlam>> Create(
+      const uavrecon::v1::SlamSpec& spec, const StereoCameraModel& camera,
+      const Eigen::Isometry3d& T_world_camera_first);
+  ~StereoSlam();
+
+  // Processes the next rectified pair (CV_8UC1, the camera model's size). Timestamps must
+  // increase; dropped frames are allowed (tracking then relocalises if it must).
+  FrameResult Track(const cv::Mat& left, const cv::Mat& right, double timestamp_s);
+
+  // Snapshots of the current map, ordered by id.
+  std::vector<MapPointSnapshot> MapPoints() const;
+  std::vector<KeyFrameSnapshot> KeyFrames() const;
+  int num_map_points() const;
+  int num_keyframes() const;
+  uavrecon::v1::TrackingState state() const;
+
+ private:
+  struct Impl;
+  explicit StereoSlam(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace uavrecon::slam
+
+#endif  // UAVRECON_SIM_SLAM_STEREO_SLAM_H_

@@ -1,0 +1,306 @@
+#include "sim/slam/tracking.h"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+
+#include "sim/slam/pose_optimizer.h"
+#include "sim/slam/projection_matcher.h"
+#include "sim/slam/relocalizer.h"
+#include "sim/slam/stereo_matcher.h"
+
+namespace uavrecon::slam {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double MsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+OrbExtractorOptions ExtractorOptions(const uavrecon::v1::SlamSpec& spec) {
+  OrbExtractorOptions o;
+  o.num_features = spec.num_features();
+  o.pyramid_levels = spec.pyramid_levels();
+  o.scale_factor = spec.pyramid_scale_factor();
+  o.fast_threshold_initial = spec.fast_threshold_initial();
+  o.fast_threshold_min = spec.fast_threshold_min();
+  return o;
+}
+
+constexpr int kLocalKeyFramesMax = 80;  // ORB-SLAM V-D
+constexpr int kMinInliersAfterRelocalization = 50;
+
+}  // namespace
+
+Frame BuildStereoFrame(const OrbExtractor& extractor, const StereoCameraModel& camera,
+                       const cv::Mat& left, const cv::Mat& right, double timestamp_s,
+                       int64_t frame_id, StageTimings* timings) {
+  auto start = Clock::now();
+  OrbFeatures fl = extractor.Extract(left);
+  OrbFeatures fr = extractor.Extract(right);
+  timings->orb_ms = MsSince(start);
+  start = Clock::now();
+  StereoMatches stereo = MatchStereo(fl, fr, extractor.scales(), camera);
+  timings->stereo_ms = MsSince(start);
+  Frame f;
+  f.id = frame_id;
+  f.timestamp_s = timestamp_s;
+  f.keypoints = std::move(fl.keypoints);
+  f.descriptors = std::move(fl.descriptors);
+  f.u_right = std::move(stereo.u_right);
+  f.depth_m = std::move(stereo.depth_m);
+  f.map_point_ids.assign(f.keypoints.size(), -1);
+  f.outlier.assign(f.keypoints.size(), 0);
+  f.grid = KeypointGrid(f.keypoints, camera.width_px, camera.height_px);
+  return f;
+}
+
+Tracker::Tracker(const uavrecon::v1::SlamSpec& spec, const StereoCameraModel& camera,
+                 const Eigen::Isometry3d& T_world_camera_first)
+    : camera_(camera),
+      extractor_(ExtractorOptions(spec)),
+      T_camera_world_first_(T_world_camera_first.inverse()),
+      mapper_(&map_, camera, extractor_.scales()) {
+  options_.close_depth_m = spec.max_depth_baselines() * camera.baseline_m;
+}
+
+FrameResult Tracker::Track(const cv::Mat& left, const cv::Mat& right, double timestamp_s) {
+  FrameResult result;
+  result.frame_index = frame_count_;
+  result.timestamp_s = timestamp_s;
+  Frame frame = BuildStereoFrame(extractor_, camera_, left, right, timestamp_s, frame_count_,
+                                 &result.timings);
+  ++frame_count_;
+  result.keypoints = frame.size();
+  for (double d : frame.depth_m) result.stereo_keypoints += d > 0 ? 1 : 0;
+
+  const auto start = Clock::now();
+  if (state_ == uavrecon::v1::NOT_INITIALIZED) {
+    if (Initialize(&frame)) {
+      state_ = uavrecon::v1::OK;
+      result.keyframe_inserted = true;
+      result.tracked_inliers = result.stereo_keypoints;
+    }
+    result.timings.tracking_ms = MsSince(start);
+  } else {
+    bool ok = false, relocalized = false;
+    if (state_ == uavrecon::v1::OK || state_ == uavrecon::v1::RELOCALIZED) {
+      ok = TrackWithMotionModel(&frame);
+    }
+    if (!ok) {
+      frame.map_point_ids.assign(frame.size(), -1);
+      ok = Relocalize(camera_, extractor_.scales(), &map_, &frame);
+      relocalized = ok;
+      if (ok) last_relocalization_frame_id_ = frame.id;
+    }
+    int inliers = 0;
+    if (ok) {
+      inliers = TrackLocalMap(&frame, relocalized ? 5.0 : 1.0);
+      const bool recent = frame.id - last_relocalization_frame_id_ < 10;
+      ok = inliers >= (recent ? kMinInliersAfterRelocalization : kMinTrackedInliers);
+    }
+    result.tracked_inliers = inliers;
+    result.timings.tracking_ms = MsSince(start);
+    if (ok) {
+      state_ = relocalized ? uavrecon::v1::RELOCALIZED : uavrecon::v1::OK;
+      if (last_frame_.size() > 0 && !relocalized) {
+        velocity_ = frame.T_camera_world * last_frame_.T_camera_world.inverse();
+      } else {
+        velocity_.reset();
+      }
+      if (NeedNewKeyFrame(frame, inliers)) {
+        const auto mapping_start = Clock::now();
+        CreateKeyFrame(&frame, &result);
+        result.timings.local_mapping_ms = MsSince(mapping_start);
+      }
+    } else {
+      state_ = uavrecon::v1::LOST;
+      velocity_.reset();
+      frame.map_point_ids.assign(frame.size(), -1);
+    }
+  }
+  result.state = state_;
+  if (result.pose_valid()) result.T_world_camera = frame.T_camera_world.inverse();
+  result.num_map_points = static_cast<int>(map_.points().size());
+  result.num_keyframes = static_cast<int>(map_.keyframes().size());
+  last_frame_ = std::move(frame);
+  return result;
+}
+
+// ORB-SLAM2 III-D: the first stereo frame becomes a keyframe with map points at every close
+// stereo keypoint, posed at the given anchor.
+bool Tracker::Initialize(Frame* frame) {
+  int close = 0;
+  for (double d : frame->depth_m) close += (d > 0 && d < options_.close_depth_m) ? 1 : 0;
+  if (close < options_.min_initial_stereo_points) return false;
+  frame->T_camera_world = T_camera_world_first_;
+  KeyFrame& kf = map_.AddKeyFrame(*frame);
+  std::set<int64_t> created;
+  for (int i = 0; i < frame->size(); ++i) {
+    const double d = frame->depth_m[i];
+    if (d <= 0 || d >= options_.close_depth_m) continue;
+    const MapPoint& p =
+        map_.AddMapPoint(frame->UnprojectStereo(i, camera_), kf.id, i, extractor_.scales());
+    created.insert(p.id);
+  }
+  frame->map_point_ids = kf.frame.map_point_ids;
+  mapper_.ProcessKeyFrame(kf.id, created);
+  reference_keyframe_id_ = kf.id;
+  last_keyframe_frame_id_ = frame->id;
+  return true;
+}
+
+void Tracker::DropOutliers(Frame* frame) const {
+  for (int i = 0; i < frame->size(); ++i) {
+    if (frame->map_point_ids[i] >= 0 && frame->outlier[i]) frame->map_point_ids[i] = -1;
+  }
+}
+
+// ORB-SLAM V-B with the ORB-SLAM2 stereo search window.
+bool Tracker::TrackWithMotionModel(Frame* frame) {
+  const Eigen::Isometry3d predicted =
+      velocity_ ? (*velocity_ * last_frame_.T_camera_world) : last_frame_.T_camera_world;
+  frame->T_camera_world = predicted;
+  frame->map_point_ids.assign(frame->size(), -1);
+  int matches = SearchFromLastFrame(last_frame_, map_, camera_, extractor_.scales(), 7.0, frame);
+  if (matches < 20) {
+    frame->map_point_ids.assign(frame->size(), -1);
+    matches = SearchFromLastFrame(last_frame_, map_, camera_, extractor_.scales(), 14.0, frame);
+  }
+  if (matches < 20) return false;
+  const int inliers = OptimizePose(map_, camera_, extractor_.scales(), frame);
+  DropOutliers(frame);
+  return inliers >= 10;
+}
+
+// ORB-SLAM V-D: local keyframes are those sharing points with the frame plus their best
+// covisible neighbours; their points are searched by projection and the pose re-optimised.
+void Tracker::UpdateLocalMap(const Frame& frame) {
+  std::map<int64_t, int> counts;
+  for (int i = 0; i < frame.size(); ++i) {
+    const int64_t pid = frame.map_point_ids[i];
+    if (pid < 0) continue;
+    auto it = map_.points().find(pid);
+    if (it == map_.points().end()) continue;
+    for (const auto& [kf_id, index] : it->second.observations) ++counts[kf_id];
+  }
+  local_keyframes_.clear();
+  std::set<int64_t> in_local;
+  int best = 0;
+  for (const auto& [kf_id, count] : counts) {
+    if (count > best) {
+      best = count;
+      reference_keyframe_id_ = kf_id;
+    }
+  }
+  std::vector<std::pair<int, int64_t>> ranked;
+  for (const auto& [kf_id, count] : counts) ranked.push_back({-count, kf_id});
+  std::sort(ranked.begin(), ranked.end());
+  for (const auto& [negative, kf_id] : ranked) {
+    if (static_cast<int>(local_keyframes_.size()) >= kLocalKeyFramesMax) break;
+    local_keyframes_.push_back(kf_id);
+    in_local.insert(kf_id);
+  }
+  const size_t direct = local_keyframes_.size();
+  for (size_t k = 0; k < direct; ++k) {
+    if (static_cast<int>(local_keyframes_.size()) >= kLocalKeyFramesMax) break;
+    for (int64_t n : map_.BestCovisible(local_keyframes_[k], 10)) {
+      if (in_local.insert(n).second) {
+        local_keyframes_.push_back(n);
+        break;
+      }
+    }
+  }
+  local_points_.clear();
+  std::set<int64_t> seen;
+  for (int64_t kf_id : local_keyframes_) {
+    for (int64_t pid : map_.keyframes().at(kf_id).frame.map_point_ids) {
+      if (pid >= 0 && map_.points().count(pid) && seen.insert(pid).second) {
+        local_points_.push_back(pid);
+      }
+    }
+  }
+}
+
+int Tracker::TrackLocalMap(Frame* frame, double radius_factor) {
+  UpdateLocalMap(*frame);
+  // Points already matched count as visible (ORB-SLAM V-D).
+  for (int i = 0; i < frame->size(); ++i) {
+    const int64_t pid = frame->map_point_ids[i];
+    if (pid < 0) continue;
+    auto it = map_.points().find(pid);
+    if (it != map_.points().end()) ++it->second.visible;
+  }
+  SearchLocalPoints(local_points_, camera_, extractor_.scales(), radius_factor, true, &map_, frame);
+  const int inliers = OptimizePose(map_, camera_, extractor_.scales(), frame);
+  DropOutliers(frame);
+  for (int i = 0; i < frame->size(); ++i) {
+    const int64_t pid = frame->map_point_ids[i];
+    if (pid < 0) continue;
+    auto it = map_.points().find(pid);
+    if (it != map_.points().end()) {
+      ++it->second.found;
+      it->second.last_seen_frame_id = frame->id;
+    }
+  }
+  return inliers;
+}
+
+// ORB-SLAM2 III-D keyframe decision, with local mapping always idle (it runs inline).
+bool Tracker::NeedNewKeyFrame(const Frame& frame, int inliers) const {
+  if (frame.id - last_relocalization_frame_id_ < options_.max_frames_between_keyframes &&
+      static_cast<int>(map_.keyframes().size()) > options_.max_frames_between_keyframes) {
+    return false;
+  }
+  if (!map_.keyframes().count(reference_keyframe_id_)) return true;
+  const int min_observations = map_.keyframes().size() <= 2 ? 2 : 3;
+  const int reference_matches = map_.TrackedPoints(reference_keyframe_id_, min_observations);
+  int tracked_close = 0, untracked_close = 0;
+  for (int i = 0; i < frame.size(); ++i) {
+    const double d = frame.depth_m[i];
+    if (d <= 0 || d >= options_.close_depth_m) continue;
+    if (frame.map_point_ids[i] >= 0) {
+      ++tracked_close;
+    } else {
+      ++untracked_close;
+    }
+  }
+  const bool need_close = tracked_close < 100 && untracked_close > 70;
+  const double ratio = map_.keyframes().size() < 2 ? 0.4 : options_.keyframe_tracked_ratio;
+  const bool c2 = (inliers < reference_matches * ratio || need_close) && inliers > 15;
+  return c2;
+}
+
+// ORB-SLAM2 III-D: the keyframe gets map points at its close untracked stereo keypoints.
+void Tracker::CreateKeyFrame(Frame* frame, FrameResult* result) {
+  KeyFrame& kf = map_.AddKeyFrame(*frame);
+  const int64_t kf_id = kf.id;
+  std::vector<std::pair<double, int>> by_depth;
+  for (int i = 0; i < frame->size(); ++i) {
+    const double d = frame->depth_m[i];
+    if (d > 0 && d < options_.close_depth_m && frame->map_point_ids[i] < 0) {
+      by_depth.push_back({d, i});
+    }
+  }
+  std::sort(by_depth.begin(), by_depth.end());
+  std::set<int64_t> created;
+  for (const auto& [d, i] : by_depth) {
+    const MapPoint& p =
+        map_.AddMapPoint(frame->UnprojectStereo(i, camera_), kf_id, i, extractor_.scales());
+    created.insert(p.id);
+  }
+  const LocalMappingStats stats = mapper_.ProcessKeyFrame(kf_id, created);
+  result->timings.bundle_adjustment_ms = stats.bundle_adjustment_ms;
+  result->keyframe_inserted = true;
+  // Local BA refined this keyframe: continue tracking from the refined pose and points.
+  auto it = map_.keyframes().find(kf_id);
+  if (it != map_.keyframes().end()) {
+    frame->T_camera_world = it->second.frame.T_camera_world;
+    frame->map_point_ids = it->second.frame.map_point_ids;
+    reference_keyframe_id_ = kf_id;
+  }
+  frame->outlier.assign(frame->size(), 0);
+  last_keyframe_frame_id_ = frame->id;
+}
+
+}  // namespace uavrecon::slam

@@ -1,0 +1,57 @@
+// Small shared types of the stereo SLAM module: the camera model it is given, the ORB
+// descriptor, the image pyramid's scale tables and the constants of ORB-SLAM2.
+//
+// sim/slam knows nothing of the world, the vehicle or ground truth (ARCHITECTURE.md): it sees
+// rectified stereo grey images, their timestamps and this camera model only.
+#ifndef UAVRECON_SIM_SLAM_TYPES_H_
+#define UAVRECON_SIM_SLAM_TYPES_H_
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace uavrecon::slam {
+
+// Ideal rectified pinhole stereo pair: the right camera sits `baseline_m` along the left
+// camera's +x axis with the same orientation and intrinsics. Pixel centres at integers.
+struct StereoCameraModel {
+  int width_px = 0;
+  int height_px = 0;
+  double fx_px = 0, fy_px = 0, cx_px = 0, cy_px = 0;
+  double baseline_m = 0;
+
+  // fx * baseline: disparity (px) times depth (m).
+  double bf() const { return fx_px * baseline_m; }
+};
+
+// 256-bit binary descriptor (rBRIEF), compared by Hamming distance.
+using Descriptor = std::array<uint64_t, 4>;
+
+inline int HammingDistance(const Descriptor& a, const Descriptor& b) {
+  return __builtin_popcountll(a[0] ^ b[0]) + __builtin_popcountll(a[1] ^ b[1]) +
+         __builtin_popcountll(a[2] ^ b[2]) + __builtin_popcountll(a[3] ^ b[3]);
+}
+
+// Scale of each pyramid level (level 0 = full resolution) and the measurement variance of a
+// keypoint detected there (ORB-SLAM2 III-B: sigma = scale of the level, in pixels).
+struct PyramidScales {
+  std::vector<double> scale;        // scale_factor^level
+  std::vector<double> inv_sigma2;   // 1 / scale^2
+  double scale_factor = 1.2;
+  double log_scale_factor = 0.0;
+
+  int levels() const { return static_cast<int>(scale.size()); }
+};
+
+PyramidScales MakePyramidScales(int levels, double scale_factor);
+
+// ORB-SLAM2 constants (paper and the reference notes).
+inline constexpr int kDescriptorDistanceHigh = 100;  // accept a projection match
+inline constexpr int kDescriptorDistanceLow = 50;    // accept a relocalisation match
+inline constexpr double kChi2Mono = 5.991;           // 95%, 2 dof
+inline constexpr double kChi2Stereo = 7.815;         // 95%, 3 dof
+inline constexpr int kMinTrackedInliers = 30;        // tracking is lost below this
+
+}  // namespace uavrecon::slam
+
+#endif  // UAVRECON_SIM_SLAM_TYPES_H_

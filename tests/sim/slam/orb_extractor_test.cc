@@ -1,0 +1,110 @@
+// ORB extractor on a rendered view: feature budget, pyramid use, even spread, rotation
+// behaviour of the orientation and descriptor, determinism.
+#include "sim/slam/orb_extractor.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include <opencv2/core.hpp>
+
+#include "gtest/gtest.h"
+#include "sim/spec/defaults.h"
+#include "tests/sim/slam/sequence.h"
+
+namespace uavrecon::slam {
+namespace {
+
+cv::Mat RenderLeft() {
+  const testing::Rig rig = testing::MakeRig(spec::DefaultMissionSpec());
+  const auto poses = testing::HelixBodyPoses({.frames = 1, .z_start_m = 1.5});
+  camera::StereoFrame frame;
+  rig.renderer->RenderStereo(poses[0], 0, 0, false, &frame);
+  return frame.left.clone();
+}
+
+OrbExtractorOptions Defaults() { return OrbExtractorOptions{}; }
+
+TEST(OrbExtractorTest, KeepsTheBudgetOnEveryLevelAndIsDeterministic) {
+  const cv::Mat image = RenderLeft();
+  const OrbExtractor extractor(Defaults());
+  const OrbFeatures a = extractor.Extract(image);
+  const OrbFeatures b = extractor.Extract(image);
+  EXPECT_GE(a.keypoints.size(), 900u);
+  EXPECT_LE(a.keypoints.size(), 1000u);
+  std::map<int, int> per_level;
+  for (const auto& k : a.keypoints) ++per_level[k.octave];
+  EXPECT_EQ(per_level.size(), 8u);
+  EXPECT_GT(per_level[0], per_level[7]);
+  ASSERT_EQ(a.keypoints.size(), b.keypoints.size());
+  for (size_t i = 0; i < a.keypoints.size(); ++i) {
+    EXPECT_EQ(a.keypoints[i].pt, b.keypoints[i].pt);
+    EXPECT_EQ(a.descriptors[i], b.descriptors[i]);
+  }
+}
+
+// Even spread: level-0 keypoints cover most textured 40x40 cells, and no cell holds more than
+// a few percent of them.
+TEST(OrbExtractorTest, SpreadsKeypointsOverTheTexturedImage) {
+  const cv::Mat image = RenderLeft();
+  const OrbFeatures f = OrbExtractor(Defaults()).Extract(image);
+  const int cell = 40, cols = image.cols / cell, rows = image.rows / cell;
+  std::vector<int> count(cols * rows, 0);
+  int level0 = 0;
+  for (const auto& k : f.keypoints) {
+    if (k.octave != 0) continue;
+    ++level0;
+    ++count[std::min(rows - 1, static_cast<int>(k.pt.y) / cell) * cols +
+            std::min(cols - 1, static_cast<int>(k.pt.x) / cell)];
+  }
+  // Textured cells: enough grey-level variation.
+  int textured = 0, covered = 0, most = 0;
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      cv::Scalar mean, stddev;
+      cv::meanStdDev(image(cv::Rect(c * cell, r * cell, cell, cell)), mean, stddev);
+      if (stddev[0] < 8.0) continue;
+      ++textured;
+      covered += count[r * cols + c] > 0 ? 1 : 0;
+      most = std::max(most, count[r * cols + c]);
+    }
+  }
+  ASSERT_GT(textured, 40);
+  EXPECT_GT(static_cast<double>(covered) / textured, 0.8);
+  EXPECT_LT(static_cast<double>(most) / level0, 0.05);
+}
+
+// Rotating the image by 90 degrees turns every keypoint's orientation by 90 degrees and keeps
+// its descriptor nearly unchanged (steered BRIEF).
+TEST(OrbExtractorTest, OrientationAndDescriptorFollowImageRotation) {
+  const cv::Mat image = RenderLeft();
+  cv::Mat rotated;
+  cv::rotate(image, rotated, cv::ROTATE_90_CLOCKWISE);
+  const OrbExtractor extractor(Defaults());
+  const OrbFeatures a = extractor.Extract(image);
+  const OrbFeatures b = extractor.Extract(rotated);
+  std::vector<double> angle_errors;
+  std::vector<int> distances;
+  for (size_t i = 0; i < a.keypoints.size(); ++i) {
+    if (a.keypoints[i].octave != 0) continue;
+    // (x, y) -> (rows - 1 - y, x)
+    const cv::Point2f expected(image.rows - 1 - a.keypoints[i].pt.y, a.keypoints[i].pt.x);
+    for (size_t j = 0; j < b.keypoints.size(); ++j) {
+      if (b.keypoints[j].octave != 0) continue;
+      const cv::Point2f d = b.keypoints[j].pt - expected;
+      if (d.x * d.x + d.y * d.y > 0.01) continue;
+      double e = std::fmod(b.keypoints[j].angle - a.keypoints[i].angle - 90.0 + 720.0, 360.0);
+      if (e > 180) e = 360 - e;
+      angle_errors.push_back(e);
+      distances.push_back(HammingDistance(a.descriptors[i], b.descriptors[j]));
+    }
+  }
+  ASSERT_GT(angle_errors.size(), 50u);
+  std::sort(angle_errors.begin(), angle_errors.end());
+  std::sort(distances.begin(), distances.end());
+  EXPECT_LT(angle_errors[angle_errors.size() / 2], 1.0);
+  EXPECT_LT(distances[distances.size() / 2], 20);
+}
+
+}  // namespace
+}  // namespace uavrecon::slam

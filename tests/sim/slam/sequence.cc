@@ -1,0 +1,91 @@
+#include "tests/sim/slam/sequence.h"
+
+#include <cmath>
+
+#include "gtest/gtest.h"
+#include "sim/camera/stereo_camera.h"
+#include "sim/geometry/angles.h"
+#include "sim/geometry/pose.h"
+
+namespace uavrecon::slam::testing {
+
+Rig MakeRig(const uavrecon::v1::MissionSpec& spec) {
+  Rig rig;
+  rig.spec = spec;
+  auto scene = world::Scene::Create(spec.scene(), spec.seed());
+  EXPECT_TRUE(scene.ok()) << scene.status();
+  rig.scene = std::move(*scene);
+  auto renderer = camera::StereoRenderer::Create(spec.camera(), rig.scene.get(), spec.seed());
+  EXPECT_TRUE(renderer.ok()) << renderer.status();
+  rig.renderer = std::move(*renderer);
+  const auto& k = rig.renderer->intrinsics();
+  rig.camera.width_px = k.width_px;
+  rig.camera.height_px = k.height_px;
+  rig.camera.fx_px = k.fx_px;
+  rig.camera.fy_px = k.fy_px;
+  rig.camera.cx_px = k.cx_px;
+  rig.camera.cy_px = k.cy_px;
+  rig.camera.baseline_m = k.baseline_m;
+  return rig;
+}
+
+std::vector<Eigen::Isometry3d> HelixBodyPoses(const HelixOptions& o) {
+  std::vector<Eigen::Isometry3d> poses;
+  const int total = o.double_helix ? 2 * o.frames : o.frames;
+  for (int i = 0; i < total; ++i) {
+    const double t = i / o.rate_hz;
+    const double angle = o.angular_velocity_rad_s * t;
+    const int up_index = i < o.frames ? i : 2 * o.frames - 1 - i;
+    const double z = o.z_start_m + (o.z_end_m - o.z_start_m) * up_index / std::max(1, o.frames - 1);
+    const Eigen::Vector3d p(o.radius_m * std::cos(angle), o.radius_m * std::sin(angle), z);
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.translation() = p;
+    T.linear() = geometry::BodyRotationFromYawPitch(geometry::YawFacingAxis(p),
+                                                    geometry::DegToRad(o.pitch_deg));
+    poses.push_back(T);
+  }
+  return poses;
+}
+
+RunResult RunSequence(const Rig& rig, const std::vector<Eigen::Isometry3d>& body_poses,
+                      double rate_hz, const std::function<bool(int)>& skip) {
+  RunResult run;
+  std::unique_ptr<StereoSlam> slam;
+  camera::StereoFrame frame;
+  for (int i = 0; i < static_cast<int>(body_poses.size()); ++i) {
+    if (skip && skip(i)) continue;
+    const Eigen::Isometry3d T_world_camera = body_poses[i] * rig.renderer->T_body_camera();
+    if (!slam) {
+      auto created = StereoSlam::Create(rig.spec.slam(), rig.camera, T_world_camera);
+      EXPECT_TRUE(created.ok()) << created.status();
+      slam = std::move(*created);
+    }
+    rig.renderer->RenderStereo(body_poses[i], i / rate_hz, i, false, &frame);
+    run.frames.push_back(slam->Track(frame.left, frame.right, i / rate_hz));
+    run.true_T_world_camera.push_back(T_world_camera);
+    run.map_size_after_frame.push_back(slam->num_map_points());
+  }
+  if (slam) {
+    run.map_points = slam->MapPoints();
+    run.keyframes = slam->KeyFrames();
+  }
+  return run;
+}
+
+double PositionRmse_m(const RunResult& run) {
+  double sum = 0;
+  int n = 0;
+  for (size_t i = 0; i < run.frames.size(); ++i) {
+    if (!run.frames[i].pose_valid()) continue;
+    sum += (run.frames[i].T_world_camera.translation() - run.true_T_world_camera[i].translation())
+               .squaredNorm();
+    ++n;
+  }
+  return n > 0 ? std::sqrt(sum / n) : 1e9;
+}
+
+double SurfaceDistance_m(const world::Scene& scene, const Eigen::Vector3d& p) {
+  return std::min(scene.DistanceToSurface_m(p), std::abs(p.z()));
+}
+
+}  // namespace uavrecon::slam::testing

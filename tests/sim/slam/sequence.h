@@ -1,0 +1,63 @@
+// Test support: renders stereo sequences with sim/camera and computes ground-truth errors.
+// Only the tests use world and camera; the SLAM library never sees them.
+#ifndef UAVRECON_TESTS_SIM_SLAM_SEQUENCE_H_
+#define UAVRECON_TESTS_SIM_SLAM_SEQUENCE_H_
+
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "sim/camera/renderer.h"
+#include "sim/slam/stereo_slam.h"
+#include "sim/world/scene.h"
+#include "uavrecon/v1/mission.pb.h"
+
+namespace uavrecon::slam::testing {
+
+struct Rig {
+  uavrecon::v1::MissionSpec spec;
+  std::unique_ptr<world::Scene> scene;
+  std::unique_ptr<camera::StereoRenderer> renderer;
+  StereoCameraModel camera;
+};
+
+Rig MakeRig(const uavrecon::v1::MissionSpec& spec);
+
+struct HelixOptions {
+  double radius_m = 4.0;
+  double angular_velocity_rad_s = 0.2;
+  double rate_hz = 10.0;
+  int frames = 314;
+  double z_start_m = 0.5;
+  double z_end_m = 2.5;
+  double pitch_deg = 0.0;
+  bool double_helix = false;  // up over `frames`, then back down over as many again
+};
+
+// Body poses on the helix, facing the axis (BodyRotationFromYawPitch(YawFacingAxis(p), pitch)).
+std::vector<Eigen::Isometry3d> HelixBodyPoses(const HelixOptions& options);
+
+struct RunResult {
+  std::vector<FrameResult> frames;
+  std::vector<Eigen::Isometry3d> true_T_world_camera;
+  std::vector<MapPointSnapshot> map_points;
+  std::vector<KeyFrameSnapshot> keyframes;
+  std::vector<int> map_size_after_frame;
+};
+
+// Renders each body pose (skipping indices where `skip` returns true) and tracks it; the SLAM
+// is anchored at the first rendered camera pose.
+RunResult RunSequence(const Rig& rig, const std::vector<Eigen::Isometry3d>& body_poses,
+                      double rate_hz, const std::function<bool(int)>& skip = nullptr);
+
+// RMSE of estimated vs true camera positions over frames with a valid pose.
+double PositionRmse_m(const RunResult& run);
+
+// Distance of a point to the true surface: the object or the ground plane, whichever is nearer.
+double SurfaceDistance_m(const world::Scene& scene, const Eigen::Vector3d& p);
+
+}  // namespace uavrecon::slam::testing
+
+#endif  // UAVRECON_TESTS_SIM_SLAM_SEQUENCE_H_
