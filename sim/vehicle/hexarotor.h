@@ -103,7 +103,8 @@ class Hexarotor {
   // Runs the controller on the true state against `setpoint`, updates rotors, drag and wind,
   // and advances the physics by exactly one step of step_s(). A setpoint pitch outside
   // hover_pitch_range() is clamped into it (VehicleState::pitch_limited): beyond it the rotors
-  // cannot hold the weight at that attitude, whatever the controller does.
+  // cannot hold the weight at that attitude, whatever the controller does. Requires every
+  // setpoint value to be finite (asserted).
   void Step(const geometry::PoseSetpoint& setpoint);
 
   VehicleState state() const;

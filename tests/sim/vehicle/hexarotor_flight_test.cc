@@ -44,15 +44,29 @@ TEST(HexarotorFlightTest, HoversWithinOneCentimetre) {
   for (int i = 0; i < StepsFor(*vehicle, 5.0); ++i) vehicle->Step(HoldAt(target));
   const VehicleState state = vehicle->state();
   const double error_m = (state.position_m - target).norm();
-  std::cout << "[ figures  ] hover error after 5 s: " << error_m * 1000 << " mm, speed "
-            << state.velocity_m_s.norm() * 1000 << " mm/s, thrusts " << state.rotor_thrusts_n[0]
-            << " N, power " << state.energy_j / 5.0 << " W\n";
+  std::cout << "[ figures  ] hover from rest at 2 m, error after 5 s: " << error_m * 1000
+            << " mm, speed " << state.velocity_m_s.norm() * 1000 << " mm/s, thrusts "
+            << state.rotor_thrusts_n[0] << " N, power " << state.energy_j / 5.0 << " W\n";
   EXPECT_LT(error_m, 0.01);
   EXPECT_FALSE(state.saturated);
   // Six rotors hold 2 kg at 30 deg tilt: 2 g / (6 cos 30) = 3.77 N each.
   for (double t : state.rotor_thrusts_n) EXPECT_NEAR(t, 3.774, 0.01);
-  // Momentum theory: 6 T^1.5 / (0.6 sqrt(2 rho pi r^2)) = 218 W.
-  EXPECT_NEAR(state.energy_j / 5.0, 218.0, 3.0);
+  // Momentum theory: 6 T^1.5 / (0.6 sqrt(2 rho pi r^2)) = 220 W.
+  EXPECT_NEAR(state.energy_j / 5.0, 220.3, 1.0);
+}
+
+TEST(HexarotorFlightTest, RecoversHoverFromAnOffsetStart) {
+  // Released 42 cm and 30 deg of yaw away from the hover point.
+  const Eigen::Vector3d target(0, 0, 2);
+  auto vehicle = MakeVehicle(DefaultVehicleAt({0.3, -0.2, 1.8}, 30.0));
+  for (int i = 0; i < StepsFor(*vehicle, 5.0); ++i) vehicle->Step(HoldAt(target));
+  const VehicleState state = vehicle->state();
+  const double error_m = (state.position_m - target).norm();
+  const double yaw_error_deg = RadToDeg(std::abs(testing::YawOf(state.orientation)));
+  std::cout << "[ figures  ] hover from a 42 cm / 30 deg offset, error after 5 s: "
+            << error_m * 1000 << " mm, yaw error " << yaw_error_deg << " deg\n";
+  EXPECT_LT(error_m, 0.01);
+  EXPECT_LT(yaw_error_deg, 0.1);
 }
 
 struct TiltCase {
