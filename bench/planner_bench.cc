@@ -1,12 +1,12 @@
 // One NBV planning update of the coverage planner (issue 6): crop box, octree, low-density
 // centroids, normals, NBVs on the cylinder (thesis 3.3-3.4) and NBV+ ordering (greedy + 2-opt)
 // on a 20,000-point synthetic map. Target: at most 5 ms on one core.
+#include <benchmark/benchmark.h>
+
 #include <cmath>
 #include <numbers>
 #include <random>
 #include <vector>
-
-#include <benchmark/benchmark.h>
 
 #include "sim/geometry/angles.h"
 #include "sim/planner/nbv_ordering.h"
@@ -74,8 +74,8 @@ void BM_PlannerUpdate20k(benchmark::State& state) {
     std::vector<CylinderPoint> points;
     points.reserve(result.nbvs.size());
     for (const NbvCandidate& nbv : result.nbvs) {
-      points.push_back({std::atan2(nbv.view.position_m.y(), nbv.view.position_m.x()),
-                        nbv.view.position_m.z()});
+      points.push_back(
+          {std::atan2(nbv.view.position_m.y(), nbv.view.position_m.x()), nbv.view.position_m.z()});
     }
     std::vector<int> order = OrderTour({0.0, 5.0}, points, 4.0);
     benchmark::DoNotOptimize(order.data());

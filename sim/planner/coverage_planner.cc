@@ -173,10 +173,10 @@ void CoveragePlanner::LeaveWait(const PlannerInput& input) {
 void CoveragePlanner::StartHelix(double now_s, double rotations, double height_m,
                                  FlightPhase phase) {
   const geometry::PoseSetpoint& from = trajectory_.EndSetpoint();
-  trajectory_.Append(CylinderPath::Helix(radius_m_, Bearing(from.position_m, 0.0),
-                                         from.position_m.z(), rotations, height_m,
-                                         geometry::DegToRad(spec_.helix_pitch_deg()), limits_),
-                     now_s);
+  trajectory_.Append(
+      CylinderPath::Helix(radius_m_, Bearing(from.position_m, 0.0), from.position_m.z(), rotations,
+                          height_m, geometry::DegToRad(spec_.helix_pitch_deg()), limits_),
+      now_s);
   phase_ = phase;
 }
 
@@ -188,8 +188,8 @@ void CoveragePlanner::AdaptGeometry(const PlannerInput& input) {
   if (extent.points < spec_.normal_neighbours()) return;  // too little to judge
   const double standoff_m = spec_.nbv_plus().standoff_m();
   const double new_radius_m = extent.max_radius_m + standoff_m;
-  flight_top_z_m_ = std::max(extent.max_z_m, spec_.initial_height_m()) +
-                    std::max(spec_.nbv_z_offset_m(), 0.0);
+  flight_top_z_m_ =
+      std::max(extent.max_z_m, spec_.initial_height_m()) + std::max(spec_.nbv_z_offset_m(), 0.0);
   if (std::abs(new_radius_m - radius_m_) < 1e-3) return;
   // Radial move at the current bearing and height onto the new cylinder.
   const geometry::PoseSetpoint from = trajectory_.EndSetpoint();
@@ -197,8 +197,7 @@ void CoveragePlanner::AdaptGeometry(const PlannerInput& input) {
                            from.position_m.y() * new_radius_m / radius_m_, from.position_m.z());
   radius_m_ = new_radius_m;
   // Keep the crop inside the flight cylinder but never inside the observed object.
-  crop_radius_m_ =
-      radius_m_ - std::min(spec_.crop_box().radial_margin_m(), 0.5 * standoff_m);
+  crop_radius_m_ = radius_m_ - std::min(spec_.crop_box().radial_margin_m(), 0.5 * standoff_m);
   limits_ = LimitsForRadius(spec_, radius_m_);
   trajectory_.Append(LinePath::Through({{from.position_m, from.yaw_rad, from.pitch_rad},
                                         {to, from.yaw_rad, from.pitch_rad}},
@@ -275,8 +274,8 @@ void CoveragePlanner::StartTour(double now_s, std::vector<NbvCandidate> nbvs,
     const ViewPose& view = nbvs[index].view;
     const double theta = Bearing(view.position_m, 0.0);
     // Thesis Algorithm 4: the shorter way round from the previous bearing.
-    const double unwrapped = waypoints.back().theta_rad +
-                             ShorterTurn_rad(waypoints.back().theta_rad, theta);
+    const double unwrapped =
+        waypoints.back().theta_rad + ShorterTurn_rad(waypoints.back().theta_rad, theta);
     waypoints.push_back({unwrapped, view.position_m.z(), view.pitch_rad, dwell_s});
   }
   CylinderPath path = CylinderPath::Through(radius_m_, waypoints, limits_);
@@ -331,19 +330,18 @@ void CoveragePlanner::StartReturn(double now_s, uavrecon::v1::TerminationReason 
   const double theta_from = Bearing(from.position_m, 0.0);
   const double theta_start = Bearing(start_position_m_, start_yaw_rad_ + std::numbers::pi);
   const double lift_z_m = std::max(start_position_m_.z(), spec_.initial_height_m());
-  trajectory_.Append(
-      CylinderPath::Through(radius_m_,
-                            {{theta_from, from.position_m.z(), from.pitch_rad, 0.0},
-                             {theta_from + ShorterTurn_rad(theta_from, theta_start), lift_z_m,
-                              0.0, 0.0}},
-                            limits_),
-      now_s);
+  trajectory_.Append(CylinderPath::Through(radius_m_,
+                                           {{theta_from, from.position_m.z(), from.pitch_rad, 0.0},
+                                            {theta_from + ShorterTurn_rad(theta_from, theta_start),
+                                             lift_z_m, 0.0, 0.0}},
+                                           limits_),
+                     now_s);
   const geometry::PoseSetpoint on_cylinder = trajectory_.EndSetpoint();
   std::vector<LineWaypoint> waypoints;
   AddLineWaypoint(waypoints, {on_cylinder.position_m, on_cylinder.yaw_rad, 0.0});
-  AddLineWaypoint(waypoints, {Eigen::Vector3d(start_position_m_.x(), start_position_m_.y(),
-                                              lift_z_m),
-                              start_yaw_rad_, 0.0});
+  AddLineWaypoint(waypoints,
+                  {Eigen::Vector3d(start_position_m_.x(), start_position_m_.y(), lift_z_m),
+                   start_yaw_rad_, 0.0});
   AddLineWaypoint(waypoints, {start_position_m_, start_yaw_rad_, 0.0});
   if (waypoints.size() > 1) trajectory_.Append(LinePath::Through(waypoints, limits_), now_s);
 }

@@ -18,13 +18,12 @@
 #ifndef UAVRECON_SIM_PLANNER_COVERAGE_PLANNER_H_
 #define UAVRECON_SIM_PLANNER_COVERAGE_PLANNER_H_
 
+#include <Eigen/Core>
 #include <map>
 #include <memory>
 #include <optional>
 #include <span>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
@@ -91,8 +90,7 @@ class CoveragePlanner {
   bool plus() const { return spec_.strategy() == uavrecon::v1::DENSITY_NBV_PLUS; }
   bool PhaseFinished(const PlannerInput& input) const;
   void LeaveWait(const PlannerInput& input);
-  void StartHelix(double now_s, double rotations, double height_m,
-                  uavrecon::v1::FlightPhase phase);
+  void StartHelix(double now_s, double rotations, double height_m, uavrecon::v1::FlightPhase phase);
   void AdaptGeometry(const PlannerInput& input);
   void InspectOrTerminate(const PlannerInput& input);
   void StartTour(double now_s, std::vector<NbvCandidate> nbvs, int64_t cropped_points);

@@ -1,9 +1,8 @@
 #include "sim/planner/nbv_positioning.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
-
-#include <Eigen/Eigenvalues>
 
 #include "sim/geometry/pose.h"
 
@@ -63,8 +62,8 @@ ViewPose PositionNbvOnCylinder(const Eigen::Vector3d& centroid_m, const Eigen::V
   Eigen::Vector3d position(c.x() + s * d.x(), c.y() + s * d.y(), centroid_m.z());
   // Project exactly onto the cylinder (removes rounding) and apply thesis 4.2's offset.
   position.head<2>() *= radius_m / position.head<2>().norm();
-  position.z() = std::clamp(position.z() + placement.z_offset_m, placement.min_z_m,
-                            placement.max_z_m);
+  position.z() =
+      std::clamp(position.z() + placement.z_offset_m, placement.min_z_m, placement.max_z_m);
   ViewPose view;
   view.position_m = position;
   view.yaw_rad = geometry::YawFacingAxis(position);
@@ -81,8 +80,9 @@ ViewPose PositionTopView(const Eigen::Vector3d& centroid_m, double polar_radius_
   // Looking down by the pitch over the horizontal distance to the centroid.
   const double horizontal_m = polar_radius_m - centroid_radius_m;
   ViewPose view;
-  view.position_m = Eigen::Vector3d(polar_radius_m * std::cos(theta), polar_radius_m * std::sin(theta),
-                                    centroid_m.z() + horizontal_m * std::tan(top_pitch_rad));
+  view.position_m =
+      Eigen::Vector3d(polar_radius_m * std::cos(theta), polar_radius_m * std::sin(theta),
+                      centroid_m.z() + horizontal_m * std::tan(top_pitch_rad));
   view.yaw_rad = geometry::YawFacingAxis(view.position_m);
   view.pitch_rad = top_pitch_rad;
   return view;

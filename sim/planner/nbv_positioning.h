@@ -3,10 +3,9 @@
 #ifndef UAVRECON_SIM_PLANNER_NBV_POSITIONING_H_
 #define UAVRECON_SIM_PLANNER_NBV_POSITIONING_H_
 
+#include <Eigen/Core>
 #include <optional>
 #include <span>
-
-#include <Eigen/Core>
 
 namespace uavrecon::planner {
 
@@ -26,9 +25,9 @@ struct ViewPose {
 
 struct NbvPlacement {
   double polar_radius_m = 4.0;
-  double z_offset_m = 0.5;   // thesis 4.2: NBVs raised by 0.5 m ...
-  double pitch_rad = 0.0;    // ... and pitched 10 deg down
-  double min_z_m = 0.0;      // flight envelope: the NBV's z is clamped into [min_z_m, max_z_m]
+  double z_offset_m = 0.5;  // thesis 4.2: NBVs raised by 0.5 m ...
+  double pitch_rad = 0.0;   // ... and pitched 10 deg down
+  double min_z_m = 0.0;     // flight envelope: the NBV's z is clamped into [min_z_m, max_z_m]
   double max_z_m = 1e9;
 };
 

@@ -41,20 +41,18 @@ absl::Status ValidatePlannerSpec(const PlannerSpec& spec) {
   check(spec.voxel_resolution_m() > 0, "voxel_resolution_m", "> 0", spec.voxel_resolution_m());
   check(spec.nop_threshold() >= 1, "nop_threshold", ">= 1", spec.nop_threshold());
   check(std::isfinite(spec.nbv_z_offset_m()), "nbv_z_offset_m", "finite", spec.nbv_z_offset_m());
-  check(std::abs(spec.nbv_pitch_deg()) < 90, "nbv_pitch_deg", "in (-90, 90)",
-        spec.nbv_pitch_deg());
+  check(std::abs(spec.nbv_pitch_deg()) < 90, "nbv_pitch_deg", "in (-90, 90)", spec.nbv_pitch_deg());
   check(spec.normal_neighbours() >= 3, "normal_neighbours", ">= 3", spec.normal_neighbours());
   const auto& crop = spec.crop_box();
   check(crop.radial_margin_m() >= 0 && crop.radial_margin_m() < spec.polar_radius_m(),
         "crop_box.radial_margin_m", "in [0, polar_radius_m)", crop.radial_margin_m());
-  check(crop.max_z_m() > crop.min_z_m(), "crop_box.max_z_m", "> crop_box.min_z_m",
-        crop.max_z_m());
+  check(crop.max_z_m() > crop.min_z_m(), "crop_box.max_z_m", "> crop_box.min_z_m", crop.max_z_m());
   check(std::isfinite(crop.min_z_m()), "crop_box.min_z_m", "finite", crop.min_z_m());
   check(spec.dwell_time_s() >= 0, "dwell_time_s", ">= 0", spec.dwell_time_s());
   check(spec.update_period_s() > 0, "update_period_s", "> 0", spec.update_period_s());
   const auto& termination = spec.termination();
-  check(termination.points_growth_threshold() >= 0, "termination.points_growth_threshold",
-        ">= 0", termination.points_growth_threshold());
+  check(termination.points_growth_threshold() >= 0, "termination.points_growth_threshold", ">= 0",
+        termination.points_growth_threshold());
   check(termination.growth_window_s() > 0, "termination.growth_window_s", "> 0",
         termination.growth_window_s());
   check(termination.max_mission_time_s() > 0, "termination.max_mission_time_s", "> 0",

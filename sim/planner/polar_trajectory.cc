@@ -82,18 +82,16 @@ CylinderPath CylinderPath::Through(double radius_m, const std::vector<CylinderWa
   return CylinderPath(radius_m, std::move(path), std::move(arrivals_s));
 }
 
-CylinderPath CylinderPath::Helix(double radius_m, double theta0_rad, double z0_m,
-                                 double rotations, double height_m, double pitch_rad,
-                                 const MotionLimits& limits) {
+CylinderPath CylinderPath::Helix(double radius_m, double theta0_rad, double z0_m, double rotations,
+                                 double height_m, double pitch_rad, const MotionLimits& limits) {
   assert(radius_m > 0 && rotations > 0);
   const double turn_rad = 2.0 * std::numbers::pi * rotations;
   // Thesis 3.1: "all the three equations are triggered simultaneously"; the rotation at
   // omega sets the time and the climb follows from it.
-  const double duration_s =
-      std::max(turn_rad / limits.angular_velocity_rad_s, limits.blend_time_s);
-  std::vector<Eigen::Vector3d> points = {Eigen::Vector3d(theta0_rad, z0_m, pitch_rad),
-                                         Eigen::Vector3d(theta0_rad + turn_rad, z0_m + height_m,
-                                                         pitch_rad)};
+  const double duration_s = std::max(turn_rad / limits.angular_velocity_rad_s, limits.blend_time_s);
+  std::vector<Eigen::Vector3d> points = {
+      Eigen::Vector3d(theta0_rad, z0_m, pitch_rad),
+      Eigen::Vector3d(theta0_rad + turn_rad, z0_m + height_m, pitch_rad)};
   BlendedPolyline<3> path(std::move(points), {duration_s}, limits.blend_time_s);
   std::vector<double> arrivals_s = {0.0, path.duration_s()};
   return CylinderPath(radius_m, std::move(path), std::move(arrivals_s));
@@ -120,8 +118,7 @@ geometry::PoseSetpoint CylinderPath::Evaluate(double t_s) const {
   return out;
 }
 
-LinePath LinePath::Through(const std::vector<LineWaypoint>& waypoints,
-                           const MotionLimits& limits) {
+LinePath LinePath::Through(const std::vector<LineWaypoint>& waypoints, const MotionLimits& limits) {
   assert(!waypoints.empty());
   using Vector5 = BlendedPolyline<5>::Vector;
   std::vector<Vector5> points;
@@ -141,8 +138,8 @@ LinePath LinePath::Through(const std::vector<LineWaypoint>& waypoints,
     }
     points.push_back(point);
   }
-  return LinePath(BlendedPolyline<5>(std::move(points), std::move(durations_s),
-                                     limits.blend_time_s));
+  return LinePath(
+      BlendedPolyline<5>(std::move(points), std::move(durations_s), limits.blend_time_s));
 }
 
 geometry::PoseSetpoint LinePath::Evaluate(double t_s) const {
@@ -166,7 +163,8 @@ Trajectory::Trajectory(const geometry::PoseSetpoint& initial)
 }
 
 double Trajectory::Append(Path path, double earliest_start_s) {
-  const double start_s = paths_.empty() ? earliest_start_s : std::max(earliest_start_s, end_time_s_);
+  const double start_s =
+      paths_.empty() ? earliest_start_s : std::max(earliest_start_s, end_time_s_);
   const double duration_s = std::visit([](const auto& p) { return p.duration_s(); }, path);
   end_setpoint_ = std::visit([duration_s](const auto& p) { return p.Evaluate(duration_s); }, path);
   end_time_s_ = start_s + duration_s;

@@ -16,10 +16,9 @@
 #ifndef UAVRECON_SIM_PLANNER_POLAR_TRAJECTORY_H_
 #define UAVRECON_SIM_PLANNER_POLAR_TRAJECTORY_H_
 
+#include <Eigen/Core>
 #include <variant>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "sim/geometry/setpoint.h"
 

@@ -1,12 +1,12 @@
 #include "sim/planner/voxel_density.h"
 
-#include <algorithm>
-#include <cassert>
-#include <cmath>
-
 #include <pcl/octree/octree_search.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
 
 namespace uavrecon::planner {
 
@@ -37,7 +37,8 @@ struct DensityOctree::Impl {
 };
 
 DensityOctree::DensityOctree(std::vector<Eigen::Vector3f> cloud_m, double resolution_m)
-    : cloud_m_(std::move(cloud_m)), resolution_m_(resolution_m),
+    : cloud_m_(std::move(cloud_m)),
+      resolution_m_(resolution_m),
       impl_(std::make_unique<Impl>(resolution_m)) {
   assert(resolution_m > 0);
   if (cloud_m_.empty()) return;
@@ -56,7 +57,8 @@ DensityOctree::DensityOctree(std::vector<Eigen::Vector3f> cloud_m, double resolu
   long cells = 2;
   for (int axis = 0; axis < 3; ++axis) {
     origin[axis] = std::floor(lo[axis] / resolution_m) * resolution_m;
-    cells = std::max(cells, static_cast<long>(std::ceil((hi[axis] - origin[axis]) / resolution_m)) + 1);
+    cells =
+        std::max(cells, static_cast<long>(std::ceil((hi[axis] - origin[axis]) / resolution_m)) + 1);
   }
   long side_cells = 1;
   while (side_cells < cells) side_cells *= 2;
@@ -95,7 +97,8 @@ std::vector<DensityVoxel> DensityOctree::OccupiedVoxels() const {
 std::vector<DensityVoxel> DensityOctree::LowDensityVoxels(int nop_threshold) const {
   // Thesis Algorithm 2: keep the leaves whose number of points is below V_th.
   std::vector<DensityVoxel> voxels = OccupiedVoxels();
-  std::erase_if(voxels, [nop_threshold](const DensityVoxel& v) { return v.points >= nop_threshold; });
+  std::erase_if(voxels,
+                [nop_threshold](const DensityVoxel& v) { return v.points >= nop_threshold; });
   return voxels;
 }
 

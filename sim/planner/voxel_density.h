@@ -3,12 +3,11 @@
 #ifndef UAVRECON_SIM_PLANNER_VOXEL_DENSITY_H_
 #define UAVRECON_SIM_PLANNER_VOXEL_DENSITY_H_
 
+#include <Eigen/Core>
 #include <array>
 #include <memory>
 #include <span>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "sim/planner/map_point.h"
 

@@ -1,11 +1,11 @@
 #include "sim/planner/coverage_planner.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numbers>
 #include <random>
 #include <set>
-
-#include <gtest/gtest.h>
 
 #include "sim/geometry/angles.h"
 #include "sim/geometry/pose.h"
@@ -42,7 +42,7 @@ uavrecon::v1::PlannerSpec Spec(uavrecon::v1::PlannerStrategy strategy) {
 }
 
 struct FlightLog {
-  std::vector<FlightPhase> phases;  // consecutive duplicates removed
+  std::vector<FlightPhase> phases;    // consecutive duplicates removed
   std::vector<double> phase_start_s;  // the update time each entry of `phases` began
   std::vector<uavrecon::v1::NbvPlan> plans;
   uavrecon::v1::TerminationReason reason = uavrecon::v1::TERMINATION_REASON_UNSPECIFIED;
@@ -66,8 +66,8 @@ FlightLog Drive(const uavrecon::v1::PlannerSpec& spec, const MapAt& map_at, doub
   run.phases.push_back(planner->phase());
   run.phase_start_s.push_back(0.0);
   const double period_s = spec.update_period_s();
-  bool on_adapted_cylinder = spec.strategy() != uavrecon::v1::DENSITY_NBV_PLUS ||
-                             !spec.nbv_plus().adapt_geometry();
+  bool on_adapted_cylinder =
+      spec.strategy() != uavrecon::v1::DENSITY_NBV_PLUS || !spec.nbv_plus().adapt_geometry();
   geometry::PoseSetpoint previous = planner->SetpointAt(0.0);
   double t = 0.0;
   for (; t < max_time_s && !planner->done(); t += period_s) {
@@ -124,9 +124,9 @@ TEST(CoveragePlannerTest, RejectsInvalidSpecs) {
   EXPECT_FALSE(CoveragePlanner::Create(Spec(uavrecon::v1::PLANNER_STRATEGY_UNSPECIFIED),
                                        Eigen::Vector3d(4, 0, 0), kPi)
                    .ok());
-  EXPECT_TRUE(CoveragePlanner::Create(Spec(uavrecon::v1::DENSITY_NBV_PLUS),
-                                      Eigen::Vector3d(4, 0, 0), kPi)
-                  .ok());
+  EXPECT_TRUE(
+      CoveragePlanner::Create(Spec(uavrecon::v1::DENSITY_NBV_PLUS), Eigen::Vector3d(4, 0, 0), kPi)
+          .ok());
 }
 
 TEST(CoveragePlannerTest, HelixFliesOneUpwardHelixThenStops) {
@@ -151,11 +151,10 @@ TEST(CoveragePlannerTest, DoubleHelixFliesUpThenDown) {
   uavrecon::v1::PlannerSpec spec = Spec(uavrecon::v1::DOUBLE_HELIX);
   spec.set_double_helix_rotations_per_leg(1.5);
   const FlightLog run = Drive(spec, kEmptyMap, 2000.0);
-  EXPECT_EQ(run.phases,
-            (std::vector<FlightPhase>{uavrecon::v1::TAKEOFF, uavrecon::v1::WAIT,
-                                      uavrecon::v1::HELIX_UP, uavrecon::v1::WAIT,
-                                      uavrecon::v1::HELIX_DOWN, uavrecon::v1::WAIT,
-                                      uavrecon::v1::DONE}));
+  EXPECT_EQ(run.phases, (std::vector<FlightPhase>{uavrecon::v1::TAKEOFF, uavrecon::v1::WAIT,
+                                                  uavrecon::v1::HELIX_UP, uavrecon::v1::WAIT,
+                                                  uavrecon::v1::HELIX_DOWN, uavrecon::v1::WAIT,
+                                                  uavrecon::v1::DONE}));
   EXPECT_EQ(run.reason, uavrecon::v1::PLANNER_DONE);
   // Three half turns in all end at the opposite bearing, back at the initial height.
   EXPECT_NEAR(run.final_setpoint.position_m.z(), 0.5, 1e-9);
@@ -209,7 +208,8 @@ TEST(CoveragePlannerTest, DensityNbvRevisitsWeakVoxelsUntilTheTimeLimit) {
   spec.mutable_termination()->set_points_growth_threshold(0);
   spec.mutable_termination()->set_max_mission_time_s(600.0);
   spec.set_dwell_time_s(0.5);
-  const FlightLog run = Drive(spec, [&](double) { return cloud; }, 3000.0);
+  const FlightLog run = Drive(
+      spec, [&](double) { return cloud; }, 3000.0);
   EXPECT_EQ(run.reason, uavrecon::v1::MAX_SIM_TIME);
   ASSERT_GE(run.plans.size(), 3u);
   EXPECT_EQ(run.plans[0].views_size(), run.plans[2].views_size());
@@ -220,7 +220,8 @@ TEST(CoveragePlannerTest, TimeLimitStopsATourInFlightSmoothly) {
   const std::vector<MapPoint> cloud = CylinderCloud(6000);
   uavrecon::v1::PlannerSpec spec = Spec(uavrecon::v1::DENSITY_NBV);
   spec.mutable_termination()->set_max_mission_time_s(50.0);  // inside the first tour
-  const FlightLog run = Drive(spec, [&](double) { return cloud; }, 3000.0);
+  const FlightLog run = Drive(
+      spec, [&](double) { return cloud; }, 3000.0);
   EXPECT_EQ(run.reason, uavrecon::v1::MAX_SIM_TIME);
   ASSERT_EQ(run.plans.size(), 1u);
   ASSERT_GE(run.phases.size(), 3u);
@@ -239,19 +240,21 @@ TEST(CoveragePlannerTest, NbvPlusStopsRecurringVoxelsThenStopsWhenNoNbvsAreLeft)
   spec.mutable_termination()->set_points_growth_threshold(0);  // saturation never fires
   spec.mutable_nbv_plus()->set_max_visits_per_voxel(2);
   spec.set_polar_radius_m(5.0);  // NBV+ (d) shrinks it to the cloud's 1 m + 3 m standoff
-  const FlightLog run = Drive(spec, [&](double) { return cloud; }, 3000.0);
+  const FlightLog run = Drive(
+      spec, [&](double) { return cloud; }, 3000.0);
   EXPECT_EQ(run.reason, uavrecon::v1::NO_NBVS_LEFT);
-  EXPECT_EQ(run.phases,
-            (std::vector<FlightPhase>{uavrecon::v1::TAKEOFF, uavrecon::v1::WAIT,
-                                      uavrecon::v1::HELIX_UP, uavrecon::v1::WAIT,
-                                      uavrecon::v1::INSPECTION, uavrecon::v1::WAIT,
-                                      uavrecon::v1::INSPECTION, uavrecon::v1::WAIT,
-                                      uavrecon::v1::RETURN, uavrecon::v1::DONE}));
+  EXPECT_EQ(run.phases, (std::vector<FlightPhase>{uavrecon::v1::TAKEOFF, uavrecon::v1::WAIT,
+                                                  uavrecon::v1::HELIX_UP, uavrecon::v1::WAIT,
+                                                  uavrecon::v1::INSPECTION, uavrecon::v1::WAIT,
+                                                  uavrecon::v1::INSPECTION, uavrecon::v1::WAIT,
+                                                  uavrecon::v1::RETURN, uavrecon::v1::DONE}));
   ASSERT_EQ(run.plans.size(), 2u);
   std::set<std::pair<double, double>> first;
   std::set<std::pair<double, double>> second;
-  for (const auto& v : run.plans[0].views()) first.insert({v.voxel_centroid_m().x(), v.voxel_centroid_m().z()});
-  for (const auto& v : run.plans[1].views()) second.insert({v.voxel_centroid_m().x(), v.voxel_centroid_m().z()});
+  for (const auto& v : run.plans[0].views())
+    first.insert({v.voxel_centroid_m().x(), v.voxel_centroid_m().z()});
+  for (const auto& v : run.plans[1].views())
+    second.insert({v.voxel_centroid_m().x(), v.voxel_centroid_m().z()});
   EXPECT_EQ(first, second);
   for (const auto& [key, count] : run.visits) EXPECT_EQ(count, 2);
   EXPECT_NEAR(run.final_radius_m, 4.0, 1e-3);
@@ -298,8 +301,10 @@ TEST(CoveragePlannerTest, NbvPlusTourIsShorterThanTheThesisOrder) {
 TEST(CoveragePlannerTest, SameInputsGiveTheSamePlans) {
   const std::vector<MapPoint> cloud = CylinderCloud(4000);
   const uavrecon::v1::PlannerSpec spec = Spec(uavrecon::v1::DENSITY_NBV_PLUS);
-  const FlightLog a = Drive(spec, [&](double) { return cloud; }, 400.0);
-  const FlightLog b = Drive(spec, [&](double) { return cloud; }, 400.0);
+  const FlightLog a = Drive(
+      spec, [&](double) { return cloud; }, 400.0);
+  const FlightLog b = Drive(
+      spec, [&](double) { return cloud; }, 400.0);
   ASSERT_EQ(a.plans.size(), b.plans.size());
   for (size_t i = 0; i < a.plans.size(); ++i) {
     EXPECT_EQ(a.plans[i].SerializeAsString(), b.plans[i].SerializeAsString());

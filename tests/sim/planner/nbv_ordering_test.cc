@@ -1,11 +1,11 @@
 #include "sim/planner/nbv_ordering.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
-
-#include <gtest/gtest.h>
 
 #include "sim/geometry/angles.h"
 
@@ -25,8 +25,8 @@ struct DirectionCase {
 // near-axis bearings), including the wrap at +-180 deg.
 TEST(ShorterTurnDirectionTest, TakesTheShorterWayForAllQuadrantPairs) {
   const std::vector<DirectionCase> cases = {
-      {45, 135, TurnDirection::kCounterClockwise, 90},    // Q1 -> Q2
-      {45, -135, TurnDirection::kClockwise, -180 + 1e-9}, // opposite: see below
+      {45, 135, TurnDirection::kCounterClockwise, 90},     // Q1 -> Q2
+      {45, -135, TurnDirection::kClockwise, -180 + 1e-9},  // opposite: see below
       {45, -45, TurnDirection::kClockwise, -90},           // Q1 -> Q4
       {135, 45, TurnDirection::kClockwise, -90},           // Q2 -> Q1
       {135, -135, TurnDirection::kCounterClockwise, 90},   // Q2 -> Q3 across 180
@@ -72,8 +72,8 @@ TEST(ShorterTurnDirectionTest, NeverTurnsMoreThanHalfARound) {
 }
 
 TEST(CylinderDistanceTest, UsesTheShorterArcAndHeight) {
-  EXPECT_NEAR(CylinderDistance_m({DegToRad(170), 0}, {DegToRad(-170), 0}, 4.0),
-              4.0 * DegToRad(20), 1e-12);
+  EXPECT_NEAR(CylinderDistance_m({DegToRad(170), 0}, {DegToRad(-170), 0}, 4.0), 4.0 * DegToRad(20),
+              1e-12);
   EXPECT_NEAR(CylinderDistance_m({0, 1}, {0.75, 5}, 4.0), 5.0, 1e-12);
 }
 

@@ -1,11 +1,11 @@
 #include "sim/planner/nbv_positioning.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <map>
 #include <numbers>
 #include <set>
-
-#include <gtest/gtest.h>
 
 #include "sim/geometry/angles.h"
 #include "sim/geometry/pose.h"
@@ -76,11 +76,11 @@ TEST(PositionNbvOnCylinderTest, RayAlongTheNormalMeetsTheCylinder) {
   EXPECT_NEAR(view.yaw_rad, geometry::YawFacingAxis(view.position_m), 1e-12);
   EXPECT_DOUBLE_EQ(view.pitch_rad, geometry::DegToRad(10.0));
   // A vertical or inward normal falls back to the radial direction.
-  const ViewPose up = PositionNbvOnCylinder(Eigen::Vector3d(0, -1, 3), Eigen::Vector3d::UnitZ(),
-                                            placement);
+  const ViewPose up =
+      PositionNbvOnCylinder(Eigen::Vector3d(0, -1, 3), Eigen::Vector3d::UnitZ(), placement);
   EXPECT_NEAR((up.position_m - Eigen::Vector3d(0, -4, 3.5)).norm(), 0.0, 1e-12);
-  const ViewPose inward = PositionNbvOnCylinder(Eigen::Vector3d(0, -1, 3), Eigen::Vector3d::UnitY(),
-                                                placement);
+  const ViewPose inward =
+      PositionNbvOnCylinder(Eigen::Vector3d(0, -1, 3), Eigen::Vector3d::UnitY(), placement);
   EXPECT_NEAR((inward.position_m - Eigen::Vector3d(0, -4, 3.5)).norm(), 0.0, 1e-12);
   // The flight envelope clamps z.
   placement.max_z_m = 2.2;

@@ -1,9 +1,9 @@
 #include "sim/planner/polar_trajectory.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numbers>
-
-#include <gtest/gtest.h>
 
 #include "sim/geometry/angles.h"
 #include "sim/geometry/pose.h"
@@ -82,10 +82,11 @@ TEST(CylinderPathTest, HelixStaysOnTheCylinderFacingTheAxis) {
   double max_yaw_error_rad = 0.0;
   for (double t = 0.0; t <= helix.duration_s(); t += kStep_s) {
     const geometry::PoseSetpoint s = helix.Evaluate(t);
-    max_radius_error_m = std::max(max_radius_error_m, std::abs(s.position_m.head<2>().norm() - radius_m));
-    max_yaw_error_rad = std::max(
-        max_yaw_error_rad,
-        std::abs(geometry::WrapToPi(s.yaw_rad - geometry::YawFacingAxis(s.position_m))));
+    max_radius_error_m =
+        std::max(max_radius_error_m, std::abs(s.position_m.head<2>().norm() - radius_m));
+    max_yaw_error_rad =
+        std::max(max_yaw_error_rad,
+                 std::abs(geometry::WrapToPi(s.yaw_rad - geometry::YawFacingAxis(s.position_m))));
     ASSERT_NEAR(s.pitch_rad, geometry::DegToRad(5.0), 1e-12);
   }
   EXPECT_LT(max_radius_error_m, 1e-3);
@@ -178,10 +179,10 @@ TEST(TrajectoryTest, HoldsBetweenPathsAndJoinsContinuously) {
   start.yaw_rad = kPi;
   Trajectory trajectory(start);
   const MotionLimits limits = TestLimits();
-  trajectory.Append(LinePath::Through({{Eigen::Vector3d(4, 0, 0), kPi, 0.0},
-                                       {Eigen::Vector3d(4, 0, 0.5), kPi, 0.0}},
-                                      limits),
-                    1.0);
+  trajectory.Append(
+      LinePath::Through(
+          {{Eigen::Vector3d(4, 0, 0), kPi, 0.0}, {Eigen::Vector3d(4, 0, 0.5), kPi, 0.0}}, limits),
+      1.0);
   const double helix_start_s = trajectory.Append(
       CylinderPath::Helix(4.0, 0.0, 0.5, 1.0, 2.0, 0.0, limits), trajectory.end_time_s() + 3.0);
   EXPECT_EQ(trajectory.At(0.5).position_m, start.position_m);
@@ -204,8 +205,9 @@ TEST(CylinderPathTest, StopFromAMovingSetpointIsSmoothAndComesToRest) {
   EXPECT_NEAR(trajectory.end_time_s(), cut_s + limits.blend_time_s, 1e-12);
   // Half the blend at the cruise rates: 1.2 s * 0.2 rad/s further round.
   const geometry::PoseSetpoint end = trajectory.EndSetpoint();
-  const double turned_rad = geometry::WrapToPi(std::atan2(end.position_m.y(), end.position_m.x()) -
-                                               std::atan2(at_cut.position_m.y(), at_cut.position_m.x()));
+  const double turned_rad =
+      geometry::WrapToPi(std::atan2(end.position_m.y(), end.position_m.x()) -
+                         std::atan2(at_cut.position_m.y(), at_cut.position_m.x()));
   EXPECT_NEAR(turned_rad, 0.5 * limits.blend_time_s * 0.2, 1e-9);
   EXPECT_NEAR(end.position_m.z() - at_cut.position_m.z(),
               0.5 * limits.blend_time_s * at_cut.velocity_m_s.z(), 1e-9);

@@ -1,8 +1,8 @@
 #include "sim/planner/termination.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace uavrecon::planner {
 namespace {

@@ -1,12 +1,12 @@
 #include "sim/planner/voxel_density.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <numbers>
 #include <random>
-
-#include <gtest/gtest.h>
 
 namespace uavrecon::planner {
 namespace {
@@ -40,8 +40,8 @@ std::vector<Eigen::Vector3f> PlaneWithHole(double hole_radius_m) {
 }
 
 TEST(CropToPolarBoxTest, KeepsPointsInsideTheRadiusAndHeights) {
-  std::vector<MapPoint> map = {{Eigen::Vector3f(1, 0, 1), 3},    {Eigen::Vector3f(3.4f, 0, 1), 2},
-                               {Eigen::Vector3f(3, 2, 1), 2},    {Eigen::Vector3f(0, 1, 0.01f), 5},
+  std::vector<MapPoint> map = {{Eigen::Vector3f(1, 0, 1), 3},     {Eigen::Vector3f(3.4f, 0, 1), 2},
+                               {Eigen::Vector3f(3, 2, 1), 2},     {Eigen::Vector3f(0, 1, 0.01f), 5},
                                {Eigen::Vector3f(0, 1, 25.0f), 5}, {Eigen::Vector3f(-1, -1, 4), 1}};
   const std::vector<Eigen::Vector3f> kept = CropToPolarBox(map, {3.5, 0.05, 20.0});
   ASSERT_EQ(kept.size(), 3u);
@@ -85,7 +85,8 @@ TEST(DensityOctreeTest, LowDensityCentroidsAreExactlyTheVoxelsAroundTheHole) {
   const int threshold = 60;
   std::map<VoxelKey, int> expected;
   for (const auto& [key, count] : BruteForceCounts(cloud, resolution_m)) {
-    EXPECT_TRUE(count == 64 || std::hypot((key[1] + 0.5) * 0.4 - 2, (key[2] + 0.5) * 0.4 - 2) < 1.0);
+    EXPECT_TRUE(count == 64 ||
+                std::hypot((key[1] + 0.5) * 0.4 - 2, (key[2] + 0.5) * 0.4 - 2) < 1.0);
     if (count < threshold) expected[key] = count;
   }
   const DensityOctree octree(cloud, resolution_m);
