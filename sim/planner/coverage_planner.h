@@ -54,9 +54,10 @@ class CoveragePlanner {
       double start_yaw_rad, double start_time_s = 0.0);
 
   // The setpoint at `sim_time_s`: position, velocity and acceleration feed-forward, yaw (facing
-  // the axis on the cylinder), yaw rate and pitch. Continuous in time (velocity and
-  // acceleration too); holds the last pose at rest when nothing is planned. O(log n), no
-  // allocation: meant for the physics rate.
+  // the axis on the cylinder), yaw rate and pitch. Position and velocity are continuous in
+  // time, acceleration too except where the time limit cuts a tour mid-blend; holds the last
+  // pose at rest when nothing is planned. Any time may be asked (not only increasing ones).
+  // O(log n), no allocation: meant for the physics rate.
   geometry::PoseSetpoint SetpointAt(double sim_time_s) const { return trajectory_.At(sim_time_s); }
 
   // Advances the state machine (Algorithm 1) with the current map and vehicle position; call
