@@ -119,5 +119,28 @@ TEST(ThrustAllocatorTest, TorqueGivesWayOnlyWhenWeightPlusTorqueCannotFit) {
   }
 }
 
+TEST(HoverPitchRangeTest, NoseDownUpToTheTiltNoseUpToHalfItsTangent) {
+  const double weight_n = 2.0 * spec::kGravity_m_s2;
+  for (const double tilt_deg : {20.0, 30.0, 40.0}) {
+    const Matrix6d a = AllocationMatrix(0.25, DegToRad(tilt_deg), 0.016);
+    const PitchRange range = HoverPitchRange(a, 10.0, weight_n, 0.0);
+    const double nose_up_limit_deg =
+        geometry::RadToDeg(std::atan(std::tan(DegToRad(tilt_deg)) / 2));
+    std::cout << "[ figures  ] tilt " << tilt_deg << " deg, no margin: hover pitch "
+              << geometry::RadToDeg(range.min_rad) << " .. " << geometry::RadToDeg(range.max_rad)
+              << " deg\n";
+    // Nose down the idle rotors reach 0 N exactly at pitch = tilt (the pushing pair needs
+    // 9.8 N at 30 deg, inside the 10 N limit).
+    EXPECT_NEAR(geometry::RadToDeg(range.max_rad), tilt_deg, 1e-6);
+    EXPECT_NEAR(geometry::RadToDeg(range.min_rad), -nose_up_limit_deg, 1e-6);
+  }
+  // A margin narrows the range; too little thrust for level hover gives {0, 0}.
+  const Matrix6d a = AllocationMatrix(0.25, DegToRad(30.0), 0.016);
+  EXPECT_LT(HoverPitchRange(a, 10.0, weight_n, 0.5).max_rad, DegToRad(30.0));
+  const PitchRange none = HoverPitchRange(a, 3.0, weight_n, 0.0);
+  EXPECT_EQ(none.min_rad, 0.0);
+  EXPECT_EQ(none.max_rad, 0.0);
+}
+
 }  // namespace
 }  // namespace uavrecon::vehicle
