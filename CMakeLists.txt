@@ -43,6 +43,7 @@ uavrecon_add_module(sim/vehicle)
 uavrecon_add_module(sim/planner)
 uavrecon_add_module(sim/slam)
 uavrecon_add_module(sim/eval)
+uavrecon_add_module(sim/mission)
 add_subdirectory(client)
 
 if(UAVRECON_BUILD_TESTS)

@@ -4,6 +4,7 @@
 #include "CLI/CLI.hpp"
 #include "client/exit_codes.h"
 #include "client/render_command.h"
+#include "client/run_command.h"
 #include "client/spec_command.h"
 
 int main(int argc, char** argv) {
@@ -12,6 +13,7 @@ int main(int argc, char** argv) {
   int exit_code = uavrecon::client::kExitOk;
   uavrecon::client::AddSpecCommand(app, &exit_code);
   uavrecon::client::AddRenderCommand(app, &exit_code);
+  uavrecon::client::AddRunCommand(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

@@ -1,0 +1,126 @@
+#include "client/run_command.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "absl/strings/str_format.h"
+#include "client/exit_codes.h"
+#include "client/spec_loading.h"
+#include "sim/mission/mission_runner.h"
+#include "sim/mission/result_files.h"
+
+namespace uavrecon::client {
+namespace {
+
+namespace v1 = uavrecon::v1;
+
+struct RunArgs {
+  std::string spec_path;
+  std::string out_dir;
+  std::string planner;
+  int64_t seed = -1;
+  bool json = false;
+};
+
+// Progress on stderr: a rewritten line on a terminal, one line per sim-minute otherwise.
+class ProgressPrinter : public mission::MissionObserver {
+ public:
+  ProgressPrinter() : terminal_(isatty(fileno(stderr)) != 0) {}
+  void OnEvent(const v1::MissionEvent& event) override {
+    if (event.has_state_change()) {
+      phase_ = v1::FlightPhase_Name(event.state_change().phase());
+      if (!terminal_) std::cerr << absl::StrFormat("t=%7.1fs %s\n", event.sim_time_s(), event.state_change().reason());
+      return;
+    }
+    if (event.has_nbv_plan() && !terminal_) {
+      std::cerr << absl::StrFormat("t=%7.1fs NBV plan %d: %d views\n", event.sim_time_s(), event.nbv_plan().round(),
+                                   event.nbv_plan().views_size());
+      return;
+    }
+    if (!event.has_metrics()) return;
+    const v1::MetricsSample& m = event.metrics();
+    const std::string line = absl::StrFormat("t=%7.1fs %-10s points %6d recall %5.1f%% precision %5.1f%% %s RTF %.2f",
+                                             m.sim_time_s(), phase_, m.map_points(), 100 * m.recall(),
+                                             100 * m.precision(), v1::TrackingState_Name(m.tracking_state()),
+                                             m.real_time_factor());
+    if (terminal_) {
+      std::cerr << "\r" << line << "   " << std::flush;
+    } else if (m.sim_time_s() >= next_minute_s_) {
+      std::cerr << line << "\n";
+      next_minute_s_ += 60.0;
+    }
+  }
+  void Finish() {
+    if (terminal_) std::cerr << "\n";
+  }
+
+ private:
+  bool terminal_;
+  std::string phase_ = "TAKEOFF";
+  double next_minute_s_ = 0.0;
+};
+
+int Run(const RunArgs& args) {
+  auto spec = LoadAndValidateSpec(args.spec_path);
+  if (!spec.ok()) {
+    std::cerr << spec.status().message() << "\n";
+    return kExitBadInput;
+  }
+  static const std::map<std::string, v1::PlannerStrategy> kPlanners = {
+      {"helix", v1::HELIX}, {"double-helix", v1::DOUBLE_HELIX}, {"nbv", v1::DENSITY_NBV}, {"nbv-plus", v1::DENSITY_NBV_PLUS}};
+  if (!args.planner.empty()) {
+    auto it = kPlanners.find(args.planner);
+    if (it == kPlanners.end()) {
+      std::cerr << "--planner must be helix, double-helix, nbv or nbv-plus, got \"" << args.planner << "\"\n";
+      return kExitBadInput;
+    }
+    spec->mutable_planner()->set_strategy(it->second);
+  }
+  if (args.seed >= 0) spec->set_seed(static_cast<uint64_t>(args.seed));
+
+  ProgressPrinter progress;
+  mission::RunOptions options;
+  options.base_dir = SpecBaseDir(args.spec_path);
+  auto result = mission::RunMission(*spec, options, &progress, nullptr);
+  progress.Finish();
+  if (!result.ok()) {
+    std::cerr << result.status().message() << "\n";
+    return kExitBadInput;
+  }
+  if (absl::Status written = mission::WriteResultDirectory(args.out_dir, *result); !written.ok()) {
+    std::cerr << written.message() << "\n";
+    return kExitBadInput;
+  }
+  const v1::MissionSummary& s = result->summary;
+  if (args.json) {
+    std::cout << mission::SummaryJsonBytes(s);
+  } else {
+    std::cerr << absl::StrFormat(
+        "%s: %s after %.1f s sim (%.1f s wall, RTF %.2f): %d points, recall %.1f%%, precision %.1f%%, F %.3f, "
+        "ATE %.3f m, path %.1f m, %d NBVs\nresults in %s\n",
+        v1::Mission::State_Name(result->state), s.message(), s.sim_time_s(), s.wall_time_s(), s.real_time_factor(),
+        s.map_points(), 100 * s.recall(), 100 * s.precision(), s.f_score(), s.ate_rmse_m(), s.path_length_m(),
+        s.nbv_count(), args.out_dir);
+  }
+  return result->state == v1::Mission::SUCCEEDED ? kExitOk : kExitMissionFailed;
+}
+
+}  // namespace
+
+void AddRunCommand(CLI::App& app, int* exit_code) {
+  auto args = std::make_shared<RunArgs>();
+  CLI::App* run = app.add_subcommand("run", "Run one mission embedded and write its result files");
+  run->add_option("--spec", args->spec_path, "Mission spec JSON (- for stdin)")->required();
+  run->add_option("--out", args->out_dir, "Result folder")->required();
+  run->add_option("--planner", args->planner, "Override the strategy: helix, double-helix, nbv, nbv-plus");
+  run->add_option("--seed", args->seed, "Override the seed");
+  run->add_flag("--json", args->json, "Print the summary as JSON on stdout");
+  run->callback([exit_code, args] { *exit_code = Run(*args); });
+}
+
+}  // namespace uavrecon::client

@@ -1,0 +1,59 @@
+// What a mission produces, how it reports progress, and how it is cancelled.
+#ifndef UAVRECON_SIM_MISSION_MISSION_RESULT_H_
+#define UAVRECON_SIM_MISSION_MISSION_RESULT_H_
+
+#include <atomic>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "uavrecon/v1/mission.pb.h"
+
+namespace uavrecon::mission {
+
+// Receives every MissionEvent of a mission, in order, on the mission's thread. Implementations
+// must not block for long (the server queues and fans out); they may be called from several
+// missions' threads at once if shared.
+class MissionObserver {
+ public:
+  virtual ~MissionObserver() = default;
+  virtual void OnEvent(const uavrecon::v1::MissionEvent& event) = 0;
+};
+
+// Set from any thread; the mission stops within one camera period of sim time.
+class CancelToken {
+ public:
+  void Cancel() { cancelled_.store(true, std::memory_order_relaxed); }
+  bool cancelled() const { return cancelled_.load(std::memory_order_relaxed); }
+
+ private:
+  std::atomic<bool> cancelled_{false};
+};
+
+struct CloudPoint {
+  Eigen::Vector3f position_m;
+  int observations = 0;  // keyframes observing the point
+};
+
+struct TimedPose {
+  double timestamp_s = 0;
+  Eigen::Isometry3d T_world_camera = Eigen::Isometry3d::Identity();
+};
+
+struct MissionResult {
+  uavrecon::v1::Mission::State state = uavrecon::v1::Mission::STATE_UNSPECIFIED;
+  std::string error;  // why it failed; empty otherwise
+  uavrecon::v1::MissionSummary summary;
+  // Final SLAM map, ordered by map point id.
+  std::vector<CloudPoint> cloud;
+  // Left camera poses at every camera frame (true), and where SLAM had a pose (estimated).
+  std::vector<TimedPose> true_trajectory;
+  std::vector<TimedPose> estimated_trajectory;
+  std::vector<uavrecon::v1::NbvPlan> nbv_plans;
+  std::vector<uavrecon::v1::MetricsSample> metrics;
+};
+
+}  // namespace uavrecon::mission
+
+#endif  // UAVRECON_SIM_MISSION_MISSION_RESULT_H_

@@ -1,0 +1,42 @@
+// One reconstruction mission: the fixed-step loop of ARCHITECTURE.md.
+//
+//   every physics step (vehicle.physics_rate_hz): planner setpoint -> controller -> Bullet
+//   every camera period: render the true pose -> stereo SLAM
+//   every planner.update_period_s: planner update from the SLAM map and SLAM's pose estimate
+//   every eval.metrics_period_s: metrics against ground truth -> MetricsSample event
+//
+// Ends on: the planner's termination (SUCCEEDED), limits.max_sim_time_s (SUCCEEDED, reason
+// MAX_SIM_TIME), limits.max_wall_time_s (FAILED), cancellation (CANCELLED), a collision with
+// the object (FAILED, with where and when), or SLAM without a pose for longer than
+// limits.max_slam_lost_s (FAILED, SLAM_LOST). A failure still returns what was built.
+//
+// Deterministic: given the same spec (and seed), the cloud, trajectories, NBVs and metrics
+// other than wall-clock fields are the same bytes on the same build. The wall clock is read
+// only for the wall-time limit and the reported wall time / real-time factor.
+// Thread-safe: several missions may run at once in one process (no globals, no shared RNG).
+#ifndef UAVRECON_SIM_MISSION_MISSION_RUNNER_H_
+#define UAVRECON_SIM_MISSION_MISSION_RUNNER_H_
+
+#include <filesystem>
+
+#include "absl/status/statusor.h"
+#include "sim/mission/mission_result.h"
+#include "uavrecon/v1/mission.pb.h"
+
+namespace uavrecon::mission {
+
+struct RunOptions {
+  // Relative paths in the spec (meshes, textures, reference cloud) resolve against this.
+  std::filesystem::path base_dir;
+};
+
+// Runs the mission to its end. Returns INVALID_ARGUMENT (every problem of the spec) or
+// NOT_FOUND (a file) when it cannot start; otherwise the result, whose `state` says how it
+// ended. `observer` and `cancel` may be null.
+absl::StatusOr<MissionResult> RunMission(const uavrecon::v1::MissionSpec& spec,
+                                         const RunOptions& options, MissionObserver* observer,
+                                         const CancelToken* cancel);
+
+}  // namespace uavrecon::mission
+
+#endif  // UAVRECON_SIM_MISSION_MISSION_RUNNER_H_

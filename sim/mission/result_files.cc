@@ -1,0 +1,234 @@
+#include "sim/mission/result_files.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include <Eigen/Geometry>
+
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_split.h"
+#include "google/protobuf/util/json_util.h"
+
+namespace uavrecon::mission {
+namespace {
+
+namespace fs = std::filesystem;
+
+void AppendLittleEndian(std::string* out, const void* value, size_t size) {
+  // x86-64 and arm64 are little-endian; PLY's binary_little_endian matches memory order.
+  out->append(static_cast<const char*>(value), size);
+}
+
+}  // namespace
+
+absl::Status WriteFileAtomically(const fs::path& path, const std::string& bytes) {
+  const fs::path temporary = path.string() + ".tmp";
+  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) return absl::InternalError(absl::StrCat("cannot create ", temporary.string(), ": ", std::strerror(errno)));
+  size_t written = 0;
+  while (written < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const std::string reason = std::strerror(errno);
+      ::close(fd);
+      return absl::InternalError(absl::StrCat("cannot write ", temporary.string(), ": ", reason));
+    }
+    written += static_cast<size_t>(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+    return absl::InternalError(absl::StrCat("cannot flush ", temporary.string(), ": ", std::strerror(errno)));
+  }
+  std::error_code error;
+  fs::rename(temporary, path, error);
+  if (error) return absl::InternalError(absl::StrCat("cannot rename to ", path.string(), ": ", error.message()));
+  return absl::OkStatus();
+}
+
+std::string PlyBytes(std::span<const CloudPoint> cloud) {
+  std::string out = absl::StrCat(
+      "ply\nformat binary_little_endian 1.0\ncomment uavrecon SLAM map, world frame, metres\n"
+      "element vertex ", cloud.size(),
+      "\nproperty float x\nproperty float y\nproperty float z\nproperty int observations\nend_header\n");
+  out.reserve(out.size() + cloud.size() * 16);
+  for (const CloudPoint& p : cloud) {
+    AppendLittleEndian(&out, p.position_m.data(), 3 * sizeof(float));
+    const int32_t observations = p.observations;
+    AppendLittleEndian(&out, &observations, sizeof(observations));
+  }
+  return out;
+}
+
+std::string TumBytes(std::span<const TimedPose> trajectory) {
+  std::string out;
+  for (const TimedPose& pose : trajectory) {
+    const Eigen::Quaterniond q(pose.T_world_camera.linear());
+    const Eigen::Vector3d& p = pose.T_world_camera.translation();
+    absl::StrAppendFormat(&out, "%.6f %.9g %.9g %.9g %.9g %.9g %.9g %.9g\n", pose.timestamp_s, p.x(), p.y(), p.z(),
+                          q.x(), q.y(), q.z(), q.w());
+  }
+  return out;
+}
+
+std::string MetricsCsvBytes(std::span<const uavrecon::v1::MetricsSample> metrics) {
+  std::string out =
+      "sim_time_s,map_points,recall,precision,f_score,ate_rmse_m,path_length_m,energy_j,phase,"
+      "tracking_state,keyframes,pending_nbvs,true_x_m,true_y_m,true_z_m\n";
+  for (const auto& s : metrics) {
+    absl::StrAppendFormat(&out, "%.3f,%d,%.6f,%.6f,%.6f,%.6f,%.4f,%.2f,%s,%s,%d,%d,%.5f,%.5f,%.5f\n", s.sim_time_s(),
+                          s.map_points(), s.recall(), s.precision(), s.f_score(), s.ate_rmse_m(), s.path_length_m(),
+                          s.energy_j(), uavrecon::v1::FlightPhase_Name(s.phase()),
+                          uavrecon::v1::TrackingState_Name(s.tracking_state()), s.keyframes(), s.pending_nbvs(),
+                          s.true_pose().position_m().x(), s.true_pose().position_m().y(),
+                          s.true_pose().position_m().z());
+  }
+  return out;
+}
+
+std::string NbvsCsvBytes(std::span<const uavrecon::v1::NbvPlan> plans) {
+  std::string out = "round,x_m,y_m,z_m,yaw_deg,pitch_deg,voxel_x_m,voxel_y_m,voxel_z_m,voxel_points\n";
+  for (const auto& plan : plans) {
+    for (const auto& v : plan.views()) {
+      absl::StrAppendFormat(&out, "%d,%.4f,%.4f,%.4f,%.3f,%.3f,%.4f,%.4f,%.4f,%d\n", plan.round(), v.position_m().x(),
+                            v.position_m().y(), v.position_m().z(), v.yaw_deg(), v.pitch_deg(), v.voxel_centroid_m().x(),
+                            v.voxel_centroid_m().y(), v.voxel_centroid_m().z(), v.voxel_points());
+    }
+  }
+  return out;
+}
+
+std::string SummaryJsonBytes(const uavrecon::v1::MissionSummary& summary) {
+  google::protobuf::util::JsonPrintOptions options;
+  options.add_whitespace = true;
+  options.always_print_primitive_fields = true;
+  options.preserve_proto_field_names = true;
+  std::string json;
+  (void)google::protobuf::util::MessageToJsonString(summary, &json, options);
+  return json;
+}
+
+absl::Status WriteResultDirectory(const fs::path& dir, const MissionResult& result) {
+  std::error_code error;
+  fs::create_directories(dir, error);
+  if (error) return absl::InternalError(absl::StrCat("cannot create ", dir.string(), ": ", error.message()));
+  const std::pair<const char*, std::string> files[] = {
+      {"cloud.ply", PlyBytes(result.cloud)},
+      {"trajectory_true.tum", TumBytes(result.true_trajectory)},
+      {"trajectory_est.tum", TumBytes(result.estimated_trajectory)},
+      {"metrics.csv", MetricsCsvBytes(result.metrics)},
+      {"nbvs.csv", NbvsCsvBytes(result.nbv_plans)},
+      {"summary.json", SummaryJsonBytes(result.summary)},
+  };
+  for (const auto& [name, bytes] : files) {
+    if (absl::Status s = WriteFileAtomically(dir / name, bytes); !s.ok()) return s;
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<std::vector<CloudPoint>> ReadPlyCloud(const fs::path& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) return absl::NotFoundError(absl::StrCat("cannot open PLY file ", path.string()));
+  const std::string name = path.string();
+  auto invalid = [&](const std::string& why) { return absl::InvalidArgumentError(absl::StrCat(name, ": ", why)); };
+  std::string line;
+  if (!std::getline(file, line) || line != "ply") return invalid("not a PLY file (no 'ply' magic)");
+  bool binary = false;
+  int64_t vertices = -1;
+  bool in_vertex = false;
+  struct Property {
+    std::string name, type;
+  };
+  std::vector<Property> properties;
+  while (std::getline(file, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line == "end_header") break;
+    std::vector<std::string> words = absl::StrSplit(line, ' ', absl::SkipEmpty());
+    if (words.empty() || words[0] == "comment" || words[0] == "obj_info") continue;
+    if (words[0] == "format") {
+      if (words.size() < 2) return invalid("bad format line");
+      if (words[1] == "binary_little_endian") binary = true;
+      else if (words[1] != "ascii") return invalid(absl::StrCat("unsupported format ", words[1]));
+    } else if (words[0] == "element") {
+      if (words.size() != 3) return invalid("bad element line");
+      in_vertex = words[1] == "vertex";
+      if (in_vertex && !absl::SimpleAtoi(words[2], &vertices)) return invalid("bad vertex count");
+      if (in_vertex && (vertices < 0 || vertices > 100000000)) return invalid("vertex count out of range");
+    } else if (words[0] == "property" && in_vertex) {
+      if (words.size() != 3) return invalid("list or malformed vertex property");
+      properties.push_back({words[2], words[1]});
+    }
+  }
+  if (line != "end_header") return invalid("header has no end_header");
+  if (vertices < 0) return invalid("no vertex element");
+  auto size_of = [](const std::string& type) -> int {
+    if (type == "float" || type == "float32" || type == "int" || type == "int32" || type == "uint" || type == "uint32") return 4;
+    if (type == "double" || type == "float64") return 8;
+    if (type == "uchar" || type == "uint8" || type == "char" || type == "int8") return 1;
+    if (type == "short" || type == "ushort" || type == "int16" || type == "uint16") return 2;
+    return 0;
+  };
+  int x = -1, y = -1, z = -1, obs = -1;
+  size_t record = 0;
+  std::vector<size_t> offsets;
+  for (size_t i = 0; i < properties.size(); ++i) {
+    const int size = size_of(properties[i].type);
+    if (size == 0) return invalid(absl::StrCat("unsupported property type ", properties[i].type));
+    offsets.push_back(record);
+    record += size;
+    if (properties[i].name == "x") x = static_cast<int>(i);
+    if (properties[i].name == "y") y = static_cast<int>(i);
+    if (properties[i].name == "z") z = static_cast<int>(i);
+    if (properties[i].name == "observations") obs = static_cast<int>(i);
+  }
+  if (x < 0 || y < 0 || z < 0) return invalid("vertex has no x, y and z");
+  auto read_value = [&](const char* base, int i) -> double {
+    const char* p = base + offsets[i];
+    const std::string& type = properties[i].type;
+    if (type == "float" || type == "float32") { float v; std::memcpy(&v, p, 4); return v; }
+    if (type == "double" || type == "float64") { double v; std::memcpy(&v, p, 8); return v; }
+    if (type == "int" || type == "int32") { int32_t v; std::memcpy(&v, p, 4); return v; }
+    if (type == "uint" || type == "uint32") { uint32_t v; std::memcpy(&v, p, 4); return v; }
+    if (type == "short" || type == "int16") { int16_t v; std::memcpy(&v, p, 2); return v; }
+    if (type == "ushort" || type == "uint16") { uint16_t v; std::memcpy(&v, p, 2); return v; }
+    if (type == "char" || type == "int8") return static_cast<int8_t>(*p);
+    return static_cast<uint8_t>(*p);
+  };
+  std::vector<CloudPoint> cloud;
+  cloud.reserve(static_cast<size_t>(vertices));
+  if (binary) {
+    std::string buffer(record, '\0');
+    for (int64_t v = 0; v < vertices; ++v) {
+      if (!file.read(buffer.data(), static_cast<std::streamsize>(record))) {
+        return invalid(absl::StrCat("truncated: ", v, " of ", vertices, " vertices"));
+      }
+      CloudPoint point;
+      point.position_m = Eigen::Vector3f(read_value(buffer.data(), x), read_value(buffer.data(), y), read_value(buffer.data(), z));
+      point.observations = obs >= 0 ? static_cast<int>(read_value(buffer.data(), obs)) : 0;
+      cloud.push_back(point);
+    }
+  } else {
+    for (int64_t v = 0; v < vertices; ++v) {
+      if (!std::getline(file, line)) return invalid(absl::StrCat("truncated: ", v, " of ", vertices, " vertices"));
+      std::vector<std::string> words = absl::StrSplit(line, ' ', absl::SkipEmpty());
+      if (words.size() < properties.size()) return invalid(absl::StrCat("vertex ", v, " has too few values"));
+      double values[4] = {0, 0, 0, 0};
+      const int wanted[4] = {x, y, z, obs};
+      for (int k = 0; k < 4; ++k) {
+        if (wanted[k] >= 0 && !absl::SimpleAtod(words[wanted[k]], &values[k])) {
+          return invalid(absl::StrCat("vertex ", v, " has a value that is not a number"));
+        }
+      }
+      cloud.push_back({Eigen::Vector3f(values[0], values[1], values[2]), static_cast<int>(values[3])});
+    }
+  }
+  return cloud;
+}
+
+}  // namespace uavrecon::mission

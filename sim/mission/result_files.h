@@ -1,0 +1,43 @@
+// The files of a mission result (ARCHITECTURE.md formats):
+//   cloud.ply            binary little-endian PLY: float x y z, int observations
+//   trajectory_true.tum  TUM format `t x y z qx qy qz qw` (left camera, world frame)
+//   trajectory_est.tum   the same for SLAM's estimate (frames with a pose only)
+//   metrics.csv          header row, one row per metrics sample; no wall-clock columns, so
+//                        a rerun of the same spec gives the same bytes
+//   nbvs.csv             one row per planned NBV with its plan round
+//   summary.json         protobuf JSON of MissionSummary (includes wall time)
+// Every file is written atomically: a temporary file in the same folder, fsync, rename.
+#ifndef UAVRECON_SIM_MISSION_RESULT_FILES_H_
+#define UAVRECON_SIM_MISSION_RESULT_FILES_H_
+
+#include <filesystem>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "sim/mission/mission_result.h"
+
+namespace uavrecon::mission {
+
+// Writes `bytes` to `path` atomically. INTERNAL with the OS error when it cannot.
+absl::Status WriteFileAtomically(const std::filesystem::path& path, const std::string& bytes);
+
+std::string PlyBytes(std::span<const CloudPoint> cloud);
+std::string TumBytes(std::span<const TimedPose> trajectory);
+std::string MetricsCsvBytes(std::span<const uavrecon::v1::MetricsSample> metrics);
+std::string NbvsCsvBytes(std::span<const uavrecon::v1::NbvPlan> plans);
+std::string SummaryJsonBytes(const uavrecon::v1::MissionSummary& summary);
+
+// Creates `dir` if needed and writes all six files.
+absl::Status WriteResultDirectory(const std::filesystem::path& dir, const MissionResult& result);
+
+// Reads a PLY point cloud with float x, y, z (binary little-endian or ASCII), and an optional
+// int/uint/uchar `observations` property. NOT_FOUND for a missing file, INVALID_ARGUMENT with
+// the reason for anything else it cannot read (truncated, wrong format). Never crashes.
+absl::StatusOr<std::vector<CloudPoint>> ReadPlyCloud(const std::filesystem::path& path);
+
+}  // namespace uavrecon::mission
+
+#endif  // UAVRECON_SIM_MISSION_RESULT_FILES_H_
