@@ -19,8 +19,11 @@ namespace {
 
 using uavrecon::v1::VehicleSpec;
 
-// Upper bound of the physics rate: beyond it the step is too small to be meaningful.
+// Bounds of the physics rate: outside them the step is meaningless for a vehicle.
 constexpr double kMaxPhysicsRate_hz = 100000.0;
+// Bounds on positions, sizes and wind that keep the float Bullet world well conditioned.
+constexpr double kMaxWorldSize_m = 10000.0;
+constexpr double kMaxWind_m_s = 100.0;
 // Steepest tilt the layout supports (validation range of the spec).
 constexpr double kMaxTilt_deg = 60.0;
 // Contact points closer than this count as touching. Bullet's solver stops an approaching body
@@ -48,6 +51,12 @@ absl::Status CheckNonNegative(const char* field, double value) {
 absl::Status CheckFinite(const char* field, double value) {
   if (std::isfinite(value)) return absl::OkStatus();
   return Invalid(field, "finite", value);
+}
+
+// Inclusive range; the bounds keep Bullet's single-precision world well inside its float range.
+absl::Status CheckInRange(const char* field, double value, double low, double high) {
+  if (value >= low && value <= high) return absl::OkStatus();  // false for NaN
+  return Invalid(field, absl::StrFormat("in [%g, %g]", low, high).c_str(), value);
 }
 
 Eigen::Vector3d ToEigen(const uavrecon::v1::Vector3& v) { return {v.x(), v.y(), v.z()}; }
@@ -101,22 +110,43 @@ absl::Status Hexarotor::ValidateSpec(const VehicleSpec& spec) {
       CheckNonNegative("linear_drag_n_s_m", spec.linear_drag_n_s_m()),
       CheckNonNegative("angular_drag_n_m_s_rad", spec.angular_drag_n_m_s_rad()),
       CheckPositive("collision_radius_m", spec.collision_radius_m()),
-      CheckPositive("physics_rate_hz", spec.physics_rate_hz()),
-      CheckFinite("start_pose.position_m.x", spec.start_pose().position_m().x()),
-      CheckFinite("start_pose.position_m.y", spec.start_pose().position_m().y()),
-      CheckFinite("start_pose.position_m.z", spec.start_pose().position_m().z()),
+      CheckInRange("collision_radius_m", spec.collision_radius_m(), 0.0, kMaxWorldSize_m),
+      CheckInRange("physics_rate_hz", spec.physics_rate_hz(), 1.0, kMaxPhysicsRate_hz),
+      CheckInRange("start_pose.position_m.x", spec.start_pose().position_m().x(), -kMaxWorldSize_m,
+                   kMaxWorldSize_m),
+      CheckInRange("start_pose.position_m.y", spec.start_pose().position_m().y(), -kMaxWorldSize_m,
+                   kMaxWorldSize_m),
+      CheckInRange("start_pose.position_m.z", spec.start_pose().position_m().z(), -kMaxWorldSize_m,
+                   kMaxWorldSize_m),
       CheckFinite("start_pose.yaw_deg", spec.start_pose().yaw_deg()),
       CheckFinite("start_pose.pitch_deg", spec.start_pose().pitch_deg()),
-      CheckFinite("wind.constant_velocity_m_s.x", spec.wind().constant_velocity_m_s().x()),
-      CheckFinite("wind.constant_velocity_m_s.y", spec.wind().constant_velocity_m_s().y()),
-      CheckFinite("wind.constant_velocity_m_s.z", spec.wind().constant_velocity_m_s().z()),
-      CheckNonNegative("wind.gust_stddev_m_s", spec.wind().gust_stddev_m_s()),
+      CheckInRange("wind.constant_velocity_m_s.x", spec.wind().constant_velocity_m_s().x(),
+                   -kMaxWind_m_s, kMaxWind_m_s),
+      CheckInRange("wind.constant_velocity_m_s.y", spec.wind().constant_velocity_m_s().y(),
+                   -kMaxWind_m_s, kMaxWind_m_s),
+      CheckInRange("wind.constant_velocity_m_s.z", spec.wind().constant_velocity_m_s().z(),
+                   -kMaxWind_m_s, kMaxWind_m_s),
+      CheckInRange("wind.gust_stddev_m_s", spec.wind().gust_stddev_m_s(), 0.0, kMaxWind_m_s),
   };
   for (const absl::Status& status : checks) {
     if (!status.ok()) return status;
   }
-  if (spec.physics_rate_hz() > kMaxPhysicsRate_hz) {
-    return Invalid("physics_rate_hz", "<= 100000", spec.physics_rate_hz());
+  // Drag is applied explicitly once per step, which is stable only while its time constant
+  // (mass / drag, inertia / angular drag) is longer than the step.
+  const double step_s = 1.0 / spec.physics_rate_hz();
+  const double min_inertia_kg_m2 =
+      std::min({spec.inertia_kg_m2().x(), spec.inertia_kg_m2().y(), spec.inertia_kg_m2().z()});
+  if (spec.linear_drag_n_s_m() * step_s >= spec.mass_kg()) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "vehicle.linear_drag_n_s_m = %.10g is too large: its time constant mass / drag = %.3g s "
+        "must exceed the physics step %.3g s",
+        spec.linear_drag_n_s_m(), spec.mass_kg() / spec.linear_drag_n_s_m(), step_s));
+  }
+  if (spec.angular_drag_n_m_s_rad() * step_s >= min_inertia_kg_m2) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "vehicle.angular_drag_n_m_s_rad = %.10g is too large: its time constant inertia / drag "
+        "= %.3g s must exceed the physics step %.3g s",
+        spec.angular_drag_n_m_s_rad(), min_inertia_kg_m2 / spec.angular_drag_n_m_s_rad(), step_s));
   }
   const double tilt_deg = spec.rotor_tilt_deg();
   if (!std::isfinite(tilt_deg) || tilt_deg < 0.0 || tilt_deg > kMaxTilt_deg) {

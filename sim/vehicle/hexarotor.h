@@ -85,9 +85,10 @@ class Hexarotor {
   // Builds the vehicle at spec.start_pose with its own Bullet world, the ground plane and
   // `obstacle`; `seed` drives the wind gusts. Returns INVALID_ARGUMENT naming the field and value
   // for an invalid spec (non-positive mass, inertia, arm, thrust, radius or rate; negative
-  // drag or lag; tilt outside [0, 60] deg or too small for a full-rank allocation; too little
-  // thrust to hover; non-finite start pose or wind) or obstacle (ValidateObstacle). Never
-  // crashes on bad input.
+  // drag or lag; drag so strong that its time constant is below the step; tilt outside
+  // [0, 60] deg or too small for a full-rank allocation; too little thrust to hover; rate
+  // outside [1, 100000] Hz; start position or radius beyond 10 km; wind beyond 100 m/s) or
+  // obstacle (ValidateObstacle). Never crashes on bad input.
   static absl::StatusOr<std::unique_ptr<Hexarotor>> Create(const uavrecon::v1::VehicleSpec& spec,
                                                            const ObstacleShape& obstacle,
                                                            uint64_t seed,

@@ -9,10 +9,13 @@
 namespace uavrecon::vehicle {
 namespace {
 
+// Sizes and coordinates beyond 10 km would only strain Bullet's single-precision world.
+constexpr double kMaxSize_m = 10000.0;
+
 absl::Status CheckPositive(const char* field, double value) {
-  if (std::isfinite(value) && value > 0.0) return absl::OkStatus();
+  if (value > 0.0 && value <= kMaxSize_m) return absl::OkStatus();  // false for NaN
   return absl::InvalidArgumentError(
-      absl::StrFormat("obstacle.%s must be a finite number > 0, got %.10g", field, value));
+      absl::StrFormat("obstacle.%s must be in (0, %g], got %.10g", field, kMaxSize_m, value));
 }
 
 }  // namespace
@@ -65,9 +68,9 @@ absl::Status ValidateObstacle(const ObstacleShape& obstacle) {
     case ObstacleShape::Kind::kDome:
       if (auto status = CheckPositive("radius_m", obstacle.radius_m); !status.ok()) return status;
       // A zero wall is a plain hemisphere.
-      if (!std::isfinite(obstacle.wall_height_m) || obstacle.wall_height_m < 0.0) {
+      if (!(obstacle.wall_height_m >= 0.0 && obstacle.wall_height_m <= kMaxSize_m)) {
         return absl::InvalidArgumentError(
-            absl::StrFormat("obstacle.wall_height_m must be a finite number >= 0, got %.10g",
+            absl::StrFormat("obstacle.wall_height_m must be in [0, %g], got %.10g", kMaxSize_m,
                             obstacle.wall_height_m));
       }
       return absl::OkStatus();
@@ -86,9 +89,10 @@ absl::Status ValidateObstacle(const ObstacleShape& obstacle) {
         }
       }
       for (size_t i = 0; i < obstacle.vertices.size(); ++i) {
-        if (!obstacle.vertices[i].allFinite()) {
-          return absl::InvalidArgumentError(
-              absl::StrCat("obstacle.vertices[", i, "] is not finite"));
+        if (!(obstacle.vertices[i].cwiseAbs().maxCoeff() <= kMaxSize_m)) {  // false for NaN
+          return absl::InvalidArgumentError(absl::StrCat("obstacle.vertices[", i,
+                                                         "] must have finite coordinates within +-",
+                                                         kMaxSize_m, " m"));
         }
       }
       return absl::OkStatus();

@@ -41,9 +41,9 @@ struct ObstacleShape {
 // Values are copied as they are; ValidateObstacle reports bad ones.
 ObstacleShape ObstacleFromObjectSpec(const uavrecon::v1::ObjectSpec& object);
 
-// OK, or INVALID_ARGUMENT naming the bad field: non-finite or non-positive sizes, a mesh without
-// triangles, an index count that is not a multiple of 3, an index out of range, a non-finite
-// vertex.
+// OK, or INVALID_ARGUMENT naming the bad field: sizes that are not in (0, 10 km] (a dome wall
+// may be 0), a non-finite yaw, a mesh without triangles, an index count that is not a multiple
+// of 3, an index out of range, a vertex coordinate that is not finite or beyond 10 km.
 absl::Status ValidateObstacle(const ObstacleShape& obstacle);
 
 }  // namespace uavrecon::vehicle

@@ -3,6 +3,8 @@
 #include <iostream>
 #include <memory>
 #include <numbers>
+#include <utility>
+#include <vector>
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -204,12 +206,59 @@ TEST(HexarotorCreateTest, RejectsInvalidSpecsWithTheFieldName) {
   EXPECT_EQ(mass.status().message(), "vehicle.mass_kg must be a finite number > 0, got 0");
 }
 
+// Every number of the spec set to hostile values: Create either refuses with INVALID_ARGUMENT
+// or builds a vehicle that flies 0.2 s to a finite state. It never crashes.
+TEST(HexarotorCreateTest, SurvivesHostileValuesInEveryField) {
+  const uavrecon::v1::VehicleSpec good = DefaultVehicleAt({0, 0, 2});
+  std::vector<std::pair<google::protobuf::Message*, const google::protobuf::FieldDescriptor*>>
+      fields;
+  uavrecon::v1::VehicleSpec spec = good;
+  std::vector<google::protobuf::Message*> pending = {&spec};
+  while (!pending.empty()) {
+    google::protobuf::Message* message = pending.back();
+    pending.pop_back();
+    const google::protobuf::Descriptor* descriptor = message->GetDescriptor();
+    for (int i = 0; i < descriptor->field_count(); ++i) {
+      const google::protobuf::FieldDescriptor* field = descriptor->field(i);
+      if (field->cpp_type() == google::protobuf::FieldDescriptor::CPPTYPE_DOUBLE) {
+        fields.emplace_back(message, field);
+      } else if (field->cpp_type() == google::protobuf::FieldDescriptor::CPPTYPE_MESSAGE) {
+        pending.push_back(message->GetReflection()->MutableMessage(message, field));
+      }
+    }
+  }
+  EXPECT_GE(fields.size(), 20u);
+  const double hostile[] = {NAN, INFINITY, -INFINITY, -1.0, 0.0, 1e-300, 1e30};
+  int refused = 0, accepted = 0;
+  for (const auto& [message, field] : fields) {
+    const double original = message->GetReflection()->GetDouble(*message, field);
+    for (const double value : hostile) {
+      message->GetReflection()->SetDouble(message, field, value);
+      auto vehicle = Hexarotor::Create(spec, ObstacleShape{}, 1);
+      if (!vehicle.ok()) {
+        EXPECT_EQ(vehicle.status().code(), absl::StatusCode::kInvalidArgument);
+        EXPECT_THAT(vehicle.status().message(), HasSubstr("vehicle."));
+        ++refused;
+        continue;
+      }
+      ++accepted;
+      for (int i = 0; i < 100; ++i) (*vehicle)->Step(HoldAt({0, 0, 2}));
+      const VehicleState state = (*vehicle)->state();
+      EXPECT_TRUE(state.position_m.allFinite() && state.velocity_m_s.allFinite())
+          << field->full_name() << " = " << value;
+    }
+    message->GetReflection()->SetDouble(message, field, original);
+  }
+  std::cout << "[ figures  ] hostile spec values: " << refused << " refused, " << accepted
+            << " accepted and flown\n";
+}
+
 TEST(HexarotorCreateTest, RejectsInvalidObstacles) {
   ObstacleShape cylinder = DefaultCylinder();
   cylinder.radius_m = -1.0;
   auto vehicle = Hexarotor::Create(DefaultVehicleAt({0, 0, 2}), cylinder, 1);
   ASSERT_FALSE(vehicle.ok());
-  EXPECT_THAT(vehicle.status().message(), HasSubstr("obstacle.radius_m"));
+  EXPECT_THAT(vehicle.status().message(), HasSubstr("obstacle.radius_m must be in (0, 10000], got -1"));
   ObstacleShape mesh;
   mesh.kind = ObstacleShape::Kind::kMesh;
   mesh.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <vector>
 
 #include "gtest/gtest.h"
 
@@ -22,13 +23,14 @@ TEST(GustWindTest, GaussMarkovStatisticsMatchTheSpec) {
   const int lag = static_cast<int>(tau / dt);
   Eigen::Vector3d sum = Eigen::Vector3d::Zero(), sum_sq = Eigen::Vector3d::Zero();
   Eigen::Vector3d sum_lagged = Eigen::Vector3d::Zero();
-  std::vector<Eigen::Vector3d> history(lag + 1);
+  // Ring buffer of the last lag + 1 gusts; g[i - lag] sits in slot (i - lag) % (lag + 1).
+  std::vector<Eigen::Vector3d> history(lag + 1, Eigen::Vector3d::Zero());
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3d g = wind.gust_m_s();
     sum += g;
     sum_sq += g.cwiseProduct(g);
-    if (i >= lag) sum_lagged += g.cwiseProduct(history[i % (lag + 1)]);
     history[i % (lag + 1)] = g;
+    if (i >= lag) sum_lagged += g.cwiseProduct(history[(i - lag) % (lag + 1)]);
     wind.Advance(dt);
   }
   for (int axis = 0; axis < 3; ++axis) {
