@@ -21,11 +21,16 @@ build: configure
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
 
-# Until the mission runner exists, the demo shows the mission spec tool: the default spec
-# (the thesis's Table 5.3 experiment), validated.
+# The reference experiment: the thesis's proposed method with the default spec (Table 5.3),
+# then the 10-rotation helix baseline (Table 5.1), then both side by side.
+DEMO_DIR := $(BUILD_DIR)/demo
 demo: build
-	$(CLI) spec default | $(CLI) spec validate - > $(BUILD_DIR)/demo-spec.json
-	@echo "default mission spec validated; filled spec written to $(BUILD_DIR)/demo-spec.json"
+	@mkdir -p $(DEMO_DIR)
+	$(CLI) spec default > $(DEMO_DIR)/spec.json
+	$(CLI) run --spec $(DEMO_DIR)/spec.json --out $(DEMO_DIR)/density-nbv
+	$(CLI) run --spec $(DEMO_DIR)/spec.json --planner helix --out $(DEMO_DIR)/helix
+	$(CLI) compare $(DEMO_DIR)/density-nbv $(DEMO_DIR)/helix
+	@echo "result folders: $(DEMO_DIR)/density-nbv and $(DEMO_DIR)/helix (cloud.ply, trajectories, metrics.csv, nbvs.csv, summary.json)"
 
 # Every benchmark program, one core each, medians over repeats.
 bench: build

@@ -15,13 +15,21 @@ function(uavrecon_library name)
   uavrecon_warnings(${name})
 endfunction()
 
-# uavrecon_test(NAME SOURCES a_test.cc DEPS libs...): a GoogleTest binary registered with CTest.
+# uavrecon_test(NAME SOURCES a_test.cc DEPS libs... [WHOLE_BINARY]): a GoogleTest binary
+# registered with CTest, one CTest test per TEST by default. WHOLE_BINARY registers the binary
+# as one CTest test instead, for suites whose tests share an expensive SetUpTestSuite (a
+# mission run) that per-test processes would repeat.
 function(uavrecon_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "WHOLE_BINARY" "" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gmock GTest::gtest_main)
   uavrecon_warnings(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+  if(ARG_WHOLE_BINARY)
+    add_test(NAME ${name} COMMAND ${name})
+    set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}")
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+  endif()
 endfunction()
 
 # uavrecon_benchmark(NAME SOURCES a_bench.cc DEPS libs...)

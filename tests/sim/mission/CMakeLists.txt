@@ -1,1 +1,5 @@
-# mission tests
+uavrecon_test(uavrecon_sim_mission_test
+  SOURCES mission_runner_test.cc result_files_test.cc
+  DEPS uavrecon_sim_mission uavrecon_sim_spec
+  LABELS mission
+  WHOLE_BINARY)

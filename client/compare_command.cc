@@ -1,0 +1,98 @@
+#include "client/compare_command.h"
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "absl/strings/str_format.h"
+#include "client/exit_codes.h"
+#include "google/protobuf/util/json_util.h"
+#include "sim/eval/icp_fitness.h"
+#include "sim/mission/result_files.h"
+
+namespace uavrecon::client {
+namespace {
+
+namespace v1 = uavrecon::v1;
+
+struct CompareArgs {
+  std::string a, b;
+  double max_correspondence_m = 0.10;
+  bool json = false;
+};
+
+absl::StatusOr<v1::MissionSummary> ReadSummary(const std::filesystem::path& dir) {
+  std::ifstream file(dir / "summary.json");
+  if (!file) return absl::NotFoundError(absl::StrCat("no summary.json in ", dir.string()));
+  std::ostringstream text;
+  text << file.rdbuf();
+  v1::MissionSummary summary;
+  const auto status = google::protobuf::util::JsonStringToMessage(text.str(), &summary);
+  if (!status.ok()) return absl::InvalidArgumentError(absl::StrCat(dir.string(), "/summary.json: ", status.message().as_string()));
+  return summary;
+}
+
+int Compare(const CompareArgs& args) {
+  auto summary_a = ReadSummary(args.a), summary_b = ReadSummary(args.b);
+  auto cloud_a = mission::ReadPlyCloud(std::filesystem::path(args.a) / "cloud.ply");
+  auto cloud_b = mission::ReadPlyCloud(std::filesystem::path(args.b) / "cloud.ply");
+  for (const absl::Status& s : {summary_a.status(), summary_b.status(), cloud_a.status(), cloud_b.status()}) {
+    if (!s.ok()) {
+      std::cerr << s.message() << "\n";
+      return kExitBadInput;
+    }
+  }
+  std::vector<Eigen::Vector3f> points_a, points_b;
+  for (const auto& p : *cloud_a) points_a.push_back(p.position_m);
+  for (const auto& p : *cloud_b) points_b.push_back(p.position_m);
+  auto icp = eval::CompareClouds(points_a, points_b, args.max_correspondence_m);
+  if (!icp.ok()) {
+    std::cerr << icp.status().message() << "\n";
+    return kExitBadInput;
+  }
+  if (args.json) {
+    std::cout << absl::StrFormat("{\"icp_fitness\": %.6f, \"pcl_mean_squared_distance_m2\": %.8f, \"converged\": %s}\n",
+                                 icp->fitness, icp->pcl_mean_squared_distance_m2, icp->converged ? "true" : "false");
+    return kExitOk;
+  }
+  const v1::MissionSummary& a = *summary_a;
+  const v1::MissionSummary& b = *summary_b;
+  auto row = [](const char* name, const std::string& x, const std::string& y) {
+    std::cout << absl::StrFormat("%-24s %18s %18s\n", name, x, y);
+  };
+  auto num = [](double v, const char* format) { return absl::StrFormat(format, v); };
+  row("", "A", "B (reference)");
+  row("ended", v1::TerminationReason_Name(a.termination_reason()), v1::TerminationReason_Name(b.termination_reason()));
+  row("sim time [s]", num(a.sim_time_s(), "%.1f"), num(b.sim_time_s(), "%.1f"));
+  row("map points", num(a.map_points(), "%.0f"), num(b.map_points(), "%.0f"));
+  row("recall@tau", num(a.recall(), "%.4f"), num(b.recall(), "%.4f"));
+  row("precision@tau", num(a.precision(), "%.4f"), num(b.precision(), "%.4f"));
+  row("F-score", num(a.f_score(), "%.4f"), num(b.f_score(), "%.4f"));
+  row("time to 95% recall [s]", num(a.time_to_recall_95_s(), "%.1f"), num(b.time_to_recall_95_s(), "%.1f"));
+  row("ATE RMSE [m]", num(a.ate_rmse_m(), "%.4f"), num(b.ate_rmse_m(), "%.4f"));
+  row("path length [m]", num(a.path_length_m(), "%.1f"), num(b.path_length_m(), "%.1f"));
+  row("NBVs", num(a.nbv_count(), "%.0f"), num(b.nbv_count(), "%.0f"));
+  row("real-time factor", num(a.real_time_factor(), "%.2f"), num(b.real_time_factor(), "%.2f"));
+  std::cout << absl::StrFormat(
+      "ICP fitness of A against B (thesis 2.4, d_max %.2f m): %.4f%s; PCL mean squared distance %.6f m^2\n",
+      args.max_correspondence_m, icp->fitness, icp->converged ? "" : " (ICP did not converge)",
+      icp->pcl_mean_squared_distance_m2);
+  return kExitOk;
+}
+
+}  // namespace
+
+void AddCompareCommand(CLI::App& app, int* exit_code) {
+  auto args = std::make_shared<CompareArgs>();
+  CLI::App* compare = app.add_subcommand(
+      "compare", "Compare two result folders of `uavrecon run`: summaries and ICP fitness of A against B");
+  compare->add_option("a", args->a, "Result folder A (aligned)")->required();
+  compare->add_option("b", args->b, "Result folder B (reference)")->required();
+  compare->add_option("--max-correspondence-m", args->max_correspondence_m, "ICP fitness distance d_max");
+  compare->add_flag("--json", args->json, "Print the ICP figures as JSON");
+  compare->callback([exit_code, args] { *exit_code = Compare(*args); });
+}
+
+}  // namespace uavrecon::client

@@ -1,0 +1,191 @@
+// A short mission end to end: the initial helix plus one NBV round in under a minute of sim
+// time, at 320x240 to keep the suite quick.
+#include "sim/mission/mission_runner.h"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "sim/mission/result_files.h"
+#include "sim/spec/defaults.h"
+
+namespace uavrecon::mission {
+namespace {
+
+namespace v1 = uavrecon::v1;
+using ::testing::HasSubstr;
+
+v1::MissionSpec ShortMission() {
+  v1::MissionSpec spec = spec::DefaultMissionSpec();
+  spec.mutable_camera()->set_width_px(320);
+  spec.mutable_camera()->set_height_px(240);
+  auto* planner = spec.mutable_planner();
+  planner->set_helix_height_m(1.5);
+  planner->set_initial_helix_rotations(0.5);
+  planner->mutable_termination()->set_max_mission_time_s(45.0);
+  spec.mutable_limits()->set_max_sim_time_s(60.0);
+  return spec;
+}
+
+class RecordingObserver : public MissionObserver {
+ public:
+  void OnEvent(const v1::MissionEvent& event) override { events.push_back(event); }
+  std::vector<v1::MissionEvent> events;
+};
+
+class CancellingObserver : public MissionObserver {
+ public:
+  explicit CancellingObserver(CancelToken* token) : token_(token) {}
+  void OnEvent(const v1::MissionEvent& event) override {
+    if (event.has_metrics() && event.sim_time_s() >= 3.0) token_->Cancel();
+  }
+
+ private:
+  CancelToken* token_;
+};
+
+std::string ReadFile(const std::filesystem::path& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+class MissionRunnerTest : public ::testing::Test {
+ protected:
+  // One mission shared by the checks on files, metrics and events (it takes a while).
+  static void SetUpTestSuite() {
+    observer_ = new RecordingObserver;
+    auto result = RunMission(ShortMission(), {}, observer_, nullptr);
+    ASSERT_TRUE(result.ok()) << result.status();
+    result_ = new MissionResult(std::move(*result));
+    dir_ = new std::filesystem::path(std::filesystem::path(::testing::TempDir()) / "short_mission");
+    ASSERT_TRUE(WriteResultDirectory(*dir_, *result_).ok());
+  }
+  static void TearDownTestSuite() {
+    delete observer_;
+    delete result_;
+    delete dir_;
+  }
+  static RecordingObserver* observer_;
+  static MissionResult* result_;
+  static std::filesystem::path* dir_;
+};
+RecordingObserver* MissionRunnerTest::observer_ = nullptr;
+MissionResult* MissionRunnerTest::result_ = nullptr;
+std::filesystem::path* MissionRunnerTest::dir_ = nullptr;
+
+TEST_F(MissionRunnerTest, SucceedsWithinTheSimTimeWithAnNbvRound) {
+  ASSERT_NE(result_, nullptr);
+  EXPECT_EQ(result_->state, v1::Mission::SUCCEEDED) << result_->error;
+  EXPECT_LE(result_->summary.sim_time_s(), 60.0 + 1e-9);
+  EXPECT_GE(result_->nbv_plans.size(), 1u);
+  EXPECT_GT(result_->summary.map_points(), 300);
+}
+
+TEST_F(MissionRunnerTest, FilesAreWrittenAndParseable) {
+  ASSERT_NE(result_, nullptr);
+  auto cloud = ReadPlyCloud(*dir_ / "cloud.ply");
+  ASSERT_TRUE(cloud.ok()) << cloud.status();
+  ASSERT_EQ(cloud->size(), result_->cloud.size());
+  for (size_t i = 0; i < cloud->size(); ++i) {
+    EXPECT_EQ((*cloud)[i].position_m, result_->cloud[i].position_m);
+    EXPECT_EQ((*cloud)[i].observations, result_->cloud[i].observations);
+  }
+  for (const char* name : {"trajectory_true.tum", "trajectory_est.tum"}) {
+    std::istringstream lines(ReadFile(*dir_ / name));
+    std::string line;
+    int rows = 0;
+    while (std::getline(lines, line)) {
+      double values[8];
+      std::istringstream fields(line);
+      for (double& v : values) ASSERT_TRUE(fields >> v) << name << ": " << line;
+      EXPECT_NEAR(values[4] * values[4] + values[5] * values[5] + values[6] * values[6] + values[7] * values[7], 1.0, 1e-6);
+      ++rows;
+    }
+    EXPECT_GT(rows, 100) << name;
+  }
+  const std::string csv = ReadFile(*dir_ / "metrics.csv");
+  EXPECT_EQ(csv.rfind("sim_time_s,map_points,recall", 0), 0u);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), static_cast<long>(result_->metrics.size()) + 1);
+  EXPECT_THAT(ReadFile(*dir_ / "summary.json"), HasSubstr("\"termination_reason\""));
+}
+
+TEST_F(MissionRunnerTest, MetricsAreMonotoneInTimeAndRecallRises) {
+  ASSERT_NE(result_, nullptr);
+  ASSERT_GT(result_->metrics.size(), 30u);
+  for (size_t i = 1; i < result_->metrics.size(); ++i) {
+    EXPECT_GT(result_->metrics[i].sim_time_s(), result_->metrics[i - 1].sim_time_s());
+  }
+  EXPECT_GT(result_->metrics.back().recall(), result_->metrics.front().recall() + 0.05);
+}
+
+TEST_F(MissionRunnerTest, EventsArriveInOrder) {
+  ASSERT_NE(observer_, nullptr);
+  const auto& events = observer_->events;
+  ASSERT_GT(events.size(), 10u);
+  EXPECT_TRUE(events.front().has_state_change());
+  EXPECT_EQ(events.front().state_change().state(), v1::Mission::RUNNING);
+  EXPECT_TRUE(events.back().has_completion());
+  for (size_t i = 1; i < events.size(); ++i) {
+    EXPECT_EQ(events[i].sequence(), events[i - 1].sequence() + 1);
+    EXPECT_GE(events[i].sim_time_s(), events[i - 1].sim_time_s());
+  }
+  int plans = 0;
+  for (const auto& e : events) plans += e.has_nbv_plan();
+  EXPECT_EQ(plans, static_cast<int>(result_->nbv_plans.size()));
+}
+
+TEST_F(MissionRunnerTest, SameSpecGivesTheSameBytes) {
+  ASSERT_NE(result_, nullptr);
+  auto again = RunMission(ShortMission(), {}, nullptr, nullptr);
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(PlyBytes(again->cloud), PlyBytes(result_->cloud));
+  EXPECT_EQ(TumBytes(again->true_trajectory), TumBytes(result_->true_trajectory));
+  EXPECT_EQ(TumBytes(again->estimated_trajectory), TumBytes(result_->estimated_trajectory));
+  EXPECT_EQ(MetricsCsvBytes(again->metrics), MetricsCsvBytes(result_->metrics));
+  EXPECT_EQ(NbvsCsvBytes(again->nbv_plans), NbvsCsvBytes(result_->nbv_plans));
+}
+
+TEST(MissionRunnerStopTest, CancellationStopsWithinACameraPeriod) {
+  CancelToken token;
+  CancellingObserver observer(&token);
+  auto result = RunMission(ShortMission(), {}, &observer, &token);
+  ASSERT_TRUE(result.ok());
+  EXPECT_EQ(result->state, v1::Mission::CANCELLED);
+  EXPECT_EQ(result->summary.termination_reason(), v1::CANCELLED_BY_USER);
+  // Cancelled at the 3 s metrics sample; stopped at the next camera frame (0.1 s).
+  EXPECT_LE(result->summary.sim_time_s(), 3.0 + 0.1 + 1e-9);
+  EXPECT_FALSE(result->cloud.empty());  // what was built is kept
+}
+
+TEST(MissionRunnerStopTest, WindIntoTheObjectEndsInACollision) {
+  v1::MissionSpec spec = ShortMission();
+  // A weak vehicle with a large drag area in a 25 m/s wind blowing towards the object.
+  spec.mutable_vehicle()->set_max_rotor_thrust_n(4.8);
+  spec.mutable_vehicle()->set_linear_drag_n_s_m(2.0);
+  spec.mutable_vehicle()->mutable_wind()->mutable_constant_velocity_m_s()->set_x(-25.0);
+  auto result = RunMission(spec, {}, nullptr, nullptr);
+  ASSERT_TRUE(result.ok()) << result.status();
+  EXPECT_EQ(result->state, v1::Mission::FAILED);
+  EXPECT_EQ(result->summary.termination_reason(), v1::COLLISION);
+  ASSERT_EQ(result->summary.collisions_size(), 1);
+  const auto& c = result->summary.collisions(0);
+  // The contact is on the cylinder's wall facing the wind.
+  EXPECT_NEAR(std::hypot(c.contact_point_m().x(), c.contact_point_m().y()), 1.0, 0.02);
+  EXPECT_GT(c.contact_point_m().x(), 0.5);
+  EXPECT_THAT(result->error, HasSubstr("collision with the object"));
+}
+
+TEST(MissionRunnerStopTest, InvalidSpecIsRefusedBeforeFlying) {
+  v1::MissionSpec spec = ShortMission();
+  spec.mutable_planner()->set_voxel_resolution_m(-1);
+  auto result = RunMission(spec, {}, nullptr, nullptr);
+  EXPECT_EQ(result.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(result.status().message()), HasSubstr("planner.voxel_resolution_m"));
+}
+
+}  // namespace
+}  // namespace uavrecon::mission
