@@ -156,7 +156,8 @@ void FillPlanner(uavrecon::v1::PlannerSpec* planner) {
   // Thesis 5.1.3: fly about 2-3 m from the surface; Table 5.3 flies 3 m from it.
   plus->set_standoff_m(3.0);
   plus->set_cover_top(true);
-  plus->set_top_pitch_deg(35.0);
+  // Within the default vehicle's hover pitch range (-14 .. +26 deg at 30 deg rotor tilt, docs/vehicle.md).
+  plus->set_top_pitch_deg(25.0);
 }
 
 void FillEval(uavrecon::v1::EvalSpec* eval) {
