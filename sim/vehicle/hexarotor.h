@@ -23,9 +23,10 @@
 //     below; integrated over each step.
 //
 // Determinism: each Hexarotor owns its Bullet world, solver and random source, and keeps no
-// global state, so several may run in different threads; the same spec, obstacle and seed give
-// a bit-identical trajectory on one build. Thread-safety: one Hexarotor must not be used from
-// two threads at once; const methods may run concurrently with each other.
+// global state (Bullet itself only bumps a few unsynchronised statistics counters that nothing
+// reads; docs/vehicle.md), so several may run in different threads; the same spec, obstacle and
+// seed give a bit-identical trajectory on one build. Thread-safety: one Hexarotor must not be used
+// from two threads at once; const methods may run concurrently with each other.
 #ifndef UAVRECON_SIM_VEHICLE_HEXAROTOR_H_
 #define UAVRECON_SIM_VEHICLE_HEXAROTOR_H_
 
@@ -34,7 +35,6 @@
 #include <array>
 #include <cstdint>
 #include <memory>
-#include <optional>
 #include <vector>
 
 #include "absl/status/status.h"
