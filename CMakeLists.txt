@@ -11,6 +11,13 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(UAVRECON_BUILD_TESTS "Build the GoogleTest suite" ON)
+# x86-64-v2 (SSE4.2, POPCNT; every x86-64 CPU since about 2009) gives hardware popcount for
+# ORB descriptor distances and SSE4.1 rounding for texture sampling. It keeps Eigen's 16-byte
+# alignment, so our code stays ABI-compatible with Debian's PCL (AVX, v3, would not).
+set(UAVRECON_MARCH "x86-64-v2" CACHE STRING "-march for our code on x86_64 (empty: compiler default)")
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND UAVRECON_MARCH)
+  add_compile_options(-march=${UAVRECON_MARCH})
+endif()
 option(UAVRECON_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
 include(cmake/UavreconTargets.cmake)
@@ -44,7 +51,7 @@ uavrecon_add_module(sim/planner)
 uavrecon_add_module(sim/slam)
 uavrecon_add_module(sim/eval)
 uavrecon_add_module(sim/mission)
-add_subdirectory(client)
+uavrecon_add_module(client)
 
 if(UAVRECON_BUILD_TESTS)
   enable_testing()
