@@ -13,7 +13,10 @@
 namespace uavrecon::slam {
 namespace {
 
-constexpr int kMaxIterations = 10;
+constexpr int kMaxIterations = 5;  // ORB-SLAM2 runs 5, then 10 more without outliers
+// ORB-SLAM2 optimises every covisible keyframe; we cap the window at the best-connected ones
+// (the rest enter as fixed poses) to bound the cost per keyframe.
+constexpr int kMaxLocalKeyFrames = 10;
 
 double ObservationChi2(const KeyFrame& kf, int index, const Eigen::Vector3d& p_world,
                        const StereoCameraModel& camera, const PyramidScales& scales, bool* stereo,
@@ -42,7 +45,7 @@ LocalBundleAdjustmentStats LocalBundleAdjust(int64_t keyframe_id, const StereoCa
   auto& points = map->points();
 
   std::set<int64_t> local_kfs = {keyframe_id};
-  for (const auto& [other, weight] : keyframes.at(keyframe_id).covisibility) local_kfs.insert(other);
+  for (int64_t other : map->BestCovisible(keyframe_id, kMaxLocalKeyFrames)) local_kfs.insert(other);
   std::set<int64_t> local_points;
   for (int64_t kf_id : local_kfs) {
     for (int64_t pid : keyframes.at(kf_id).frame.map_point_ids) {

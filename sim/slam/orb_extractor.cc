@@ -80,9 +80,10 @@ OrbFeatures OrbExtractor::Extract(const cv::Mat& image) const {
   for (int l = 1; l < levels; ++l) {
     const cv::Size size(static_cast<int>(std::lround(image.cols / scales_.scale[l])),
                         static_cast<int>(std::lround(image.rows / scales_.scale[l])));
-    // Each level straight from the full image (pixel-area averaging), so level coordinates
-    // map to level 0 by one exact ratio per axis.
-    cv::resize(image, out.pyramid[l], size, 0, 0, cv::INTER_AREA);
+    // Bilinear from the previous level (ORB-SLAM). cv::resize maps destination x to source
+    // (x + 0.5) r - 0.5, and these maps compose, so level coordinates map to level 0 by the
+    // exact ratio of the image widths (heights).
+    cv::resize(out.pyramid[l - 1], out.pyramid[l], size, 0, 0, cv::INTER_LINEAR);
   }
   for (int l = 0; l < levels; ++l) {
     out.ratio_x.push_back(static_cast<double>(image.cols) / out.pyramid[l].cols);
@@ -92,11 +93,11 @@ OrbFeatures OrbExtractor::Extract(const cv::Mat& image) const {
   for (int l = 0; l < levels; ++l) {
     const cv::Mat& level = out.pyramid[l];
     if (level.cols <= 2 * kEdge + 4 || level.rows <= 2 * kEdge + 4) continue;
-    std::vector<cv::KeyPoint> strong, weak;
-    cv::FAST(level, strong, options_.fast_threshold_initial, true);
-    cv::FAST(level, weak, options_.fast_threshold_min, true);
-
-    // Threshold fallback per cell: weak corners only where a cell has no strong one.
+    // One FAST pass at the low threshold; a corner's FAST score is the highest threshold at
+    // which it is still a corner, so score >= the initial threshold marks the corners the
+    // initial threshold finds. Weak corners are kept only in cells without a strong one.
+    std::vector<cv::KeyPoint> detected;
+    cv::FAST(level, detected, options_.fast_threshold_min, true);
     const int fast_cols = (level.cols + kFastCell_px - 1) / kFastCell_px;
     const int fast_rows = (level.rows + kFastCell_px - 1) / kFastCell_px;
     std::vector<char> has_strong(fast_cols * fast_rows, 0);
@@ -104,17 +105,17 @@ OrbFeatures OrbExtractor::Extract(const cv::Mat& image) const {
       return k.pt.x >= kEdge && k.pt.y >= kEdge && k.pt.x < level.cols - kEdge &&
              k.pt.y < level.rows - kEdge;
     };
-    std::vector<cv::KeyPoint> candidates;
-    for (const auto& k : strong) {
-      if (!inside(k)) continue;
-      has_strong[static_cast<int>(k.pt.y) / kFastCell_px * fast_cols +
-                 static_cast<int>(k.pt.x) / kFastCell_px] = 1;
-      candidates.push_back(k);
+    auto fast_cell = [&](const cv::KeyPoint& k) {
+      return static_cast<int>(k.pt.y) / kFastCell_px * fast_cols +
+             static_cast<int>(k.pt.x) / kFastCell_px;
+    };
+    for (const auto& k : detected) {
+      if (inside(k) && k.response >= options_.fast_threshold_initial) has_strong[fast_cell(k)] = 1;
     }
-    for (const auto& k : weak) {
+    std::vector<cv::KeyPoint> candidates;
+    for (const auto& k : detected) {
       if (!inside(k)) continue;
-      if (!has_strong[static_cast<int>(k.pt.y) / kFastCell_px * fast_cols +
-                      static_cast<int>(k.pt.x) / kFastCell_px]) {
+      if (k.response >= options_.fast_threshold_initial || !has_strong[fast_cell(k)]) {
         candidates.push_back(k);
       }
     }
@@ -186,8 +187,8 @@ OrbFeatures OrbExtractor::Extract(const cv::Mat& image) const {
       const uint8_t* bc = blurred.ptr<uint8_t>(cy) + cx;
       const int bstep = static_cast<int>(blurred.step1());
       auto sample = [&](int x, int y) {
-        const int rx = static_cast<int>(std::lround(ca * x - sa * y));
-        const int ry = static_cast<int>(std::lround(sa * x + ca * y));
+        const int rx = cvRound(ca * x - sa * y);
+        const int ry = cvRound(sa * x + ca * y);
         return bc[ry * bstep + rx];
       };
       for (int bit = 0; bit < 256; ++bit) {

@@ -52,10 +52,14 @@ std::vector<std::pair<int, int64_t>> MatchKeyFrame(const KeyFrame& kf, const Map
 }  // namespace
 
 bool Relocalize(const StereoCameraModel& camera, const PyramidScales& scales, Map* map,
-                Frame* frame) {
+                Frame* frame, const std::vector<int64_t>& candidates) {
   std::vector<std::pair<int, int64_t>> ranked;  // (-matches, keyframe id)
   std::map<int64_t, std::vector<std::pair<int, int64_t>>> matches_of;
   for (const auto& [kf_id, kf] : map->keyframes()) {
+    if (!candidates.empty() &&
+        std::find(candidates.begin(), candidates.end(), kf_id) == candidates.end()) {
+      continue;
+    }
     auto matches = MatchKeyFrame(kf, *map, *frame);
     if (static_cast<int>(matches.size()) < kMinCandidateMatches) continue;
     ranked.push_back({-static_cast<int>(matches.size()), kf_id});

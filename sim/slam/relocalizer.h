@@ -6,6 +6,9 @@
 #ifndef UAVRECON_SIM_SLAM_RELOCALIZER_H_
 #define UAVRECON_SIM_SLAM_RELOCALIZER_H_
 
+#include <cstdint>
+#include <vector>
+
 #include "sim/slam/frame.h"
 #include "sim/slam/map.h"
 #include "sim/slam/types.h"
@@ -14,8 +17,10 @@ namespace uavrecon::slam {
 
 // On success sets frame->T_camera_world and its map point matches (inliers only) and returns
 // true; on failure leaves the frame without matches. Deterministic (fixed RANSAC seed).
+// `candidates` restricts the keyframes tried (empty: every keyframe); ORB-SLAM2's tracking
+// against the reference keyframe uses the same path with that one keyframe.
 bool Relocalize(const StereoCameraModel& camera, const PyramidScales& scales, Map* map,
-                Frame* frame);
+                Frame* frame, const std::vector<int64_t>& candidates = {});
 
 }  // namespace uavrecon::slam
 

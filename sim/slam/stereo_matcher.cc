@@ -46,6 +46,7 @@ StereoMatches MatchStereo(const OrbFeatures& left, const OrbFeatures& right,
   const double max_disparity = camera.fx_px;  // depth >= baseline (ORB-SLAM2's minZ)
 
   std::vector<std::pair<int, int>> sad_of_left;  // (sad, left index)
+  std::vector<int> sad_buffer;
   for (int i = 0; i < n; ++i) {
     const auto& kl = left.keypoints[i];
     const int row = static_cast<int>(std::lround(kl.pt.y));
@@ -65,41 +66,43 @@ StereoMatches MatchStereo(const OrbFeatures& left, const OrbFeatures& right,
     }
     if (best_j < 0) continue;
 
-    // Sub-pixel refinement by SAD on the left keypoint's level.
-    const int level = kl.octave;
-    const cv::Mat& il = left.pyramid[level];
-    const cv::Mat& ir = right.pyramid[level];
-    const double rx = left.ratio_x[level], ry = left.ratio_y[level];
-    const int xl = static_cast<int>(std::lround((ul + 0.5) / rx - 0.5));
-    const int yl = static_cast<int>(std::lround((kl.pt.y + 0.5) / ry - 0.5));
-    const double xr0_exact = (right.keypoints[best_j].pt.x + 0.5) / rx - 0.5;
-    const int xr0 = static_cast<int>(std::lround(xr0_exact));
+    // Sub-pixel refinement by SAD. ORB-SLAM2 correlates on the keypoint's level; we correlate
+    // on the full-resolution image (search window scaled by the level), which measured 2-4x
+    // more precise disparities for keypoints of the coarse levels on our images.
+    const cv::Mat& il = left.pyramid[0];
+    const cv::Mat& ir = right.pyramid[0];
+    const int search_half = static_cast<int>(std::ceil(kSearchHalf * scales.scale[kl.octave]));
+    const int xl = static_cast<int>(std::lround(ul));
+    const int yl = static_cast<int>(std::lround(kl.pt.y));
+    // Keep the keypoint's sub-pixel offset: the match is for pixel xl, shifted back below.
+    const double offset = ul - xl;
+    const int xr0 = static_cast<int>(std::lround(right.keypoints[best_j].pt.x - offset));
     if (yl - kPatchHalf < 0 || yl + kPatchHalf >= il.rows || xl - kPatchHalf < 0 ||
         xl + kPatchHalf >= il.cols) {
       continue;
     }
-    if (xr0 - kSearchHalf - kPatchHalf - 1 < 0 || xr0 + kSearchHalf + kPatchHalf + 1 >= ir.cols) {
+    if (xr0 - search_half - kPatchHalf - 1 < 0 || xr0 + search_half + kPatchHalf + 1 >= ir.cols) {
       continue;
     }
-    int sads[2 * kSearchHalf + 1];
+    std::vector<int>& sads = sad_buffer;
+    sads.assign(2 * search_half + 1, 0);
     int best_sad = 1 << 30, best_inc = 0;
-    for (int inc = -kSearchHalf; inc <= kSearchHalf; ++inc) {
+    for (int inc = -search_half; inc <= search_half; ++inc) {
       const int s = PatchSad(il, xl, yl, ir, xr0 + inc, yl);
-      sads[inc + kSearchHalf] = s;
+      sads[inc + search_half] = s;
       if (s < best_sad) {
         best_sad = s;
         best_inc = inc;
       }
     }
-    if (best_inc == -kSearchHalf || best_inc == kSearchHalf) continue;
-    const double s1 = sads[best_inc + kSearchHalf - 1], s2 = sads[best_inc + kSearchHalf],
-                 s3 = sads[best_inc + kSearchHalf + 1];
+    if (best_inc == -search_half || best_inc == search_half) continue;
+    const double s1 = sads[best_inc + search_half - 1], s2 = sads[best_inc + search_half],
+                 s3 = sads[best_inc + search_half + 1];
     const double denominator = 2.0 * (s1 + s3 - 2.0 * s2);
     if (denominator <= 0) continue;
     const double delta = (s1 - s3) / denominator;
     if (delta < -1.0 || delta > 1.0) continue;
-    const double xr_level = xr0 + best_inc + delta;
-    const double ur = (xr_level + 0.5) * rx - 0.5;
+    const double ur = xr0 + best_inc + delta + offset;
     const double disparity = ul - ur;
     if (disparity <= 0.0 || disparity >= max_disparity) continue;
     out.u_right[i] = ur;

@@ -4,7 +4,7 @@
 // pyramid level and inside the disparity range [0, fx] (depth >= one baseline) are compared
 // by Hamming distance; the best match is refined to sub-pixel by SAD correlation of an 11x11
 // patch on the keypoint's pyramid level with a parabola fit, and matches whose SAD exceeds
-// 2.1 x the median are rejected. Depth = fx * baseline / disparity.
+// 2.1 x the median are rejected (see the .cc for where the correlation runs). Depth = fx * baseline / disparity.
 #ifndef UAVRECON_SIM_SLAM_STEREO_MATCHER_H_
 #define UAVRECON_SIM_SLAM_STEREO_MATCHER_H_
 

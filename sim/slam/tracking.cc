@@ -29,6 +29,10 @@ OrbExtractorOptions ExtractorOptions(const uavrecon::v1::SlamSpec& spec) {
 
 constexpr int kLocalKeyFramesMax = 80;  // ORB-SLAM V-D
 constexpr int kMinInliersAfterRelocalization = 50;
+constexpr double kNearbyKeyFrameDistance_m = 1.0;
+constexpr double kNearbyKeyFrameAxisCos = 0.866;  // 30 degrees
+constexpr size_t kNearbyKeyFramesMax = 10;
+constexpr double kMaxFrameIntervalRatio = 2.5;
 
 }  // namespace
 
@@ -84,8 +88,23 @@ FrameResult Tracker::Track(const cv::Mat& left, const cv::Mat& right, double tim
     result.timings.tracking_ms = MsSince(start);
   } else {
     bool ok = false, relocalized = false;
-    if (state_ == uavrecon::v1::OK || state_ == uavrecon::v1::RELOCALIZED) {
-      ok = TrackWithMotionModel(&frame);
+    // Ours: the timestamps tell when frames were dropped; the constant-velocity guess is then
+    // meaningless (and can lock onto repeated texture), so relocalise instead.
+    const double dt_s = timestamp_s - last_frame_.timestamp_s;
+    const bool gap = last_dt_s_ > 0 && dt_s > kMaxFrameIntervalRatio * last_dt_s_;
+    if (gap) {
+      velocity_.reset();
+    } else if (dt_s > 0) {
+      last_dt_s_ = dt_s;
+    }
+    if (!gap && (state_ == uavrecon::v1::OK || state_ == uavrecon::v1::RELOCALIZED)) {
+      if (velocity_) ok = TrackWithMotionModel(&frame);
+      // ORB-SLAM V-B: without a velocity (or when the motion model fails) track against the
+      // reference keyframe by descriptor matching; we use PnP RANSAC on those matches.
+      if (!ok && map_.keyframes().count(reference_keyframe_id_)) {
+        frame.map_point_ids.assign(frame.size(), -1);
+        ok = Relocalize(camera_, extractor_.scales(), &map_, &frame, {reference_keyframe_id_});
+      }
     }
     if (!ok) {
       frame.map_point_ids.assign(frame.size(), -1);
@@ -211,6 +230,24 @@ void Tracker::UpdateLocalMap(const Frame& frame) {
       }
     }
   }
+  // Ours (no loop closing): keyframes near the frame's pose guess join the local map too, so
+  // a revisited place is tracked against its old points instead of mapped twice.
+  const Eigen::Vector3d centre = frame.CameraCentre_world();
+  const Eigen::Vector3d axis = frame.T_camera_world.inverse().linear().col(2);
+  std::vector<std::pair<double, int64_t>> nearby;
+  for (const auto& [kf_id, kf] : map_.keyframes()) {
+    if (in_local.count(kf_id)) continue;
+    const Eigen::Isometry3d T_world_kf = kf.frame.T_camera_world.inverse();
+    const double distance = (T_world_kf.translation() - centre).norm();
+    if (distance > kNearbyKeyFrameDistance_m) continue;
+    if (T_world_kf.linear().col(2).dot(axis) < kNearbyKeyFrameAxisCos) continue;
+    nearby.push_back({distance, kf_id});
+  }
+  std::sort(nearby.begin(), nearby.end());
+  for (size_t k = 0; k < nearby.size() && k < kNearbyKeyFramesMax; ++k) {
+    local_keyframes_.push_back(nearby[k].second);
+    in_local.insert(nearby[k].second);
+  }
   local_points_.clear();
   std::set<int64_t> seen;
   for (int64_t kf_id : local_keyframes_) {
@@ -253,7 +290,10 @@ bool Tracker::NeedNewKeyFrame(const Frame& frame, int inliers) const {
     return false;
   }
   if (!map_.keyframes().count(reference_keyframe_id_)) return true;
-  const int min_observations = map_.keyframes().size() <= 2 ? 2 : 3;
+  // ORB-SLAM2 counts the reference keyframe's points seen by >= 3 keyframes; as the issue
+  // asks, we compare with all of the reference keyframe's points (ORB-SLAM's 90% rule), which
+  // measured a smaller drift on our sequences (more keyframes, more bundle adjustment).
+  const int min_observations = 1;
   const int reference_matches = map_.TrackedPoints(reference_keyframe_id_, min_observations);
   int tracked_close = 0, untracked_close = 0;
   for (int i = 0; i < frame.size(); ++i) {
@@ -266,9 +306,16 @@ bool Tracker::NeedNewKeyFrame(const Frame& frame, int inliers) const {
     }
   }
   const bool need_close = tracked_close < 100 && untracked_close > 70;
-  const double ratio = map_.keyframes().size() < 2 ? 0.4 : options_.keyframe_tracked_ratio;
+  const double ratio = options_.keyframe_tracked_ratio;
   const bool c2 = (inliers < reference_matches * ratio || need_close) && inliers > 15;
-  return c2;
+  // Local mapping runs inline, so it is always idle; we model ORB-SLAM2's mapping thread as
+  // busy for a few frames after each keyframe (its 174 ms per keyframe, Table IV) so the
+  // keyframe rate matches the threaded system instead of inserting on every frame.
+  const int64_t since = frame.id - last_keyframe_frame_id_;
+  const int busy = options_.mapping_busy_frames;
+  const bool c1 = since >= options_.max_frames_between_keyframes || since >= busy ||
+                  inliers < 0.25 * reference_matches || need_close;
+  return c1 && c2;
 }
 
 // ORB-SLAM2 III-D: the keyframe gets map points at its close untracked stereo keypoints.

@@ -25,9 +25,11 @@ struct TrackingOptions {
   // 1200 features; we scale down with the textured share of our images).
   int min_initial_stereo_points = 150;
   // New keyframe when tracked inliers < this share of the reference keyframe's points.
-  double keyframe_tracked_ratio = 0.75;
+  double keyframe_tracked_ratio = 0.9;
   // A keyframe at the latest after this many frames (ORB-SLAM2: the frame rate).
   int max_frames_between_keyframes = 10;
+  // Frames after a keyframe during which local mapping counts as busy (see NeedNewKeyFrame).
+  int mapping_busy_frames = 3;
 };
 
 // Builds a Frame (features, stereo, grid) from a rectified pair. Reports ORB and stereo times.
@@ -66,6 +68,7 @@ class Tracker {
   int64_t frame_count_ = 0;
   Frame last_frame_;
   std::optional<Eigen::Isometry3d> velocity_;  // T_current_last of the last step
+  double last_dt_s_ = 0;                       // interval of the last regular step
   int64_t reference_keyframe_id_ = -1;
   int64_t last_keyframe_frame_id_ = -1;
   int64_t last_relocalization_frame_id_ = -1000;

@@ -48,7 +48,8 @@ std::vector<Eigen::Isometry3d> HelixBodyPoses(const HelixOptions& o) {
 }
 
 RunResult RunSequence(const Rig& rig, const std::vector<Eigen::Isometry3d>& body_poses,
-                      double rate_hz, const std::function<bool(int)>& skip) {
+                      double rate_hz, const std::function<bool(int)>& skip, int snapshot_after,
+                      const uavrecon::v1::SlamSpec* slam_spec) {
   RunResult run;
   std::unique_ptr<StereoSlam> slam;
   camera::StereoFrame frame;
@@ -56,7 +57,7 @@ RunResult RunSequence(const Rig& rig, const std::vector<Eigen::Isometry3d>& body
     if (skip && skip(i)) continue;
     const Eigen::Isometry3d T_world_camera = body_poses[i] * rig.renderer->T_body_camera();
     if (!slam) {
-      auto created = StereoSlam::Create(rig.spec.slam(), rig.camera, T_world_camera);
+      auto created = StereoSlam::Create(slam_spec ? *slam_spec : rig.spec.slam(), rig.camera, T_world_camera);
       EXPECT_TRUE(created.ok()) << created.status();
       slam = std::move(*created);
     }
@@ -64,6 +65,7 @@ RunResult RunSequence(const Rig& rig, const std::vector<Eigen::Isometry3d>& body
     run.frames.push_back(slam->Track(frame.left, frame.right, i / rate_hz));
     run.true_T_world_camera.push_back(T_world_camera);
     run.map_size_after_frame.push_back(slam->num_map_points());
+    if (i == snapshot_after) run.snapshot_points = slam->MapPoints();
   }
   if (slam) {
     run.map_points = slam->MapPoints();

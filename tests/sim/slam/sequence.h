@@ -45,12 +45,16 @@ struct RunResult {
   std::vector<MapPointSnapshot> map_points;
   std::vector<KeyFrameSnapshot> keyframes;
   std::vector<int> map_size_after_frame;
+  // Map after frame `snapshot_after` (RunSequence argument), if reached.
+  std::vector<MapPointSnapshot> snapshot_points;
 };
 
 // Renders each body pose (skipping indices where `skip` returns true) and tracks it; the SLAM
 // is anchored at the first rendered camera pose.
 RunResult RunSequence(const Rig& rig, const std::vector<Eigen::Isometry3d>& body_poses,
-                      double rate_hz, const std::function<bool(int)>& skip = nullptr);
+                      double rate_hz, const std::function<bool(int)>& skip = nullptr,
+                      int snapshot_after = -1,
+                      const uavrecon::v1::SlamSpec* slam_spec = nullptr);
 
 // RMSE of estimated vs true camera positions over frames with a valid pose.
 double PositionRmse_m(const RunResult& run);

@@ -22,6 +22,8 @@ TEST(StereoMatcherTest, DisparityMatchesTrueDepth) {
   const StereoMatches m = MatchStereo(left, right, extractor.scales(), rig.camera);
 
   std::vector<double> disparity_errors;
+  double level_sum[8] = {0}, level_signed[8] = {0};
+  int level_n[8] = {0};
   int wrong = 0;
   for (size_t i = 0; i < left.keypoints.size(); ++i) {
     if (m.depth_m[i] <= 0) continue;
@@ -41,6 +43,13 @@ TEST(StereoMatcherTest, DisparityMatchesTrueDepth) {
     const double error = std::abs((k.pt.x - m.u_right[i]) - true_disparity);
     if (error > 1.0) ++wrong;
     if (k.octave == 0) disparity_errors.push_back(error);
+    level_sum[k.octave] += error;
+    level_signed[k.octave] += (k.pt.x - m.u_right[i]) - true_disparity;
+    level_n[k.octave] += 1;
+  }
+  for (int l = 0; l < 8; ++l) {
+    std::printf("level %d: n %d mean abs %.3f mean signed %.3f px\n", l, level_n[l],
+                level_sum[l] / std::max(1, level_n[l]), level_signed[l] / std::max(1, level_n[l]));
   }
   EXPECT_GT(m.num_matched, 400);
   ASSERT_GT(disparity_errors.size(), 100u);

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 
 #include "gtest/gtest.h"
 #include "sim/spec/defaults.h"
@@ -18,21 +20,78 @@ using testing::MakeRig;
 using testing::RunResult;
 using testing::RunSequence;
 
-// The reference helix runs once per test binary and serves several tests (memory only).
-const RunResult& ReferenceHelix(const testing::Rig** rig_out = nullptr) {
-  static const testing::Rig* rig = new testing::Rig(MakeRig(spec::DefaultMissionSpec()));
-  static const RunResult* run = [] {
+constexpr int kHelixFrames = 314;  // one turn at 0.2 rad/s, 10 Hz
+
+struct Shared {
+  testing::Rig rig;
+  RunResult run;  // double helix: frames [0, 314) up, [314, 628) down
+};
+
+// The double helix runs once per test binary (in memory) and serves several tests: its up leg
+// is the reference helix.
+const Shared& DoubleHelix() {
+  static const Shared* shared = [] {
+    auto* s = new Shared{MakeRig(spec::DefaultMissionSpec()), {}};
     HelixOptions o;
-    auto* r = new RunResult(RunSequence(*rig, HelixBodyPoses(o), o.rate_hz));
-    return r;
+    o.frames = kHelixFrames;
+    o.double_helix = true;
+    s->run = RunSequence(s->rig, HelixBodyPoses(o), o.rate_hz, nullptr, kHelixFrames - 1);
+    return s;
   }();
-  if (rig_out) *rig_out = rig;
-  return *run;
+  return *shared;
+}
+
+double PositionError_m(const RunResult& run, size_t i) {
+  return (run.frames[i].T_world_camera.translation() - run.true_T_world_camera[i].translation())
+      .norm();
 }
 
 TEST(StereoSlamTest, ReferenceHelixAteBelowTwoCentimetres) {
-  const RunResult& run = ReferenceHelix();
-  ASSERT_EQ(run.frames.size(), 314u);
+  const RunResult& run = DoubleHelix().run;
+  ASSERT_GE(run.frames.size(), static_cast<size_t>(kHelixFrames));
+  int lost = 0;
+  double sum = 0, worst = 0;
+  for (int i = 0; i < kHelixFrames; ++i) {
+    if (!run.frames[i].pose_valid()) {
+      ++lost;
+      continue;
+    }
+    const double e = PositionError_m(run, i);
+    sum += e * e;
+    worst = std::max(worst, e);
+  }
+  const double rmse = std::sqrt(sum / std::max(1, kHelixFrames - lost));
+  std::printf("helix: ATE RMSE %.4f m, worst %.4f m, lost %d, map points %zu\n", rmse, worst, lost,
+              run.snapshot_points.size());
+  EXPECT_EQ(lost, 0);
+  EXPECT_LE(rmse, 0.02);
+  RecordProperty("ate_rmse_m", std::to_string(rmse));
+}
+
+TEST(StereoSlamTest, MapPointsLieOnTheTrueSurface) {
+  const Shared& shared = DoubleHelix();
+  const auto& points = shared.run.snapshot_points;
+  ASSERT_GT(points.size(), 2000u);
+  std::vector<double> d;
+  for (const auto& p : points) d.push_back(testing::SurfaceDistance_m(*shared.rig.scene, p.position_world_m));
+  std::sort(d.begin(), d.end());
+  const double median = d[d.size() / 2], p95 = d[d.size() * 95 / 100];
+  const double far_share =
+      static_cast<double>(d.end() - std::upper_bound(d.begin(), d.end(), 0.10)) / d.size();
+  std::printf("map: %zu points, median %.4f m, p95 %.4f m, > 10 cm %.2f%%\n", d.size(), median,
+              p95, 100 * far_share);
+  EXPECT_LE(median, 0.01);
+  EXPECT_LE(p95, 0.05);
+  EXPECT_LT(far_share, 0.02);
+  RecordProperty("median_surface_distance_m", std::to_string(median));
+}
+
+TEST(StereoSlamTest, DoubleHelixMapGrowsLittleOnTheWayDown) {
+  const RunResult& run = DoubleHelix().run;
+  ASSERT_EQ(run.frames.size(), static_cast<size_t>(2 * kHelixFrames));
+  const int first = run.map_size_after_frame[0];
+  const int up = run.map_size_after_frame[kHelixFrames - 1];
+  const int down = run.map_size_after_frame.back();
   int lost = 0;
   double worst = 0;
   for (size_t i = 0; i < run.frames.size(); ++i) {
@@ -40,16 +99,125 @@ TEST(StereoSlamTest, ReferenceHelixAteBelowTwoCentimetres) {
       ++lost;
       continue;
     }
-    worst = std::max(worst, (run.frames[i].T_world_camera.translation() -
-                             run.true_T_world_camera[i].translation()).norm());
+    worst = std::max(worst, PositionError_m(run, i));
   }
-  const double rmse = testing::PositionRmse_m(run);
-  std::printf("helix: ATE RMSE %.4f m, worst %.4f m, lost %d, keyframes %zu, points %zu\n", rmse,
-              worst, lost, run.keyframes.size(), run.map_points.size());
+  std::printf("double helix: map %d after the first frame, %d after the way up, %d at the end;"
+              " lost %d, worst error %.4f m\n", first, up, down, lost, worst);
+  EXPECT_GT(up, 2 * first);
+  EXPECT_LT(down, 1.3 * up);
   EXPECT_EQ(lost, 0);
-  EXPECT_LE(rmse, 0.02);
-  RecordProperty("ate_rmse_m", std::to_string(rmse));
 }
 
+// Glass is nearly uniform: whatever tracking reports as OK must still be right.
+TEST(StereoSlamTest, FeaturePoorGlassNeverReportsAWrongPoseAsOk) {
+  auto spec = spec::DefaultMissionSpec();
+  spec.mutable_scene()->mutable_texture()->set_kind(uavrecon::v1::GLASS);
+  const testing::Rig rig = MakeRig(spec);
+  HelixOptions o;
+  o.frames = 80;
+  const RunResult run = RunSequence(rig, HelixBodyPoses(o), o.rate_hz);
+  int valid = 0, wrong = 0;
+  double worst = 0;
+  for (size_t i = 0; i < run.frames.size(); ++i) {
+    if (!run.frames[i].pose_valid()) continue;
+    ++valid;
+    const double e = PositionError_m(run, i);
+    worst = std::max(worst, e);
+    if (e > 0.5) ++wrong;
+  }
+  std::printf("glass: %d of %zu frames with a pose, worst error %.3f m, map points %zu\n", valid,
+              run.frames.size(), worst, run.map_points.size());
+  EXPECT_EQ(wrong, 0);
+}
+
+// Frames 60..79 (2 s) never reach the SLAM; it must recover within 10 frames (1 s).
+TEST(StereoSlamTest, RecoversWithinOneSecondAfterTwoSecondsOfDroppedFrames) {
+  const testing::Rig rig = MakeRig(spec::DefaultMissionSpec());
+  HelixOptions o;
+  o.frames = 120;
+  const RunResult run = RunSequence(rig, HelixBodyPoses(o), o.rate_hz,
+                                    [](int i) { return i >= 60 && i < 80; });
+  ASSERT_EQ(run.frames.size(), 100u);
+  for (int i = 0; i < 60; ++i) ASSERT_TRUE(run.frames[i].pose_valid()) << i;
+  int recovered_after = -1;
+  for (int k = 60; k < 100; ++k) {
+    if (run.frames[k].pose_valid()) {
+      recovered_after = k - 60;
+      break;
+    }
+  }
+  ASSERT_GE(recovered_after, 0) << "never recovered";
+  EXPECT_LT(recovered_after, 10);
+  double worst = 0;
+  int valid_after = 0;
+  for (int k = 60; k < 100; ++k) {
+    if (!run.frames[k].pose_valid()) continue;
+    ++valid_after;
+    worst = std::max(worst, PositionError_m(run, k));
+  }
+  std::printf("relocalisation: recovered %d frames after the gap (state %d), worst error after"
+              " %.4f m\n", recovered_after, run.frames[60 + recovered_after].state, worst);
+  EXPECT_LT(worst, 0.05);
+  EXPECT_GE(valid_after, 30);
+}
+
+TEST(StereoSlamTest, SameFramesGiveTheSameMapBitForBit) {
+  const testing::Rig rig = MakeRig(spec::DefaultMissionSpec());
+  HelixOptions o;
+  o.frames = 40;
+  const auto poses = HelixBodyPoses(o);
+  const RunResult a = RunSequence(rig, poses, o.rate_hz);
+  const RunResult b = RunSequence(rig, poses, o.rate_hz);
+  ASSERT_EQ(a.map_points.size(), b.map_points.size());
+  ASSERT_GT(a.map_points.size(), 500u);
+  for (size_t i = 0; i < a.map_points.size(); ++i) {
+    EXPECT_EQ(a.map_points[i].id, b.map_points[i].id);
+    EXPECT_EQ(0, std::memcmp(a.map_points[i].position_world_m.data(),
+                             b.map_points[i].position_world_m.data(), 3 * sizeof(double)));
+    EXPECT_EQ(a.map_points[i].descriptor, b.map_points[i].descriptor);
+    EXPECT_EQ(a.map_points[i].found, b.map_points[i].found);
+  }
+  ASSERT_EQ(a.frames.size(), b.frames.size());
+  for (size_t i = 0; i < a.frames.size(); ++i) {
+    EXPECT_EQ(0, std::memcmp(a.frames[i].T_world_camera.data(), b.frames[i].T_world_camera.data(),
+                             16 * sizeof(double)));
+  }
+  ASSERT_EQ(a.keyframes.size(), b.keyframes.size());
+}
+
+TEST(StereoSlamTest, RejectsUnusableSpecsAndCameras) {
+  auto spec = spec::DefaultMissionSpec().slam();
+  StereoCameraModel camera{640, 480, 381.0, 381.0, 319.5, 239.5, 0.11};
+  EXPECT_TRUE(StereoSlam::Create(spec, camera, Eigen::Isometry3d::Identity()).ok());
+  StereoCameraModel no_baseline = camera;
+  no_baseline.baseline_m = 0;
+  EXPECT_EQ(StereoSlam::Create(spec, no_baseline, Eigen::Isometry3d::Identity()).status().code(),
+            absl::StatusCode::kInvalidArgument);
+  spec.set_pyramid_scale_factor(1.0);
+  EXPECT_EQ(StereoSlam::Create(spec, camera, Eigen::Isometry3d::Identity()).status().code(),
+            absl::StatusCode::kInvalidArgument);
+}
+
+}  // namespace
+}  // namespace uavrecon::slam
+
+namespace uavrecon::slam {
+namespace {
+// Development aid: prints per-frame figures of a short helix (run with --gtest_also_run_disabled_tests).
+TEST(StereoSlamDebug, DISABLED_PrintShortHelix) {
+  const testing::Rig rig = MakeRig(spec::DefaultMissionSpec());
+  HelixOptions o;
+  o.frames = std::getenv("SLAM_FRAMES") ? std::atoi(std::getenv("SLAM_FRAMES")) : 80;
+  const RunResult run = RunSequence(rig, HelixBodyPoses(o), o.rate_hz);
+  for (size_t i = 0; i < run.frames.size(); ++i) {
+    const auto& f = run.frames[i];
+    const double e = (f.T_world_camera.translation() - run.true_T_world_camera[i].translation()).norm();
+    std::printf("%3zu st %d kp %d stereo %d inl %d kf %d pts %d kfs %d err %.4f | orb %.1f st %.1f tr %.1f lm %.1f ba %.1f\n",
+                i, f.state, f.keypoints, f.stereo_keypoints, f.tracked_inliers, f.keyframe_inserted,
+                f.num_map_points, f.num_keyframes, e, f.timings.orb_ms, f.timings.stereo_ms,
+                f.timings.tracking_ms, f.timings.local_mapping_ms, f.timings.bundle_adjustment_ms);
+  }
+  std::printf("rmse %.4f\n", testing::PositionRmse_m(run));
+}
 }  // namespace
 }  // namespace uavrecon::slam
