@@ -12,8 +12,12 @@ namespace uavrecon::slam {
 namespace {
 
 constexpr int kMinCandidateMatches = 15;
+// Looser than ORB-SLAM's 0.75: our procedural textures repeat, so the second-best candidate
+// is often the same corner one texture tile away; RANSAC removes the wrong ones.
+constexpr double kRatio = 0.9;
 constexpr int kMaxCandidates = 5;
 constexpr int kMinGoodAfterRefinement = 50;
+constexpr double kCandidateMargin_m = 5.0;
 
 // Matches keyframe map points to frame keypoints: best frame keypoint per point, ratio 0.75,
 // distance <= the low threshold, one point per keypoint. Returns (keypoint, point id) pairs.
@@ -36,7 +40,7 @@ std::vector<std::pair<int, int64_t>> MatchKeyFrame(const KeyFrame& kf, const Map
         second = d;
       }
     }
-    if (best_j < 0 || best > kDescriptorDistanceLow || best > 0.75 * second) continue;
+    if (best_j < 0 || best > kDescriptorDistanceLow || best > kRatio * second) continue;
     if (best < best_for_keypoint[best_j]) {
       best_for_keypoint[best_j] = best;
       point_for_keypoint[best_j] = pid;
@@ -52,7 +56,11 @@ std::vector<std::pair<int, int64_t>> MatchKeyFrame(const KeyFrame& kf, const Map
 }  // namespace
 
 bool Relocalize(const StereoCameraModel& camera, const PyramidScales& scales, Map* map,
-                Frame* frame, const std::vector<int64_t>& candidates) {
+                Frame* frame, const std::vector<int64_t>& candidates,
+                const std::optional<PositionPrior>& prior) {
+  auto plausible = [&](const Eigen::Vector3d& centre, double margin_m) {
+    return !prior || (centre - prior->centre_world).norm() <= prior->radius_m + margin_m;
+  };
   std::vector<std::pair<int, int64_t>> ranked;  // (-matches, keyframe id)
   std::map<int64_t, std::vector<std::pair<int, int64_t>>> matches_of;
   for (const auto& [kf_id, kf] : map->keyframes()) {
@@ -60,6 +68,9 @@ bool Relocalize(const StereoCameraModel& camera, const PyramidScales& scales, Ma
         std::find(candidates.begin(), candidates.end(), kf_id) == candidates.end()) {
       continue;
     }
+    // A keyframe can only help if its points may be in view: within the prior's reach plus
+    // a generous viewing distance.
+    if (!plausible(kf.frame.CameraCentre_world(), kCandidateMargin_m)) continue;
     auto matches = MatchKeyFrame(kf, *map, *frame);
     if (static_cast<int>(matches.size()) < kMinCandidateMatches) continue;
     ranked.push_back({-static_cast<int>(matches.size()), kf_id});
@@ -116,7 +127,7 @@ bool Relocalize(const StereoCameraModel& camera, const PyramidScales& scales, Ma
         if (frame->outlier[i]) frame->map_point_ids[i] = -1;
       }
     }
-    if (good >= kMinGoodAfterRefinement) return true;
+    if (good >= kMinGoodAfterRefinement && plausible(frame->CameraCentre_world(), 0.0)) return true;
   }
   frame->map_point_ids.assign(frame->size(), -1);
   frame->outlier.assign(frame->size(), 0);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <map>
 
 #include "sim/slam/pose_optimizer.h"
@@ -33,6 +34,9 @@ constexpr double kNearbyKeyFrameDistance_m = 1.0;
 constexpr double kNearbyKeyFrameAxisCos = 0.866;  // 30 degrees
 constexpr size_t kNearbyKeyFramesMax = 10;
 constexpr double kMaxFrameIntervalRatio = 2.5;
+constexpr int kMaxExtrapolatedSteps = 50;
+constexpr double kPriorBase_m = 1.0;
+constexpr double kMaxSpeed_m_s = 2.0;
 
 }  // namespace
 
@@ -82,6 +86,8 @@ FrameResult Tracker::Track(const cv::Mat& left, const cv::Mat& right, double tim
   if (state_ == uavrecon::v1::NOT_INITIALIZED) {
     if (Initialize(&frame)) {
       state_ = uavrecon::v1::OK;
+      last_good_centre_ = frame.CameraCentre_world();
+      last_good_time_s_ = timestamp_s;
       result.keyframe_inserted = true;
       result.tracked_inliers = result.stereo_keypoints;
     }
@@ -91,14 +97,15 @@ FrameResult Tracker::Track(const cv::Mat& left, const cv::Mat& right, double tim
     // Ours: the timestamps tell when frames were dropped; the constant-velocity guess is then
     // meaningless (and can lock onto repeated texture), so relocalise instead.
     const double dt_s = timestamp_s - last_frame_.timestamp_s;
-    const bool gap = last_dt_s_ > 0 && dt_s > kMaxFrameIntervalRatio * last_dt_s_;
-    if (gap) {
-      velocity_.reset();
+    int steps = 1;
+    if (last_dt_s_ > 0 && dt_s > kMaxFrameIntervalRatio * last_dt_s_) {
+      steps = std::min(kMaxExtrapolatedSteps, static_cast<int>(std::lround(dt_s / last_dt_s_)));
     } else if (dt_s > 0) {
       last_dt_s_ = dt_s;
     }
-    if (!gap && (state_ == uavrecon::v1::OK || state_ == uavrecon::v1::RELOCALIZED)) {
-      if (velocity_) ok = TrackWithMotionModel(&frame);
+    if (steps > kMaxExtrapolatedSteps - 1) velocity_.reset();
+    if (state_ == uavrecon::v1::OK || state_ == uavrecon::v1::RELOCALIZED) {
+      if (velocity_) ok = TrackWithMotionModel(&frame, steps);
       // ORB-SLAM V-B: without a velocity (or when the motion model fails) track against the
       // reference keyframe by descriptor matching; we use PnP RANSAC on those matches.
       if (!ok && map_.keyframes().count(reference_keyframe_id_)) {
@@ -108,7 +115,12 @@ FrameResult Tracker::Track(const cv::Mat& left, const cv::Mat& right, double tim
     }
     if (!ok) {
       frame.map_point_ids.assign(frame.size(), -1);
-      ok = Relocalize(camera_, extractor_.scales(), &map_, &frame);
+      std::optional<PositionPrior> prior;
+      if (last_good_time_s_ >= 0) {
+        prior = PositionPrior{last_good_centre_,
+                              kPriorBase_m + kMaxSpeed_m_s * (timestamp_s - last_good_time_s_)};
+      }
+      ok = Relocalize(camera_, extractor_.scales(), &map_, &frame, {}, prior);
       relocalized = ok;
       if (ok) last_relocalization_frame_id_ = frame.id;
     }
@@ -122,6 +134,8 @@ FrameResult Tracker::Track(const cv::Mat& left, const cv::Mat& right, double tim
     result.timings.tracking_ms = MsSince(start);
     if (ok) {
       state_ = relocalized ? uavrecon::v1::RELOCALIZED : uavrecon::v1::OK;
+      last_good_centre_ = frame.CameraCentre_world();
+      last_good_time_s_ = timestamp_s;
       if (last_frame_.size() > 0 && !relocalized) {
         velocity_ = frame.T_camera_world * last_frame_.T_camera_world.inverse();
       } else {
@@ -176,9 +190,11 @@ void Tracker::DropOutliers(Frame* frame) const {
 }
 
 // ORB-SLAM V-B with the ORB-SLAM2 stereo search window.
-bool Tracker::TrackWithMotionModel(Frame* frame) {
-  const Eigen::Isometry3d predicted =
-      velocity_ ? (*velocity_ * last_frame_.T_camera_world) : last_frame_.T_camera_world;
+// Ours: after `steps` frame intervals without frames (dropped frames, seen in the
+// timestamps) the constant velocity is applied `steps` times: constant velocity in time.
+bool Tracker::TrackWithMotionModel(Frame* frame, int steps) {
+  Eigen::Isometry3d predicted = last_frame_.T_camera_world;
+  for (int k = 0; k < steps && velocity_; ++k) predicted = *velocity_ * predicted;
   frame->T_camera_world = predicted;
   frame->map_point_ids.assign(frame->size(), -1);
   int matches = SearchFromLastFrame(last_frame_, map_, camera_, extractor_.scales(), 7.0, frame);

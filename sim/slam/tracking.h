@@ -49,7 +49,7 @@ class Tracker {
 
  private:
   bool Initialize(Frame* frame);
-  bool TrackWithMotionModel(Frame* frame);
+  bool TrackWithMotionModel(Frame* frame, int steps);
   // Returns the number of inliers after matching the local map.
   int TrackLocalMap(Frame* frame, double radius_factor);
   void UpdateLocalMap(const Frame& frame);
@@ -69,6 +69,8 @@ class Tracker {
   Frame last_frame_;
   std::optional<Eigen::Isometry3d> velocity_;  // T_current_last of the last step
   double last_dt_s_ = 0;                       // interval of the last regular step
+  Eigen::Vector3d last_good_centre_ = Eigen::Vector3d::Zero();
+  double last_good_time_s_ = -1;
   int64_t reference_keyframe_id_ = -1;
   int64_t last_keyframe_frame_id_ = -1;
   int64_t last_relocalization_frame_id_ = -1000;

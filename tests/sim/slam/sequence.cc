@@ -33,9 +33,9 @@ std::vector<Eigen::Isometry3d> HelixBodyPoses(const HelixOptions& o) {
   std::vector<Eigen::Isometry3d> poses;
   const int total = o.double_helix ? 2 * o.frames : o.frames;
   for (int i = 0; i < total; ++i) {
-    const double t = i / o.rate_hz;
-    const double angle = o.angular_velocity_rad_s * t;
+    // The way down retraces the way up (same places, reverse order).
     const int up_index = i < o.frames ? i : 2 * o.frames - 1 - i;
+    const double angle = o.angular_velocity_rad_s * up_index / o.rate_hz;
     const double z = o.z_start_m + (o.z_end_m - o.z_start_m) * up_index / std::max(1, o.frames - 1);
     const Eigen::Vector3d p(o.radius_m * std::cos(angle), o.radius_m * std::sin(angle), z);
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();

@@ -33,7 +33,7 @@ struct HelixOptions {
   double z_start_m = 0.5;
   double z_end_m = 2.5;
   double pitch_deg = 0.0;
-  bool double_helix = false;  // up over `frames`, then back down over as many again
+  bool double_helix = false;  // up over `frames`, then back down the same path in reverse
 };
 
 // Body poses on the helix, facing the axis (BodyRotationFromYawPitch(YawFacingAxis(p), pitch)).

@@ -161,6 +161,34 @@ TEST(StereoSlamTest, RecoversWithinOneSecondAfterTwoSecondsOfDroppedFrames) {
   EXPECT_GE(valid_after, 30);
 }
 
+// The vehicle turns back during a 2 s gap, so the constant-velocity guess is wrong and the
+// pose must come from PnP RANSAC against keyframes (the reference keyframe first, then
+// global relocalisation).
+TEST(StereoSlamTest, RelocalisesAfterAGapWithAnUnexpectedMotion) {
+  const testing::Rig rig = MakeRig(spec::DefaultMissionSpec());
+  HelixOptions o;
+  o.frames = 60;
+  std::vector<Eigen::Isometry3d> poses = HelixBodyPoses(o);
+  const std::vector<Eigen::Isometry3d> helix = poses;
+  poses.resize(120);
+  for (int i = 60; i < 120; ++i) poses[i] = helix[std::max(0, 50 - (i - 80))];
+  const RunResult run = RunSequence(rig, poses, o.rate_hz, [](int i) { return i >= 60 && i < 80; });
+  ASSERT_EQ(run.frames.size(), 100u);
+  int first = -1, relocalized = 0;
+  double worst = 0;
+  for (int k = 60; k < 100; ++k) {
+    if (!run.frames[k].pose_valid()) continue;
+    if (first < 0) first = k - 60;
+    relocalized += run.frames[k].state == uavrecon::v1::RELOCALIZED ? 1 : 0;
+    worst = std::max(worst, PositionError_m(run, k));
+  }
+  std::printf("turn-back relocalisation: first pose %d frames after the gap, %d relocalised"
+              " frames, worst error %.4f m\n", first, relocalized, worst);
+  ASSERT_GE(first, 0);
+  EXPECT_LT(first, 10);
+  EXPECT_LT(worst, 0.05);
+}
+
 TEST(StereoSlamTest, SameFramesGiveTheSameMapBitForBit) {
   const testing::Rig rig = MakeRig(spec::DefaultMissionSpec());
   HelixOptions o;
