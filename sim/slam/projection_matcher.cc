@@ -21,10 +21,6 @@ int SearchFromLastFrame(const Frame& last, const Map& map, const StereoCameraMod
     if (id >= 0) already.insert(id);
   }
   int matches = 0;
-  // ORB-SLAM's rotation consistency: keypoint angle changes vote in 30 bins; only matches in
-  // the three strongest bins survive (a frame rotates as a whole).
-  constexpr int kBins = 30;
-  std::vector<std::vector<int>> rotation_bins(kBins);
   for (int i = 0; i < last.size(); ++i) {
     const int64_t pid = last.map_point_ids[i];
     if (pid < 0 || last.outlier[i] || already.count(pid)) continue;
@@ -52,24 +48,6 @@ int SearchFromLastFrame(const Frame& last, const Map& map, const StereoCameraMod
       current->map_point_ids[best] = pid;
       already.insert(pid);
       ++matches;
-      double rotation = last.keypoints[i].angle - current->keypoints[best].angle;
-      if (rotation < 0) rotation += 360.0;
-      rotation_bins[std::min(kBins - 1, static_cast<int>(rotation * kBins / 360.0))].push_back(best);
-    }
-  }
-  std::vector<std::pair<int, int>> sizes;  // (-size, bin)
-  for (int b = 0; b < kBins; ++b) sizes.push_back({-static_cast<int>(rotation_bins[b].size()), b});
-  std::sort(sizes.begin(), sizes.end());
-  const int largest = -sizes[0].first;
-  std::vector<char> keep(kBins, 0);
-  for (int k = 0; k < 3; ++k) {
-    if (k == 0 || -sizes[k].first >= 0.1 * largest) keep[sizes[k].second] = 1;
-  }
-  for (int b = 0; b < kBins; ++b) {
-    if (keep[b]) continue;
-    for (int j : rotation_bins[b]) {
-      current->map_point_ids[j] = -1;
-      --matches;
     }
   }
   return matches;

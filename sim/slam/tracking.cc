@@ -260,7 +260,9 @@ void Tracker::UpdateLocalMap(const Frame& frame) {
     nearby.push_back({distance, kf_id});
   }
   std::sort(nearby.begin(), nearby.end());
+  nearby_keyframes_.clear();
   for (size_t k = 0; k < nearby.size() && k < kNearbyKeyFramesMax; ++k) {
+    nearby_keyframes_.push_back(nearby[k].second);
     local_keyframes_.push_back(nearby[k].second);
     in_local.insert(nearby[k].second);
   }
@@ -346,8 +348,52 @@ void Tracker::CreateKeyFrame(Frame* frame, FrameResult* result) {
     }
   }
   std::sort(by_depth.begin(), by_depth.end());
+
+  // Ours, in the spirit of ORB-SLAM's map point fusion (we have no loop closing): no new point
+  // where a point of a revisited keyframe (one near in space but not covisible, see
+  // UpdateLocalMap) projects within 2 px at a depth within 3%, unmatched; that place is mapped
+  // already, and a second point there would only duplicate it.
+  std::set<int64_t> matched(frame->map_point_ids.begin(), frame->map_point_ids.end());
+  std::map<std::pair<int, int>, std::vector<Eigen::Vector3d>> projected;  // cell -> (u, v, z)
+  constexpr double kCell_px = 4.0;
+  std::set<int64_t> revisited_points;
+  for (int64_t kf_id : nearby_keyframes_) {
+    auto kf_it = map_.keyframes().find(kf_id);
+    if (kf_it == map_.keyframes().end()) continue;
+    for (int64_t pid : kf_it->second.frame.map_point_ids) {
+      if (pid >= 0) revisited_points.insert(pid);
+    }
+  }
+  for (int64_t pid : revisited_points) {
+    if (matched.count(pid)) continue;
+    auto it = map_.points().find(pid);
+    if (it == map_.points().end()) continue;
+    const Eigen::Vector3d pc = frame->T_camera_world * it->second.position_world;
+    double u, v;
+    if (!ProjectToImage(pc, camera_, &u, &v)) continue;
+    projected[{static_cast<int>(u / kCell_px), static_cast<int>(v / kCell_px)}].push_back(
+        Eigen::Vector3d(u, v, pc.z()));
+  }
+  auto already_mapped = [&](int i) {
+    const auto& k = frame->keypoints[i];
+    const int cu = static_cast<int>(k.pt.x / kCell_px), cv = static_cast<int>(k.pt.y / kCell_px);
+    for (int du = -1; du <= 1; ++du) {
+      for (int dv = -1; dv <= 1; ++dv) {
+        auto it = projected.find({cu + du, cv + dv});
+        if (it == projected.end()) continue;
+        for (const Eigen::Vector3d& p : it->second) {
+          if (std::abs(p.x() - k.pt.x) <= 2.0 && std::abs(p.y() - k.pt.y) <= 2.0 &&
+              std::abs(p.z() - frame->depth_m[i]) <= 0.03 * frame->depth_m[i]) {
+            return true;
+          }
+        }
+      }
+    }
+    return false;
+  };
   std::set<int64_t> created;
   for (const auto& [d, i] : by_depth) {
+    if (already_mapped(i)) continue;
     const MapPoint& p =
         map_.AddMapPoint(frame->UnprojectStereo(i, camera_), kf_id, i, extractor_.scales());
     created.insert(p.id);

@@ -76,6 +76,7 @@ class Tracker {
   int64_t last_relocalization_frame_id_ = -1000;
   std::vector<int64_t> local_keyframes_;
   std::vector<int64_t> local_points_;
+  std::vector<int64_t> nearby_keyframes_;  // local keyframes found by proximity only
 };
 
 struct StereoSlam::Impl {
