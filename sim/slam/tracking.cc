@@ -34,6 +34,7 @@ constexpr double kNearbyKeyFrameDistance_m = 1.0;
 constexpr double kNearbyKeyFrameAxisCos = 0.866;  // 30 degrees
 constexpr size_t kNearbyKeyFramesMax = 10;
 constexpr double kMaxFrameIntervalRatio = 2.5;
+constexpr int64_t kRevisitedKeyFrameAge = 30;
 constexpr int kMaxExtrapolatedSteps = 50;
 constexpr double kPriorBase_m = 1.0;
 constexpr double kMaxSpeed_m_s = 2.0;
@@ -350,18 +351,18 @@ void Tracker::CreateKeyFrame(Frame* frame, FrameResult* result) {
   std::sort(by_depth.begin(), by_depth.end());
 
   // Ours, in the spirit of ORB-SLAM's map point fusion (we have no loop closing): no new point
-  // where a point of a revisited keyframe (one near in space but not covisible, see
-  // UpdateLocalMap) projects within 2 px at a depth within 3%, unmatched; that place is mapped
-  // already, and a second point there would only duplicate it.
+  // where a revisited point (first mapped more than kRevisitedKeyFrameAge keyframes ago)
+  // projects within 2 px at a depth within 3%, unmatched; that place is mapped already, and a
+  // second point there would only duplicate it.
   std::set<int64_t> matched(frame->map_point_ids.begin(), frame->map_point_ids.end());
   std::map<std::pair<int, int>, std::vector<Eigen::Vector3d>> projected;  // cell -> (u, v, z)
   constexpr double kCell_px = 4.0;
+  // Revisited: points first mapped by keyframes far older than the current window.
   std::set<int64_t> revisited_points;
-  for (int64_t kf_id : nearby_keyframes_) {
-    auto kf_it = map_.keyframes().find(kf_id);
-    if (kf_it == map_.keyframes().end()) continue;
-    for (int64_t pid : kf_it->second.frame.map_point_ids) {
-      if (pid >= 0) revisited_points.insert(pid);
+  for (int64_t pid : local_points_) {
+    auto it = map_.points().find(pid);
+    if (it != map_.points().end() && it->second.first_keyframe_id < kf_id - kRevisitedKeyFrameAge) {
+      revisited_points.insert(pid);
     }
   }
   for (int64_t pid : revisited_points) {
