@@ -1,8 +1,6 @@
 #include "sim/eval/surface_metrics.h"
 
-#include <pcl/kdtree/kdtree_flann.h>
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
+#include "sim/eval/icp_fitness.h"
 
 namespace uavrecon::eval {
 
@@ -27,23 +25,9 @@ SurfaceScores SurfaceMetrics::Evaluate(std::span<const Eigen::Vector3f> cloud) c
   }
   scores.precision = static_cast<double>(precise) / cloud.size();
 
-  // Recall: nearest reconstructed point of every ground-truth sample (kd-tree on the cloud).
-  auto points = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  points->reserve(cloud.size());
-  for (const Eigen::Vector3f& p : cloud) points->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-  tree.setInputCloud(points);
-  std::vector<int> index(1);
-  std::vector<float> squared_distance(1);
-  const float threshold_sq = static_cast<float>(recall_threshold_m_ * recall_threshold_m_);
-  int64_t covered = 0;
-  for (const Eigen::Vector3f& s : samples_) {
-    if (tree.nearestKSearch(pcl::PointXYZ(s.x(), s.y(), s.z()), 1, index, squared_distance) > 0 &&
-        squared_distance[0] <= threshold_sq) {
-      ++covered;
-    }
-  }
-  scores.recall = samples_.empty() ? 0.0 : static_cast<double>(covered) / samples_.size();
+  // Recall is the overlap of the ground truth with the cloud: the thesis's fitness measure
+  // (icp_fitness.h) with the samples as reference and no alignment.
+  scores.recall = OverlapFraction(cloud, samples_, recall_threshold_m_);
   const double sum = scores.recall + scores.precision;
   scores.f_score = sum > 0 ? 2 * scores.recall * scores.precision / sum : 0.0;
   return scores;
