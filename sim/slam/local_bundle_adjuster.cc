@@ -18,22 +18,16 @@ constexpr int kMaxIterations = 5;  // ORB-SLAM2 runs 5, then 10 more without out
 // (the rest enter as fixed poses) to bound the cost per keyframe.
 constexpr int kMaxLocalKeyFrames = 10;
 
-double ObservationChi2(const KeyFrame& kf, int index, const Eigen::Vector3d& p_world,
-                       const StereoCameraModel& camera, const PyramidScales& scales, bool* stereo,
-                       bool* behind) {
+double KeyFrameObservationChi2(const KeyFrame& kf, int index, const Eigen::Vector3d& p_world,
+                               const StereoCameraModel& camera, const PyramidScales& scales,
+                               bool* stereo, bool* behind) {
   const auto& k = kf.frame.keypoints[index];
   const Eigen::Vector3d pc = kf.frame.T_camera_world * p_world;
   *stereo = kf.frame.u_right[index] >= 0;
   *behind = pc.z() <= 0;
   if (*behind) return 1e9;
-  const double u = camera.fx_px * pc.x() / pc.z() + camera.cx_px;
-  const double v = camera.fy_px * pc.y() / pc.z() + camera.cy_px;
-  double chi2 = (u - k.pt.x) * (u - k.pt.x) + (v - k.pt.y) * (v - k.pt.y);
-  if (*stereo) {
-    const double ur = u - camera.bf() / pc.z();
-    chi2 += (ur - kf.frame.u_right[index]) * (ur - kf.frame.u_right[index]);
-  }
-  return chi2 * scales.inv_sigma2[k.octave];
+  return ObservationChi2(camera, pc, k.pt.x, k.pt.y, kf.frame.u_right[index],
+                         scales.inv_sigma2[k.octave], *stereo);
 }
 
 }  // namespace
@@ -136,7 +130,7 @@ LocalBundleAdjustmentStats LocalBundleAdjust(int64_t keyframe_id, const StereoCa
   for (int64_t pid : local_points) {
     for (const auto& [kf_id, index] : points.at(pid).observations) {
       bool stereo, behind;
-      const double chi2 = ObservationChi2(keyframes.at(kf_id), index, points.at(pid).position_world,
+      const double chi2 = KeyFrameObservationChi2(keyframes.at(kf_id), index, points.at(pid).position_world,
                                           camera, scales, &stereo, &behind);
       if (behind || chi2 > (stereo ? kChi2Stereo : kChi2Mono)) to_erase.push_back({pid, kf_id});
     }

@@ -80,14 +80,8 @@ int OptimizePose(const Map& map, const StereoCameraModel& camera, const PyramidS
       const Eigen::Vector3d pc = frame->T_camera_world * m.p_world;
       bool outlier = pc.z() <= 0;
       if (!outlier) {
-        const double u = camera.fx_px * pc.x() / pc.z() + camera.cx_px;
-        const double v = camera.fy_px * pc.y() / pc.z() + camera.cy_px;
-        double chi2 = (u - k.pt.x) * (u - k.pt.x) + (v - k.pt.y) * (v - k.pt.y);
-        if (m.stereo) {
-          const double ur = u - camera.bf() / pc.z();
-          chi2 += (ur - frame->u_right[m.index]) * (ur - frame->u_right[m.index]);
-        }
-        chi2 *= scales.inv_sigma2[k.octave];
+        const double chi2 = ObservationChi2(camera, pc, k.pt.x, k.pt.y, frame->u_right[m.index],
+                                            scales.inv_sigma2[k.octave], m.stereo);
         outlier = chi2 > (m.stereo ? kChi2Stereo : kChi2Mono);
       }
       frame->outlier[m.index] = outlier ? 1 : 0;

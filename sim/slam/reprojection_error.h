@@ -14,8 +14,11 @@
 
 namespace uavrecon::slam {
 
-// Residual whitened by 1/sigma of the keypoint's level: (u_l, v, [u_r]) observed minus
-// projected. kStereo adds the right-image u = u_l - bf / z.
+// Residual (u_l, v, [disparity]) observed minus projected. u_l and v are whitened by 1/sigma
+// of the keypoint's level (ORB-SLAM2 III-B). kStereo adds the disparity u_l - u_r = bf / z
+// with sigma 1 px at every level: our stereo matcher measures it on the full-resolution
+// image (stereo_matcher.h), so a coarse keypoint's depth is as well known as a fine one's.
+// This is ORB-SLAM2's (u_l, v, u_r) observation with a different (diagonal) weighting.
 template <bool kStereo>
 struct ReprojectionError {
   ReprojectionError(const StereoCameraModel& camera, double u, double v, double ur,
@@ -45,7 +48,7 @@ struct ReprojectionError {
     const T pu = T(camera.fx_px) * p[0] * inv_z + T(camera.cx_px);
     residual[0] = (T(u) - pu) * T(inv_sigma);
     residual[1] = (T(v) - (T(camera.fy_px) * p[1] * inv_z + T(camera.cy_px))) * T(inv_sigma);
-    if constexpr (kStereo) residual[2] = (T(ur) - (pu - T(camera.bf()) * inv_z)) * T(inv_sigma);
+    if constexpr (kStereo) residual[2] = T(u - ur) - T(camera.bf()) * inv_z;
     return true;
   }
 
@@ -67,6 +70,20 @@ struct PoseOnlyReprojectionError {
   ReprojectionError<kStereo> base;
   Eigen::Vector3d p0;  // T0 * p_world
 };
+
+// Chi-square of a stereo or monocular observation (same weighting as the residuals).
+inline double ObservationChi2(const StereoCameraModel& camera, const Eigen::Vector3d& p_camera,
+                              double u, double v, double ur, double inv_sigma2, bool stereo) {
+  const double inv_z = 1.0 / p_camera.z();
+  const double pu = camera.fx_px * p_camera.x() * inv_z + camera.cx_px;
+  const double pv = camera.fy_px * p_camera.y() * inv_z + camera.cy_px;
+  double chi2 = ((pu - u) * (pu - u) + (pv - v) * (pv - v)) * inv_sigma2;
+  if (stereo) {
+    const double dd = (u - ur) - camera.bf() * inv_z;
+    chi2 += dd * dd;
+  }
+  return chi2;
+}
 
 // T = exp(delta) * T0.
 inline Eigen::Isometry3d ApplyIncrement(const double* delta, const Eigen::Isometry3d& T0) {

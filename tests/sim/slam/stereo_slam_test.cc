@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <map>
 
 #include "gtest/gtest.h"
 #include "sim/spec/defaults.h"
@@ -74,6 +75,21 @@ TEST(StereoSlamTest, MapPointsLieOnTheTrueSurface) {
   ASSERT_GT(points.size(), 2000u);
   std::vector<double> d;
   for (const auto& p : points) d.push_back(testing::SurfaceDistance_m(*shared.rig.scene, p.position_world_m));
+  if (std::getenv("SLAM_MAP_DEBUG")) {
+    std::map<int, std::pair<int, int>> by_obs;  // obs -> (total, far)
+    int ground_far = 0, object_far = 0;
+    for (const auto& p : points) {
+      const double e = testing::SurfaceDistance_m(*shared.rig.scene, p.position_world_m);
+      auto& b = by_obs[std::min(p.observing_keyframes, 10)];
+      ++b.first;
+      if (e > 0.05) {
+        ++b.second;
+        if (std::abs(p.position_world_m.z()) < shared.rig.scene->DistanceToSurface_m(p.position_world_m)) ++ground_far; else ++object_far;
+      }
+    }
+    for (const auto& [obs, b] : by_obs) std::printf("obs %d: %d points, %d > 5 cm\n", obs, b.first, b.second);
+    std::printf("far: ground %d object %d\n", ground_far, object_far);
+  }
   std::sort(d.begin(), d.end());
   const double median = d[d.size() / 2], p95 = d[d.size() * 95 / 100];
   const double far_share =
