@@ -53,6 +53,22 @@ bool InsideCropBox(const Eigen::Vector3f& p, const v1::PlannerSpec& planner) {
          p.z() < planner.crop_box().max_z_m();
 }
 
+Eigen::Isometry3d BodyPose(const vehicle::VehicleState& state) {
+  Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
+  T_world_body.translation() = state.position_m;
+  T_world_body.linear() = state.orientation.toRotationMatrix();
+  return T_world_body;
+}
+
+// The map points that count as the object's model: those inside the planner's crop box.
+template <typename Points>
+void CropForEval(const Points& points, const v1::PlannerSpec& planner, std::vector<Eigen::Vector3f>* cloud) {
+  cloud->clear();
+  for (const auto& p : points) {
+    if (InsideCropBox(p.position_m, planner)) cloud->push_back(p.position_m);
+  }
+}
+
 class EventSink {
  public:
   explicit EventSink(MissionObserver* observer) : observer_(observer) {}
@@ -125,11 +141,8 @@ absl::StatusOr<Mission> BuildMission(const v1::MissionSpec& spec, const RunOptio
   model.cy_px = k.cy_px;
   model.baseline_m = k.baseline_m;
   const vehicle::VehicleState start = m.vehicle->state();
-  Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
-  T_world_body.translation() = start.position_m;
-  T_world_body.linear() = start.orientation.toRotationMatrix();
   // The map is anchored at the known take-off pose (ARCHITECTURE.md).
-  auto slam = slam::StereoSlam::Create(spec.slam(), model, T_world_body * m.renderer->T_body_camera());
+  auto slam = slam::StereoSlam::Create(spec.slam(), model, BodyPose(start) * m.renderer->T_body_camera());
   if (!slam.ok()) return slam.status();
   m.slam = std::move(*slam);
 
@@ -199,10 +212,7 @@ absl::StatusOr<MissionResult> RunMission(const v1::MissionSpec& spec, const RunO
         error = "cancelled";
         break;
       }
-      const vehicle::VehicleState state = m.vehicle->state();
-      Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
-      T_world_body.translation() = state.position_m;
-      T_world_body.linear() = state.orientation.toRotationMatrix();
+      const Eigen::Isometry3d T_world_body = BodyPose(m.vehicle->state());
       m.renderer->RenderStereo(T_world_body, t, frame_index++, false, &frame);
       tracked = m.slam->Track(frame.left, frame.right, t);
       const Eigen::Isometry3d T_world_camera_true = T_world_body * m.renderer->T_body_camera();
@@ -248,8 +258,7 @@ absl::StatusOr<MissionResult> RunMission(const v1::MissionSpec& spec, const RunO
     }
 
     if (step % steps_per_metrics == 0 && step > 0) {
-      eval_cloud.clear();
-      for (const auto& p : planner_map) if (InsideCropBox(p.position_m, spec.planner())) eval_cloud.push_back(p.position_m);
+      CropForEval(planner_map, spec.planner(), &eval_cloud);
       const eval::SurfaceScores scores = m.metrics->Evaluate(eval_cloud);
       const vehicle::VehicleState state = m.vehicle->state();
       v1::MetricsSample sample;
@@ -263,10 +272,7 @@ absl::StatusOr<MissionResult> RunMission(const v1::MissionSpec& spec, const RunO
       sample.set_path_length_m(state.path_length_m);
       sample.set_energy_j(state.energy_j);
       sample.set_phase(phase);
-      Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
-      T_world_body.translation() = state.position_m;
-      T_world_body.linear() = state.orientation.toRotationMatrix();
-      ToProto(T_world_body, sample.mutable_true_pose());
+      ToProto(BodyPose(state), sample.mutable_true_pose());
       if (tracked.pose_valid()) ToProto(tracked.T_world_camera * T_camera_body, sample.mutable_estimated_pose());
       sample.set_tracking_state(tracked.state);
       sample.set_real_time_factor(t / std::max(wall_s(), 1e-9));
@@ -302,8 +308,7 @@ absl::StatusOr<MissionResult> RunMission(const v1::MissionSpec& spec, const RunO
   for (const auto& point : m.slam->MapPoints()) {
     result.cloud.push_back({point.position_world_m.cast<float>(), point.observing_keyframes});
   }
-  eval_cloud.clear();
-  for (const auto& p : result.cloud) if (InsideCropBox(p.position_m, spec.planner())) eval_cloud.push_back(p.position_m);
+  CropForEval(result.cloud, spec.planner(), &eval_cloud);
   const eval::SurfaceScores scores = m.metrics->Evaluate(eval_cloud);
   const eval::AteResult ate = eval::AbsoluteTrajectoryError(ate_estimated, ate_true);
   const vehicle::VehicleState state = m.vehicle->state();
