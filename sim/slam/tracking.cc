@@ -95,6 +95,8 @@ FrameResult Tracker::Track(const cv::Mat& left, const cv::Mat& right, double tim
     result.timings.tracking_ms = MsSince(start);
   } else {
     bool ok = false, relocalized = false;
+    const bool last_frame_tracked =
+        state_ == uavrecon::v1::OK || state_ == uavrecon::v1::RELOCALIZED;
     // Ours: the timestamps tell when frames were dropped; the constant-velocity guess is then
     // meaningless (and can lock onto repeated texture), so relocalise instead.
     const double dt_s = timestamp_s - last_frame_.timestamp_s;
@@ -111,17 +113,13 @@ FrameResult Tracker::Track(const cv::Mat& left, const cv::Mat& right, double tim
       // reference keyframe by descriptor matching; we use PnP RANSAC on those matches.
       if (!ok && map_.keyframes().count(reference_keyframe_id_)) {
         frame.map_point_ids.assign(frame.size(), -1);
-        ok = Relocalize(camera_, extractor_.scales(), &map_, &frame, {reference_keyframe_id_});
+        ok = Relocalize(camera_, extractor_.scales(), &map_, &frame, {reference_keyframe_id_},
+                        PriorFor(timestamp_s));
       }
     }
     if (!ok) {
       frame.map_point_ids.assign(frame.size(), -1);
-      std::optional<PositionPrior> prior;
-      if (last_good_time_s_ >= 0) {
-        prior = PositionPrior{last_good_centre_,
-                              kPriorBase_m + kMaxSpeed_m_s * (timestamp_s - last_good_time_s_)};
-      }
-      ok = Relocalize(camera_, extractor_.scales(), &map_, &frame, {}, prior);
+      ok = Relocalize(camera_, extractor_.scales(), &map_, &frame, {}, PriorFor(timestamp_s));
       relocalized = ok;
       if (ok) last_relocalization_frame_id_ = frame.id;
     }
@@ -137,7 +135,9 @@ FrameResult Tracker::Track(const cv::Mat& left, const cv::Mat& right, double tim
       state_ = relocalized ? uavrecon::v1::RELOCALIZED : uavrecon::v1::OK;
       last_good_centre_ = frame.CameraCentre_world();
       last_good_time_s_ = timestamp_s;
-      if (last_frame_.size() > 0 && !relocalized) {
+      // The velocity is only known across one regular frame interval between two tracked
+      // frames (not across dropped frames or from a relocalised pose).
+      if (last_frame_.size() > 0 && !relocalized && steps == 1 && last_frame_tracked) {
         velocity_ = frame.T_camera_world * last_frame_.T_camera_world.inverse();
       } else {
         velocity_.reset();
@@ -159,6 +159,12 @@ FrameResult Tracker::Track(const cv::Mat& left, const cv::Mat& right, double tim
   result.num_keyframes = static_cast<int>(map_.keyframes().size());
   last_frame_ = std::move(frame);
   return result;
+}
+
+std::optional<PositionPrior> Tracker::PriorFor(double timestamp_s) const {
+  if (last_good_time_s_ < 0) return std::nullopt;
+  return PositionPrior{last_good_centre_,
+                       kPriorBase_m + kMaxSpeed_m_s * (timestamp_s - last_good_time_s_)};
 }
 
 // ORB-SLAM2 III-D: the first stereo frame becomes a keyframe with map points at every close

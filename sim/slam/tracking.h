@@ -14,6 +14,7 @@
 #include "sim/slam/local_mapper.h"
 #include "sim/slam/map.h"
 #include "sim/slam/orb_extractor.h"
+#include "sim/slam/relocalizer.h"
 #include "sim/slam/stereo_slam.h"
 
 namespace uavrecon::slam {
@@ -56,6 +57,8 @@ class Tracker {
   bool NeedNewKeyFrame(const Frame& frame, int inliers) const;
   void CreateKeyFrame(Frame* frame, FrameResult* result);
   void DropOutliers(Frame* frame) const;
+  // Where the camera can be at `timestamp_s`: the last good pose plus a bounded flight.
+  std::optional<PositionPrior> PriorFor(double timestamp_s) const;
 
   StereoCameraModel camera_;
   OrbExtractor extractor_;

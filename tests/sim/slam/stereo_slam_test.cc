@@ -4,9 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
-#include <map>
 
 #include "gtest/gtest.h"
 #include "sim/spec/defaults.h"
@@ -75,21 +73,6 @@ TEST(StereoSlamTest, MapPointsLieOnTheTrueSurface) {
   ASSERT_GT(points.size(), 2000u);
   std::vector<double> d;
   for (const auto& p : points) d.push_back(testing::SurfaceDistance_m(*shared.rig.scene, p.position_world_m));
-  if (std::getenv("SLAM_MAP_DEBUG")) {
-    std::map<int, std::pair<int, int>> by_obs;  // obs -> (total, far)
-    int ground_far = 0, object_far = 0;
-    for (const auto& p : points) {
-      const double e = testing::SurfaceDistance_m(*shared.rig.scene, p.position_world_m);
-      auto& b = by_obs[std::min(p.observing_keyframes, 10)];
-      ++b.first;
-      if (e > 0.05) {
-        ++b.second;
-        if (std::abs(p.position_world_m.z()) < shared.rig.scene->DistanceToSurface_m(p.position_world_m)) ++ground_far; else ++object_far;
-      }
-    }
-    for (const auto& [obs, b] : by_obs) std::printf("obs %d: %d points, %d > 5 cm\n", obs, b.first, b.second);
-    std::printf("far: ground %d object %d\n", ground_far, object_far);
-  }
   std::sort(d.begin(), d.end());
   const double median = d[d.size() / 2], p95 = d[d.size() * 95 / 100];
   const double far_share =
@@ -197,6 +180,10 @@ TEST(StereoSlamTest, RelocalisesAfterAGapWithAnUnexpectedMotion) {
     if (first < 0) first = k - 60;
     relocalized += run.frames[k].state == uavrecon::v1::RELOCALIZED ? 1 : 0;
     worst = std::max(worst, PositionError_m(run, k));
+    if (PositionError_m(run, k) > 0.05) {
+      std::printf("  frame %d state %d error %.3f m inliers %d\n", k, run.frames[k].state,
+                  PositionError_m(run, k), run.frames[k].tracked_inliers);
+    }
   }
   std::printf("turn-back relocalisation: first pose %d frames after the gap, %d relocalised"
               " frames, worst error %.4f m\n", first, relocalized, worst);
@@ -245,23 +232,3 @@ TEST(StereoSlamTest, RejectsUnusableSpecsAndCameras) {
 }  // namespace
 }  // namespace uavrecon::slam
 
-namespace uavrecon::slam {
-namespace {
-// Development aid: prints per-frame figures of a short helix (run with --gtest_also_run_disabled_tests).
-TEST(StereoSlamDebug, DISABLED_PrintShortHelix) {
-  const testing::Rig rig = MakeRig(spec::DefaultMissionSpec());
-  HelixOptions o;
-  o.frames = std::getenv("SLAM_FRAMES") ? std::atoi(std::getenv("SLAM_FRAMES")) : 80;
-  const RunResult run = RunSequence(rig, HelixBodyPoses(o), o.rate_hz);
-  for (size_t i = 0; i < run.frames.size(); ++i) {
-    const auto& f = run.frames[i];
-    const double e = (f.T_world_camera.translation() - run.true_T_world_camera[i].translation()).norm();
-    std::printf("%3zu st %d kp %d stereo %d inl %d kf %d pts %d kfs %d err %.4f | orb %.1f st %.1f tr %.1f lm %.1f ba %.1f\n",
-                i, f.state, f.keypoints, f.stereo_keypoints, f.tracked_inliers, f.keyframe_inserted,
-                f.num_map_points, f.num_keyframes, e, f.timings.orb_ms, f.timings.stereo_ms,
-                f.timings.tracking_ms, f.timings.local_mapping_ms, f.timings.bundle_adjustment_ms);
-  }
-  std::printf("rmse %.4f\n", testing::PositionRmse_m(run));
-}
-}  // namespace
-}  // namespace uavrecon::slam
