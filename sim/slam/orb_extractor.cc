@@ -67,6 +67,18 @@ OrbExtractor::OrbExtractor(const OrbExtractorOptions& options)
     }
     if (inside && (p[0] != p[2] || p[1] != p[3])) pattern_.push_back(p);
   }
+  rotated_patterns_.resize(360 * 256);
+  for (int degree = 0; degree < 360; ++degree) {
+    const double a = degree * M_PI / 180.0, ca = std::cos(a), sa = std::sin(a);
+    for (int bit = 0; bit < 256; ++bit) {
+      auto& r = rotated_patterns_[degree * 256 + bit];
+      for (int k = 0; k < 4; k += 2) {
+        const int x = pattern_[bit][k], y = pattern_[bit][k + 1];
+        r[k] = static_cast<int8_t>(std::lround(ca * x - sa * y));
+        r[k + 1] = static_cast<int8_t>(std::lround(sa * x + ca * y));
+      }
+    }
+  }
   for (int v = 0; v <= kHalfPatch; ++v) {
     umax_.push_back(static_cast<int>(std::floor(std::sqrt(kHalfPatch * kHalfPatch - v * v + 0.5))));
   }
@@ -93,11 +105,10 @@ OrbFeatures OrbExtractor::Extract(const cv::Mat& image) const {
   for (int l = 0; l < levels; ++l) {
     const cv::Mat& level = out.pyramid[l];
     if (level.cols <= 2 * kEdge + 4 || level.rows <= 2 * kEdge + 4) continue;
-    // One FAST pass at the low threshold; a corner's FAST score is the highest threshold at
-    // which it is still a corner, so score >= the initial threshold marks the corners the
-    // initial threshold finds. Weak corners are kept only in cells without a strong one.
-    std::vector<cv::KeyPoint> detected;
-    cv::FAST(level, detected, options_.fast_threshold_min, true);
+    // FAST at the initial threshold over the level; in 30 px cells where it finds nothing, FAST
+    // again at the low threshold on that cell only (ORB-SLAM2's fallback).
+    std::vector<cv::KeyPoint> strong;
+    cv::FAST(level, strong, options_.fast_threshold_initial, true);
     const int fast_cols = (level.cols + kFastCell_px - 1) / kFastCell_px;
     const int fast_rows = (level.rows + kFastCell_px - 1) / kFastCell_px;
     std::vector<char> has_strong(fast_cols * fast_rows, 0);
@@ -105,18 +116,29 @@ OrbFeatures OrbExtractor::Extract(const cv::Mat& image) const {
       return k.pt.x >= kEdge && k.pt.y >= kEdge && k.pt.x < level.cols - kEdge &&
              k.pt.y < level.rows - kEdge;
     };
-    auto fast_cell = [&](const cv::KeyPoint& k) {
-      return static_cast<int>(k.pt.y) / kFastCell_px * fast_cols +
-             static_cast<int>(k.pt.x) / kFastCell_px;
-    };
-    for (const auto& k : detected) {
-      if (inside(k) && k.response >= options_.fast_threshold_initial) has_strong[fast_cell(k)] = 1;
-    }
     std::vector<cv::KeyPoint> candidates;
-    for (const auto& k : detected) {
+    for (const auto& k : strong) {
       if (!inside(k)) continue;
-      if (k.response >= options_.fast_threshold_initial || !has_strong[fast_cell(k)]) {
-        candidates.push_back(k);
+      has_strong[static_cast<int>(k.pt.y) / kFastCell_px * fast_cols +
+                 static_cast<int>(k.pt.x) / kFastCell_px] = 1;
+      candidates.push_back(k);
+    }
+    std::vector<cv::KeyPoint> weak;
+    for (int cy = 0; cy < fast_rows; ++cy) {
+      for (int cx = 0; cx < fast_cols; ++cx) {
+        if (has_strong[cy * fast_cols + cx]) continue;
+        // The cell's part inside the edge margin, plus FAST's 3 px ring around it.
+        const int x0 = std::max(cx * kFastCell_px, kEdge), y0 = std::max(cy * kFastCell_px, kEdge);
+        const int x1 = std::min((cx + 1) * kFastCell_px, level.cols - kEdge);
+        const int y1 = std::min((cy + 1) * kFastCell_px, level.rows - kEdge);
+        if (x1 <= x0 || y1 <= y0) continue;
+        const cv::Rect roi(x0 - 3, y0 - 3, x1 - x0 + 6, y1 - y0 + 6);
+        cv::FAST(level(roi), weak, options_.fast_threshold_min, true);
+        for (auto k : weak) {
+          k.pt.x += static_cast<float>(roi.x);
+          k.pt.y += static_cast<float>(roi.y);
+          if (k.pt.x >= x0 && k.pt.x < x1 && k.pt.y >= y0 && k.pt.y < y1) candidates.push_back(k);
+        }
       }
     }
 
@@ -179,21 +201,17 @@ OrbFeatures OrbExtractor::Extract(const cv::Mat& image) const {
       }
       double angle_deg = std::atan2(static_cast<double>(m01), static_cast<double>(m10)) * 180.0 / M_PI;
       if (angle_deg < 0) angle_deg += 360.0;
-      const double a = angle_deg * M_PI / 180.0;
-      const double ca = std::cos(a), sa = std::sin(a);
-
-      // Steered BRIEF on the smoothed level.
+      // Steered BRIEF on the smoothed level, with the pattern rotated in advance per degree.
+      const int bin = static_cast<int>(std::lround(angle_deg)) % 360;
+      const std::array<int8_t, 4>* rotated = &rotated_patterns_[bin * 256];
       Descriptor desc{0, 0, 0, 0};
       const uint8_t* bc = blurred.ptr<uint8_t>(cy) + cx;
       const int bstep = static_cast<int>(blurred.step1());
-      auto sample = [&](int x, int y) {
-        const int rx = cvRound(ca * x - sa * y);
-        const int ry = cvRound(sa * x + ca * y);
-        return bc[ry * bstep + rx];
-      };
       for (int bit = 0; bit < 256; ++bit) {
-        const auto& p = pattern_[bit];
-        if (sample(p[0], p[1]) < sample(p[2], p[3])) desc[bit >> 6] |= (uint64_t{1} << (bit & 63));
+        const auto& p = rotated[bit];
+        if (bc[p[1] * bstep + p[0]] < bc[p[3] * bstep + p[2]]) {
+          desc[bit >> 6] |= (uint64_t{1} << (bit & 63));
+        }
       }
       cv::KeyPoint out_kp = k;
       // cv::resize aligns pixel areas: level pixel x covers level-0 [x s, (x + 1) s).

@@ -6,6 +6,8 @@
 #ifndef UAVRECON_SIM_SLAM_ORB_EXTRACTOR_H_
 #define UAVRECON_SIM_SLAM_ORB_EXTRACTOR_H_
 
+#include <array>
+#include <cstdint>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -50,6 +52,8 @@ class OrbExtractor {
   std::vector<int> features_per_level_;
   // 256 point pairs (x1, y1, x2, y2) of the BRIEF test pattern.
   std::vector<std::array<int8_t, 4>> pattern_;
+  // pattern_ rotated by 0..359 degrees: 360 x 256 entries.
+  std::vector<std::array<int8_t, 4>> rotated_patterns_;
   // Half-width of the circular orientation patch per row offset.
   std::vector<int> umax_;
 };
