@@ -27,17 +27,13 @@ struct MapPoint {
   int64_t first_keyframe_id = 0;
   int64_t reference_keyframe_id = 0;
   double min_distance_m = 0, max_distance_m = 0;  // scale-invariance range
-  // Tracking bookkeeping: last frame that put it in the local map / matched it.
-  int64_t local_map_frame_id = -1;
-  int64_t last_seen_frame_id = -1;
+  int64_t last_seen_frame_id = -1;  // last frame that matched it as an inlier
 };
 
 struct KeyFrame {
   int64_t id = 0;
   Frame frame;  // keypoints, descriptors, stereo, pose, map point ids (outlier flags unused)
   std::map<int64_t, int> covisibility;  // other keyframe id -> shared map points
-  // Tracking bookkeeping.
-  int64_t local_map_frame_id = -1;
 };
 
 class Map {

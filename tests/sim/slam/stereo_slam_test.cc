@@ -216,6 +216,37 @@ TEST(StereoSlamTest, SameFramesGiveTheSameMapBitForBit) {
   ASSERT_EQ(a.keyframes.size(), b.keyframes.size());
 }
 
+// Without texture there is nothing to initialise from; once tracking, a textureless frame is
+// LOST and carries no pose, and tracking comes back on the next good frame.
+TEST(StereoSlamTest, TexturelessFramesAreNotInitializedOrLostWithoutAPose) {
+  const testing::Rig rig = MakeRig(spec::DefaultMissionSpec());
+  const auto poses = HelixBodyPoses(HelixOptions{});
+  auto slam = StereoSlam::Create(rig.spec.slam(), rig.camera,
+                                 poses[0] * rig.renderer->T_body_camera());
+  ASSERT_TRUE(slam.ok());
+  const cv::Mat grey(rig.camera.height_px, rig.camera.width_px, CV_8UC1, cv::Scalar(128));
+  FrameResult r = (*slam)->Track(grey, grey, 0.0);
+  EXPECT_EQ(r.state, uavrecon::v1::NOT_INITIALIZED);
+  EXPECT_FALSE(r.pose_valid());
+  EXPECT_EQ((*slam)->num_map_points(), 0);
+
+  camera::StereoFrame frame;
+  rig.renderer->RenderStereo(poses[0], 0.1, 0, false, &frame);
+  r = (*slam)->Track(frame.left, frame.right, 0.1);
+  EXPECT_EQ(r.state, uavrecon::v1::OK);
+  EXPECT_GT((*slam)->num_map_points(), 150);
+  r = (*slam)->Track(grey, grey, 0.2);
+  EXPECT_EQ(r.state, uavrecon::v1::LOST);
+  EXPECT_FALSE(r.pose_valid());
+  EXPECT_TRUE(r.T_world_camera.matrix().isIdentity());
+  rig.renderer->RenderStereo(poses[2], 0.3, 2, false, &frame);
+  r = (*slam)->Track(frame.left, frame.right, 0.3);
+  ASSERT_TRUE(r.pose_valid());
+  EXPECT_EQ(r.state, uavrecon::v1::RELOCALIZED);
+  EXPECT_LT((r.T_world_camera.translation() -
+             (poses[2] * rig.renderer->T_body_camera()).translation()).norm(), 0.02);
+}
+
 TEST(StereoSlamTest, RejectsUnusableSpecsAndCameras) {
   auto spec = spec::DefaultMissionSpec().slam();
   StereoCameraModel camera{640, 480, 381.0, 381.0, 319.5, 239.5, 0.11};
