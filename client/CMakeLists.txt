@@ -1,5 +1,5 @@
 uavrecon_library(uavrecon_client
-  SOURCES spec_command.cc spec_loading.cc render_command.cc run_command.cc compare_command.cc
+  SOURCES spec_command.cc spec_loading.cc render_command.cc run_command.cc compare_command.cc export_command.cc
   DEPS CLI11::CLI11 uavrecon_sim_spec uavrecon_sim_world uavrecon_sim_camera uavrecon_sim_mission uavrecon_sim_eval
   PRIVATE_DEPS opencv_imgcodecs absl::strings absl::str_format)
 

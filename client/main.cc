@@ -3,6 +3,7 @@
 
 #include "CLI/CLI.hpp"
 #include "client/exit_codes.h"
+#include "client/export_command.h"
 #include "client/compare_command.h"
 #include "client/render_command.h"
 #include "client/run_command.h"
@@ -16,6 +17,7 @@ int main(int argc, char** argv) {
   uavrecon::client::AddRenderCommand(app, &exit_code);
   uavrecon::client::AddRunCommand(app, &exit_code);
   uavrecon::client::AddCompareCommand(app, &exit_code);
+  uavrecon::client::AddExportCommand(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

@@ -212,10 +212,12 @@ absl::StatusOr<MissionResult> RunMission(const v1::MissionSpec& spec, const RunO
         error = "cancelled";
         break;
       }
-      const Eigen::Isometry3d T_world_body = BodyPose(m.vehicle->state());
+      const vehicle::VehicleState vehicle_state = m.vehicle->state();
+      const Eigen::Isometry3d T_world_body = BodyPose(vehicle_state);
       m.renderer->RenderStereo(T_world_body, t, frame_index++, false, &frame);
-      tracked = m.slam->Track(frame.left, frame.right, t);
       const Eigen::Isometry3d T_world_camera_true = T_world_body * m.renderer->T_body_camera();
+      if (options.frame_sink) options.frame_sink(frame, vehicle_state, T_world_camera_true);
+      tracked = m.slam->Track(frame.left, frame.right, t);
       result.true_trajectory.push_back({t, T_world_camera_true});
       if (tracked.pose_valid()) {
         without_pose_s = 0;

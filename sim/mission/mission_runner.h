@@ -18,16 +18,26 @@
 #define UAVRECON_SIM_MISSION_MISSION_RUNNER_H_
 
 #include <filesystem>
+#include <functional>
 
 #include "absl/status/statusor.h"
+#include "sim/camera/renderer.h"
 #include "sim/mission/mission_result.h"
+#include "sim/vehicle/hexarotor.h"
 #include "uavrecon/v1/mission.pb.h"
 
 namespace uavrecon::mission {
 
+// Receives every rendered stereo frame before SLAM sees it, with the vehicle's true state and
+// the left camera's true pose (for dataset export). Called on the mission's thread.
+using FrameSink = std::function<void(const camera::StereoFrame& frame, const vehicle::VehicleState& state,
+                                     const Eigen::Isometry3d& T_world_camera)>;
+
 struct RunOptions {
   // Relative paths in the spec (meshes, textures, reference cloud) resolve against this.
   std::filesystem::path base_dir;
+  // Optional; see FrameSink.
+  FrameSink frame_sink;
 };
 
 // Runs the mission to its end. Returns INVALID_ARGUMENT (every problem of the spec) or

@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include "gmock/gmock.h"
@@ -88,6 +89,30 @@ TEST(RenderCommandTest, BadPoseExitsTwo) {
   const Result result = RunShell("echo '{}' | " + kCli + " render --spec - --pose 4,0 --out /tmp/x 2>&1");
   EXPECT_EQ(result.exit_code, 2);
   EXPECT_THAT(result.out, HasSubstr("--pose must have 5 numbers"));
+}
+
+TEST(ExportCommandTest, WritesAnEurocSequenceOfTheFramesFlown) {
+  const std::string out = ::testing::TempDir() + "/euroc_out";
+  const Result result = RunShell("echo '{\"camera\": {\"width_px\": 160, \"height_px\": 120}}' | " + kCli +
+                                 " export-sequence --spec - --planner HELIX --max-sim-time 1 --out " + out + " 2>&1");
+  ASSERT_EQ(result.exit_code, 0) << result.out;
+  EXPECT_THAT(result.out, HasSubstr("wrote 11 stereo frames"));
+  auto lines = [](const std::string& path) {
+    std::ifstream f(path);
+    std::string line;
+    int n = 0;
+    while (std::getline(f, line)) ++n;
+    return n;
+  };
+  EXPECT_EQ(lines(out + "/mav0/cam0/data.csv"), 12);  // header + 11 frames at 0.0 .. 1.0 s
+  EXPECT_EQ(lines(out + "/mav0/cam1/data.csv"), 12);
+  EXPECT_EQ(lines(out + "/mav0/state_groundtruth_estimate0/data.csv"), 12);
+  std::ifstream png(out + "/mav0/cam1/data/1000000000.png", std::ios::binary);
+  EXPECT_TRUE(png.good());
+  std::ifstream yaml(out + "/mav0/cam0/sensor.yaml");
+  std::string text((std::istreambuf_iterator<char>(yaml)), std::istreambuf_iterator<char>());
+  EXPECT_THAT(text, HasSubstr("resolution: [160, 120]"));
+  EXPECT_THAT(text, HasSubstr("camera_model: pinhole"));
 }
 
 }  // namespace
