@@ -54,14 +54,9 @@ int Export(const ExportArgs& args) {
     std::cerr << spec.status().message() << "\n";
     return kExitBadInput;
   }
-  if (!args.planner.empty()) {
-    v1::PlannerStrategy strategy;
-    if (!v1::PlannerStrategy_Parse(args.planner, &strategy) || strategy == v1::PLANNER_STRATEGY_UNSPECIFIED) {
-      std::cerr << "--planner must be HELIX, DOUBLE_HELIX, DENSITY_NBV or DENSITY_NBV_PLUS, got \"" << args.planner
-                << "\"\n";
-      return kExitBadInput;
-    }
-    spec->mutable_planner()->set_strategy(strategy);
+  if (absl::Status planner = ApplyPlannerFlag(args.planner, &*spec); !planner.ok()) {
+    std::cerr << planner.message() << "\n";
+    return kExitBadInput;
   }
   if (args.max_sim_time_s > 0) spec->mutable_limits()->set_max_sim_time_s(args.max_sim_time_s);
 
@@ -131,7 +126,7 @@ void AddExportCommand(CLI::App& app, int* exit_code) {
       "export-sequence", "Fly a spec and write its stereo frames, calibration and true trajectory (EuRoC layout)");
   command->add_option("--spec", args->spec_path, "Mission spec JSON (- for stdin)")->required();
   command->add_option("--out", args->out_dir, "Output folder (mav0/ is created in it)")->required();
-  command->add_option("--planner", args->planner, "Override the strategy (HELIX, DOUBLE_HELIX, DENSITY_NBV, ...)");
+  command->add_option("--planner", args->planner, "Override the strategy: helix, double-helix, nbv, nbv-plus");
   command->add_option("--max-sim-time", args->max_sim_time_s, "Stop after this many sim seconds");
   command->callback([exit_code, args] { *exit_code = Export(*args); });
 }

@@ -4,7 +4,6 @@
 
 #include <cstdio>
 #include <iostream>
-#include <map>
 #include <memory>
 #include <string>
 
@@ -71,15 +70,9 @@ int Run(const RunArgs& args) {
     std::cerr << spec.status().message() << "\n";
     return kExitBadInput;
   }
-  static const std::map<std::string, v1::PlannerStrategy> kPlanners = {
-      {"helix", v1::HELIX}, {"double-helix", v1::DOUBLE_HELIX}, {"nbv", v1::DENSITY_NBV}, {"nbv-plus", v1::DENSITY_NBV_PLUS}};
-  if (!args.planner.empty()) {
-    auto it = kPlanners.find(args.planner);
-    if (it == kPlanners.end()) {
-      std::cerr << "--planner must be helix, double-helix, nbv or nbv-plus, got \"" << args.planner << "\"\n";
-      return kExitBadInput;
-    }
-    spec->mutable_planner()->set_strategy(it->second);
+  if (absl::Status planner = ApplyPlannerFlag(args.planner, &*spec); !planner.ok()) {
+    std::cerr << planner.message() << "\n";
+    return kExitBadInput;
   }
   if (args.seed >= 0) spec->set_seed(static_cast<uint64_t>(args.seed));
 

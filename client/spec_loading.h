@@ -22,6 +22,10 @@ spec::ValidationOptions CliValidationOptions(const std::string& path);
 // followed by a count line.
 absl::StatusOr<uavrecon::v1::MissionSpec> LoadAndValidateSpec(const std::string& path);
 
+// Applies the CLI's --planner value (helix, double-helix, nbv, nbv-plus; empty keeps the
+// spec's) to `spec`. INVALID_ARGUMENT naming the accepted values otherwise.
+absl::Status ApplyPlannerFlag(const std::string& planner, uavrecon::v1::MissionSpec* spec);
+
 }  // namespace uavrecon::client
 
 #endif  // UAVRECON_CLIENT_SPEC_LOADING_H_

@@ -94,7 +94,7 @@ TEST(RenderCommandTest, BadPoseExitsTwo) {
 TEST(ExportCommandTest, WritesAnEurocSequenceOfTheFramesFlown) {
   const std::string out = ::testing::TempDir() + "/euroc_out";
   const Result result = RunShell("echo '{\"camera\": {\"width_px\": 160, \"height_px\": 120}}' | " + kCli +
-                                 " export-sequence --spec - --planner HELIX --max-sim-time 1 --out " + out + " 2>&1");
+                                 " export-sequence --spec - --planner helix --max-sim-time 1 --out " + out + " 2>&1");
   ASSERT_EQ(result.exit_code, 0) << result.out;
   EXPECT_THAT(result.out, HasSubstr("wrote 11 stereo frames"));
   auto lines = [](const std::string& path) {
