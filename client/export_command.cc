@@ -49,16 +49,12 @@ std::string SensorYaml(const char* comment, const Eigen::Isometry3d& T_body_sens
 }
 
 int Export(const ExportArgs& args) {
-  auto spec = LoadAndValidateSpec(args.spec_path);
+  auto spec = LoadSpecWithOverrides(args.spec_path,
+                                    {.planner = args.planner, .max_sim_time_s = args.max_sim_time_s});
   if (!spec.ok()) {
     std::cerr << spec.status().message() << "\n";
     return kExitBadInput;
   }
-  if (absl::Status planner = ApplyPlannerFlag(args.planner, &*spec); !planner.ok()) {
-    std::cerr << planner.message() << "\n";
-    return kExitBadInput;
-  }
-  if (args.max_sim_time_s > 0) spec->mutable_limits()->set_max_sim_time_s(args.max_sim_time_s);
 
   const fs::path mav0 = fs::path(args.out_dir) / "mav0";
   std::error_code error;

@@ -65,16 +65,11 @@ class ProgressPrinter : public mission::MissionObserver {
 };
 
 int Run(const RunArgs& args) {
-  auto spec = LoadAndValidateSpec(args.spec_path);
+  auto spec = LoadSpecWithOverrides(args.spec_path, {.planner = args.planner, .seed = args.seed});
   if (!spec.ok()) {
     std::cerr << spec.status().message() << "\n";
     return kExitBadInput;
   }
-  if (absl::Status planner = ApplyPlannerFlag(args.planner, &*spec); !planner.ok()) {
-    std::cerr << planner.message() << "\n";
-    return kExitBadInput;
-  }
-  if (args.seed >= 0) spec->set_seed(static_cast<uint64_t>(args.seed));
 
   ProgressPrinter progress;
   mission::RunOptions options;

@@ -20,11 +20,12 @@ spec::ValidationOptions CliValidationOptions(const std::string& path) {
   return options;
 }
 
-absl::StatusOr<uavrecon::v1::MissionSpec> LoadAndValidateSpec(const std::string& path) {
-  auto loaded = spec::LoadMissionSpecFile(path);
-  if (!loaded.ok()) return loaded.status();
-  const auto problems = spec::FindSpecProblems(*loaded, CliValidationOptions(path));
-  if (problems.empty()) return loaded;
+namespace {
+
+// Every problem of `spec`, one per line, then a count line naming `path`; OK when valid.
+absl::Status SpecProblems(const uavrecon::v1::MissionSpec& spec, const std::string& path) {
+  const auto problems = spec::FindSpecProblems(spec, CliValidationOptions(path));
+  if (problems.empty()) return absl::OkStatus();
   std::string message;
   for (const auto& problem : problems) absl::StrAppend(&message, problem.message, "\n");
   absl::StrAppend(&message, problems.size(), problems.size() == 1 ? " problem" : " problems", " in ",
@@ -32,20 +33,33 @@ absl::StatusOr<uavrecon::v1::MissionSpec> LoadAndValidateSpec(const std::string&
   return absl::InvalidArgumentError(message);
 }
 
-absl::Status ApplyPlannerFlag(const std::string& planner, uavrecon::v1::MissionSpec* spec) {
+}  // namespace
+
+absl::StatusOr<uavrecon::v1::MissionSpec> LoadAndValidateSpec(const std::string& path) {
+  return LoadSpecWithOverrides(path, {});
+}
+
+absl::StatusOr<uavrecon::v1::MissionSpec> LoadSpecWithOverrides(const std::string& path,
+                                                                 const SpecOverrides& overrides) {
   static const std::map<std::string, uavrecon::v1::PlannerStrategy> kPlanners = {
       {"helix", uavrecon::v1::HELIX},
       {"double-helix", uavrecon::v1::DOUBLE_HELIX},
       {"nbv", uavrecon::v1::DENSITY_NBV},
       {"nbv-plus", uavrecon::v1::DENSITY_NBV_PLUS}};
-  if (planner.empty()) return absl::OkStatus();
-  const auto it = kPlanners.find(planner);
-  if (it == kPlanners.end()) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("--planner must be helix, double-helix, nbv or nbv-plus, got \"", planner, "\""));
+  auto spec = spec::LoadMissionSpecFile(path);
+  if (!spec.ok()) return spec.status();
+  if (!overrides.planner.empty()) {
+    const auto it = kPlanners.find(overrides.planner);
+    if (it == kPlanners.end()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("--planner must be helix, double-helix, nbv or nbv-plus, got \"", overrides.planner, "\""));
+    }
+    spec->mutable_planner()->set_strategy(it->second);
   }
-  spec->mutable_planner()->set_strategy(it->second);
-  return absl::OkStatus();
+  if (overrides.seed >= 0) spec->set_seed(static_cast<uint64_t>(overrides.seed));
+  if (overrides.max_sim_time_s > 0) spec->mutable_limits()->set_max_sim_time_s(overrides.max_sim_time_s);
+  if (absl::Status problems = SpecProblems(*spec, path); !problems.ok()) return problems;
+  return spec;
 }
 
 }  // namespace uavrecon::client

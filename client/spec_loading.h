@@ -22,9 +22,17 @@ spec::ValidationOptions CliValidationOptions(const std::string& path);
 // followed by a count line.
 absl::StatusOr<uavrecon::v1::MissionSpec> LoadAndValidateSpec(const std::string& path);
 
-// Applies the CLI's --planner value (helix, double-helix, nbv, nbv-plus; empty keeps the
-// spec's) to `spec`. INVALID_ARGUMENT naming the accepted values otherwise.
-absl::Status ApplyPlannerFlag(const std::string& planner, uavrecon::v1::MissionSpec* spec);
+// Command-line overrides shared by the commands that fly a spec.
+struct SpecOverrides {
+  std::string planner;          // helix, double-helix, nbv, nbv-plus; empty keeps the spec's
+  int64_t seed = -1;            // negative keeps the spec's
+  double max_sim_time_s = -1;   // non-positive keeps the spec's
+};
+
+// LoadAndValidateSpec with the overrides applied before validation. INVALID_ARGUMENT naming
+// the accepted values for an unknown --planner.
+absl::StatusOr<uavrecon::v1::MissionSpec> LoadSpecWithOverrides(const std::string& path,
+                                                                 const SpecOverrides& overrides);
 
 }  // namespace uavrecon::client
 
