@@ -1,0 +1,31 @@
+// Artifact files on disk: durable atomic writes and SHA-256 digests.
+#ifndef UAVRECON_STORAGE_ARTIFACT_FILES_H_
+#define UAVRECON_STORAGE_ARTIFACT_FILES_H_
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include "absl/strings/string_view.h"
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+
+namespace uavrecon::storage {
+
+// Lower-case hex SHA-256 of `bytes`.
+std::string Sha256Hex(absl::string_view bytes);
+
+// Lower-case hex SHA-256 of a file's content; NOT_FOUND when it cannot be opened.
+absl::StatusOr<std::string> Sha256OfFile(const std::filesystem::path& path);
+
+// Writes `bytes` to `path` so that after a crash the file is either absent, the old content,
+// or the whole new content: `path.tmp` is written and fsynced, renamed over `path`, and the
+// folder is fsynced so the rename itself survives power loss. INTERNAL with the OS error.
+absl::Status WriteFileDurably(const std::filesystem::path& path, absl::string_view bytes);
+
+// Fsyncs a folder (makes renames and creations in it durable).
+absl::Status SyncDirectory(const std::filesystem::path& dir);
+
+}  // namespace uavrecon::storage
+
+#endif  // UAVRECON_STORAGE_ARTIFACT_FILES_H_

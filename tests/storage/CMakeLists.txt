@@ -1,0 +1,3 @@
+uavrecon_test(uavrecon_storage_test
+  SOURCES list_query_test.cc artifact_files_test.cc mission_repository_test.cc
+  DEPS uavrecon_storage absl::strings)
