@@ -12,8 +12,15 @@
 namespace uavrecon::camera {
 namespace {
 
+using internal::kInf;
+using internal::SampleClass;
+
 constexpr int kTile = 4;  // 4x4 pixels = one 16-wide packet
-constexpr float kInf = std::numeric_limits<float>::infinity();
+constexpr int kPacket = kTile * kTile;
+
+static_assert(static_cast<int>(SampleClass::kSky) == static_cast<int>(SurfaceClass::kSky) &&
+              static_cast<int>(SampleClass::kGround) == static_cast<int>(SurfaceClass::kGround) &&
+              static_cast<int>(SampleClass::kObject) == static_cast<int>(SurfaceClass::kObject));
 
 uint64_t Mix(uint64_t x) {
   x += 0x9e3779b97f4a7c15ull;
@@ -22,24 +29,71 @@ uint64_t Mix(uint64_t x) {
   return x ^ (x >> 31);
 }
 
-// Slab test of a ray against an axis-aligned box (t >= 0).
-bool RayHitsBox(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
-                const Eigen::AlignedBox3d& box) {
-  double t0 = 0, t1 = std::numeric_limits<double>::infinity();
-  for (int axis = 0; axis < 3; ++axis) {
-    const double inv = 1.0 / direction[axis];
-    double near = (box.min()[axis] - origin[axis]) * inv;
-    double far = (box.max()[axis] - origin[axis]) * inv;
-    if (near > far) std::swap(near, far);
-    t0 = std::max(t0, near);
-    t1 = std::min(t1, far);
-    if (t0 > t1) return false;
-  }
-  return true;
-}
+// The rays of one view: all start at `origin`; the ray through image point (px, py) has the
+// world direction column[0] * (px - cx) / fx + column[1] * (py - cy) / fy + column[2].
+struct ViewRays {
+  float origin[3];
+  float column[3][3];
 
-uint8_t ToGrey(float shade_01) {
-  return static_cast<uint8_t>(std::clamp(std::lround(255.0f * shade_01), 0l, 255l));
+  ViewRays(const Eigen::Isometry3d& T_world_camera) {
+    for (int i = 0; i < 3; ++i) {
+      origin[i] = static_cast<float>(T_world_camera.translation()[i]);
+      for (int j = 0; j < 3; ++j) column[j][i] = static_cast<float>(T_world_camera.linear()(i, j));
+    }
+  }
+  // Direction for optical-frame (a, b, 1).
+  void Direction(float a, float b, float* dx, float* dy, float* dz) const {
+    *dx = column[0][0] * a + column[1][0] * b + column[2][0];
+    *dy = column[0][1] * a + column[1][1] * b + column[2][1];
+    *dz = column[0][2] * a + column[1][2] * b + column[2][2];
+  }
+};
+
+// One 16-wide packet of rays from a common origin, SoA, and what Embree found.
+struct Packet {
+  alignas(64) RTCRayHit16 rays;
+  alignas(64) int valid[kPacket];
+
+  // Traces the rays with valid[i] != 0 (directions already in rays.ray.dir_*); returns false
+  // without calling Embree when none is valid. Afterwards Hit(i) tells whether ray i hit.
+  bool Trace(RTCScene scene, RTCIntersectContext* context, const float origin[3]) {
+    bool any = false;
+    for (int i = 0; i < kPacket; ++i) {
+      any |= valid[i] != 0;
+      rays.ray.org_x[i] = origin[0];
+      rays.ray.org_y[i] = origin[1];
+      rays.ray.org_z[i] = origin[2];
+      rays.ray.tnear[i] = 0.0f;
+      rays.ray.tfar[i] = kInf;
+      rays.ray.time[i] = 0.0f;
+      rays.ray.mask[i] = 0xffffffffu;
+      rays.ray.id[i] = static_cast<unsigned>(i);
+      rays.ray.flags[i] = 0;
+      rays.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+    }
+    if (any) rtcIntersect16(valid, scene, context, &rays);
+    return any;
+  }
+  bool Hit(int i) const { return valid[i] != 0 && rays.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID; }
+};
+
+// Samples `texture` for `count` textured hits and writes albedo * light as grey levels at
+// image_row[x[i]]. hits and x need room for three entries past count (four at a time).
+void SampleTextured(const world::Texture& texture, internal::TexturedHit* hits, int* x, int count,
+                    uint8_t* image_row) {
+  for (int i = count; i % 4 != 0; ++i) hits[i] = hits[i - 1];  // pad with a repeat
+  for (int i = 0; i < count; i += 4) {
+    alignas(16) float u[4], v[4], lod[4], albedo[4];
+    for (int j = 0; j < 4; ++j) {
+      u[j] = hits[i + j].u_m;
+      v[j] = hits[i + j].v_m;
+      lod[j] = hits[i + j].lod;
+    }
+    texture.SampleAtLod4(u, v, lod, albedo);
+    for (int j = 0; j < 4 && i + j < count; ++j) {
+      image_row[x[i + j]] = internal::ToGrey(albedo[j] * hits[i + j].light);
+    }
+  }
 }
 
 }  // namespace
@@ -67,60 +121,35 @@ StereoRenderer::StereoRenderer(const uavrecon::v1::CameraSpec& spec, const world
       scene_(scene),
       seed_(seed),
       intrinsics_(IntrinsicsFromSpec(spec)),
-      T_body_camera_(CameraMountFromSpec(spec)) {
+      T_body_camera_(CameraMountFromSpec(spec)),
+      triangle_shading_(internal::BuildTriangleShading(scene->object_mesh())) {
   object_bounds_ = scene->object_bounds();
   object_bounds_.min().array() -= 1e-3;
   object_bounds_.max().array() += 1e-3;
-  if (const world::Texture* ground = scene->ground_texture()) {
-    // Beyond the textured patch the ground is plain, at the texture's mean albedo.
-    ground_mean_albedo_ = ground->SampleLevel(ground->level_count() - 1, 0, 0);
+  // 1 cm of margin: well above float rounding of the culling test for cameras within ~100 m.
+  for (int axis = 0; axis < 3; ++axis) {
+    object_bound_.lo[axis] = static_cast<float>(object_bounds_.min()[axis] - 0.01);
+    object_bound_.hi[axis] = static_cast<float>(object_bounds_.max()[axis] + 0.01);
   }
-  light_direction_ = scene->light_direction().cast<float>();
-}
+  const double radius_m = scene->object_footprint_radius_m() + 0.01;
+  object_bound_.radius_sq = static_cast<float>(radius_m * radius_m);
 
-float StereoRenderer::ShadeRay(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction,
-                               float object_t, uint32_t prim_id, float bary_u, float bary_v,
-                               SurfaceClass* surface, float* depth) const {
-  float ground_t = kInf;
-  if (scene_->has_ground() && direction.z() < 0 && origin.z() > 0) ground_t = -origin.z() / direction.z();
-  const float ambient = static_cast<float>(scene_->ambient());
   const float inverse_fx = static_cast<float>(1.0 / intrinsics_.fx_px);
-
-  if (object_t < ground_t) {
-    const world::TriangleMesh& mesh = scene_->object_mesh();
-    const auto& tri = mesh.triangles[prim_id];
-    const float w0 = 1.0f - bary_u - bary_v;
-    const Eigen::Vector3f n =
-        (w0 * mesh.normals[tri[0]] + bary_u * mesh.normals[tri[1]] + bary_v * mesh.normals[tri[2]]).normalized();
-    const Eigen::Vector2f uv =
-        w0 * mesh.uvs_m[tri[0]] + bary_u * mesh.uvs_m[tri[1]] + bary_v * mesh.uvs_m[tri[2]];
-    const float cos_incidence = std::abs(n.dot(direction)) / direction.norm();
-    // Pixel size on a fronto-parallel plane at this depth, stretched by the incidence (the
-    // geometric mean of the two footprint axes: sharp without aliasing at grazing angles).
-    const float footprint_m = object_t * inverse_fx / std::sqrt(std::max(cos_incidence, 0.05f));
-    const float albedo = scene_->object_texture().Sample(uv.x(), uv.y(), footprint_m);
-    const float diffuse = std::max(0.0f, n.dot(light_direction_));
-    *surface = SurfaceClass::kObject;
-    *depth = object_t;
-    return albedo * (ambient + (1.0f - ambient) * diffuse);
+  shade_.triangles = triangle_shading_.data();
+  shade_.object_texture = &scene->object_texture();
+  shade_.object_lod_offset = std::log2(inverse_fx) + scene->object_texture().log2_texels_per_m();
+  shade_.ambient = static_cast<float>(scene->ambient());
+  for (int i = 0; i < 3; ++i) shade_.light[i] = static_cast<float>(scene->light_direction()[i]);
+  shade_.ground_light = shade_.ambient + (1.0f - shade_.ambient) * std::max(0.0f, shade_.light[2]);
+  shade_.sky = static_cast<float>(scene->sky_brightness());
+  if (scene->has_ground()) {
+    const world::Texture* ground = scene->ground_texture();
+    shade_.ground_texture = ground;
+    shade_.ground_half_m = static_cast<float>(scene->ground_half_size_m());
+    // Beyond the textured patch the ground is plain, at the texture's mean albedo.
+    shade_.ground_plain_albedo = ground->SampleLevel(ground->level_count() - 1, 0, 0);
+    shade_.ground_lod_offset = std::log2(inverse_fx) + ground->log2_texels_per_m();
   }
-  if (ground_t < kInf) {
-    const Eigen::Vector3f p = origin + ground_t * direction;
-    const float cos_incidence = -direction.z() / direction.norm();
-    const float footprint_m = ground_t * inverse_fx / std::sqrt(std::max(cos_incidence, 0.05f));
-    const float half = static_cast<float>(scene_->ground_half_size_m());
-    float albedo = ground_mean_albedo_;
-    if (std::abs(p.x()) <= half && std::abs(p.y()) <= half) {
-      albedo = scene_->ground_texture()->Sample(p.x(), p.y(), footprint_m);
-    }
-    const float diffuse = std::max(0.0f, light_direction_.z());
-    *surface = SurfaceClass::kGround;
-    *depth = ground_t;
-    return albedo * (ambient + (1.0f - ambient) * diffuse);
-  }
-  *surface = SurfaceClass::kSky;
-  *depth = kInf;
-  return static_cast<float>(scene_->sky_brightness());
 }
 
 void StereoRenderer::ObjectPixelRect(const Eigen::Isometry3d& T_world_camera, int* x0, int* y0,
@@ -145,31 +174,6 @@ void StereoRenderer::ObjectPixelRect(const Eigen::Isometry3d& T_world_camera, in
   *y1 = static_cast<int>(std::clamp(std::ceil(max_v) + 2, 0.0, static_cast<double>(k.height_px)));
 }
 
-float StereoRenderer::TraceAndShade(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
-                                    SurfaceClass* surface) const {
-  RTCRayHit rayhit;
-  rayhit.ray.org_x = static_cast<float>(origin.x());
-  rayhit.ray.org_y = static_cast<float>(origin.y());
-  rayhit.ray.org_z = static_cast<float>(origin.z());
-  rayhit.ray.dir_x = static_cast<float>(direction.x());
-  rayhit.ray.dir_y = static_cast<float>(direction.y());
-  rayhit.ray.dir_z = static_cast<float>(direction.z());
-  rayhit.ray.tnear = 0.0f;
-  rayhit.ray.tfar = kInf;
-  rayhit.ray.time = 0.0f;
-  rayhit.ray.mask = 0xffffffffu;
-  rayhit.ray.id = 0;
-  rayhit.ray.flags = 0;
-  rayhit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  rtcIntersect1(scene_->embree_scene(), &context, &rayhit);
-  const bool hit = rayhit.hit.geomID != RTC_INVALID_GEOMETRY_ID;
-  float depth;
-  return ShadeRay(origin.cast<float>(), direction.cast<float>(), hit ? rayhit.ray.tfar : kInf,
-                  hit ? rayhit.hit.primID : 0, rayhit.hit.u, rayhit.hit.v, surface, &depth);
-}
-
 void StereoRenderer::RenderView(const Eigen::Isometry3d& T_world_camera, bool with_depth,
                                 uint64_t noise_key, RenderedView* view) const {
   const StereoIntrinsics& k = intrinsics_;
@@ -177,104 +181,113 @@ void StereoRenderer::RenderView(const Eigen::Isometry3d& T_world_camera, bool wi
   view->image.create(height, width, CV_8UC1);
   view->surface_class.create(height, width, CV_8UC1);
   if (with_depth) view->depth_m.create(height, width, CV_32FC1);
-  const Eigen::Matrix3d rotation = T_world_camera.linear();
-  const Eigen::Vector3d origin = T_world_camera.translation();
-  const float ox = static_cast<float>(origin.x()), oy = static_cast<float>(origin.y()),
-              oz = static_cast<float>(origin.z());
+  const ViewRays rays(T_world_camera);
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
 
   int rect_x0, rect_y0, rect_x1, rect_y1;
   ObjectPixelRect(T_world_camera, &rect_x0, &rect_y0, &rect_x1, &rect_y1);
-  const Eigen::Matrix3f rotation_f = rotation.cast<float>();
-  const Eigen::Vector3f origin_f = origin.cast<float>();
-  const float inverse_fx = static_cast<float>(1.0 / k.fx_px), inverse_fy = static_cast<float>(1.0 / k.fy_px);
+  // Optical-frame direction (a[x], b[y], 1) of each pixel centre.
+  std::vector<float> a(width), b(height);
+  for (int x = 0; x < width; ++x) a[x] = static_cast<float>((x - k.cx_px) / k.fx_px);
+  for (int y = 0; y < height; ++y) b[y] = static_cast<float>((y - k.cy_px) / k.fy_px);
 
-  alignas(64) RTCRayHit16 packet;
-  alignas(64) int valid[16];
-  Eigen::Vector3f directions[16];
+  // Embree's hits for one row of tiles (kTile image rows); object_t = +inf where none.
+  std::vector<float> object_t(static_cast<size_t>(kTile) * width, kInf);
+  std::vector<float> hit_u(object_t.size()), hit_v(object_t.size());
+  std::vector<uint32_t> hit_prim(object_t.size());
+  const int tile_x0 = rect_x0 / kTile * kTile;
+  // Textured hits of one row, compacted per texture, sampled four at a time.
+  std::vector<internal::TexturedHit> object_hits(width + 4), ground_hits(width + 4);
+  std::vector<int> object_x(width + 4), ground_x(width + 4);
+  Packet packet;
   for (int ty = 0; ty < height; ty += kTile) {
-    for (int tx = 0; tx < width; tx += kTile) {
-      // Tiles outside the object's projected bounds see only ground and sky (analytic).
-      const bool tile_may_see_object =
-          tx + kTile > rect_x0 && tx < rect_x1 && ty + kTile > rect_y0 && ty < rect_y1;
-      bool any_object = false;
-      for (int i = 0; i < 16; ++i) {
-        const int x = tx + i % kTile, y = ty + i / kTile;
-        const bool inside = x < width && y < height;
-        // Optical-frame direction with z = 1, so the hit distance t is the z-depth.
-        const Eigen::Vector3f d_camera((x - static_cast<float>(k.cx_px)) * inverse_fx,
-                                       (y - static_cast<float>(k.cy_px)) * inverse_fy, 1.0f);
-        directions[i] = rotation_f * d_camera;
-        valid[i] = inside && tile_may_see_object &&
-                           RayHitsBox(origin, directions[i].cast<double>(), object_bounds_)
-                       ? -1
-                       : 0;
-        any_object |= valid[i] != 0;
+    const int rows = std::min(kTile, height - ty);
+    const bool rows_may_see_object = ty + kTile > rect_y0 && ty < rect_y1;
+    for (int tx = tile_x0; rows_may_see_object && tx < rect_x1; tx += kTile) {
+      float* dir_x = packet.rays.ray.dir_x;
+      float* dir_y = packet.rays.ray.dir_y;
+      float* dir_z = packet.rays.ray.dir_z;
+      for (int i = 0; i < kPacket; ++i) {
+        const int x = std::min(tx + i % kTile, width - 1), y = std::min(ty + i / kTile, height - 1);
+        rays.Direction(a[x], b[y], &dir_x[i], &dir_y[i], &dir_z[i]);
       }
-      if (any_object) {
-        for (int i = 0; i < 16; ++i) {
-          packet.ray.org_x[i] = ox;
-          packet.ray.org_y[i] = oy;
-          packet.ray.org_z[i] = oz;
-          packet.ray.dir_x[i] = directions[i].x();
-          packet.ray.dir_y[i] = directions[i].y();
-          packet.ray.dir_z[i] = directions[i].z();
-          packet.ray.tnear[i] = 0.0f;
-          packet.ray.tfar[i] = kInf;
-          packet.ray.time[i] = 0.0f;
-          packet.ray.mask[i] = 0xffffffffu;
-          packet.ray.id[i] = i;
-          packet.ray.flags[i] = 0;
-          packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+      for (int i = 0; i < kPacket; ++i) {
+        const bool inside = tx + i % kTile < width && ty + i / kTile < height;
+        packet.valid[i] =
+            inside && internal::MayHitObject(object_bound_, rays.origin, dir_x[i], dir_y[i], dir_z[i])
+                ? -1
+                : 0;
+      }
+      if (!packet.Trace(scene_->embree_scene(), &context, rays.origin)) continue;
+      for (int i = 0; i < kPacket; ++i) {
+        if (!packet.Hit(i)) continue;
+        const size_t index = static_cast<size_t>(i / kTile) * width + tx + i % kTile;
+        object_t[index] = packet.rays.ray.tfar[i];
+        hit_prim[index] = packet.rays.hit.primID[i];
+        hit_u[index] = packet.rays.hit.u[i];
+        hit_v[index] = packet.rays.hit.v[i];
+      }
+    }
+    for (int r = 0; r < rows; ++r) {
+      const int y = ty + r;
+      uint8_t* image_row = view->image.ptr<uint8_t>(y);
+      uint8_t* class_row = view->surface_class.ptr<uint8_t>(y);
+      float* depth_row = with_depth ? view->depth_m.ptr<float>(y) : nullptr;
+      float* row_t = object_t.data() + static_cast<size_t>(r) * width;
+      const uint32_t* row_prim = hit_prim.data() + static_cast<size_t>(r) * width;
+      const float* row_u = hit_u.data() + static_cast<size_t>(r) * width;
+      const float* row_v = hit_v.data() + static_cast<size_t>(r) * width;
+      // The row's direction is base + column[0] * a[x].
+      float base[3];
+      rays.Direction(0.0f, b[y], &base[0], &base[1], &base[2]);
+      int object_count = 0, ground_count = 0;
+      for (int x = 0; x < width; ++x) {
+        const float dx = base[0] + rays.column[0][0] * a[x];
+        const float dy = base[1] + rays.column[0][1] * a[x];
+        const float dz = base[2] + rays.column[0][2] * a[x];
+        const float ground_t = internal::GroundDistance(shade_, rays.origin[2], dz);
+        const float t = row_t[x];
+        SampleClass surface = SampleClass::kSky;
+        float depth = kInf;
+        if (t < ground_t) {
+          surface = SampleClass::kObject;
+          depth = t;
+          const float inverse_norm = 1.0f / std::sqrt(dx * dx + dy * dy + dz * dz);
+          object_hits[object_count] =
+              internal::PrepareObject(shade_, dx, dy, dz, inverse_norm, t, row_prim[x], row_u[x], row_v[x]);
+          object_x[object_count++] = x;
+        } else if (ground_t < kInf) {
+          surface = SampleClass::kGround;
+          depth = ground_t;
+          const float inverse_norm = 1.0f / std::sqrt(dx * dx + dy * dy + dz * dz);
+          float plain;
+          if (internal::PrepareGround(shade_, rays.origin[0], rays.origin[1], dx, dy, dz, inverse_norm,
+                                      ground_t, &ground_hits[ground_count], &plain)) {
+            ground_x[ground_count++] = x;
+          } else {
+            image_row[x] = internal::ToGrey(plain);
+          }
+        } else {
+          image_row[x] = internal::ToGrey(shade_.sky);
         }
-        rtcIntersect16(valid, scene_->embree_scene(), &context, &packet);
+        class_row[x] = static_cast<uint8_t>(surface);
+        if (depth_row != nullptr) depth_row[x] = depth;
       }
-      for (int i = 0; i < 16; ++i) {
-        const int x = tx + i % kTile, y = ty + i / kTile;
-        if (x >= width || y >= height) continue;
-        const bool hit = valid[i] != 0 && packet.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
-        SurfaceClass surface;
-        float depth;
-        const float shade = ShadeRay(origin_f, directions[i], hit ? packet.ray.tfar[i] : kInf,
-                                     hit ? packet.hit.primID[i] : 0, hit ? packet.hit.u[i] : 0.0f,
-                                     hit ? packet.hit.v[i] : 0.0f, &surface, &depth);
-        view->image.ptr<uint8_t>(y)[x] = ToGrey(shade);
-        view->surface_class.ptr<uint8_t>(y)[x] = static_cast<uint8_t>(surface);
-        if (with_depth) view->depth_m.ptr<float>(y)[x] = depth;
+      SampleTextured(*shade_.object_texture, object_hits.data(), object_x.data(), object_count, image_row);
+      if (ground_count > 0) {
+        SampleTextured(*shade_.ground_texture, ground_hits.data(), ground_x.data(), ground_count, image_row);
       }
+      // Reset for the next row of tiles (only the traced span can hold hits).
+      std::fill(row_t + std::min(tile_x0, width), row_t + std::min(rect_x1 + kTile, width), kInf);
     }
   }
 
   // Anti-aliasing at silhouettes: stratified sub-samples where the class changes.
   const int samples_per_axis =
       std::max(1, static_cast<int>(std::lround(std::sqrt(spec_.edge_samples_per_pixel()))));
-  if (samples_per_axis > 1) {
-    for (int y = 0; y < height; ++y) {
-      const uint8_t* row = view->surface_class.ptr<uint8_t>(y);
-      const uint8_t* next_row = y + 1 < height ? view->surface_class.ptr<uint8_t>(y + 1) : row;
-      const uint8_t* previous_row = y > 0 ? view->surface_class.ptr<uint8_t>(y - 1) : row;
-      for (int x = 0; x < width; ++x) {
-        const uint8_t c = row[x];
-        const bool edge = (x + 1 < width && row[x + 1] != c) || (x > 0 && row[x - 1] != c) ||
-                          next_row[x] != c || previous_row[x] != c;
-        if (!edge) continue;
-        float sum = 0;
-        for (int sy = 0; sy < samples_per_axis; ++sy) {
-          for (int sx = 0; sx < samples_per_axis; ++sx) {
-            const double px = x - 0.5 + (sx + 0.5) / samples_per_axis;
-            const double py = y - 0.5 + (sy + 0.5) / samples_per_axis;
-            const Eigen::Vector3d d = rotation * Eigen::Vector3d((px - k.cx_px) / k.fx_px,
-                                                                 (py - k.cy_px) / k.fy_px, 1.0);
-            SurfaceClass surface;
-            sum += TraceAndShade(origin, d, &surface);
-          }
-        }
-        view->image.at<uint8_t>(y, x) = ToGrey(sum / (samples_per_axis * samples_per_axis));
-      }
-    }
-  }
+  if (samples_per_axis > 1) AntiAliasEdges(T_world_camera, samples_per_axis, view);
 
   // Additive Gaussian noise (Box-Muller on a per-pixel hash: deterministic, no shared state).
   const double sigma = spec_.noise_stddev_levels();
@@ -295,6 +308,69 @@ void StereoRenderer::RenderView(const Eigen::Isometry3d& T_world_camera, bool wi
         }
       }
     }
+  }
+}
+
+void StereoRenderer::AntiAliasEdges(const Eigen::Isometry3d& T_world_camera, int samples_per_axis,
+                                    RenderedView* view) const {
+  const StereoIntrinsics& k = intrinsics_;
+  const int width = k.width_px, height = k.height_px;
+  // Silhouette pixels: the class differs from a 4-neighbour's.
+  std::vector<int> edges;
+  for (int y = 0; y < height; ++y) {
+    const uint8_t* row = view->surface_class.ptr<uint8_t>(y);
+    const uint8_t* next_row = y + 1 < height ? view->surface_class.ptr<uint8_t>(y + 1) : row;
+    const uint8_t* previous_row = y > 0 ? view->surface_class.ptr<uint8_t>(y - 1) : row;
+    for (int x = 0; x < width; ++x) {
+      const uint8_t c = row[x];
+      const bool edge = (x + 1 < width && row[x + 1] != c) || (x > 0 && row[x - 1] != c) ||
+                        next_row[x] != c || previous_row[x] != c;
+      if (edge) edges.push_back(y * width + x);
+    }
+  }
+  // Every sample of every edge pixel, in order, 16 to a packet.
+  const ViewRays rays(T_world_camera);
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  const int per_pixel = samples_per_axis * samples_per_axis;
+  const size_t total = edges.size() * per_pixel;
+  const float inverse_fx = static_cast<float>(1.0 / k.fx_px), inverse_fy = static_cast<float>(1.0 / k.fy_px);
+  const float cx = static_cast<float>(k.cx_px), cy = static_cast<float>(k.cy_px);
+  const float step = 1.0f / samples_per_axis;
+  std::vector<float> sums(edges.size(), 0.0f);
+  Packet packet;
+  for (size_t start = 0; start < total; start += kPacket) {
+    const int n = static_cast<int>(std::min<size_t>(kPacket, total - start));
+    for (int i = 0; i < kPacket; ++i) {
+      float dx = 0, dy = 0, dz = 1;
+      if (i < n) {
+        const size_t sample = start + i;
+        const int pixel = edges[sample / per_pixel];
+        const int s = static_cast<int>(sample % per_pixel);
+        const float px = pixel % width - 0.5f + (s % samples_per_axis + 0.5f) * step;
+        const float py = pixel / width - 0.5f + (s / samples_per_axis + 0.5f) * step;
+        rays.Direction((px - cx) * inverse_fx, (py - cy) * inverse_fy, &dx, &dy, &dz);
+      }
+      packet.rays.ray.dir_x[i] = dx;
+      packet.rays.ray.dir_y[i] = dy;
+      packet.rays.ray.dir_z[i] = dz;
+      packet.valid[i] = i < n && internal::MayHitObject(object_bound_, rays.origin, dx, dy, dz) ? -1 : 0;
+    }
+    packet.Trace(scene_->embree_scene(), &context, rays.origin);
+    for (int i = 0; i < n; ++i) {
+      const bool hit = packet.Hit(i);
+      SampleClass surface;
+      float depth;
+      sums[(start + i) / per_pixel] += internal::ShadeSample(
+          shade_, rays.origin, packet.rays.ray.dir_x[i], packet.rays.ray.dir_y[i],
+          packet.rays.ray.dir_z[i], hit ? packet.rays.ray.tfar[i] : kInf,
+          hit ? packet.rays.hit.primID[i] : 0, hit ? packet.rays.hit.u[i] : 0.0f,
+          hit ? packet.rays.hit.v[i] : 0.0f, &surface, &depth);
+    }
+  }
+  for (size_t e = 0; e < edges.size(); ++e) {
+    view->image.ptr<uint8_t>(edges[e] / width)[edges[e] % width] = internal::ToGrey(sums[e] / per_pixel);
   }
 }
 

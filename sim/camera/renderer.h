@@ -2,21 +2,24 @@
 //
 // Shading is Lambertian with one directional light plus ambient; textures are sampled with
 // trilinear mip-mapping sized to each pixel's footprint on the surface. Rays are traced in
-// coherent 4x4 packets (rtcIntersect16); packets whose rays all miss the object's bounds skip
-// Embree, since the ground (z = 0) and the sky are analytic. Silhouette pixels (where the
-// surface class changes between neighbours) are re-sampled `edge_samples_per_pixel` times for
-// anti-aliasing. Optional Gaussian noise is seeded per frame, so images are byte-identical for
-// a spec, seed and frame index.
+// coherent 4x4 packets (rtcIntersect16) and only where they can reach the object: tiles outside
+// its projected bounds and rays that miss its box and its bounding z-axis cylinder skip Embree,
+// since the ground (z = 0) and the sky are analytic. Silhouette pixels (where the surface class
+// changes between neighbours) are re-sampled `edge_samples_per_pixel` times for anti-aliasing,
+// also in 16-wide packets. Optional Gaussian noise is seeded per frame, so images are
+// byte-identical for a spec, seed and frame index.
 #ifndef UAVRECON_SIM_CAMERA_RENDERER_H_
 #define UAVRECON_SIM_CAMERA_RENDERER_H_
 
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
 #include "absl/status/statusor.h"
+#include "sim/camera/shading.h"
 #include "sim/camera/stereo_camera.h"
 #include "sim/world/scene.h"
 #include "uavrecon/v1/mission.pb.h"
@@ -65,16 +68,13 @@ class StereoRenderer {
  private:
   StereoRenderer(const uavrecon::v1::CameraSpec& spec, const world::Scene* scene, uint64_t seed);
 
-  // Colour of one ray; sets class and z-depth (ray direction has optical z = 1).
-  float ShadeRay(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float object_t,
-                 uint32_t prim_id, float bary_u, float bary_v, SurfaceClass* surface,
-                 float* depth) const;
   // Pixel rectangle [x0, x1) x [y0, y1) that can contain the object for this camera pose;
   // the whole image when a bound corner lies behind the camera.
   void ObjectPixelRect(const Eigen::Isometry3d& T_world_camera, int* x0, int* y0, int* x1, int* y1) const;
-  // Traces a single ray through the object (for anti-aliasing samples).
-  float TraceAndShade(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
-                      SurfaceClass* surface) const;
+  // Re-renders silhouette pixels of `view` (class changes to a 4-neighbour) as the mean of
+  // samples_per_axis^2 stratified samples.
+  void AntiAliasEdges(const Eigen::Isometry3d& T_world_camera, int samples_per_axis,
+                      RenderedView* view) const;
 
   uavrecon::v1::CameraSpec spec_;
   const world::Scene* scene_;
@@ -82,8 +82,9 @@ class StereoRenderer {
   StereoIntrinsics intrinsics_;
   Eigen::Isometry3d T_body_camera_;
   Eigen::AlignedBox3d object_bounds_;
-  float ground_mean_albedo_ = 0.5f;
-  Eigen::Vector3f light_direction_;
+  internal::ObjectBound object_bound_;
+  std::vector<internal::TriangleShading> triangle_shading_;
+  internal::ShadeParams shade_;
 };
 
 }  // namespace uavrecon::camera

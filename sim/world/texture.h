@@ -35,7 +35,14 @@ class Texture {
   float Sample(float u_m, float v_m, float footprint_m) const {
     // Level of detail: log2 of the texels the footprint covers at level 0.
     const float texels = std::max(footprint_m * texels_per_m_, 1e-9f);
-    const float lod = std::clamp(std::log2(texels), 0.0f, static_cast<float>(level_count() - 1));
+    return SampleAtLod(u_m, v_m, std::log2(texels));
+  }
+
+  // Trilinear sample at level of detail `lod` = log2 of the level-0 texels the sample covers
+  // (clamped to the chain; lod = log2(footprint_m) + log2_texels_per_m()). For callers that
+  // compute the level of detail themselves, e.g. in the log domain without a square root.
+  float SampleAtLod(float u_m, float v_m, float lod) const {
+    lod = std::clamp(lod, 0.0f, static_cast<float>(level_count() - 1));
     const int fine = static_cast<int>(lod);
     const float blend = lod - fine;
     const float a = SampleLevel(fine, u_m, v_m);
@@ -43,6 +50,12 @@ class Texture {
     if (blend < 1.0f / 64 || fine + 1 >= level_count()) return a;
     return a + blend * (SampleLevel(fine + 1, u_m, v_m) - a);
   }
+  // SampleAtLod for four samples at once (SSE4.1 where available): the same arithmetic, so the
+  // same results as four SampleAtLod calls.
+  void SampleAtLod4(const float* u_m, const float* v_m, const float* lod, float* albedo) const;
+
+  // log2 of the level-0 texels per metre along u.
+  float log2_texels_per_m() const { return std::log2(texels_per_m_); }
 
   // Bilinear sample of one level (0 = full resolution). Exposed for tests.
   float SampleLevel(int level, float u_m, float v_m) const {
