@@ -52,6 +52,7 @@ uavrecon_add_module(sim/slam)
 uavrecon_add_module(sim/eval)
 uavrecon_add_module(sim/mission)
 uavrecon_add_module(storage)
+uavrecon_add_module(server)
 uavrecon_add_module(client)
 
 if(UAVRECON_BUILD_TESTS)

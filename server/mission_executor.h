@@ -1,0 +1,48 @@
+// Runs one stored mission on the calling (worker) thread: marks the attempt started, resolves
+// its files through the asset policy, runs the simulation, stores every event before
+// publishing it to watchers, and ends the mission with its artifacts in one transaction. The
+// completion event is published only after the artifacts are stored, so a watcher that sees
+// it can download the results at once.
+#ifndef UAVRECON_SERVER_MISSION_EXECUTOR_H_
+#define UAVRECON_SERVER_MISSION_EXECUTOR_H_
+
+#include <atomic>
+#include <string>
+
+#include "absl/status/status.h"
+#include "absl/strings/string_view.h"
+#include "server/asset_policy.h"
+#include "server/event_hub.h"
+#include "sim/mission/mission_result.h"
+#include "storage/mission_repository.h"
+#include "uavrecon/v1/mission.pb.h"
+
+namespace uavrecon::server {
+
+class MissionExecutor {
+ public:
+  MissionExecutor(storage::MissionRepository* repository, EventHub* hub, const AssetPolicy* assets)
+      : repository_(repository), hub_(hub), assets_(assets) {}
+
+  // Runs the mission if it is PENDING (a mission cancelled while queued is skipped). Every
+  // outcome, including failures to start, ends recorded in the repository.
+  void Run(const std::string& mission_id, const mission::CancelToken& cancel);
+
+  // Ends a PENDING mission that never started (cancelled while queued, or shutdown) with a
+  // stored completion event, and publishes it.
+  absl::Status EndWithoutRunning(const std::string& mission_id, uavrecon::v1::Mission::State state,
+                                 absl::string_view reason);
+
+  // Missions cancelled from now on are recorded as stopped by the server's shutdown.
+  void set_shutting_down() { shutting_down_.store(true); }
+
+ private:
+  storage::MissionRepository* repository_;
+  EventHub* hub_;
+  const AssetPolicy* assets_;
+  std::atomic<bool> shutting_down_{false};
+};
+
+}  // namespace uavrecon::server
+
+#endif  // UAVRECON_SERVER_MISSION_EXECUTOR_H_

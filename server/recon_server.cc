@@ -1,0 +1,71 @@
+#include "server/recon_server.h"
+
+#include <grpcpp/ext/proto_server_reflection_plugin.h>
+#include <grpcpp/health_check_service_interface.h>
+
+#include "absl/strings/str_cat.h"
+#include "server/server_log.h"
+
+namespace uavrecon::server {
+
+absl::StatusOr<std::unique_ptr<ReconServer>> ReconServer::Start(const ServerOptions& options) {
+  if (options.workers < 1) return absl::InvalidArgumentError(absl::StrCat("workers must be >= 1, got ", options.workers));
+  if (options.queue_capacity < 0) {
+    return absl::InvalidArgumentError(absl::StrCat("queue_capacity must be >= 0, got ", options.queue_capacity));
+  }
+  if (!options.assets_dir.empty() && !std::filesystem::is_directory(options.assets_dir)) {
+    return absl::InvalidArgumentError(absl::StrCat("assets_dir '", options.assets_dir.string(), "' is not a folder"));
+  }
+  std::unique_ptr<ReconServer> server(new ReconServer());
+  absl::StatusOr<std::unique_ptr<storage::MissionRepository>> repository = storage::MissionRepository::Open(options.data_dir);
+  if (!repository.ok()) return repository.status();
+  server->repository_ = std::move(*repository);
+  server->assets_ = std::make_unique<AssetPolicy>(options.assets_dir);
+  server->executor_ = std::make_unique<MissionExecutor>(server->repository_.get(), &server->hub_, server->assets_.get());
+  MissionExecutor* executor = server->executor_.get();
+  server->pool_ = std::make_unique<MissionWorkerPool>(
+      options.workers, options.queue_capacity,
+      [executor](const std::string& id, const mission::CancelToken& cancel) { executor->Run(id, cancel); });
+  server->service_ = std::make_unique<ReconServiceImpl>(server->repository_.get(), &server->hub_, server->pool_.get(),
+                                                        executor, server->assets_.get(), options.limits);
+
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  grpc::ServerBuilder builder;
+  builder.AddListeningPort(options.grpc_address, grpc::InsecureServerCredentials(), &server->port_);
+  builder.RegisterService(server->service_.get());
+  // Uploads may be up to the limit plus the spec.
+  builder.SetMaxReceiveMessageSize(static_cast<int>(options.limits.max_upload_bytes + (1 << 20)));
+  server->grpc_server_ = builder.BuildAndStart();
+  if (server->grpc_server_ == nullptr || server->port_ == 0) {
+    server->pool_->Shutdown(absl::ZeroDuration());
+    return absl::UnavailableError(absl::StrCat("cannot listen on ", options.grpc_address));
+  }
+
+  absl::StatusOr<std::vector<std::string>> unfinished = server->repository_->RecoverUnfinishedMissions();
+  if (!unfinished.ok()) return unfinished.status();
+  for (const std::string& id : *unfinished) {
+    (void)server->pool_->Enqueue(id, /*ignore_capacity=*/true);
+  }
+  ServerLog(absl::StrCat("uavrecon-server listening on ", options.grpc_address.substr(0, options.grpc_address.rfind(':')),
+                         ":", server->port_, ", data in ", server->repository_->data_dir().string(), ", ",
+                         options.workers, " workers, ", unfinished->size(), " unfinished missions queued again"));
+  return server;
+}
+
+void ReconServer::Shutdown(absl::Duration grace) {
+  if (stopped_) return;
+  stopped_ = true;
+  ServerLog(absl::StrCat("shutting down: ", pool_->running(), " running missions get ", absl::FormatDuration(grace),
+                         " to finish"));
+  service_->StopAccepting();
+  executor_->set_shutting_down();
+  pool_->Shutdown(grace);
+  grpc_server_->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
+  grpc_server_->Wait();
+  ServerLog("stopped");
+}
+
+ReconServer::~ReconServer() { Shutdown(absl::ZeroDuration()); }
+
+}  // namespace uavrecon::server

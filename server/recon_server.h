@@ -1,0 +1,66 @@
+// The whole service in one object: store, worker pool, gRPC server with health checking and
+// reflection. Used by `uavrecon-server` (server_main.cc) and by in-process tests.
+#ifndef UAVRECON_SERVER_RECON_SERVER_H_
+#define UAVRECON_SERVER_RECON_SERVER_H_
+
+#include <grpcpp/grpcpp.h>
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "absl/time/time.h"
+#include "server/asset_policy.h"
+#include "server/event_hub.h"
+#include "server/mission_executor.h"
+#include "server/mission_worker_pool.h"
+#include "server/recon_service.h"
+#include "storage/mission_repository.h"
+
+namespace uavrecon::server {
+
+struct ServerOptions {
+  std::filesystem::path data_dir = "./uavrecon-data";
+  // host:port; port 0 picks a free one (see ReconServer::port()).
+  std::string grpc_address = "127.0.0.1:50051";
+  int workers = 2;
+  int queue_capacity = 64;
+  // Folder whose files specs may name; empty: none (built-in shapes, textures and uploads only).
+  std::filesystem::path assets_dir;
+  ServiceLimits limits;
+};
+
+class ReconServer {
+ public:
+  // Opens the store, re-queues missions a crash left PENDING or RUNNING (they re-run from the
+  // start: missions are deterministic), and starts serving. INVALID_ARGUMENT for bad options,
+  // UNAVAILABLE when the address cannot be bound, INTERNAL for a store it cannot open.
+  static absl::StatusOr<std::unique_ptr<ReconServer>> Start(const ServerOptions& options);
+  ~ReconServer();
+
+  int port() const { return port_; }
+  storage::MissionRepository& repository() { return *repository_; }
+
+  // Graceful stop: refuse new missions, let running ones finish for up to `grace`, cancel
+  // the rest (recorded CANCELLED with the reason; queued ones stay PENDING for the next
+  // start), then stop the gRPC server.
+  void Shutdown(absl::Duration grace);
+
+ private:
+  ReconServer() = default;
+
+  std::unique_ptr<storage::MissionRepository> repository_;
+  std::unique_ptr<AssetPolicy> assets_;
+  EventHub hub_;
+  std::unique_ptr<MissionExecutor> executor_;
+  std::unique_ptr<MissionWorkerPool> pool_;
+  std::unique_ptr<ReconServiceImpl> service_;
+  std::unique_ptr<grpc::Server> grpc_server_;
+  int port_ = 0;
+  bool stopped_ = false;
+};
+
+}  // namespace uavrecon::server
+
+#endif  // UAVRECON_SERVER_RECON_SERVER_H_

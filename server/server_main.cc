@@ -1,0 +1,59 @@
+// uavrecon-server: hosts reconstruction missions in worker threads and serves ReconService.
+//
+//   uavrecon-server [--data-dir DIR] [--grpc-address HOST:PORT] [--workers N]
+//                   [--queue-capacity N] [--assets-dir DIR] [--grace-period-s S]
+//
+// SIGTERM / SIGINT: stop accepting missions, let running ones finish for the grace period,
+// cancel the rest, exit 0. After a crash the next start re-runs unfinished missions.
+#include <pthread.h>
+#include <signal.h>
+
+#include <iostream>
+#include <thread>
+
+#include "CLI/CLI.hpp"
+#include "absl/strings/str_cat.h"
+#include "server/recon_server.h"
+#include "server/server_log.h"
+
+int main(int argc, char** argv) {
+  using uavrecon::server::ServerLog;
+  uavrecon::server::ServerOptions options;
+  options.workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::string data_dir = options.data_dir.string();
+  std::string assets_dir;
+  double grace_period_s = 30.0;
+
+  CLI::App app{"uavrecon-server: autonomous 3D reconstruction missions over gRPC (uavrecon.v1.ReconService)"};
+  app.add_option("--data-dir", data_dir, "Folder for the SQLite store and the result files")->capture_default_str();
+  app.add_option("--grpc-address", options.grpc_address, "host:port to listen on (port 0: any free port)")
+      ->capture_default_str();
+  app.add_option("--workers", options.workers, "Missions run at once (default: cores)")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--queue-capacity", options.queue_capacity, "Missions that may wait to start")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--assets-dir", assets_dir, "Folder whose files (meshes, textures) specs may name; default none");
+  app.add_option("--grace-period-s", grace_period_s, "On SIGTERM, how long running missions may finish")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  options.data_dir = data_dir;
+  options.assets_dir = assets_dir;
+
+  // Block the stop signals in every thread (the mask is inherited), then wait for them here.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGTERM);
+  sigaddset(&stop_signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+
+  auto server = uavrecon::server::ReconServer::Start(options);
+  if (!server.ok()) {
+    std::cerr << "uavrecon-server: " << server.status().message() << "\n";
+    return server.status().code() == absl::StatusCode::kInvalidArgument ? 2 : 1;
+  }
+  int signal_number = 0;
+  sigwait(&stop_signals, &signal_number);
+  ServerLog(absl::StrCat("received ", signal_number == SIGTERM ? "SIGTERM" : "SIGINT"));
+  (*server)->Shutdown(absl::Seconds(grace_period_s));
+  return 0;
+}

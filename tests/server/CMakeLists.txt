@@ -1,0 +1,7 @@
+add_library(uavrecon_server_test_support STATIC server_test_support.cc)
+target_link_libraries(uavrecon_server_test_support PUBLIC uavrecon_server uavrecon_sim_spec GTest::gtest)
+uavrecon_warnings(uavrecon_server_test_support)
+
+uavrecon_test(uavrecon_server_test
+  SOURCES server_units_test.cc recon_service_test.cc recon_service_errors_test.cc
+  DEPS uavrecon_server_test_support uavrecon_storage uavrecon_sim_mission absl::strings)
