@@ -3,6 +3,8 @@
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/health_check_service_interface.h>
 
+#include <cstdlib>
+
 #include "absl/strings/str_cat.h"
 #include "server/server_log.h"
 
@@ -20,6 +22,13 @@ absl::StatusOr<std::unique_ptr<ReconServer>> ReconServer::Start(const ServerOpti
   absl::StatusOr<std::unique_ptr<storage::MissionRepository>> repository = storage::MissionRepository::Open(options.data_dir);
   if (!repository.ok()) return repository.status();
   server->repository_ = std::move(*repository);
+  if (!options.crash_point.empty()) {
+    server->repository_->set_crash_point_hook([point = options.crash_point](absl::string_view passed) {
+      if (passed != point) return;
+      ServerLog(absl::StrCat("crash point ", passed, " reached: exiting without cleanup"));
+      std::_Exit(137);
+    });
+  }
   server->assets_ = std::make_unique<AssetPolicy>(options.assets_dir);
   server->executor_ = std::make_unique<MissionExecutor>(server->repository_.get(), &server->hub_, server->assets_.get());
   MissionExecutor* executor = server->executor_.get();

@@ -29,6 +29,9 @@ struct ServerOptions {
   // Folder whose files specs may name; empty: none (built-in shapes, textures and uploads only).
   std::filesystem::path assets_dir;
   ServiceLimits limits;
+  // Test-only: the process exits at once (as if killed) when storage passes this crash point
+  // (see MissionRepository::set_crash_point_hook). Empty: never.
+  std::string crash_point;
 };
 
 class ReconServer {

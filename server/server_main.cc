@@ -8,6 +8,7 @@
 #include <pthread.h>
 #include <signal.h>
 
+#include <cstdlib>
 #include <iostream>
 #include <thread>
 
@@ -38,6 +39,10 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   options.data_dir = data_dir;
   options.assets_dir = assets_dir;
+  // Fault injection for the crash-safety tests only (tests/server/server_process_test.cc).
+  if (const char* crash_point = std::getenv("UAVRECON_TEST_CRASH_POINT"); crash_point != nullptr) {
+    options.crash_point = crash_point;
+  }
 
   // Block the stop signals in every thread (the mask is inherited), then wait for them here.
   sigset_t stop_signals;

@@ -398,6 +398,7 @@ absl::StatusOr<v1::Mission> MissionRepository::FinishMission(absl::string_view m
     records.push_back({artifact.kind, dir / file_name, static_cast<int64_t>(artifact.bytes.size()), Sha256Hex(artifact.bytes)});
   }
 
+  if (crash_point_hook_) crash_point_hook_("finish:files_written");
   std::lock_guard lock(mutex_);
   absl::StatusOr<int64_t> row_id = RowIdLocked(mission_id);
   if (!row_id.ok()) return row_id.status();
@@ -423,6 +424,7 @@ absl::StatusOr<v1::Mission> MissionRepository::FinishMission(absl::string_view m
     return InsertEvents(*db_, *row_id, final_events);
   });
   if (!status.ok()) return status;
+  if (crash_point_hook_) crash_point_hook_("finish:committed");
   return ReadMissionLocked(*row_id);
 }
 

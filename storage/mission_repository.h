@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -120,6 +121,11 @@ class MissionRepository {
   // id, oldest first, for the caller to queue again.
   absl::StatusOr<std::vector<std::string>> RecoverUnfinishedMissions();
 
+  // Test-only fault injection: called with the name of each crash point as it is passed
+  // ("finish:files_written" after the artifact files and before the transaction that indexes
+  // them, "finish:committed" after it). A hook that kills the process simulates a crash there.
+  void set_crash_point_hook(std::function<void(absl::string_view point)> hook) { crash_point_hook_ = std::move(hook); }
+
   // `PRAGMA integrity_check`: OK when the database reports "ok", DATA_LOSS with its report.
   absl::Status CheckIntegrity();
 
@@ -135,6 +141,7 @@ class MissionRepository {
   const std::filesystem::path data_dir_;
   std::mutex mutex_;
   std::unique_ptr<SqliteDatabase> db_;
+  std::function<void(absl::string_view)> crash_point_hook_;
 };
 
 }  // namespace uavrecon::storage

@@ -5,3 +5,10 @@ uavrecon_warnings(uavrecon_server_test_support)
 uavrecon_test(uavrecon_server_test
   SOURCES server_units_test.cc recon_service_test.cc recon_service_errors_test.cc
   DEPS uavrecon_server_test_support uavrecon_storage uavrecon_sim_mission absl::strings)
+
+uavrecon_test(uavrecon_server_process_test
+  SOURCES server_process_test.cc
+  DEPS uavrecon_server_test_support uavrecon_storage absl::strings)
+target_compile_definitions(uavrecon_server_process_test PRIVATE
+  UAVRECON_SERVER_PATH="$<TARGET_FILE:uavrecon-server>")
+add_dependencies(uavrecon_server_process_test uavrecon-server)
