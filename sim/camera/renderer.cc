@@ -189,7 +189,7 @@ void StereoRenderer::RenderView(const Eigen::Isometry3d& T_world_camera, bool wi
   int rect_x0, rect_y0, rect_x1, rect_y1;
   ObjectPixelRect(T_world_camera, &rect_x0, &rect_y0, &rect_x1, &rect_y1);
   // Optical-frame direction (a[x], b[y], 1) of each pixel centre.
-  std::vector<float> a(width), b(height);
+  std::vector<float> a(width + 3), b(height);
   for (int x = 0; x < width; ++x) a[x] = static_cast<float>((x - k.cx_px) / k.fx_px);
   for (int y = 0; y < height; ++y) b[y] = static_cast<float>((y - k.cy_px) / k.fy_px);
 
@@ -201,6 +201,7 @@ void StereoRenderer::RenderView(const Eigen::Isometry3d& T_world_camera, bool wi
   // Textured hits of one row, compacted per texture, sampled four at a time.
   std::vector<internal::TexturedHit> object_hits(width + 4), ground_hits(width + 4);
   std::vector<int> object_x(width + 4), ground_x(width + 4);
+  internal::RowRays row(width);
   Packet packet;
   for (int ty = 0; ty < height; ty += kTile) {
     const int rows = std::min(kTile, height - ty);
@@ -214,12 +215,9 @@ void StereoRenderer::RenderView(const Eigen::Isometry3d& T_world_camera, bool wi
         rays.Direction(a[x], b[y], &dir_x[i], &dir_y[i], &dir_z[i]);
       }
       for (int i = 0; i < kPacket; ++i) {
-        const bool inside = tx + i % kTile < width && ty + i / kTile < height;
-        packet.valid[i] =
-            inside && internal::MayHitObject(object_bound_, rays.origin, dir_x[i], dir_y[i], dir_z[i])
-                ? -1
-                : 0;
+        packet.valid[i] = tx + i % kTile < width && ty + i / kTile < height ? -1 : 0;
       }
+      internal::CullRays(object_bound_, rays.origin, dir_x, dir_y, dir_z, kPacket, packet.valid);
       if (!packet.Trace(scene_->embree_scene(), &context, rays.origin)) continue;
       for (int i = 0; i < kPacket; ++i) {
         if (!packet.Hit(i)) continue;
@@ -242,32 +240,29 @@ void StereoRenderer::RenderView(const Eigen::Isometry3d& T_world_camera, bool wi
       // The row's direction is base + column[0] * a[x].
       float base[3];
       rays.Direction(0.0f, b[y], &base[0], &base[1], &base[2]);
+      internal::TraceRowToGround(shade_, rays.origin, base, rays.column[0], a.data(), width, &row);
       int object_count = 0, ground_count = 0;
       for (int x = 0; x < width; ++x) {
-        const float dx = base[0] + rays.column[0][0] * a[x];
-        const float dy = base[1] + rays.column[0][1] * a[x];
-        const float dz = base[2] + rays.column[0][2] * a[x];
-        const float ground_t = internal::GroundDistance(shade_, rays.origin[2], dz);
+        const float ground_t = row.ground_t[x];
         const float t = row_t[x];
         SampleClass surface = SampleClass::kSky;
         float depth = kInf;
         if (t < ground_t) {
           surface = SampleClass::kObject;
           depth = t;
-          const float inverse_norm = 1.0f / std::sqrt(dx * dx + dy * dy + dz * dz);
           object_hits[object_count] =
-              internal::PrepareObject(shade_, dx, dy, dz, inverse_norm, t, row_prim[x], row_u[x], row_v[x]);
+              internal::PrepareObject(shade_, row.dx[x], row.dy[x], row.dz[x], row.inverse_norm[x], t,
+                                      row_prim[x], row_u[x], row_v[x]);
           object_x[object_count++] = x;
         } else if (ground_t < kInf) {
           surface = SampleClass::kGround;
           depth = ground_t;
-          const float inverse_norm = 1.0f / std::sqrt(dx * dx + dy * dy + dz * dz);
-          float plain;
-          if (internal::PrepareGround(shade_, rays.origin[0], rays.origin[1], dx, dy, dz, inverse_norm,
-                                      ground_t, &ground_hits[ground_count], &plain)) {
+          const float gx = row.ground_x[x], gy = row.ground_y[x];
+          if (std::abs(gx) <= shade_.ground_half_m && std::abs(gy) <= shade_.ground_half_m) {
+            ground_hits[ground_count] = {gx, gy, row.ground_lod[x], shade_.ground_light};
             ground_x[ground_count++] = x;
           } else {
-            image_row[x] = internal::ToGrey(plain);
+            image_row[x] = internal::ToGrey(shade_.ground_plain_albedo * shade_.ground_light);
           }
         } else {
           image_row[x] = internal::ToGrey(shade_.sky);
@@ -315,17 +310,30 @@ void StereoRenderer::AntiAliasEdges(const Eigen::Isometry3d& T_world_camera, int
                                     RenderedView* view) const {
   const StereoIntrinsics& k = intrinsics_;
   const int width = k.width_px, height = k.height_px;
-  // Silhouette pixels: the class differs from a 4-neighbour's.
-  std::vector<int> edges;
+  // Silhouette pixels: the class differs from a 4-neighbour's (a branch-free mask per row).
+  std::vector<uint8_t> mask(static_cast<size_t>(width) * height);
   for (int y = 0; y < height; ++y) {
     const uint8_t* row = view->surface_class.ptr<uint8_t>(y);
     const uint8_t* next_row = y + 1 < height ? view->surface_class.ptr<uint8_t>(y + 1) : row;
     const uint8_t* previous_row = y > 0 ? view->surface_class.ptr<uint8_t>(y - 1) : row;
-    for (int x = 0; x < width; ++x) {
-      const uint8_t c = row[x];
-      const bool edge = (x + 1 < width && row[x + 1] != c) || (x > 0 && row[x - 1] != c) ||
-                        next_row[x] != c || previous_row[x] != c;
-      if (edge) edges.push_back(y * width + x);
+    uint8_t* m = mask.data() + static_cast<size_t>(y) * width;
+    for (int x = 0; x < width; ++x) m[x] = (next_row[x] != row[x]) | (previous_row[x] != row[x]);
+    for (int x = 0; x + 1 < width; ++x) {
+      const uint8_t differs = row[x + 1] != row[x];
+      m[x] |= differs;
+      m[x + 1] |= differs;
+    }
+  }
+  // In 4x4 tile order, so a packet's samples are neighbours (coherent rays).
+  std::vector<int> edges;
+  for (int ty = 0; ty < height; ty += kTile) {
+    for (int tx = 0; tx < width; tx += kTile) {
+      for (int y = ty; y < std::min(ty + kTile, height); ++y) {
+        const uint8_t* m = mask.data() + static_cast<size_t>(y) * width;
+        for (int x = tx; x < std::min(tx + kTile, width); ++x) {
+          if (m[x] != 0) edges.push_back(y * width + x);
+        }
+      }
     }
   }
   // Every sample of every edge pixel, in order, 16 to a packet.
@@ -355,8 +363,10 @@ void StereoRenderer::AntiAliasEdges(const Eigen::Isometry3d& T_world_camera, int
       packet.rays.ray.dir_x[i] = dx;
       packet.rays.ray.dir_y[i] = dy;
       packet.rays.ray.dir_z[i] = dz;
-      packet.valid[i] = i < n && internal::MayHitObject(object_bound_, rays.origin, dx, dy, dz) ? -1 : 0;
+      packet.valid[i] = i < n ? -1 : 0;
     }
+    internal::CullRays(object_bound_, rays.origin, packet.rays.ray.dir_x, packet.rays.ray.dir_y,
+                       packet.rays.ray.dir_z, kPacket, packet.valid);
     packet.Trace(scene_->embree_scene(), &context, rays.origin);
     for (int i = 0; i < n; ++i) {
       const bool hit = packet.Hit(i);

@@ -17,6 +17,10 @@
 #include <limits>
 #include <vector>
 
+#if defined(__SSE4_1__)
+#include <smmintrin.h>
+#endif
+
 #include "sim/world/mesh.h"
 #include "sim/world/texture.h"
 
@@ -169,6 +173,126 @@ inline bool MayHitObject(const ObjectBound& b, const float o[3], float dx, float
   const float slack = b.radius_sq * a - cross * cross;
   const float root = std::sqrt(std::max(slack, 0.0f));
   return t0 <= t1 && slack >= 0 && -half_b - root <= t1 * a && -half_b + root >= t0 * a;
+}
+
+// One image row's rays and their ground hits, structure of arrays (index = column).
+struct RowRays {
+  std::vector<float> dx, dy, dz, inverse_norm;  // direction, 1 / |direction|
+  std::vector<float> ground_t, ground_x, ground_y, ground_lod;  // GroundDistance, hit, LOD
+
+  explicit RowRays(int width)
+      : dx(width + 3), dy(width + 3), dz(width + 3), inverse_norm(width + 3), ground_t(width + 3),
+        ground_x(width + 3), ground_y(width + 3), ground_lod(width + 3) {}
+};
+
+#if defined(__SSE4_1__)
+inline __m128 FastLog2x4(__m128 x) {  // FastLog2 lane by lane, same arithmetic
+  const __m128i bits = _mm_castps_si128(x);
+  const __m128 exponent =
+      _mm_cvtepi32_ps(_mm_sub_epi32(_mm_srli_epi32(bits, 23), _mm_set1_epi32(127)));
+  const __m128 m = _mm_sub_ps(
+      _mm_castsi128_ps(_mm_or_si128(_mm_and_si128(bits, _mm_set1_epi32(0x007fffff)),
+                                    _mm_set1_epi32(0x3f800000))),
+      _mm_set1_ps(1.0f));
+  __m128 poly = _mm_add_ps(_mm_set1_ps(0.32363037f), _mm_mul_ps(m, _mm_set1_ps(-0.084285093f)));
+  poly = _mm_add_ps(_mm_set1_ps(-0.67808149f), _mm_mul_ps(m, poly));
+  poly = _mm_add_ps(_mm_set1_ps(1.4385468f), _mm_mul_ps(m, poly));
+  return _mm_add_ps(exponent, _mm_mul_ps(m, poly));
+}
+#endif
+
+// Fills `row` for columns [0, width): direction base + column0 * a[x] from origin o, and the
+// ground hit as GroundDistance / PrepareGround compute it (the hit and LOD are meaningless
+// where ground_t is +inf). `a` needs room for three entries past width.
+inline void TraceRowToGround(const ShadeParams& p, const float o[3], const float base[3],
+                             const float column0[3], const float* a, int width, RowRays* row) {
+  const bool ground_below = p.ground_texture != nullptr && o[2] > 0;
+  int x = 0;
+#if defined(__SSE4_1__)
+  const __m128 inf = _mm_set1_ps(kInf), one = _mm_set1_ps(1.0f);
+  for (; x < width; x += 4) {
+    const __m128 ax = _mm_loadu_ps(a + x);
+    const __m128 dx = _mm_add_ps(_mm_set1_ps(base[0]), _mm_mul_ps(_mm_set1_ps(column0[0]), ax));
+    const __m128 dy = _mm_add_ps(_mm_set1_ps(base[1]), _mm_mul_ps(_mm_set1_ps(column0[1]), ax));
+    const __m128 dz = _mm_add_ps(_mm_set1_ps(base[2]), _mm_mul_ps(_mm_set1_ps(column0[2]), ax));
+    const __m128 norm_sq =
+        _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
+    const __m128 inverse_norm = _mm_div_ps(one, _mm_sqrt_ps(norm_sq));
+    __m128 t = inf;
+    if (ground_below) {
+      t = _mm_blendv_ps(inf, _mm_div_ps(_mm_set1_ps(-o[2]), dz), _mm_cmplt_ps(dz, _mm_setzero_ps()));
+    }
+    const __m128 cos_incidence =
+        _mm_max_ps(_mm_mul_ps(_mm_xor_ps(dz, _mm_set1_ps(-0.0f)), inverse_norm), _mm_set1_ps(0.05f));
+    const __m128 lod = _mm_add_ps(
+        _mm_mul_ps(_mm_set1_ps(0.5f), FastLog2x4(_mm_div_ps(_mm_mul_ps(t, t), cos_incidence))),
+        _mm_set1_ps(p.ground_lod_offset));
+    _mm_storeu_ps(&row->dx[x], dx);
+    _mm_storeu_ps(&row->dy[x], dy);
+    _mm_storeu_ps(&row->dz[x], dz);
+    _mm_storeu_ps(&row->inverse_norm[x], inverse_norm);
+    _mm_storeu_ps(&row->ground_t[x], t);
+    _mm_storeu_ps(&row->ground_x[x], _mm_add_ps(_mm_set1_ps(o[0]), _mm_mul_ps(t, dx)));
+    _mm_storeu_ps(&row->ground_y[x], _mm_add_ps(_mm_set1_ps(o[1]), _mm_mul_ps(t, dy)));
+    _mm_storeu_ps(&row->ground_lod[x], lod);
+  }
+#endif
+  for (; x < width; ++x) {
+    const float dx = base[0] + column0[0] * a[x], dy = base[1] + column0[1] * a[x];
+    const float dz = base[2] + column0[2] * a[x];
+    const float inverse_norm = 1.0f / std::sqrt(dx * dx + dy * dy + dz * dz);
+    const float t = ground_below && dz < 0 ? -o[2] / dz : kInf;
+    row->dx[x] = dx;
+    row->dy[x] = dy;
+    row->dz[x] = dz;
+    row->inverse_norm[x] = inverse_norm;
+    row->ground_t[x] = t;
+    row->ground_x[x] = o[0] + t * dx;
+    row->ground_y[x] = o[1] + t * dy;
+    row->ground_lod[x] = FootprintLog2(t, -dz * inverse_norm) + p.ground_lod_offset;
+  }
+}
+
+// For lanes i < n of a packet with valid[i] != 0, valid[i] = -1 when MayHitObject, else 0;
+// the other lanes become 0. `n` is a multiple of 4 or the lanes past it are ignored (0).
+inline void CullRays(const ObjectBound& b, const float o[3], const float* dx, const float* dy,
+                     const float* dz, int n, int* valid) {
+#if defined(__SSE4_1__)
+  // MayHitObject's arithmetic, four lanes at a time.
+  const __m128 sign = _mm_set1_ps(-0.0f), tiny = _mm_set1_ps(1e-20f), zero = _mm_setzero_ps();
+  const __m128 ox = _mm_set1_ps(o[0]), oy = _mm_set1_ps(o[1]);
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const __m128 d[3] = {_mm_loadu_ps(dx + i), _mm_loadu_ps(dy + i), _mm_loadu_ps(dz + i)};
+    __m128 t0 = zero, t1 = _mm_set1_ps(kInf);
+    for (int axis = 0; axis < 3; ++axis) {
+      const __m128 small = _mm_cmplt_ps(_mm_andnot_ps(sign, d[axis]), tiny);
+      const __m128 safe = _mm_blendv_ps(d[axis], _mm_or_ps(_mm_and_ps(sign, d[axis]), tiny), small);
+      const __m128 inverse = _mm_div_ps(_mm_set1_ps(1.0f), safe);
+      const __m128 origin = _mm_set1_ps(o[axis]);
+      const __m128 near = _mm_mul_ps(_mm_sub_ps(_mm_set1_ps(b.lo[axis]), origin), inverse);
+      const __m128 far = _mm_mul_ps(_mm_sub_ps(_mm_set1_ps(b.hi[axis]), origin), inverse);
+      t0 = _mm_max_ps(t0, _mm_min_ps(near, far));
+      t1 = _mm_min_ps(t1, _mm_max_ps(near, far));
+    }
+    const __m128 a = _mm_add_ps(_mm_mul_ps(d[0], d[0]), _mm_mul_ps(d[1], d[1]));
+    const __m128 half_b = _mm_add_ps(_mm_mul_ps(ox, d[0]), _mm_mul_ps(oy, d[1]));
+    const __m128 cross = _mm_sub_ps(_mm_mul_ps(ox, d[1]), _mm_mul_ps(oy, d[0]));
+    const __m128 slack = _mm_sub_ps(_mm_mul_ps(_mm_set1_ps(b.radius_sq), a), _mm_mul_ps(cross, cross));
+    const __m128 root = _mm_sqrt_ps(_mm_max_ps(slack, zero));
+    const __m128 minus_b = _mm_xor_ps(half_b, sign);
+    __m128 hit = _mm_and_ps(_mm_cmple_ps(t0, t1), _mm_cmpge_ps(slack, zero));
+    hit = _mm_and_ps(hit, _mm_cmple_ps(_mm_sub_ps(minus_b, root), _mm_mul_ps(t1, a)));
+    hit = _mm_and_ps(hit, _mm_cmpge_ps(_mm_add_ps(minus_b, root), _mm_mul_ps(t0, a)));
+    const __m128i active = _mm_cmpeq_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(valid + i)),
+                                           _mm_setzero_si128());
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(valid + i),
+                     _mm_andnot_si128(active, _mm_castps_si128(hit)));
+  }
+  for (; i < n; ++i) valid[i] = valid[i] != 0 && MayHitObject(b, o, dx[i], dy[i], dz[i]) ? -1 : 0;
+#else
+  for (int i = 0; i < n; ++i) valid[i] = valid[i] != 0 && MayHitObject(b, o, dx[i], dy[i], dz[i]) ? -1 : 0;
+#endif
 }
 
 }  // namespace uavrecon::camera::internal

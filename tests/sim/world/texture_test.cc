@@ -76,6 +76,24 @@ TEST(TextureTest, LargerFootprintReadsSmootherLevels) {
   EXPECT_LT(coarse, 0.2 * fine);
 }
 
+// The four-wide sampler the renderer uses gives exactly SampleAtLod's values, whether the four
+// samples share a mip level or not.
+TEST(TextureTest, FourWideSamplingEqualsScalarSampling) {
+  auto texture = Texture::FromSpec(Spec(uavrecon::v1::GRAVEL, 2.0), 4);
+  ASSERT_TRUE(texture.ok());
+  for (int i = 0; i < 500; ++i) {
+    float u[4], v[4], lod[4], four[4];
+    for (int j = 0; j < 4; ++j) {
+      u[j] = -3.0f + 0.0131f * (4 * i + j);
+      v[j] = 5.0f - 0.0077f * (4 * i + j);
+      // Shared levels for most groups, mixed ones (and values outside the chain) for some.
+      lod[j] = i % 5 == 0 ? -1.0f + 0.9f * j * (i % 13) : 0.02f * (i % 600) + 0.001f * j;
+    }
+    texture->SampleAtLod4(u, v, lod, four);
+    for (int j = 0; j < 4; ++j) EXPECT_EQ(four[j], texture->SampleAtLod(u[j], v[j], lod[j])) << i << " " << j;
+  }
+}
+
 TEST(TextureTest, ProceduralTexturesAreDeterministicPerSeed) {
   for (auto kind : {uavrecon::v1::SCRATCHED_METAL, uavrecon::v1::BARK, uavrecon::v1::GRAVEL}) {
     auto a = GenerateProceduralTexture(kind, 256, 5);

@@ -1,0 +1,49 @@
+// The renderer's inner-loop helpers against their plain definitions.
+#include "sim/camera/shading.h"
+
+#include <cmath>
+
+#include "gtest/gtest.h"
+
+namespace uavrecon::camera::internal {
+namespace {
+
+TEST(ShadingTest, FastLog2IsWithinTwoTenThousandths) {
+  for (float x = 1e-6f; x < 1e6f; x *= 1.37f) EXPECT_NEAR(FastLog2(x), std::log2(x), 2e-4) << x;
+}
+
+// Culling never drops a ray that meets the bounds: rays aimed at points on the surface of the
+// bounding cylinder's box pass; the four-wide path agrees with the scalar test lane by lane.
+TEST(ShadingTest, CullingKeepsRaysThatReachTheBoundsAndMatchesTheScalarTest) {
+  const ObjectBound bound{{-1.01f, -1.01f, -0.01f}, {1.01f, 1.01f, 4.51f}, 1.01f * 1.01f};
+  const float origin[3] = {4.0f, 0.3f, 2.0f};
+  int checked = 0;
+  for (int i = 0; i < 400; ++i) {
+    float dx[16], dy[16], dz[16];
+    int valid[16];
+    for (int j = 0; j < 16; ++j) {
+      // Targets inside the cylinder (must pass) and around it (either answer).
+      const float angle = 0.37f * (16 * i + j), radius = 0.02f * ((16 * i + j) % 100);
+      const float target[3] = {radius * std::cos(angle), radius * std::sin(angle), 0.011f * ((i * 7 + j) % 500)};
+      dx[j] = target[0] - origin[0];
+      dy[j] = target[1] - origin[1];
+      dz[j] = j == 5 ? 0.0f : target[2] - origin[2];  // and one exactly horizontal ray
+      valid[j] = j == 3 ? 0 : -1;                      // and one inactive lane
+    }
+    CullRays(bound, origin, dx, dy, dz, 16, valid);
+    for (int j = 0; j < 16; ++j) {
+      const bool scalar = j != 3 && MayHitObject(bound, origin, dx[j], dy[j], dz[j]);
+      EXPECT_EQ(valid[j] != 0, scalar) << i << " " << j;
+      const float radius = 0.02f * ((16 * i + j) % 100);
+      const float z = j == 5 ? origin[2] : 0.011f * ((i * 7 + j) % 500);
+      if (j != 3 && radius <= 1.0f && z <= 4.5f) {
+        EXPECT_TRUE(scalar) << i << " " << j;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 2000);
+}
+
+}  // namespace
+}  // namespace uavrecon::camera::internal
