@@ -1,7 +1,10 @@
 // Motion-only bundle adjustment of one frame (ORB-SLAM2 III-B): the frame's pose is refined
-// against its matched map points (fixed) by Levenberg-Marquardt in Ceres with a Huber loss,
-// in 4 rounds; after each round every match is classified by the chi-square test (5.991 for
-// monocular, 7.815 for stereo keypoints) and outliers are left out of the next round.
+// against its matched map points (fixed) by Levenberg-Marquardt with a Huber loss, in 4
+// rounds of at most 10 iterations; after each round every match is classified by the
+// chi-square test (5.991 for monocular, 7.815 for stereo keypoints) and outliers are left out
+// of the next round. The residuals are those of reprojection_error.h; ours is a small
+// hand-written solver on the 6-DoF increment with analytic Jacobians and IRLS Huber weights
+// (Ceres with automatic derivatives cost 14% of all tracking instructions, callgrind).
 #ifndef UAVRECON_SIM_SLAM_POSE_OPTIMIZER_H_
 #define UAVRECON_SIM_SLAM_POSE_OPTIMIZER_H_
 
