@@ -110,7 +110,9 @@ LocalBundleAdjustmentStats LocalBundleAdjust(int64_t keyframe_id, const StereoCa
   }
 
   ceres::Solver::Options options;
-  options.linear_solver_type = ceres::SPARSE_SCHUR;
+  // At most 11 free poses: the reduced camera system is at most 66 x 66, which a dense
+  // Cholesky solves faster than the sparse one (measured with callgrind, docs/slam.md).
+  options.linear_solver_type = ceres::DENSE_SCHUR;
   options.num_threads = 1;
   options.max_num_iterations = kMaxIterations;
   options.logging_type = ceres::SILENT;

@@ -107,8 +107,17 @@ OrbFeatures OrbExtractor::Extract(const cv::Mat& image) const {
     if (level.cols <= 2 * kEdge + 4 || level.rows <= 2 * kEdge + 4) continue;
     // FAST at the initial threshold over the level; in 30 px cells where it finds nothing, FAST
     // again at the low threshold on that cell only (ORB-SLAM2's fallback).
+    // FAST only where keypoints may lie: the edge margin less FAST's 3 px ring and the 1 px
+    // of the non-maximum neighbours, so the corners found are those of the whole level.
     std::vector<cv::KeyPoint> strong;
-    cv::FAST(level, strong, options_.fast_threshold_initial, true);
+    const int fast_margin = kEdge - 4;
+    const cv::Rect inner(fast_margin, fast_margin, level.cols - 2 * fast_margin,
+                         level.rows - 2 * fast_margin);
+    cv::FAST(level(inner), strong, options_.fast_threshold_initial, true);
+    for (auto& k : strong) {
+      k.pt.x += static_cast<float>(fast_margin);
+      k.pt.y += static_cast<float>(fast_margin);
+    }
     const int fast_cols = (level.cols + kFastCell_px - 1) / kFastCell_px;
     const int fast_rows = (level.rows + kFastCell_px - 1) / kFastCell_px;
     std::vector<char> has_strong(fast_cols * fast_rows, 0);

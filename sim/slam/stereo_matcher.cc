@@ -4,6 +4,10 @@
 #include <cmath>
 #include <cstdlib>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace uavrecon::slam {
 namespace {
 
@@ -13,6 +17,23 @@ constexpr int kSearchHalf = 5;  // +-5 px on the level around the descriptor mat
 constexpr int kStereoDescriptorDistance = (kDescriptorDistanceHigh + kDescriptorDistanceLow) / 2;
 
 int PatchSad(const cv::Mat& a, int ax, int ay, const cv::Mat& b, int bx, int by) {
+#if defined(__SSE2__)
+  // 11 bytes per row in a 16-byte load; the 5 bytes past the patch are masked to 0 in both.
+  // Near the right border (the load would leave the row) the scalar loop below runs.
+  static_assert(kPatchHalf == 5, "the SSE2 path assumes an 11-pixel row");
+  if (ax + kPatchHalf + 6 <= a.cols && bx + kPatchHalf + 6 <= b.cols) {
+    const __m128i mask = _mm_setr_epi8(-1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, 0, 0, 0, 0, 0);
+    __m128i sum = _mm_setzero_si128();
+    for (int dy = -kPatchHalf; dy <= kPatchHalf; ++dy) {
+      const auto* pa = reinterpret_cast<const __m128i*>(a.ptr<uint8_t>(ay + dy) + ax - kPatchHalf);
+      const auto* pb = reinterpret_cast<const __m128i*>(b.ptr<uint8_t>(by + dy) + bx - kPatchHalf);
+      const __m128i ra = _mm_and_si128(_mm_loadu_si128(pa), mask);
+      const __m128i rb = _mm_and_si128(_mm_loadu_si128(pb), mask);
+      sum = _mm_add_epi64(sum, _mm_sad_epu8(ra, rb));
+    }
+    return _mm_cvtsi128_si32(sum) + _mm_cvtsi128_si32(_mm_unpackhi_epi64(sum, sum));
+  }
+#endif
   int sad = 0;
   for (int dy = -kPatchHalf; dy <= kPatchHalf; ++dy) {
     const uint8_t* ra = a.ptr<uint8_t>(ay + dy) + ax;
