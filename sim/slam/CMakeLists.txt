@@ -8,6 +8,7 @@ uavrecon_library(uavrecon_sim_slam
     projection_matcher.cc
     pose_optimizer.cc
     local_bundle_adjuster.cc
+    keyframe_triangulator.cc
     local_mapper.cc
     relocalizer.cc
     tracking.cc

@@ -29,6 +29,14 @@ LocalMappingStats LocalMapper::ProcessKeyFrame(int64_t keyframe_id,
 
   stats.culled_points = CullRecentPoints(keyframe_id);
 
+  // ORB-SLAM VI-C: new points from the covisible keyframes; they start on probation.
+  if (triangulation_.neighbours > 0 && map_->keyframes().size() > 1) {
+    const std::vector<int64_t> triangulated = TriangulateNewPoints(
+        keyframe_id, camera_, scales_, triangulation_, map_, &stats.triangulation);
+    recent_points_.insert(triangulated.begin(), triangulated.end());
+    if (!triangulated.empty()) map_->UpdateConnections(keyframe_id);
+  }
+
   const auto start = std::chrono::steady_clock::now();
   if (map_->keyframes().size() > 1) {
     stats.bundle_adjustment = LocalBundleAdjust(keyframe_id, camera_, scales_, map_);

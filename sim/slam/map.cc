@@ -24,6 +24,7 @@ MapPoint& Map::AddMapPoint(const Eigen::Vector3d& position_world, int64_t keyfra
   KeyFrame& kf = keyframes_.at(keyframe_id);
   p.observations[keyframe_id] = index;
   kf.frame.map_point_ids[index] = id;
+  p.first_depth_m = (kf.frame.T_camera_world * position_world).z();
   UpdatePoint(id, scales);
   return p;
 }

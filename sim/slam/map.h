@@ -28,6 +28,8 @@ struct MapPoint {
   int64_t reference_keyframe_id = 0;
   double min_distance_m = 0, max_distance_m = 0;  // scale-invariance range
   int64_t last_seen_frame_id = -1;  // last frame that matched it as an inlier
+  bool triangulated = false;  // made from two keyframes' rays, not one stereo keypoint
+  double first_depth_m = 0;   // depth in the keyframe that made it, at creation
 };
 
 struct KeyFrame {

@@ -19,6 +19,12 @@ StereoSlam::~StereoSlam() = default;
 absl::StatusOr<std::unique_ptr<StereoSlam>> StereoSlam::Create(
     const uavrecon::v1::SlamSpec& spec, const StereoCameraModel& camera,
     const Eigen::Isometry3d& T_world_camera_first) {
+  return Create(spec, camera, T_world_camera_first, StereoSlamOptions{});
+}
+
+absl::StatusOr<std::unique_ptr<StereoSlam>> StereoSlam::Create(
+    const uavrecon::v1::SlamSpec& spec, const StereoCameraModel& camera,
+    const Eigen::Isometry3d& T_world_camera_first, const StereoSlamOptions& options) {
   if (camera.width_px <= 0 || camera.height_px <= 0 || camera.fx_px <= 0 || camera.fy_px <= 0 ||
       camera.baseline_m <= 0) {
     return absl::InvalidArgumentError(
@@ -49,7 +55,7 @@ absl::StatusOr<std::unique_ptr<StereoSlam>> StereoSlam::Create(
                                                    spec.max_depth_baselines(), " must be > 0"));
   }
   cv::setNumThreads(1);
-  auto impl = std::make_unique<Impl>(spec, camera, T_world_camera_first);
+  auto impl = std::make_unique<Impl>(spec, camera, T_world_camera_first, options);
   return std::unique_ptr<StereoSlam>(new StereoSlam(std::move(impl)));
 }
 
@@ -64,6 +70,9 @@ std::vector<MapPointSnapshot> StereoSlam::MapPoints() const {
   for (const auto& [id, p] : map.points()) {
     MapPointSnapshot s;
     s.id = id;
+    s.origin = p.triangulated ? MapPointOrigin::kTriangulated : MapPointOrigin::kStereo;
+    s.first_keyframe_id = p.first_keyframe_id;
+    s.first_depth_m = p.first_depth_m;
     s.position_world_m = p.position_world;
     std::memcpy(s.descriptor.data(), p.descriptor.data(), 32);
     s.normal = p.normal;

@@ -58,8 +58,17 @@ struct FrameResult {
   }
 };
 
+// How a map point was first made (ORB-SLAM2 III-D).
+enum class MapPointOrigin {
+  kStereo,        // one keyframe's close stereo keypoint
+  kTriangulated,  // two keyframes' rays (ORB-SLAM VI-C)
+};
+
 struct MapPointSnapshot {
   int64_t id = 0;
+  MapPointOrigin origin = MapPointOrigin::kStereo;
+  int64_t first_keyframe_id = 0;  // the keyframe that created it (may have been culled since)
+  double first_depth_m = 0;       // its depth in that keyframe when it was created
   Eigen::Vector3d position_world_m = Eigen::Vector3d::Zero();
   std::array<uint8_t, 32> descriptor{};  // rBRIEF bits, bit i in byte i / 8, LSB first
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // mean viewing direction (unit)
@@ -75,6 +84,12 @@ struct KeyFrameSnapshot {
   int map_points = 0;
 };
 
+// Choices of ours that the spec does not carry (for tests and experiments).
+struct StereoSlamOptions {
+  // New map points by triangulation with the covisible keyframes (ORB-SLAM VI-C).
+  bool triangulate_with_keyframes = true;
+};
+
 class StereoSlam {
  public:
   // INVALID_ARGUMENT for a camera model or spec that cannot work (non-positive size, focal
@@ -85,6 +100,9 @@ class StereoSlam {
   static absl::StatusOr<std::unique_ptr<StereoSlam>> Create(
       const uavrecon::v1::SlamSpec& spec, const StereoCameraModel& camera,
       const Eigen::Isometry3d& T_world_camera_first);
+  static absl::StatusOr<std::unique_ptr<StereoSlam>> Create(
+      const uavrecon::v1::SlamSpec& spec, const StereoCameraModel& camera,
+      const Eigen::Isometry3d& T_world_camera_first, const StereoSlamOptions& options);
   ~StereoSlam();
 
   // Processes the next rectified pair (CV_8UC1, the camera model's size). Timestamps must

@@ -64,12 +64,25 @@ Frame BuildStereoFrame(const OrbExtractor& extractor, const StereoCameraModel& c
   return f;
 }
 
+namespace {
+
+TriangulationOptions MapperTriangulation(const uavrecon::v1::SlamSpec& spec,
+                                         const StereoCameraModel& camera,
+                                         const StereoSlamOptions& options) {
+  TriangulationOptions t;
+  if (!options.triangulate_with_keyframes) t.neighbours = 0;
+  t.close_depth_m = spec.max_depth_baselines() * camera.baseline_m;
+  return t;
+}
+
+}  // namespace
+
 Tracker::Tracker(const uavrecon::v1::SlamSpec& spec, const StereoCameraModel& camera,
-                 const Eigen::Isometry3d& T_world_camera_first)
+                 const Eigen::Isometry3d& T_world_camera_first, const StereoSlamOptions& options)
     : camera_(camera),
       extractor_(ExtractorOptions(spec)),
       T_camera_world_first_(T_world_camera_first.inverse()),
-      mapper_(&map_, camera, extractor_.scales()) {
+      mapper_(&map_, camera, extractor_.scales(), MapperTriangulation(spec, camera, options)) {
   options_.close_depth_m = spec.max_depth_baselines() * camera.baseline_m;
 }
 

@@ -41,7 +41,7 @@ Frame BuildStereoFrame(const OrbExtractor& extractor, const StereoCameraModel& c
 class Tracker {
  public:
   Tracker(const uavrecon::v1::SlamSpec& spec, const StereoCameraModel& camera,
-          const Eigen::Isometry3d& T_world_camera_first);
+          const Eigen::Isometry3d& T_world_camera_first, const StereoSlamOptions& options);
 
   FrameResult Track(const cv::Mat& left, const cv::Mat& right, double timestamp_s);
 
@@ -84,8 +84,8 @@ class Tracker {
 
 struct StereoSlam::Impl {
   Impl(const uavrecon::v1::SlamSpec& spec, const StereoCameraModel& camera,
-       const Eigen::Isometry3d& T_world_camera_first)
-      : tracker(spec, camera, T_world_camera_first) {}
+       const Eigen::Isometry3d& T_world_camera_first, const StereoSlamOptions& options)
+      : tracker(spec, camera, T_world_camera_first, options) {}
   Tracker tracker;
 };
 

@@ -49,7 +49,8 @@ std::vector<Eigen::Isometry3d> HelixBodyPoses(const HelixOptions& o) {
 
 RunResult RunSequence(const Rig& rig, const std::vector<Eigen::Isometry3d>& body_poses,
                       double rate_hz, const std::function<bool(int)>& skip, int snapshot_after,
-                      const uavrecon::v1::SlamSpec* slam_spec) {
+                      const uavrecon::v1::SlamSpec* slam_spec,
+                      const StereoSlamOptions& options) {
   RunResult run;
   std::unique_ptr<StereoSlam> slam;
   camera::StereoFrame frame;
@@ -57,7 +58,8 @@ RunResult RunSequence(const Rig& rig, const std::vector<Eigen::Isometry3d>& body
     if (skip && skip(i)) continue;
     const Eigen::Isometry3d T_world_camera = body_poses[i] * rig.renderer->T_body_camera();
     if (!slam) {
-      auto created = StereoSlam::Create(slam_spec ? *slam_spec : rig.spec.slam(), rig.camera, T_world_camera);
+      auto created = StereoSlam::Create(slam_spec ? *slam_spec : rig.spec.slam(), rig.camera,
+                                        T_world_camera, options);
       EXPECT_TRUE(created.ok()) << created.status();
       slam = std::move(*created);
     }

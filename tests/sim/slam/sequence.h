@@ -54,7 +54,8 @@ struct RunResult {
 RunResult RunSequence(const Rig& rig, const std::vector<Eigen::Isometry3d>& body_poses,
                       double rate_hz, const std::function<bool(int)>& skip = nullptr,
                       int snapshot_after = -1,
-                      const uavrecon::v1::SlamSpec* slam_spec = nullptr);
+                      const uavrecon::v1::SlamSpec* slam_spec = nullptr,
+                      const StereoSlamOptions& options = {});
 
 // RMSE of estimated vs true camera positions over frames with a valid pose.
 double PositionRmse_m(const RunResult& run);

@@ -85,6 +85,87 @@ TEST(StereoSlamTest, MapPointsLieOnTheTrueSurface) {
   RecordProperty("median_surface_distance_m", std::to_string(median));
 }
 
+struct SurfaceStats {
+  size_t n = 0;
+  double median = 0, p95 = 0, far_share = 0;
+};
+
+SurfaceStats SurfaceDistances(const world::Scene& scene, const std::vector<Eigen::Vector3d>& ps) {
+  SurfaceStats s;
+  std::vector<double> d;
+  for (const auto& p : ps) d.push_back(testing::SurfaceDistance_m(scene, p));
+  std::sort(d.begin(), d.end());
+  s.n = d.size();
+  if (d.empty()) return s;
+  s.median = d[d.size() / 2];
+  s.p95 = d[d.size() * 95 / 100];
+  s.far_share = static_cast<double>(d.end() - std::upper_bound(d.begin(), d.end(), 0.10)) / d.size();
+  return s;
+}
+
+// ORB-SLAM VI-C: the points triangulated between keyframes are as accurate as the map must be,
+// and they include points beyond the stereo close depth (4.4 m), which no single stereo frame
+// maps (depth in the keyframe that made them).
+TEST(StereoSlamTest, KeyframeTriangulationAddsAccuratePointsBeyondStereoDepth) {
+  const Shared& shared = DoubleHelix();
+  const double close_depth_m =
+      shared.rig.spec.slam().max_depth_baselines() * shared.rig.camera.baseline_m;
+  std::vector<Eigen::Vector3d> triangulated, beyond;
+  for (const auto& p : shared.run.snapshot_points) {
+    if (p.origin != MapPointOrigin::kTriangulated) continue;
+    triangulated.push_back(p.position_world_m);
+    if (p.first_depth_m > close_depth_m) {
+      beyond.push_back(p.position_world_m);
+    }
+  }
+  const SurfaceStats all = SurfaceDistances(*shared.rig.scene, triangulated);
+  const SurfaceStats far = SurfaceDistances(*shared.rig.scene, beyond);
+  std::printf("triangulated: %zu of %zu points, median %.4f m, p95 %.4f m, > 10 cm %.2f%%;"
+              " %zu made beyond %.1f m depth: median %.4f m, p95 %.4f m, > 10 cm %.2f%%\n",
+              all.n, shared.run.snapshot_points.size(), all.median, all.p95, 100 * all.far_share,
+              far.n, close_depth_m, far.median, far.p95, 100 * far.far_share);
+  EXPECT_GT(all.n, shared.run.snapshot_points.size() / 20);
+  EXPECT_LE(all.median, 0.01);
+  EXPECT_LE(all.p95, 0.05);
+  EXPECT_LT(all.far_share, 0.02);
+  EXPECT_GT(far.n, 20u);
+}
+
+// The same 100 helix frames with and without keyframe triangulation: it adds points (some
+// beyond the stereo depth, which stereo alone never maps) and keeps the ATE within bound.
+TEST(StereoSlamTest, KeyframeTriangulationMattersOnTheHelix) {
+  const testing::Rig rig = MakeRig(spec::DefaultMissionSpec());
+  HelixOptions o;
+  o.frames = 100;
+  const auto poses = HelixBodyPoses(o);
+  StereoSlamOptions off;
+  off.triangulate_with_keyframes = false;
+  const RunResult without = RunSequence(rig, poses, o.rate_hz, nullptr, -1, nullptr, off);
+  const RunResult with = RunSequence(rig, poses, o.rate_hz);
+  const double close_depth_m = rig.spec.slam().max_depth_baselines() * rig.camera.baseline_m;
+  auto count = [&](const RunResult& run, int* triangulated, int* beyond) {
+    *triangulated = *beyond = 0;
+    for (const auto& p : run.map_points) {
+      *triangulated += p.origin == MapPointOrigin::kTriangulated ? 1 : 0;
+      *beyond += p.first_depth_m > close_depth_m;
+    }
+  };
+  int tri_without, beyond_without, tri_with, beyond_with;
+  count(without, &tri_without, &beyond_without);
+  count(with, &tri_with, &beyond_with);
+  std::printf("100 helix frames without / with triangulation: %zu / %zu map points (%d / %d"
+              " triangulated, %d / %d made beyond %.1f m depth), ATE RMSE %.4f / %.4f m\n",
+              without.map_points.size(), with.map_points.size(), tri_without, tri_with,
+              beyond_without, beyond_with, close_depth_m, testing::PositionRmse_m(without),
+              testing::PositionRmse_m(with));
+  EXPECT_EQ(tri_without, 0);
+  EXPECT_EQ(beyond_without, 0);
+  EXPECT_GT(with.map_points.size(), without.map_points.size());
+  EXPECT_GE(tri_with, 100);
+  EXPECT_GE(beyond_with, 10);
+  EXPECT_LE(testing::PositionRmse_m(with), 0.02);
+}
+
 TEST(StereoSlamTest, DoubleHelixMapGrowsLittleOnTheWayDown) {
   const RunResult& run = DoubleHelix().run;
   ASSERT_EQ(run.frames.size(), static_cast<size_t>(2 * kHelixFrames));
