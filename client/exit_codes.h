@@ -5,6 +5,8 @@
 namespace uavrecon::client {
 
 inline constexpr int kExitOk = 0;
+// Anything else that went wrong (a server-side INTERNAL error, a local file that cannot be written).
+inline constexpr int kExitError = 1;
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitMissionFailed = 3;
 inline constexpr int kExitServerUnreachable = 4;

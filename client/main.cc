@@ -1,10 +1,12 @@
-// The `uavrecon` command line: local tools and (later) remote calls to uavrecon-server.
+// The `uavrecon` command line: local tools (spec, render, run, compare, export-sequence) and
+// remote calls to uavrecon-server (submit, watch, get, list, cancel, delete, fetch, compare).
 #include <iostream>
 
 #include "CLI/CLI.hpp"
 #include "client/exit_codes.h"
 #include "client/export_command.h"
 #include "client/compare_command.h"
+#include "client/remote_commands.h"
 #include "client/render_command.h"
 #include "client/run_command.h"
 #include "client/spec_command.h"
@@ -18,6 +20,7 @@ int main(int argc, char** argv) {
   uavrecon::client::AddRunCommand(app, &exit_code);
   uavrecon::client::AddCompareCommand(app, &exit_code);
   uavrecon::client::AddExportCommand(app, &exit_code);
+  uavrecon::client::AddRemoteCommands(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

@@ -1,7 +1,5 @@
 #include "client/run_command.h"
 
-#include <unistd.h>
-
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -9,6 +7,7 @@
 
 #include "absl/strings/str_format.h"
 #include "client/exit_codes.h"
+#include "client/progress_printer.h"
 #include "client/spec_loading.h"
 #include "sim/mission/mission_runner.h"
 #include "sim/mission/result_files.h"
@@ -24,44 +23,6 @@ struct RunArgs {
   std::string planner;
   int64_t seed = -1;
   bool json = false;
-};
-
-// Progress on stderr: a rewritten line on a terminal, one line per sim-minute otherwise.
-class ProgressPrinter : public mission::MissionObserver {
- public:
-  ProgressPrinter() : terminal_(isatty(fileno(stderr)) != 0) {}
-  void OnEvent(const v1::MissionEvent& event) override {
-    if (event.has_state_change()) {
-      phase_ = v1::FlightPhase_Name(event.state_change().phase());
-      if (!terminal_) std::cerr << absl::StrFormat("t=%7.1fs %s\n", event.sim_time_s(), event.state_change().reason());
-      return;
-    }
-    if (event.has_nbv_plan() && !terminal_) {
-      std::cerr << absl::StrFormat("t=%7.1fs NBV plan %d: %d views\n", event.sim_time_s(), event.nbv_plan().round(),
-                                   event.nbv_plan().views_size());
-      return;
-    }
-    if (!event.has_metrics()) return;
-    const v1::MetricsSample& m = event.metrics();
-    const std::string line = absl::StrFormat("t=%7.1fs %-10s points %6d recall %5.1f%% precision %5.1f%% %s RTF %.2f",
-                                             m.sim_time_s(), phase_, m.map_points(), 100 * m.recall(),
-                                             100 * m.precision(), v1::TrackingState_Name(m.tracking_state()),
-                                             m.real_time_factor());
-    if (terminal_) {
-      std::cerr << "\r" << line << "   " << std::flush;
-    } else if (m.sim_time_s() >= next_minute_s_) {
-      std::cerr << line << "\n";
-      next_minute_s_ += 60.0;
-    }
-  }
-  void Finish() {
-    if (terminal_) std::cerr << "\n";
-  }
-
- private:
-  bool terminal_;
-  std::string phase_ = "TAKEOFF";
-  double next_minute_s_ = 0.0;
 };
 
 int Run(const RunArgs& args) {

@@ -23,8 +23,13 @@ spec::ValidationOptions CliValidationOptions(const std::string& path) {
 namespace {
 
 // Every problem of `spec`, one per line, then a count line naming `path`; OK when valid.
-absl::Status SpecProblems(const uavrecon::v1::MissionSpec& spec, const std::string& path) {
-  const auto problems = spec::FindSpecProblems(spec, CliValidationOptions(path));
+absl::Status SpecProblems(const uavrecon::v1::MissionSpec& spec, const std::string& path, bool files_are_remote) {
+  spec::ValidationOptions options = CliValidationOptions(path);
+  if (files_are_remote) {
+    options.check_files = false;
+    options.inspect_mesh = nullptr;
+  }
+  const auto problems = spec::FindSpecProblems(spec, options);
   if (problems.empty()) return absl::OkStatus();
   std::string message;
   for (const auto& problem : problems) absl::StrAppend(&message, problem.message, "\n");
@@ -58,7 +63,7 @@ absl::StatusOr<uavrecon::v1::MissionSpec> LoadSpecWithOverrides(const std::strin
   }
   if (overrides.seed >= 0) spec->set_seed(static_cast<uint64_t>(overrides.seed));
   if (overrides.max_sim_time_s > 0) spec->mutable_limits()->set_max_sim_time_s(overrides.max_sim_time_s);
-  if (absl::Status problems = SpecProblems(*spec, path); !problems.ok()) return problems;
+  if (absl::Status problems = SpecProblems(*spec, path, overrides.files_are_remote); !problems.ok()) return problems;
   return spec;
 }
 

@@ -27,6 +27,9 @@ struct SpecOverrides {
   std::string planner;          // helix, double-helix, nbv, nbv-plus; empty keeps the spec's
   int64_t seed = -1;            // negative keeps the spec's
   double max_sim_time_s = -1;   // non-positive keeps the spec's
+  // The spec runs on a server: files it names are the server's (or uploads), so they are not
+  // checked here; the server checks them.
+  bool files_are_remote = false;
 };
 
 // LoadAndValidateSpec with the overrides applied before validation. INVALID_ARGUMENT naming

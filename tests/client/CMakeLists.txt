@@ -4,3 +4,11 @@ uavrecon_test(uavrecon_client_test
 target_compile_definitions(uavrecon_client_test PRIVATE
   UAVRECON_CLI_PATH="$<TARGET_FILE:uavrecon>")
 add_dependencies(uavrecon_client_test uavrecon)
+
+uavrecon_test(uavrecon_client_remote_test
+  SOURCES remote_commands_test.cc
+  DEPS nlohmann_json::nlohmann_json
+  WHOLE_BINARY)
+target_compile_definitions(uavrecon_client_remote_test PRIVATE
+  UAVRECON_CLI_PATH="$<TARGET_FILE:uavrecon>" UAVRECON_SERVER_PATH="$<TARGET_FILE:uavrecon-server>")
+add_dependencies(uavrecon_client_remote_test uavrecon uavrecon-server)

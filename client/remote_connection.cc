@@ -1,0 +1,69 @@
+#include "client/remote_connection.h"
+
+#include <chrono>
+#include <cstdlib>
+#include <iostream>
+
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "client/exit_codes.h"
+
+namespace uavrecon::client {
+
+void AddRemoteOptions(CLI::App* command, RemoteOptions* options) {
+  command->add_option("--server", options->server,
+                      "Server address host:port (default: $UAVRECON_SERVER, else 127.0.0.1:50051)");
+  command->add_option("--timeout", options->timeout_s, "Deadline of each call in seconds")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  command->add_flag("--json", options->json, "Print JSON on stdout instead of a table");
+}
+
+std::string ServerAddress(const RemoteOptions& options) {
+  if (!options.server.empty()) return options.server;
+  if (const char* env = std::getenv("UAVRECON_SERVER"); env != nullptr && *env != '\0') return env;
+  return "127.0.0.1:50051";
+}
+
+std::unique_ptr<uavrecon::v1::ReconService::Stub> Connect(const RemoteOptions& options) {
+  grpc::ChannelArguments arguments;
+  arguments.SetMaxReceiveMessageSize(64 << 20);
+  return uavrecon::v1::ReconService::NewStub(
+      grpc::CreateCustomChannel(ServerAddress(options), grpc::InsecureChannelCredentials(), arguments));
+}
+
+std::unique_ptr<grpc::ClientContext> UnaryContext(const RemoteOptions& options) {
+  auto context = std::make_unique<grpc::ClientContext>();
+  context->set_deadline(std::chrono::system_clock::now() +
+                        std::chrono::milliseconds(static_cast<int64_t>(options.timeout_s * 1000)));
+  return context;
+}
+
+std::string MissionName(const std::string& id_or_name) {
+  return absl::StartsWith(id_or_name, "missions/") ? id_or_name : absl::StrCat("missions/", id_or_name);
+}
+
+int ReportRpcError(const RemoteOptions& options, const std::string& what, const grpc::Status& status) {
+  std::cerr << "uavrecon: " << what << ": " << status.error_message();
+  switch (status.error_code()) {
+    case grpc::StatusCode::UNAVAILABLE:
+    case grpc::StatusCode::DEADLINE_EXCEEDED:
+      std::cerr << " (is uavrecon-server running at " << ServerAddress(options)
+                << "? set --server or UAVRECON_SERVER)\n";
+      return kExitServerUnreachable;
+    case grpc::StatusCode::NOT_FOUND:
+      std::cerr << "\n";
+      return kExitNotFound;
+    case grpc::StatusCode::INVALID_ARGUMENT:
+    case grpc::StatusCode::ALREADY_EXISTS:
+    case grpc::StatusCode::FAILED_PRECONDITION:
+    case grpc::StatusCode::RESOURCE_EXHAUSTED:
+    case grpc::StatusCode::OUT_OF_RANGE:
+      std::cerr << "\n";
+      return kExitBadInput;
+    default:
+      std::cerr << " (" << static_cast<int>(status.error_code()) << ")\n";
+      return kExitError;
+  }
+}
+
+}  // namespace uavrecon::client

@@ -1,0 +1,40 @@
+// What every remote command shares: the server address (--server, else $UAVRECON_SERVER,
+// else 127.0.0.1:50051), a channel, deadlines on unary calls, and one mapping from gRPC
+// status to message and exit code (exit_codes.h: 4 unreachable, 5 not found, 2 bad input).
+#ifndef UAVRECON_CLIENT_REMOTE_CONNECTION_H_
+#define UAVRECON_CLIENT_REMOTE_CONNECTION_H_
+
+#include <grpcpp/grpcpp.h>
+
+#include <memory>
+#include <string>
+
+#include "CLI/CLI.hpp"
+#include "uavrecon/v1/service.grpc.pb.h"
+
+namespace uavrecon::client {
+
+struct RemoteOptions {
+  std::string server;        // empty: $UAVRECON_SERVER or the default
+  double timeout_s = 30.0;   // deadline of each unary call
+  bool json = false;         // machine output on stdout
+};
+
+// Adds --server, --timeout and --json to a remote subcommand.
+void AddRemoteOptions(CLI::App* command, RemoteOptions* options);
+
+std::string ServerAddress(const RemoteOptions& options);
+std::unique_ptr<uavrecon::v1::ReconService::Stub> Connect(const RemoteOptions& options);
+// A context with the unary deadline.
+std::unique_ptr<grpc::ClientContext> UnaryContext(const RemoteOptions& options);
+
+// "abc" -> "missions/abc"; names already in that form are kept.
+std::string MissionName(const std::string& id_or_name);
+
+// Prints "uavrecon: <what>: <message>" on stderr (with a hint for an unreachable server) and
+// returns the exit code for the status.
+int ReportRpcError(const RemoteOptions& options, const std::string& what, const grpc::Status& status);
+
+}  // namespace uavrecon::client
+
+#endif  // UAVRECON_CLIENT_REMOTE_CONNECTION_H_

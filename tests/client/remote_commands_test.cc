@@ -1,0 +1,187 @@
+// The remote commands as a user runs them: a real uavrecon-server process on 127.0.0.1 (port
+// chosen by the test), the real CLI binary, exit codes and outputs.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "nlohmann/json.hpp"
+
+namespace {
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+struct Result {
+  int exit_code = -1;
+  std::string out;  // stdout
+  std::string err;  // stderr
+};
+
+const std::string kCli = UAVRECON_CLI_PATH;
+
+class RemoteCommandsTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(fs::path(::testing::TempDir()) / "remote_cli");
+    fs::remove_all(*dir_);
+    fs::create_directories(*dir_);
+    server_pid_ = ::fork();
+    if (server_pid_ == 0) {
+      std::freopen((*dir_ / "server.log").c_str(), "w", stderr);
+      ::execl(UAVRECON_SERVER_PATH, UAVRECON_SERVER_PATH, "--data-dir", (*dir_ / "data").c_str(), "--grpc-address",
+              "127.0.0.1:0", "--workers", "2", static_cast<char*>(nullptr));
+      std::_Exit(127);
+    }
+    const std::regex listening(R"(listening on (127\.0\.0\.1:\d+))");
+    for (int i = 0; i < 600 && address_.empty(); ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      std::ifstream log(*dir_ / "server.log");
+      std::stringstream text;
+      text << log.rdbuf();
+      std::smatch match;
+      const std::string all = text.str();
+      if (std::regex_search(all, match, listening)) address_ = match[1];
+    }
+    // A short spec: 320x240, the helix for 4 sim seconds.
+    Run(kCli + " spec default > " + (*dir_ / "default.json").string());
+    nlohmann::json spec = nlohmann::json::parse(std::ifstream(*dir_ / "default.json"));
+    spec["camera"]["width_px"] = 320;
+    spec["camera"]["height_px"] = 240;
+    spec["planner"]["strategy"] = "HELIX";
+    spec["limits"]["max_sim_time_s"] = 4.0;
+    std::ofstream(*dir_ / "short.json") << spec.dump();
+  }
+  static void TearDownTestSuite() {
+    ::kill(server_pid_, SIGTERM);
+    ::waitpid(server_pid_, nullptr, 0);
+    delete dir_;
+  }
+  void SetUp() override { ASSERT_FALSE(address_.empty()) << "server did not start: see " << (*dir_ / "server.log"); }
+
+  // Runs a shell command; stdout captured, stderr in a file read back.
+  static Result Run(const std::string& command) {
+    Result result;
+    const fs::path err = *dir_ / "stderr.txt";
+    FILE* pipe = popen((command + " 2> " + err.string()).c_str(), "r");
+    if (pipe == nullptr) return result;
+    std::array<char, 4096> buffer;
+    size_t n;
+    while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) result.out.append(buffer.data(), n);
+    const int status = pclose(pipe);
+    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    std::ifstream file(err);
+    std::stringstream text;
+    text << file.rdbuf();
+    result.err = text.str();
+    return result;
+  }
+  static Result Cli(const std::string& arguments) {
+    return Run("UAVRECON_SERVER=" + address_ + " " + kCli + " " + arguments);
+  }
+
+  static fs::path* dir_;
+  static pid_t server_pid_;
+  static std::string address_;
+};
+fs::path* RemoteCommandsTest::dir_ = nullptr;
+pid_t RemoteCommandsTest::server_pid_ = -1;
+std::string RemoteCommandsTest::address_;
+
+TEST_F(RemoteCommandsTest, SubmitWatchGetListFetchCompareDelete) {
+  const std::string spec = (*dir_ / "short.json").string();
+  Result submit = Cli("submit " + spec + " --id cli-one --label sweep=t1 --watch");
+  ASSERT_EQ(submit.exit_code, 0) << submit.err;
+  EXPECT_EQ(submit.out, "missions/cli-one\n");
+  EXPECT_THAT(submit.err, HasSubstr("missions/cli-one SUCCEEDED"));
+
+  Result get = Cli("get cli-one");
+  ASSERT_EQ(get.exit_code, 0) << get.err;
+  EXPECT_THAT(get.out, HasSubstr("state:       SUCCEEDED"));
+  EXPECT_THAT(get.out, HasSubstr("label:       sweep=t1"));
+  Result get_json = Cli("get missions/cli-one --json");
+  ASSERT_EQ(get_json.exit_code, 0);
+  const nlohmann::json mission = nlohmann::json::parse(get_json.out);
+  EXPECT_EQ(mission["state"], "SUCCEEDED");
+
+  ASSERT_EQ(Cli("submit " + spec + " --id cli-two --label sweep=t2").exit_code, 0);
+  Result watch = Cli("watch cli-two --json");
+  ASSERT_EQ(watch.exit_code, 0) << watch.err;
+  std::istringstream lines(watch.out);
+  std::string line, last;
+  int events = 0;
+  while (std::getline(lines, line)) {
+    EXPECT_TRUE(nlohmann::json::accept(line)) << line;  // one JSON object per line
+    last = line;
+    ++events;
+  }
+  EXPECT_GT(events, 3);
+  EXPECT_THAT(last, HasSubstr("completion"));
+
+  Result list = Cli("list --label sweep=t1");
+  ASSERT_EQ(list.exit_code, 0) << list.err;
+  EXPECT_THAT(list.out, HasSubstr("cli-one"));
+  EXPECT_THAT(list.out, ::testing::Not(HasSubstr("cli-two")));
+  Result listed = Cli("list --state SUCCEEDED --json");
+  ASSERT_EQ(listed.exit_code, 0);
+  EXPECT_GE(nlohmann::json::parse(listed.out)["missions"].size(), 2u);
+
+  const fs::path cloud = *dir_ / "cli-one.ply";
+  Result fetch = Cli("fetch cli-one -o " + cloud.string());
+  ASSERT_EQ(fetch.exit_code, 0) << fetch.err;
+  EXPECT_THAT(fetch.err, HasSubstr("sha256"));
+  std::ifstream ply(cloud, std::ios::binary);
+  std::string magic;
+  std::getline(ply, magic);
+  EXPECT_EQ(magic, "ply");
+  EXPECT_EQ(Cli("fetch cli-one --artifact metrics -o " + (*dir_ / "m.csv").string()).exit_code, 0);
+  EXPECT_EQ(Cli("fetch cli-one --artifact colours -o x").exit_code, 2);
+
+  Result compare = Cli("compare cli-one cli-two");
+  ASSERT_EQ(compare.exit_code, 0) << compare.err;
+  EXPECT_THAT(compare.out, HasSubstr("ICP fitness of A against B"));
+
+  EXPECT_EQ(Cli("delete cli-one").exit_code, 0);
+  EXPECT_EQ(Cli("get cli-one").exit_code, 5);
+}
+
+TEST_F(RemoteCommandsTest, ExitCodesForBadInputUnknownIdsAndNoServer) {
+  Result unknown = Cli("get no-such-mission");
+  EXPECT_EQ(unknown.exit_code, 5);
+  EXPECT_THAT(unknown.err, HasSubstr("no-such-mission"));
+  EXPECT_EQ(Cli("cancel no-such-mission").exit_code, 5);
+
+  // A problem the CLI sees itself, and one only the server can see (its files).
+  std::ofstream(*dir_ / "bad.json") << R"({"planner": {"voxel_resolution_m": -1}})";
+  Result bad = Cli("submit " + (*dir_ / "bad.json").string());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("planner.voxel_resolution_m"));
+  std::ofstream(*dir_ / "escape.json")
+      << R"({"scene": {"object": {"shape": "MESH", "mesh": {"path": "/etc/passwd"}}}})";
+  Result escape = Cli("submit " + (*dir_ / "escape.json").string());
+  EXPECT_EQ(escape.exit_code, 2);
+  EXPECT_THAT(escape.err, HasSubstr("scene.object.mesh.path"));
+
+  Result unreachable = Run(kCli + " list --server 127.0.0.1:1 --timeout 2");
+  EXPECT_EQ(unreachable.exit_code, 4);
+  EXPECT_THAT(unreachable.err, HasSubstr("UAVRECON_SERVER"));
+}
+
+TEST_F(RemoteCommandsTest, LocalCompareStillTakesResultFolders) {
+  Result help = Run(kCli + " compare --help");
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_THAT(help.out, HasSubstr("result folders"));
+  EXPECT_THAT(help.out, HasSubstr("ids of stored missions"));
+}
+
+}  // namespace
