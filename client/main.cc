@@ -4,6 +4,7 @@
 
 #include "CLI/CLI.hpp"
 #include "client/exit_codes.h"
+#include "client/experiment_command.h"
 #include "client/export_command.h"
 #include "client/compare_command.h"
 #include "client/remote_commands.h"
@@ -20,6 +21,7 @@ int main(int argc, char** argv) {
   uavrecon::client::AddRunCommand(app, &exit_code);
   uavrecon::client::AddCompareCommand(app, &exit_code);
   uavrecon::client::AddExportCommand(app, &exit_code);
+  uavrecon::client::AddExperimentCommand(app, &exit_code);
   uavrecon::client::AddRemoteCommands(app, &exit_code);
   try {
     app.parse(argc, argv);

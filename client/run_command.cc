@@ -55,6 +55,13 @@ int Run(const RunArgs& args) {
         v1::Mission::State_Name(result->state), s.message(), s.sim_time_s(), s.wall_time_s(), s.real_time_factor(),
         s.map_points(), 100 * s.recall(), 100 * s.precision(), s.f_score(), s.ate_rmse_m(), s.path_length_m(),
         s.nbv_count(), args.out_dir);
+    const mission::StageTimes& t = result->stage_times;
+    auto pct = [&](double x) { return t.total_s > 0 ? 100 * x / t.total_s : 0.0; };
+    std::cerr << absl::StrFormat(
+        "wall time: render %.0f%%, ORB %.0f%%, stereo %.0f%%, tracking %.0f%%, mapping+BA %.0f%%, planner %.0f%%, "
+        "eval %.0f%%, physics %.0f%%; peak memory %.0f MiB\n",
+        pct(t.render_s), pct(t.orb_s), pct(t.stereo_s), pct(t.tracking_s), pct(t.local_mapping_s), pct(t.planner_s),
+        pct(t.eval_s), pct(t.physics_s), static_cast<double>(s.peak_resident_bytes()) / (1 << 20));
   }
   return result->state == v1::Mission::SUCCEEDED ? kExitOk : kExitMissionFailed;
 }

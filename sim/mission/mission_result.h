@@ -41,6 +41,21 @@ struct TimedPose {
   Eigen::Isometry3d T_world_camera = Eigen::Isometry3d::Identity();
 };
 
+// Wall-clock seconds spent in each stage of the loop (for the real-time-factor benchmark and
+// `run`'s report); `total_s` is the whole loop, so the rest is bookkeeping and events.
+struct StageTimes {
+  double render_s = 0;
+  double orb_s = 0;
+  double stereo_s = 0;
+  double tracking_s = 0;
+  double local_mapping_s = 0;     // keyframe insertion, culling, triangulation and BA
+  double bundle_adjustment_s = 0; // the BA part of local_mapping_s
+  double planner_s = 0;
+  double eval_s = 0;
+  double physics_s = 0;           // controller and Bullet
+  double total_s = 0;
+};
+
 struct MissionResult {
   uavrecon::v1::Mission::State state = uavrecon::v1::Mission::STATE_UNSPECIFIED;
   std::string error;  // why it failed; empty otherwise
@@ -52,6 +67,8 @@ struct MissionResult {
   std::vector<TimedPose> estimated_trajectory;
   std::vector<uavrecon::v1::NbvPlan> nbv_plans;
   std::vector<uavrecon::v1::MetricsSample> metrics;
+  // Not deterministic (wall clock); not written to the result files.
+  StageTimes stage_times;
 };
 
 }  // namespace uavrecon::mission

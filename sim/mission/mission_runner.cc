@@ -202,6 +202,10 @@ absl::StatusOr<MissionResult> RunMission(const v1::MissionSpec& spec, const RunO
   std::string error;
   int64_t frame_index = 0;
   double t = 0;
+  StageTimes& times = result.stage_times;
+  auto seconds_since = [](Clock::time_point start) {
+    return std::chrono::duration<double>(Clock::now() - start).count();
+  };
 
   for (int64_t step = 0;; ++step) {
     t = step * dt;
@@ -214,10 +218,17 @@ absl::StatusOr<MissionResult> RunMission(const v1::MissionSpec& spec, const RunO
       }
       const vehicle::VehicleState vehicle_state = m.vehicle->state();
       const Eigen::Isometry3d T_world_body = BodyPose(vehicle_state);
+      const Clock::time_point render_start = Clock::now();
       m.renderer->RenderStereo(T_world_body, t, frame_index++, false, &frame);
+      times.render_s += seconds_since(render_start);
       const Eigen::Isometry3d T_world_camera_true = T_world_body * m.renderer->T_body_camera();
       if (options.frame_sink) options.frame_sink(frame, vehicle_state, T_world_camera_true);
       tracked = m.slam->Track(frame.left, frame.right, t);
+      times.orb_s += tracked.timings.orb_ms * 1e-3;
+      times.stereo_s += tracked.timings.stereo_ms * 1e-3;
+      times.tracking_s += tracked.timings.tracking_ms * 1e-3;
+      times.local_mapping_s += tracked.timings.local_mapping_ms * 1e-3;
+      times.bundle_adjustment_s += tracked.timings.bundle_adjustment_ms * 1e-3;
       result.true_trajectory.push_back({t, T_world_camera_true});
       if (tracked.pose_valid()) {
         without_pose_s = 0;
@@ -239,11 +250,13 @@ absl::StatusOr<MissionResult> RunMission(const v1::MissionSpec& spec, const RunO
     }
 
     if (step % steps_per_plan == 0 && step > 0) {
+      const Clock::time_point planner_start = Clock::now();
       planner_map.clear();
       for (const auto& point : m.slam->MapPoints()) {
         planner_map.push_back({point.position_world_m.cast<float>(), point.observing_keyframes});
       }
       m.planner->Update({t, planner_map, estimated_body_position});
+      times.planner_s += seconds_since(planner_start);
       if (auto plan = m.planner->TakeNewPlan()) {
         *events.Begin(t)->mutable_nbv_plan() = *plan;
         events.Send();
@@ -260,8 +273,11 @@ absl::StatusOr<MissionResult> RunMission(const v1::MissionSpec& spec, const RunO
     }
 
     if (step % steps_per_metrics == 0 && step > 0) {
+      const Clock::time_point eval_start = Clock::now();
       CropForEval(planner_map, spec.planner(), &eval_cloud);
       const eval::SurfaceScores scores = m.metrics->Evaluate(eval_cloud);
+      const double ate_rmse_m = eval::AbsoluteTrajectoryError(ate_estimated, ate_true).rmse_raw_m;
+      times.eval_s += seconds_since(eval_start);
       const vehicle::VehicleState state = m.vehicle->state();
       v1::MetricsSample sample;
       sample.set_sim_time_s(t);
@@ -270,7 +286,7 @@ absl::StatusOr<MissionResult> RunMission(const v1::MissionSpec& spec, const RunO
       sample.set_recall(scores.recall);
       sample.set_precision(scores.precision);
       sample.set_f_score(scores.f_score);
-      sample.set_ate_rmse_m(eval::AbsoluteTrajectoryError(ate_estimated, ate_true).rmse_raw_m);
+      sample.set_ate_rmse_m(ate_rmse_m);
       sample.set_path_length_m(state.path_length_m);
       sample.set_energy_j(state.energy_j);
       sample.set_phase(phase);
@@ -295,7 +311,9 @@ absl::StatusOr<MissionResult> RunMission(const v1::MissionSpec& spec, const RunO
       error = absl::StrFormat("wall time limit of %.0f s reached at sim time %.1f s", spec.limits().max_wall_time_s(), t);
       break;
     }
+    const Clock::time_point physics_start = Clock::now();
     m.vehicle->Step(m.planner->SetpointAt(t));
+    times.physics_s += seconds_since(physics_start);
     if (!m.vehicle->collisions().empty()) {
       const auto& c = m.vehicle->collisions().front();
       final_state = v1::Mission::FAILED;
@@ -318,6 +336,7 @@ absl::StatusOr<MissionResult> RunMission(const v1::MissionSpec& spec, const RunO
   summary.set_termination_reason(reason);
   summary.set_sim_time_s(t);
   summary.set_wall_time_s(wall_s());
+  times.total_s = summary.wall_time_s();
   summary.set_real_time_factor(t / std::max(summary.wall_time_s(), 1e-9));
   summary.set_map_points(static_cast<int64_t>(result.cloud.size()));
   summary.set_recall(scores.recall);

@@ -12,3 +12,7 @@ uavrecon_test(uavrecon_client_remote_test
 target_compile_definitions(uavrecon_client_remote_test PRIVATE
   UAVRECON_CLI_PATH="$<TARGET_FILE:uavrecon>" UAVRECON_SERVER_PATH="$<TARGET_FILE:uavrecon-server>")
 add_dependencies(uavrecon_client_remote_test uavrecon uavrecon-server)
+
+uavrecon_test(uavrecon_client_experiment_test
+  SOURCES experiment_report_test.cc
+  DEPS uavrecon_client)

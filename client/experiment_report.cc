@@ -1,0 +1,162 @@
+#include "client/experiment_report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+
+namespace uavrecon::client {
+namespace v1 = ::uavrecon::v1;
+namespace {
+
+std::vector<std::string> StrategiesInOrder(const std::vector<ExperimentRun>& runs) {
+  std::vector<std::string> order;
+  for (const ExperimentRun& run : runs) {
+    if (std::find(order.begin(), order.end(), run.strategy) == order.end()) order.push_back(run.strategy);
+  }
+  return order;
+}
+
+}  // namespace
+
+MeanStd MeanStdOfNonNegative(const std::vector<double>& values) {
+  MeanStd out;
+  double sum = 0;
+  for (double v : values) {
+    if (v < 0 || !std::isfinite(v)) continue;
+    sum += v;
+    ++out.count;
+  }
+  if (out.count == 0) return out;
+  out.mean = sum / out.count;
+  if (out.count > 1) {
+    double squares = 0;
+    for (double v : values) {
+      if (v >= 0 && std::isfinite(v)) squares += (v - out.mean) * (v - out.mean);
+    }
+    out.std = std::sqrt(squares / (out.count - 1));
+  }
+  return out;
+}
+
+std::string FormatMeanStd(const MeanStd& value, int decimals, int runs) {
+  if (value.count == 0) return "-";
+  std::string text = absl::StrFormat("%.*f ± %.*f", decimals, value.mean, decimals, value.std);
+  if (value.count < runs) absl::StrAppend(&text, absl::StrFormat(" (%d/%d)", value.count, runs));
+  return text;
+}
+
+std::string ExperimentTableMarkdown(const std::vector<ExperimentRun>& runs) {
+  struct Column {
+    const char* header;
+    int decimals;
+    double (*value)(const ExperimentRun&);
+  };
+  static const Column kColumns[] = {
+      {"time [s]", 0, [](const ExperimentRun& r) { return r.summary.sim_time_s(); }},
+      {"points", 0, [](const ExperimentRun& r) { return static_cast<double>(r.summary.map_points()); }},
+      {"ICP fitness vs helix", 3, [](const ExperimentRun& r) { return r.icp_fitness_vs_helix; }},
+      {"recall@τ", 3, [](const ExperimentRun& r) { return r.summary.recall(); }},
+      {"precision@τ", 3, [](const ExperimentRun& r) { return r.summary.precision(); }},
+      {"F", 3, [](const ExperimentRun& r) { return r.summary.f_score(); }},
+      {"time to 90% recall [s]", 0, [](const ExperimentRun& r) { return r.summary.time_to_recall_90_s(); }},
+      {"time to 95% recall [s]", 0, [](const ExperimentRun& r) { return r.summary.time_to_recall_95_s(); }},
+      {"path [m]", 0, [](const ExperimentRun& r) { return r.summary.path_length_m(); }},
+      {"ATE [cm]", 1, [](const ExperimentRun& r) { return 100 * r.summary.ate_rmse_m(); }},
+      {"NBVs", 0, [](const ExperimentRun& r) { return static_cast<double>(r.summary.nbv_count()); }},
+  };
+  std::string table = "| strategy | runs |";
+  std::string rule = "|---|---|";
+  for (const Column& column : kColumns) {
+    absl::StrAppend(&table, " ", column.header, " |");
+    absl::StrAppend(&rule, "---|");
+  }
+  absl::StrAppend(&table, "\n", rule, "\n");
+  for (const std::string& strategy : StrategiesInOrder(runs)) {
+    std::vector<const ExperimentRun*> rows;
+    int succeeded = 0;
+    for (const ExperimentRun& run : runs) {
+      if (run.strategy != strategy) continue;
+      rows.push_back(&run);
+      succeeded += run.state == v1::Mission::SUCCEEDED ? 1 : 0;
+    }
+    const int n = static_cast<int>(rows.size());
+    absl::StrAppend(&table, "| ", strategy, " | ", n, succeeded < n ? absl::StrCat(" (", n - succeeded, " failed)") : "", " |");
+    for (const Column& column : kColumns) {
+      std::vector<double> values;
+      for (const ExperimentRun* run : rows) values.push_back(column.value(*run));
+      absl::StrAppend(&table, " ", FormatMeanStd(MeanStdOfNonNegative(values), column.decimals, n), " |");
+    }
+    absl::StrAppend(&table, "\n");
+  }
+  return table;
+}
+
+std::string ExperimentPlotSvg(const std::vector<ExperimentRun>& runs) {
+  static const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e"};
+  constexpr double kWidth = 900, kPanelHeight = 300, kLeft = 70, kRight = 20, kTop = 30, kGap = 60;
+  double max_t = 1, max_points = 1;
+  for (const ExperimentRun& run : runs) {
+    for (const v1::MetricsSample& m : run.metrics) {
+      max_t = std::max(max_t, m.sim_time_s());
+      max_points = std::max(max_points, static_cast<double>(m.map_points()));
+    }
+  }
+  const double plot_width = kWidth - kLeft - kRight;
+  const double height = kTop + 2 * kPanelHeight + kGap + 50;
+  std::string svg = absl::StrFormat(
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" font-family=\"sans-serif\" "
+      "font-size=\"12\">\n<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n",
+      kWidth, height);
+  struct Panel {
+    const char* title;
+    double max_value;
+    double (*value)(const v1::MetricsSample&);
+  };
+  const Panel panels[] = {
+      {"map points", max_points, [](const v1::MetricsSample& m) { return static_cast<double>(m.map_points()); }},
+      {"recall@τ", 1.0, [](const v1::MetricsSample& m) { return m.recall(); }},
+  };
+  const std::vector<std::string> strategies = StrategiesInOrder(runs);
+  for (int p = 0; p < 2; ++p) {
+    const double top = kTop + p * (kPanelHeight + kGap);
+    const Panel& panel = panels[p];
+    absl::StrAppendFormat(&svg, "<text x=\"%.0f\" y=\"%.0f\" font-weight=\"bold\">%s against sim time</text>\n", kLeft,
+                          top - 10, panel.title);
+    absl::StrAppendFormat(&svg,
+                          "<rect x=\"%.0f\" y=\"%.0f\" width=\"%.0f\" height=\"%.0f\" fill=\"none\" stroke=\"#888\"/>\n",
+                          kLeft, top, plot_width, kPanelHeight);
+    for (int tick = 0; tick <= 4; ++tick) {
+      const double y = top + kPanelHeight * (1 - tick / 4.0);
+      absl::StrAppendFormat(&svg, "<text x=\"%.0f\" y=\"%.0f\" text-anchor=\"end\">%s</text>\n", kLeft - 5, y + 4,
+                            p == 0 ? absl::StrFormat("%.0f", panel.max_value * tick / 4)
+                                   : absl::StrFormat("%.2f", panel.max_value * tick / 4));
+      const double x = kLeft + plot_width * tick / 4.0;
+      absl::StrAppendFormat(&svg, "<text x=\"%.0f\" y=\"%.0f\" text-anchor=\"middle\">%.0f s</text>\n", x,
+                            top + kPanelHeight + 15, max_t * tick / 4);
+    }
+    for (const ExperimentRun& run : runs) {
+      const size_t colour = static_cast<size_t>(
+          std::find(strategies.begin(), strategies.end(), run.strategy) - strategies.begin()) % 5;
+      std::string points;
+      for (const v1::MetricsSample& m : run.metrics) {
+        absl::StrAppendFormat(&points, "%.1f,%.1f ", kLeft + plot_width * m.sim_time_s() / max_t,
+                              top + kPanelHeight * (1 - panel.value(m) / panel.max_value));
+      }
+      absl::StrAppendFormat(&svg, "<polyline fill=\"none\" stroke=\"%s\" stroke-width=\"1.2\" points=\"%s\"/>\n",
+                            kColours[colour], points);
+    }
+  }
+  for (size_t i = 0; i < strategies.size(); ++i) {
+    const double x = kLeft + 10 + 250 * static_cast<double>(i);
+    absl::StrAppendFormat(&svg, "<rect x=\"%.0f\" y=\"%.0f\" width=\"14\" height=\"4\" fill=\"%s\"/>", x, height - 24,
+                          kColours[i % 5]);
+    absl::StrAppendFormat(&svg, "<text x=\"%.0f\" y=\"%.0f\">%s</text>\n", x + 20, height - 18, strategies[i]);
+  }
+  absl::StrAppend(&svg, "</svg>\n");
+  return svg;
+}
+
+}  // namespace uavrecon::client

@@ -1,0 +1,60 @@
+#include "client/experiment_report.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+namespace uavrecon::client {
+namespace {
+namespace v1 = ::uavrecon::v1;
+using ::testing::HasSubstr;
+
+ExperimentRun MakeRun(const std::string& strategy, double time_s, int64_t points, double recall_95_s) {
+  ExperimentRun run;
+  run.strategy = strategy;
+  run.state = v1::Mission::SUCCEEDED;
+  run.summary.set_sim_time_s(time_s);
+  run.summary.set_map_points(points);
+  run.summary.set_time_to_recall_95_s(recall_95_s);
+  for (int t = 1; t <= 3; ++t) {
+    v1::MetricsSample sample;
+    sample.set_sim_time_s(t);
+    sample.set_map_points(points * t / 3);
+    sample.set_recall(0.3 * t);
+    run.metrics.push_back(sample);
+  }
+  return run;
+}
+
+TEST(ExperimentReportTest, MeanAndSampleStdSkipNegatives) {
+  const MeanStd value = MeanStdOfNonNegative({2, 4, -1, 6});
+  EXPECT_EQ(value.count, 3);
+  EXPECT_DOUBLE_EQ(value.mean, 4);
+  EXPECT_DOUBLE_EQ(value.std, 2);
+  EXPECT_EQ(FormatMeanStd(value, 1, 4), "4.0 ± 2.0 (3/4)");
+  EXPECT_EQ(FormatMeanStd(MeanStdOfNonNegative({-1}), 1, 1), "-");
+  EXPECT_EQ(MeanStdOfNonNegative({5}).std, 0);
+}
+
+TEST(ExperimentReportTest, TableHasOneRowPerStrategyInOrder) {
+  std::vector<ExperimentRun> runs = {MakeRun("helix", 300, 1000, -1), MakeRun("nbv", 200, 1200, 150),
+                                     MakeRun("helix", 310, 1100, -1), MakeRun("nbv", 220, 1300, -1)};
+  runs[3].state = v1::Mission::FAILED;
+  const std::string table = ExperimentTableMarkdown(runs);
+  EXPECT_THAT(table, HasSubstr("| helix | 2 | 305 ± 7 | 1050 ± 71 | - |"));
+  EXPECT_THAT(table, HasSubstr("| nbv | 2 (1 failed) | 210 ± 14 |"));
+  EXPECT_THAT(table, HasSubstr("150 ± 0 (1/2)"));
+  EXPECT_LT(table.find("| helix"), table.find("| nbv"));
+}
+
+TEST(ExperimentReportTest, PlotHasTwoPanelsWithALinePerRun) {
+  const std::string svg = ExperimentPlotSvg({MakeRun("helix", 3, 100, -1), MakeRun("nbv", 3, 200, -1)});
+  EXPECT_THAT(svg, HasSubstr("<svg"));
+  EXPECT_THAT(svg, HasSubstr("map points against sim time"));
+  EXPECT_THAT(svg, HasSubstr("recall@τ against sim time"));
+  size_t lines = 0;
+  for (size_t at = svg.find("<polyline"); at != std::string::npos; at = svg.find("<polyline", at + 1)) ++lines;
+  EXPECT_EQ(lines, 4u);  // 2 runs x 2 panels
+}
+
+}  // namespace
+}  // namespace uavrecon::client
