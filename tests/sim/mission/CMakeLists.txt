@@ -3,3 +3,9 @@ uavrecon_test(uavrecon_sim_mission_test
   DEPS uavrecon_sim_mission uavrecon_sim_spec
   LABELS mission
   WHOLE_BINARY)
+
+# One process per test, so CTest runs these missions in parallel.
+uavrecon_test(uavrecon_sim_mission_shapes_test
+  SOURCES object_shapes_test.cc
+  DEPS uavrecon_sim_mission uavrecon_sim_spec
+  LABELS mission)
