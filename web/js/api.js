@@ -1,0 +1,88 @@
+// The server's REST API (same origin). Every call throws an ApiError carrying the server's
+// JSON {code, message} when the answer is not 2xx, so pages can show it as it came.
+
+export class ApiError extends Error {
+  constructor(status, code, message) {
+    super(`${code || 'HTTP ' + status}: ${message}`);
+    this.status = status;
+    this.code = code;
+  }
+}
+
+async function check(response) {
+  if (response.ok) return response;
+  const text = await response.text();
+  let code = `HTTP_${response.status}`;
+  let message = text || response.statusText;
+  try {
+    const body = JSON.parse(text);
+    if (body.code) code = body.code;
+    if (body.message !== undefined) message = body.message;
+  } catch (_) { /* not JSON: keep the text */ }
+  throw new ApiError(response.status, code, message);
+}
+
+async function json(path, options = {}) {
+  const response = await check(await fetch(path, options));
+  return response.json();
+}
+
+/** `missions/abc` or `abc` -> `abc`. */
+export function missionId(nameOrId) {
+  return String(nameOrId).replace(/^missions\//, '');
+}
+
+const base = (id) => `/api/v1/missions/${encodeURIComponent(missionId(id))}`;
+
+export function listMissions({ pageSize = 50, pageToken = '', filter = '' } = {}) {
+  const q = new URLSearchParams({ page_size: String(pageSize) });
+  if (pageToken) q.set('page_token', pageToken);
+  if (filter) q.set('filter', filter);
+  return json(`/api/v1/missions?${q}`);
+}
+
+export function getMission(id) {
+  return json(base(id));
+}
+
+export function createMission(spec, id = '') {
+  const q = id ? `?mission_id=${encodeURIComponent(id)}` : '';
+  return json(`/api/v1/missions${q}`, {
+    method: 'POST',
+    headers: { 'Content-Type': 'application/json' },
+    body: typeof spec === 'string' ? spec : JSON.stringify(spec),
+  });
+}
+
+export function cancelMission(id) {
+  return json(`${base(id)}:cancel`, { method: 'POST' });
+}
+
+export function deleteMission(id) {
+  return json(base(id), { method: 'DELETE' });
+}
+
+export function compareMissions(id, referenceId) {
+  const q = new URLSearchParams({
+    name: `missions/${missionId(id)}`,
+    reference_name: `missions/${missionId(referenceId)}`,
+  });
+  return json(`/api/v1/compare?${q}`, { method: 'POST' });
+}
+
+export const artifactUrl = (id, name) => `${base(id)}/artifacts/${name}`;
+export const cloudUrl = (id) => `${base(id)}/cloud.ply`;
+export const liveCloudUrl = (id) => `${base(id)}/live_cloud.ply`;
+export const eventsUrl = (id) => `${base(id)}/events`;
+
+export async function fetchBinary(url) {
+  const response = await check(await fetch(url, { cache: 'no-store' }));
+  return response.arrayBuffer();
+}
+
+export async function fetchText(url) {
+  const response = await check(await fetch(url, { cache: 'no-store' }));
+  return response.text();
+}
+
+export const ENDED_STATES = new Set(['SUCCEEDED', 'FAILED', 'CANCELLED']);
