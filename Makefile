@@ -4,7 +4,7 @@ JOBS ?= 2
 CMAKE_FLAGS ?=
 CLI := $(BUILD_DIR)/client/uavrecon
 
-.PHONY: all deps configure build test demo bench format clean
+.PHONY: all deps configure build web test demo bench format clean
 
 all: build
 
@@ -15,8 +15,15 @@ configure: deps
 	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release \
 	  -DUAVRECON_BUILD_TESTS=ON -DUAVRECON_BUILD_BENCH=ON $(CMAKE_FLAGS)
 
-build: configure
+build: configure web
 	cmake --build $(BUILD_DIR) -j $(JOBS)
+
+# The web viewer's npm packages (three.js, playwright-core for its tests), three.js copied into
+# web/vendor/ where the server serves it. npm ci runs only when the lock file changed.
+web: deps
+	@if [ ! -f web/node_modules/.package-lock.json ] || [ web/package-lock.json -nt web/node_modules/.package-lock.json ]; then \
+	  npm ci --prefix web --no-audit --no-fund; fi
+	node web/scripts/vendor.mjs
 
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)

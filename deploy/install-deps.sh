@@ -19,10 +19,14 @@ packages=(
   libsqlite3-dev sqlite3 libcpp-httplib-dev libcli11-dev nlohmann-json3-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  # web viewer (three.js from npm) and its browser tests (/usr/bin/chromium)
+  nodejs npm chromium
 )
 
 missing=()
 for package in "${packages[@]}"; do
+  # NodeSource's nodejs bundles npm and conflicts with Debian's npm package: the command is enough.
+  if [ "$package" = npm ] && command -v npm >/dev/null 2>&1; then continue; fi
   if ! dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed"; then
     missing+=("$package")
   fi

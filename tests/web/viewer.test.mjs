@@ -1,0 +1,168 @@
+// Browser tests of the web viewer against a real uavrecon-server: Debian's chromium driven
+// by playwright-core. Needs UAVRECON_SERVER (the server binary); CTest sets it, and also
+// UAVRECON_WEB_DIR and UAVRECON_WEB_ARTIFACTS (screenshots and the server log go there).
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { existsSync, mkdirSync } from 'node:fs';
+import { dirname, join, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { createRequire } from 'node:module';
+import { startServer, api, waitForState } from './server_process.mjs';
+
+const here = dirname(fileURLToPath(import.meta.url));
+const root = resolve(here, '..', '..');
+const webDir = process.env.UAVRECON_WEB_DIR || join(root, 'web');
+const artifacts = process.env.UAVRECON_WEB_ARTIFACTS || join(root, 'build', 'web-test-artifacts');
+const binary = process.env.UAVRECON_SERVER || join(root, 'build', 'server', 'uavrecon-server');
+const { chromium } = createRequire(join(webDir, 'package.json'))('playwright-core');
+
+const SHORT = { camera: { width_px: 320, height_px: 240 }, planner: { strategy: 'HELIX' }, limits: { max_sim_time_s: 6 } };
+const LONGER = { ...SHORT, limits: { max_sim_time_s: 20 } };
+const BACKGROUND = [0x11, 0x15, 0x1c]; // recon_view.js COLOURS.background
+
+let server;
+let browser;
+const pageErrors = [];
+
+async function newPage() {
+  const page = await browser.newPage({ viewport: { width: 1400, height: 1000 } });
+  page.on('pageerror', (error) => pageErrors.push(`${page.url()}: ${error.message}`));
+  return page;
+}
+
+const shot = (page, name) => page.screenshot({ path: join(artifacts, `${name}.png`), fullPage: true });
+
+before(async () => {
+  assert.ok(existsSync(binary), `no server binary at ${binary} (build it, or set UAVRECON_SERVER)`);
+  assert.ok(existsSync(join(webDir, 'vendor', 'three', 'three.module.js')),
+    `three.js is not vendored into ${webDir}/vendor: run \`make web\``);
+  mkdirSync(artifacts, { recursive: true });
+  server = await startServer({ binary, webDir, logPath: join(artifacts, 'server.log') });
+  // Both missions start at once on the two workers: "live" is watched while it runs.
+  await api(server.base, 'POST', '/api/v1/missions?mission_id=live', LONGER);
+  await api(server.base, 'POST', '/api/v1/missions?mission_id=short', SHORT);
+  browser = await chromium.launch({
+    executablePath: process.env.UAVRECON_CHROMIUM || '/usr/bin/chromium',
+    args: ['--headless', '--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
+  });
+});
+
+after(async () => {
+  await browser?.close();
+  await server?.stop();
+});
+
+test('a running mission\'s point count rises on its page', async () => {
+  await waitForState(server.base, 'live', ['RUNNING', 'SUCCEEDED', 'FAILED'], 120000);
+  const page = await newPage();
+  await page.goto(`${server.base}/mission.html?id=live`);
+  const seen = [];
+  const deadline = Date.now() + 180000;
+  while (Date.now() < deadline) {
+    const { mode, points } = await page.evaluate(() => ({
+      mode: document.body.dataset.loaded || '',
+      points: Number(document.getElementById('stat-points').dataset.value || NaN),
+    }));
+    if (mode === 'live' && Number.isFinite(points) && points !== seen[seen.length - 1]) seen.push(points);
+    if (seen.length >= 3 || mode === 'final') break;
+    await page.waitForTimeout(200);
+  }
+  await shot(page, 'mission-running');
+  assert.ok(seen.length >= 2, `the live point count never changed while running (saw ${JSON.stringify(seen)})`);
+  for (let i = 1; i < seen.length; i++) assert.ok(seen[i] > seen[i - 1], `point count fell: ${JSON.stringify(seen)}`);
+  // The page follows the mission to its end and then shows the stored results.
+  await page.waitForFunction(() => document.body.dataset.loaded === 'final', null, { timeout: 180000 });
+  await page.close();
+});
+
+test('the list shows the submitted missions with their state', async () => {
+  await waitForState(server.base, 'short', ['SUCCEEDED'], 180000);
+  const page = await newPage();
+  await page.goto(`${server.base}/`);
+  const row = page.locator('#missions tr[data-id="short"]');
+  await row.waitFor({ timeout: 15000 });
+  await page.waitForFunction(() => document.querySelector('#missions tr[data-id="short"] .state')?.textContent === 'SUCCEEDED',
+    null, { timeout: 15000 });
+  assert.match(await row.innerText(), /HELIX/);
+  assert.equal(await page.locator('#missions tr[data-id="live"]').count(), 1);
+  await page.selectOption('#state-filter', 'RUNNING');
+  await page.waitForFunction(() => !document.querySelector('#missions tr[data-id="short"]'), null, { timeout: 10000 });
+  await shot(page, 'list');
+  await page.close();
+});
+
+test('a finished mission\'s page draws its points on the canvas', async () => {
+  const page = await newPage();
+  await page.goto(`${server.base}/mission.html?id=short`);
+  await page.waitForFunction(() => document.body.dataset.loaded === 'final', null, { timeout: 30000 });
+  const cloudPoints = Number(await page.locator('#cloud-points').getAttribute('data-value'));
+  assert.ok(cloudPoints > 0, 'the page loaded no cloud points');
+  // Draw the cloud alone and read the pixels back: the points must be on the canvas.
+  const lit = await page.evaluate(async (background) => {
+    const view = window.reconView;
+    const shown = view.scene.children.map((c) => c.visible);
+    view.scene.children.forEach((c) => { c.visible = c === view.cloud; });
+    view.renderer.render(view.scene, view.camera);
+    const image = new Image();
+    image.src = view.renderer.domElement.toDataURL('image/png');
+    await image.decode();
+    view.scene.children.forEach((c, i) => { c.visible = shown[i]; });
+    view.renderer.render(view.scene, view.camera);
+    const canvas = document.createElement('canvas');
+    canvas.width = image.width;
+    canvas.height = image.height;
+    const ctx = canvas.getContext('2d');
+    ctx.drawImage(image, 0, 0);
+    const { data } = ctx.getImageData(0, 0, canvas.width, canvas.height);
+    let count = 0;
+    for (let i = 0; i < data.length; i += 4) {
+      const d = Math.abs(data[i] - background[0]) + Math.abs(data[i + 1] - background[1]) + Math.abs(data[i + 2] - background[2]);
+      if (d > 40) count++;
+    }
+    return { count, total: data.length / 4 };
+  }, BACKGROUND);
+  await shot(page, 'mission-finished');
+  assert.ok(lit.count > 50, `only ${lit.count} of ${lit.total} pixels differ from the background with the cloud alone`);
+  // The plots are drawn too (the map-points plot is not blank).
+  const plotInk = await page.evaluate(() => {
+    const c = document.getElementById('plot-points');
+    const { data } = c.getContext('2d').getImageData(0, 0, c.width, c.height);
+    let n = 0;
+    for (let i = 3; i < data.length; i += 4) if (data[i] > 0) n++;
+    return n;
+  });
+  assert.ok(plotInk > 100, 'the map-points plot is blank');
+  await page.close();
+});
+
+test('submitting the form creates a mission', async () => {
+  const page = await newPage();
+  await page.goto(`${server.base}/`);
+  await page.fill('input[name=mission_id]', 'from-form');
+  await page.selectOption('select[name=shape]', 'CUBOID');
+  await page.selectOption('select[name=texture]', 'BARK');
+  await page.selectOption('select[name=strategy]', 'HELIX');
+  await page.fill('input[name=max_sim_time_s]', '2');
+  await page.click('#submit-form button[type=submit]');
+  await page.waitForFunction(() => document.getElementById('submit-result').dataset.created === 'from-form',
+    null, { timeout: 15000 });
+  const mission = await api(server.base, 'GET', '/api/v1/missions/from-form');
+  assert.equal(mission.spec.scene.object.shape, 'CUBOID');
+  assert.equal(mission.spec.scene.texture.kind, 'BARK');
+  assert.equal(mission.spec.planner.strategy, 'HELIX');
+  await page.locator('#missions tr[data-id="from-form"]').waitFor({ timeout: 10000 });
+  // A bad spec shows the server's error message on the page.
+  await page.fill('input[name=mission_id]', '');
+  await page.locator('details summary').click();
+  await page.fill('textarea[name=spec_json]', '{"planner": {"voxel_resolution_m": -0.4}}');
+  await page.click('#submit-form button[type=submit]');
+  await page.locator('#error').waitFor({ state: 'visible', timeout: 10000 });
+  assert.match(await page.locator('#error').innerText(), /voxel_resolution_m/);
+  await shot(page, 'form');
+  await page.close();
+  try { await api(server.base, 'POST', '/api/v1/missions/from-form:cancel'); } catch (_) { /* already ended */ }
+});
+
+test('no script errors on any page', () => {
+  assert.deepEqual(pageErrors, []);
+});
