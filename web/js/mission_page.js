@@ -70,6 +70,7 @@ function showMission(m) {
   $('subtitle').textContent = `${spec.planner?.strategy || '?'} on a ${object.toLowerCase()} with ` +
     `${(spec.scene?.texture?.kind || '?').toLowerCase()} texture · seed ${spec.seed ?? 0} · created ` +
     `${m.create_time ? new Date(m.create_time).toLocaleString() : '?'}` + (m.error ? ` · error: ${m.error}` : '');
+  $('compare-link').href = `compare.html?a=${encodeURIComponent(missionId(m.name))}`;
   $('cancel').hidden = ENDED_STATES.has(m.state);
   $('delete').hidden = !ENDED_STATES.has(m.state);
   view.setObject(spec.scene?.object);
