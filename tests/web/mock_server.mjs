@@ -1,7 +1,7 @@
 #!/usr/bin/env node
 // A stand-in for uavrecon-server's HTTP side, for working on the viewer (and its tests)
 // without the C++ build. Takes the server's flags:
-//   node tests/web/mock_server.mjs --http-address 127.0.0.1:8099 --web-dir web [--fixture DIR]
+//   node tests/web/mock_server.mjs --http-address 127.0.0.1:8099 --web-dir web [--fixture DIR] [--speed 5]
 // DIR is a `uavrecon run --out` folder (default /tmp/ref900). Every created mission "runs"
 // for its limits.max_sim_time_s at 5 sim seconds per wall second, replaying the fixture's
 // metrics as SSE events and a growing prefix of its cloud as the live cloud. Only a
@@ -15,7 +15,7 @@ for (let i = 2; i < process.argv.length; i += 2) flags[process.argv[i].replace(/
 const [host, port] = (flags['http-address'] || '127.0.0.1:8099').split(':');
 const web = resolve(flags['web-dir'] || 'web');
 const fixture = flags.fixture || '/tmp/ref900';
-const SPEED = 5;
+const SPEED = Number(flags.speed || 5);
 const types = { '.html': 'text/html', '.js': 'text/javascript', '.css': 'text/css', '.json': 'application/json' };
 const file = (name) => readFileSync(join(fixture, name));
 const rows = file('metrics.csv').toString().trim().split('\n').slice(1).map((l) => l.split(','));
