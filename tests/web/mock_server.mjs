@@ -107,7 +107,9 @@ function artifact(res, m, name) {
     const lines = file(name).toString().split('\n').filter((l) => l && Number(l.split(' ')[0]) <= n);
     return send(res, 200, lines.join('\n') + '\n', 'text/plain');
   }
-  if (name === 'nbvs.csv') return send(res, 200, file(name).toString().split('\n')[0] + '\n', 'text/csv');
+  // nbvs.csv has no times: all of it once the whole fixture was replayed, else the header.
+  const nbvs = file('nbvs.csv').toString();
+  if (name === 'nbvs.csv') return send(res, 200, n >= rows.length ? nbvs : nbvs.split('\n')[0] + '\n', 'text/csv');
   if (name === 'summary.json') return send(res, 200, m.summary);
   return error(res, 404, 'NOT_FOUND', `no artifact ${name}`);
 }
