@@ -140,7 +140,12 @@ FrameResult Tracker::Track(const cv::Mat& left, const cv::Mat& right, double tim
     if (ok) {
       inliers = TrackLocalMap(&frame, relocalized ? 5.0 : 1.0);
       const bool recent = frame.id - last_relocalization_frame_id_ < 10;
-      ok = inliers >= (recent ? kMinInliersAfterRelocalization : kMinTrackedInliers);
+      // ORB-SLAM V-D: lost below a minimum of inliers (more right after relocalisation).
+      // Ours (ORB-SLAM2 III-A's close/far split): and below a minimum of close stereo
+      // inliers, which are what fixes the translation; without them the pose drifts while
+      // the inlier count still looks healthy (measured on glass, docs/slam.md).
+      ok = inliers >= (recent ? kMinInliersAfterRelocalization : kMinTrackedInliers) &&
+           CloseInliers(frame) >= kMinTrackedCloseInliers;
     }
     result.tracked_inliers = inliers;
     result.timings.tracking_ms = MsSince(start);
@@ -201,6 +206,15 @@ bool Tracker::Initialize(Frame* frame) {
   reference_keyframe_id_ = kf.id;
   last_keyframe_frame_id_ = frame->id;
   return true;
+}
+
+int Tracker::CloseInliers(const Frame& frame) const {
+  int close = 0;
+  for (int i = 0; i < frame.size(); ++i) {
+    const double d = frame.depth_m[i];
+    close += frame.map_point_ids[i] >= 0 && d > 0 && d < options_.close_depth_m ? 1 : 0;
+  }
+  return close;
 }
 
 void Tracker::DropOutliers(Frame* frame) const {

@@ -57,6 +57,8 @@ class Tracker {
   bool NeedNewKeyFrame(const Frame& frame, int inliers) const;
   void CreateKeyFrame(Frame* frame, FrameResult* result);
   void DropOutliers(Frame* frame) const;
+  // Matched keypoints (outliers dropped) with a stereo depth below the close depth.
+  int CloseInliers(const Frame& frame) const;
   // Where the camera can be at `timestamp_s`: the last good pose plus a bounded flight.
   std::optional<PositionPrior> PriorFor(double timestamp_s) const;
 

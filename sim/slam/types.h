@@ -51,6 +51,11 @@ inline constexpr int kDescriptorDistanceLow = 50;    // accept a relocalisation 
 inline constexpr double kChi2Mono = 5.991;           // 95%, 2 dof
 inline constexpr double kChi2Stereo = 7.815;         // 95%, 3 dof
 inline constexpr int kMinTrackedInliers = 30;        // tracking is lost below this
+// Ours, after ORB-SLAM2 III-A (close stereo points constrain translation, far ones mostly
+// rotation) and its "close points" figure of 100 (III-D): tracking is also lost when fewer
+// than this many inliers are close stereo points (depth < max_depth_baselines x baseline).
+// A pose held mainly by far or monocular points is not trusted. See docs/slam.md.
+inline constexpr int kMinTrackedCloseInliers = 100;
 
 }  // namespace uavrecon::slam
 
