@@ -1,6 +1,11 @@
 // Missions on the objects the thesis could not do (issue 7): the sharp-edged cuboid and the
 // dome fly the initial helix and an NBV round without touching the object; the feature-poor
-// glass, with nothing else in view, fails with a clear SLAM-lost reason.
+// glass fails with a clear SLAM-lost reason, with nothing else in view and with the textured
+// gravel ground in view (where it once kept reporting OK while drifting 1 m).
+#include <algorithm>
+#include <cstdio>
+#include <map>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -58,6 +63,39 @@ TEST(ObjectShapesTest, GlassWithNothingElseInViewFailsWithSlamLost) {
   EXPECT_EQ(result->summary.termination_reason(), v1::SLAM_LOST);
   EXPECT_THAT(result->error, HasSubstr("GLASS"));
   EXPECT_LT(result->summary.sim_time_s(), 20.0);
+}
+
+// Issue 5 and 7: on glass the gravel ground carries tracking, but the glass gives the pose
+// little to hold on to. Either SLAM says it is lost (the mission fails naming GLASS), or every
+// pose it reports is within 0.5 m of the truth and the object cloud is right.
+TEST(ObjectShapesTest, GlassAboveTexturedGroundLeavesNoWrongCloud) {
+  v1::MissionSpec spec = ShortMissionOn(v1::CYLINDER);
+  spec.mutable_scene()->mutable_texture()->set_kind(v1::GLASS);
+  ASSERT_TRUE(spec.scene().ground().enabled());
+  auto result = RunMission(spec, {}, nullptr, nullptr);
+  ASSERT_TRUE(result.ok()) << result.status();
+  std::map<double, Eigen::Vector3d> true_position;
+  for (const auto& pose : result->true_trajectory) {
+    true_position[pose.timestamp_s] = pose.T_world_camera.translation();
+  }
+  double worst_m = 0;
+  for (const auto& pose : result->estimated_trajectory) {
+    auto it = true_position.find(pose.timestamp_s);
+    ASSERT_NE(it, true_position.end()) << pose.timestamp_s;
+    worst_m = std::max(worst_m, (pose.T_world_camera.translation() - it->second).norm());
+  }
+  std::printf("glass over gravel: state %d, reason %d, %zu poses, worst error %.3f m, precision"
+              " %.3f, error \"%s\"\n", result->state, result->summary.termination_reason(),
+              result->estimated_trajectory.size(), worst_m, result->summary.precision(),
+              result->error.c_str());
+  EXPECT_LE(worst_m, 0.5);
+  if (result->state == v1::Mission::FAILED) {
+    EXPECT_EQ(result->summary.termination_reason(), v1::SLAM_LOST);
+    EXPECT_THAT(result->error, HasSubstr("GLASS"));
+  } else {
+    EXPECT_EQ(result->state, v1::Mission::SUCCEEDED) << result->error;
+    EXPECT_GT(result->summary.precision(), 0.7);
+  }
 }
 
 }  // namespace

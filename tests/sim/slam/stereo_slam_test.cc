@@ -210,6 +210,41 @@ TEST(StereoSlamTest, FeaturePoorGlassNeverReportsAWrongPoseAsOk) {
   EXPECT_EQ(wrong, 0);
 }
 
+// The mission case that once broke the rule above: 320x240, the camera climbing from 0.45 to
+// 1.95 m on half a turn around the glass cylinder (as the mission's initial helix). The
+// silhouette of the glass against the horizon makes corners that are no fixed 3D point; with
+// little else on the object they bent the pose, and it drifted 1.2 m while reported OK
+// (before the close-inlier rule: 0.33 m at 17 s, 1.2 m at 24 s on the mission's frames).
+TEST(StereoSlamTest, FeaturePoorGlassOnAClimbAtLowResolutionNeverReportsAWrongPoseAsOk) {
+  auto spec = spec::DefaultMissionSpec();
+  spec.mutable_scene()->mutable_texture()->set_kind(uavrecon::v1::GLASS);
+  spec.mutable_camera()->set_width_px(320);
+  spec.mutable_camera()->set_height_px(240);
+  const testing::Rig rig = MakeRig(spec);
+  HelixOptions o;
+  o.radius_m = 3.9;
+  o.frames = 160;
+  o.z_start_m = 0.45;
+  o.z_end_m = 1.95;
+  const RunResult run = RunSequence(rig, HelixBodyPoses(o), o.rate_hz);
+  int valid = 0, wrong = 0, first_lost = -1;
+  double worst = 0;
+  for (size_t i = 0; i < run.frames.size(); ++i) {
+    if (!run.frames[i].pose_valid()) {
+      if (first_lost < 0) first_lost = static_cast<int>(i);
+      continue;
+    }
+    ++valid;
+    const double e = PositionError_m(run, i);
+    worst = std::max(worst, e);
+    if (e > 0.5) ++wrong;
+  }
+  std::printf("glass climb at 320x240: %d of %zu frames with a pose, first lost %d, worst error"
+              " %.3f m, map points %zu\n", valid, run.frames.size(), first_lost, worst,
+              run.map_points.size());
+  EXPECT_EQ(wrong, 0);
+}
+
 // Frames 60..79 (2 s) never reach the SLAM; it must recover within 10 frames (1 s).
 TEST(StereoSlamTest, RecoversWithinOneSecondAfterTwoSecondsOfDroppedFrames) {
   const testing::Rig rig = MakeRig(spec::DefaultMissionSpec());
