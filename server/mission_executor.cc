@@ -16,8 +16,14 @@ namespace {
 // the completion back for MissionExecutor to store with the artifacts.
 class StoringObserver : public mission::MissionObserver {
  public:
-  StoringObserver(storage::MissionRepository* repository, EventHub* hub, std::string mission_id)
-      : repository_(repository), hub_(hub), mission_id_(std::move(mission_id)) {}
+  StoringObserver(storage::MissionRepository* repository, EventHub* hub, LiveClouds* live_clouds,
+                  std::string mission_id)
+      : repository_(repository), hub_(hub), live_clouds_(live_clouds), mission_id_(std::move(mission_id)) {}
+
+  bool WantsMapSnapshots() const override { return live_clouds_ != nullptr; }
+  void OnMapSnapshot(std::span<const mission::CloudPoint> cloud) override {
+    live_clouds_->Update(mission_id_, mission::PlyBytes(cloud));
+  }
 
   void OnEvent(const v1::MissionEvent& event) override {
     v1::MissionEvent stored = event;
@@ -63,6 +69,7 @@ class StoringObserver : public mission::MissionObserver {
  private:
   storage::MissionRepository* repository_;
   EventHub* hub_;
+  LiveClouds* live_clouds_;
   const std::string mission_id_;
   int64_t sequence_ = 0;
   v1::MissionEvent completion_;
@@ -88,7 +95,7 @@ void MissionExecutor::Run(const std::string& mission_id, const mission::CancelTo
     return;
   }
   ServerLog(absl::StrCat("mission ", mission_id, " RUNNING (attempt ", mission->attempt_count(), ")"));
-  StoringObserver observer(repository_, hub_, mission_id);
+  StoringObserver observer(repository_, hub_, live_clouds_, mission_id);
   if (mission->attempt_count() > 1) {
     v1::MissionEvent note;
     note.set_sequence(observer.next_sequence());
@@ -124,6 +131,7 @@ void MissionExecutor::Run(const std::string& mission_id, const mission::CancelTo
   summary.set_message(summary.message().empty() ? error : summary.message());
   const std::vector<v1::MissionEvent> completion = {observer.MakeCompletion(summary.sim_time_s(), state, summary, error)};
   absl::StatusOr<v1::Mission> finished = repository_->FinishMission(mission_id, state, error, &summary, artifacts, completion);
+  if (live_clouds_ != nullptr) live_clouds_->Remove(mission_id);
   if (!finished.ok()) {
     ServerLog(absl::StrCat("mission ", mission_id, ": cannot store the result: ", finished.status().message()));
     return;

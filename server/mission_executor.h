@@ -13,6 +13,7 @@
 #include "absl/strings/string_view.h"
 #include "server/asset_policy.h"
 #include "server/event_hub.h"
+#include "server/live_clouds.h"
 #include "sim/mission/mission_result.h"
 #include "storage/mission_repository.h"
 #include "uavrecon/v1/mission.pb.h"
@@ -21,8 +22,10 @@ namespace uavrecon::server {
 
 class MissionExecutor {
  public:
-  MissionExecutor(storage::MissionRepository* repository, EventHub* hub, const AssetPolicy* assets)
-      : repository_(repository), hub_(hub), assets_(assets) {}
+  // `live_clouds` receives the running mission's map every metrics period.
+  MissionExecutor(storage::MissionRepository* repository, EventHub* hub, const AssetPolicy* assets,
+                  LiveClouds* live_clouds)
+      : repository_(repository), hub_(hub), assets_(assets), live_clouds_(live_clouds) {}
 
   // Runs the mission if it is PENDING (a mission cancelled while queued is skipped). Every
   // outcome, including failures to start, ends recorded in the repository.
@@ -40,6 +43,7 @@ class MissionExecutor {
   storage::MissionRepository* repository_;
   EventHub* hub_;
   const AssetPolicy* assets_;
+  LiveClouds* live_clouds_;
   std::atomic<bool> shutting_down_{false};
 };
 

@@ -30,19 +30,22 @@ absl::StatusOr<std::unique_ptr<ReconServer>> ReconServer::Start(const ServerOpti
     });
   }
   server->assets_ = std::make_unique<AssetPolicy>(options.assets_dir);
-  server->executor_ = std::make_unique<MissionExecutor>(server->repository_.get(), &server->hub_, server->assets_.get());
+  server->executor_ = std::make_unique<MissionExecutor>(server->repository_.get(), &server->hub_, server->assets_.get(),
+                                                        &server->live_clouds_);
   MissionExecutor* executor = server->executor_.get();
   server->pool_ = std::make_unique<MissionWorkerPool>(
       options.workers, options.queue_capacity,
       [executor](const std::string& id, const mission::CancelToken& cancel) { executor->Run(id, cancel); });
-  server->service_ = std::make_unique<ReconServiceImpl>(server->repository_.get(), &server->hub_, server->pool_.get(),
-                                                        executor, server->assets_.get(), options.limits);
+  server->service_ = std::make_unique<MissionService>(server->repository_.get(), &server->hub_, server->pool_.get(),
+                                                      executor, server->assets_.get(), &server->live_clouds_,
+                                                      options.limits);
+  server->grpc_service_ = std::make_unique<ReconServiceImpl>(server->service_.get());
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
   builder.AddListeningPort(options.grpc_address, grpc::InsecureServerCredentials(), &server->port_);
-  builder.RegisterService(server->service_.get());
+  builder.RegisterService(server->grpc_service_.get());
   // Uploads may be up to the limit plus the spec.
   builder.SetMaxReceiveMessageSize(static_cast<int>(options.limits.max_upload_bytes + (1 << 20)));
   server->grpc_server_ = builder.BuildAndStart();

@@ -44,6 +44,8 @@ class ReconServer {
 
   int port() const { return port_; }
   storage::MissionRepository& repository() { return *repository_; }
+  // For other faces of the service (server/http).
+  MissionService& service() { return *service_; }
 
   // Graceful stop: refuse new missions, let running ones finish for up to `grace`, cancel
   // the rest (recorded CANCELLED with the reason; queued ones stay PENDING for the next
@@ -56,9 +58,11 @@ class ReconServer {
   std::unique_ptr<storage::MissionRepository> repository_;
   std::unique_ptr<AssetPolicy> assets_;
   EventHub hub_;
+  LiveClouds live_clouds_;
   std::unique_ptr<MissionExecutor> executor_;
   std::unique_ptr<MissionWorkerPool> pool_;
-  std::unique_ptr<ReconServiceImpl> service_;
+  std::unique_ptr<MissionService> service_;
+  std::unique_ptr<ReconServiceImpl> grpc_service_;
   std::unique_ptr<grpc::Server> grpc_server_;
   int port_ = 0;
   bool stopped_ = false;

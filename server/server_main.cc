@@ -1,7 +1,8 @@
 // uavrecon-server: hosts reconstruction missions in worker threads and serves ReconService.
 //
-//   uavrecon-server [--data-dir DIR] [--grpc-address HOST:PORT] [--workers N]
-//                   [--queue-capacity N] [--assets-dir DIR] [--grace-period-s S]
+//   uavrecon-server [--data-dir DIR] [--grpc-address HOST:PORT] [--http-address HOST:PORT]
+//                   [--web-dir DIR] [--workers N] [--queue-capacity N] [--assets-dir DIR]
+//                   [--grace-period-s S]
 //
 // SIGTERM / SIGINT: stop accepting missions, let running ones finish for the grace period,
 // cancel the rest, exit 0. After a crash the next start re-runs unfinished missions.
@@ -14,6 +15,7 @@
 
 #include "CLI/CLI.hpp"
 #include "absl/strings/str_cat.h"
+#include "server/http/http_gateway.h"
 #include "server/recon_server.h"
 #include "server/server_log.h"
 
@@ -24,11 +26,17 @@ int main(int argc, char** argv) {
   std::string data_dir = options.data_dir.string();
   std::string assets_dir;
   double grace_period_s = 30.0;
+  uavrecon::server::http::HttpOptions http_options;
+  std::string web_dir = UAVRECON_DEFAULT_WEB_DIR;
 
   CLI::App app{"uavrecon-server: autonomous 3D reconstruction missions over gRPC (uavrecon.v1.ReconService)"};
   app.add_option("--data-dir", data_dir, "Folder for the SQLite store and the result files")->capture_default_str();
   app.add_option("--grpc-address", options.grpc_address, "host:port to listen on (port 0: any free port)")
       ->capture_default_str();
+  app.add_option("--http-address", http_options.address,
+                 "host:port for REST JSON, event streams and the web viewer (port 0: any free port; empty: no HTTP)")
+      ->capture_default_str();
+  app.add_option("--web-dir", web_dir, "The viewer's static files, served at /")->capture_default_str();
   app.add_option("--workers", options.workers, "Missions run at once (default: cores)")
       ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--queue-capacity", options.queue_capacity, "Missions that may wait to start")
@@ -56,9 +64,22 @@ int main(int argc, char** argv) {
     std::cerr << "uavrecon-server: " << server.status().message() << "\n";
     return server.status().code() == absl::StatusCode::kInvalidArgument ? 2 : 1;
   }
+  std::unique_ptr<uavrecon::server::http::HttpGateway> http;
+  if (!http_options.address.empty()) {
+    http_options.web_dir = web_dir;
+    auto started = uavrecon::server::http::HttpGateway::Start(&(*server)->service(), http_options);
+    if (!started.ok()) {
+      std::cerr << "uavrecon-server: " << started.status().message() << "\n";
+      (*server)->Shutdown(absl::ZeroDuration());
+      return started.status().code() == absl::StatusCode::kInvalidArgument ? 2 : 1;
+    }
+    http = std::move(*started);
+  }
   int signal_number = 0;
   sigwait(&stop_signals, &signal_number);
   ServerLog(absl::StrCat("received ", signal_number == SIGTERM ? "SIGTERM" : "SIGINT"));
+  // Missions get the grace period while both faces still answer (watchers see them end).
   (*server)->Shutdown(absl::Seconds(grace_period_s));
+  if (http != nullptr) http->Stop();
   return 0;
 }

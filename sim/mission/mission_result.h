@@ -3,6 +3,7 @@
 #define UAVRECON_SIM_MISSION_MISSION_RESULT_H_
 
 #include <atomic>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -11,15 +12,6 @@
 #include "uavrecon/v1/mission.pb.h"
 
 namespace uavrecon::mission {
-
-// Receives every MissionEvent of a mission, in order, on the mission's thread. Implementations
-// must not block for long (the server queues and fans out); they may be called from several
-// missions' threads at once if shared.
-class MissionObserver {
- public:
-  virtual ~MissionObserver() = default;
-  virtual void OnEvent(const uavrecon::v1::MissionEvent& event) = 0;
-};
 
 // Set from any thread; the mission stops within one camera period of sim time.
 class CancelToken {
@@ -35,6 +27,22 @@ struct CloudPoint {
   Eigen::Vector3f position_m;
   int observations = 0;  // keyframes observing the point
 };
+
+// Receives every MissionEvent of a mission, in order, on the mission's thread. Implementations
+// must not block for long (the server queues and fans out); they may be called from several
+// missions' threads at once if shared.
+class MissionObserver {
+ public:
+  virtual ~MissionObserver() = default;
+  virtual void OnEvent(const uavrecon::v1::MissionEvent& event) = 0;
+  // Observers that show a mission while it flies return true to get OnMapSnapshot.
+  virtual bool WantsMapSnapshots() const { return false; }
+  // Every metrics period (after that period's metrics event): the current SLAM map, ordered
+  // by map point id. Called on the mission's thread; must not block for long.
+  virtual void OnMapSnapshot(std::span<const CloudPoint> cloud) { (void)cloud; }
+};
+
+
 
 struct TimedPose {
   double timestamp_s = 0;

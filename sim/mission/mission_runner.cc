@@ -197,6 +197,7 @@ absl::StatusOr<MissionResult> RunMission(const v1::MissionSpec& spec, const RunO
   std::vector<Eigen::Vector3d> ate_estimated, ate_true;
   std::vector<planner::MapPoint> planner_map;
   std::vector<Eigen::Vector3f> eval_cloud;
+  std::vector<CloudPoint> snapshot;
   v1::TerminationReason reason = v1::TERMINATION_REASON_UNSPECIFIED;
   v1::Mission::State final_state = v1::Mission::SUCCEEDED;
   std::string error;
@@ -299,6 +300,11 @@ absl::StatusOr<MissionResult> RunMission(const v1::MissionSpec& spec, const RunO
       *events.Begin(t)->mutable_metrics() = sample;
       events.Send();
       result.metrics.push_back(std::move(sample));
+      if (observer != nullptr && observer->WantsMapSnapshots()) {
+        snapshot.clear();
+        for (const planner::MapPoint& p : planner_map) snapshot.push_back({p.position_m, p.observations});
+        observer->OnMapSnapshot(snapshot);
+      }
     }
 
     if (step >= max_steps) {

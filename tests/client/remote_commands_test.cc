@@ -40,10 +40,10 @@ class RemoteCommandsTest : public ::testing::Test {
     if (server_pid_ == 0) {
       std::freopen((*dir_ / "server.log").c_str(), "w", stderr);
       ::execl(UAVRECON_SERVER_PATH, UAVRECON_SERVER_PATH, "--data-dir", (*dir_ / "data").c_str(), "--grpc-address",
-              "127.0.0.1:0", "--workers", "2", static_cast<char*>(nullptr));
+              "127.0.0.1:0", "--http-address", "127.0.0.1:0", "--workers", "2", static_cast<char*>(nullptr));
       std::_Exit(127);
     }
-    const std::regex listening(R"(listening on (127\.0\.0\.1:\d+))");
+    const std::regex listening(R"(uavrecon-server listening on (127\.0\.0\.1:\d+))");
     for (int i = 0; i < 600 && address_.empty(); ++i) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
       std::ifstream log(*dir_ / "server.log");

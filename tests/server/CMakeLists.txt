@@ -12,3 +12,5 @@ uavrecon_test(uavrecon_server_process_test
 target_compile_definitions(uavrecon_server_process_test PRIVATE
   UAVRECON_SERVER_PATH="$<TARGET_FILE:uavrecon-server>")
 add_dependencies(uavrecon_server_process_test uavrecon-server)
+
+add_subdirectory(http)

@@ -37,11 +37,12 @@ class ServerProcess {
       const std::string grace = absl::StrCat(grace_s);
       std::freopen(log.c_str(), "w", stderr);
       ::execl(UAVRECON_SERVER_PATH, UAVRECON_SERVER_PATH, "--data-dir", data_dir.c_str(), "--grpc-address",
-              "127.0.0.1:0", "--workers", "1", "--grace-period-s", grace.c_str(), static_cast<char*>(nullptr));
+              "127.0.0.1:0", "--http-address", "127.0.0.1:0", "--workers", "1", "--grace-period-s", grace.c_str(),
+              static_cast<char*>(nullptr));
       std::_Exit(127);
     }
     // The log names the port once the server listens.
-    const std::regex listening(R"(listening on 127\.0\.0\.1:(\d+))");
+    const std::regex listening(R"(uavrecon-server listening on 127\.0\.0\.1:(\d+))");
     for (int i = 0; i < 600 && port_ == 0; ++i) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
       std::ifstream file(log);

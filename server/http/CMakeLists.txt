@@ -1,0 +1,8 @@
+# cpp-httplib from Debian (libcpp-httplib-dev) is built as a shared library in "split" mode:
+# the header declares, libcpp-httplib.so defines. Found through its pkg-config file.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+uavrecon_library(uavrecon_server_http
+  SOURCES json.cc sse_stream.cc http_gateway.cc
+  DEPS uavrecon_server absl::statusor PkgConfig::CPP_HTTPLIB
+  PRIVATE_DEPS uavrecon_sim_spec nlohmann_json::nlohmann_json absl::strings Threads::Threads)

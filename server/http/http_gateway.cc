@@ -1,0 +1,254 @@
+#include "server/http/http_gateway.h"
+
+#include <httplib.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_split.h"
+#include "server/http/json.h"
+#include "server/http/sse_stream.h"
+#include "server/server_log.h"
+#include "sim/spec/json.h"
+
+namespace uavrecon::server::http {
+namespace v1 = ::uavrecon::v1;
+namespace {
+
+void Reply(httplib::Response& res, const absl::Status& status) {
+  res.status = HttpStatusFor(status.code());
+  res.set_content(ErrorJson(status), "application/json");
+}
+
+void ReplyJson(httplib::Response& res, const google::protobuf::Message& message) {
+  res.status = 200;
+  res.set_content(ToJson(message), "application/json");
+}
+
+template <typename T>
+void ReplyResult(httplib::Response& res, const absl::StatusOr<T>& result) {
+  if (!result.ok()) return Reply(res, result.status());
+  ReplyJson(res, *result);
+}
+
+void MethodNotAllowed(httplib::Response& res, const char* allowed) {
+  res.set_header("Allow", allowed);
+  Reply(res, absl::Status(absl::StatusCode::kUnimplemented, absl::StrCat("method not allowed here; use ", allowed)));
+  res.status = 405;
+}
+
+std::string MissionNameOf(const httplib::Request& req) { return absl::StrCat("missions/", req.matches[1].str()); }
+
+absl::StatusOr<v1::ArtifactKind> ArtifactKindOfFile(const std::string& file_name) {
+  for (v1::ArtifactKind kind : {v1::CLOUD_PLY, v1::TRAJECTORY_TRUE_TUM, v1::TRAJECTORY_ESTIMATED_TUM, v1::METRICS_CSV,
+                                v1::NBVS_CSV, v1::SUMMARY_JSON}) {
+    if (storage::ArtifactFileName(kind) == file_name) return kind;
+  }
+  return absl::NotFoundError(absl::StrCat("no artifact named '", file_name.substr(0, 80),
+                                          "' (cloud.ply, trajectory_true.tum, trajectory_est.tum, metrics.csv, "
+                                          "nbvs.csv, summary.json)"));
+}
+
+const char* ContentTypeOf(v1::ArtifactKind kind) {
+  switch (kind) {
+    case v1::CLOUD_PLY: return "application/octet-stream";
+    case v1::SUMMARY_JSON: return "application/json";
+    case v1::METRICS_CSV:
+    case v1::NBVS_CSV: return "text/csv";
+    default: return "text/plain";
+  }
+}
+
+void ReplyFile(httplib::Response& res, const absl::StatusOr<storage::ArtifactRecord>& artifact) {
+  if (!artifact.ok()) return Reply(res, artifact.status());
+  std::ifstream file(artifact->path, std::ios::binary);
+  if (!file) return Reply(res, absl::DataLossError("the stored file is missing"));
+  std::ostringstream bytes;
+  bytes << file.rdbuf();
+  res.set_header("X-Content-SHA256", artifact->sha256);
+  res.set_content(bytes.str(), ContentTypeOf(artifact->kind));
+}
+
+}  // namespace
+
+absl::StatusOr<std::unique_ptr<HttpGateway>> HttpGateway::Start(MissionService* service, const HttpOptions& options) {
+  const size_t colon = options.address.rfind(':');
+  int port = -1;
+  if (colon == std::string::npos || !absl::SimpleAtoi(options.address.substr(colon + 1), &port) || port < 0 ||
+      port > 65535) {
+    return absl::InvalidArgumentError(absl::StrCat("http address '", options.address, "' must be HOST:PORT"));
+  }
+  if (options.threads < 2 || options.max_event_streams < 1 || options.max_event_streams >= options.threads) {
+    return absl::InvalidArgumentError(absl::StrCat("http threads (", options.threads, ") must exceed max event streams (",
+                                                   options.max_event_streams, ") so the API keeps threads"));
+  }
+  std::unique_ptr<HttpGateway> gateway(new HttpGateway());
+  gateway->service_ = service;
+  gateway->options_ = options;
+  gateway->server_ = std::make_unique<httplib::Server>();
+  const int threads = options.threads;
+  gateway->server_->new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
+  gateway->Routes();
+  const std::string host = options.address.substr(0, colon);
+  if (port == 0) {
+    gateway->port_ = gateway->server_->bind_to_any_port(host);
+  } else {
+    gateway->port_ = gateway->server_->bind_to_port(host, port) ? port : -1;
+  }
+  if (gateway->port_ <= 0) return absl::UnavailableError(absl::StrCat("cannot listen on http ", options.address));
+  httplib::Server* server = gateway->server_.get();
+  gateway->thread_ = std::thread([server] { server->listen_after_bind(); });
+  while (!server->is_running()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  ServerLog(absl::StrCat("http listening on ", host, ":", gateway->port_,
+                         options.web_dir.empty() ? "" : absl::StrCat(", viewer from ", options.web_dir.string())));
+  return gateway;
+}
+
+HttpGateway::~HttpGateway() { Stop(); }
+
+void HttpGateway::Stop() {
+  if (stopping_.exchange(true)) return;
+  server_->stop();
+  if (thread_.joinable()) thread_.join();
+}
+
+void HttpGateway::Routes() {
+  httplib::Server& svr = *server_;
+  MissionService* service = service_;
+  svr.set_logger([](const httplib::Request& req, const httplib::Response& res) {
+    ServerLog(absl::StrCat("HTTP ", req.method, " ", req.path, " -> ", res.status));
+  });
+  svr.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
+    if (res.status == 404 && absl::StartsWith(req.path, "/api/") && res.body.empty()) {
+      Reply(res, absl::NotFoundError(absl::StrCat("no API resource at ", req.path)));
+    }
+  });
+  svr.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr) {
+    Reply(res, absl::InternalError("internal error"));
+  });
+
+  svr.Get("/healthz", [](const httplib::Request&, httplib::Response& res) { res.set_content("ok", "text/plain"); });
+
+  svr.Get("/api/v1/missions", [service](const httplib::Request& req, httplib::Response& res) {
+    v1::ListMissionsRequest request;
+    if (req.has_param("page_size")) {
+      int page_size = 0;
+      if (!absl::SimpleAtoi(req.get_param_value("page_size"), &page_size)) {
+        return Reply(res, absl::InvalidArgumentError(
+                              absl::StrCat("page_size '", req.get_param_value("page_size"), "' is not an integer")));
+      }
+      request.set_page_size(page_size);
+    }
+    request.set_page_token(req.get_param_value("page_token"));
+    request.set_filter(req.get_param_value("filter"));
+    ReplyResult(res, service->List(request));
+  });
+
+  svr.Post("/api/v1/missions", [service](const httplib::Request& req, httplib::Response& res) {
+    absl::StatusOr<v1::MissionSpec> spec = spec::MissionSpecFromJson(req.body.empty() ? "{}" : req.body);
+    if (!spec.ok()) return Reply(res, absl::InvalidArgumentError(absl::StrCat("body: ", spec.status().message())));
+    v1::CreateMissionRequest request;
+    *request.mutable_mission()->mutable_spec() = *spec;
+    request.set_mission_id(req.get_param_value("mission_id"));
+    request.set_request_id(req.get_param_value("request_id"));
+    for (size_t i = 0; i < req.get_param_value_count("label"); ++i) {
+      const std::string label = req.get_param_value("label", i);
+      const size_t equals = label.find('=');
+      if (equals == std::string::npos || equals == 0) {
+        return Reply(res, absl::InvalidArgumentError(absl::StrCat("label '", label, "' must be KEY=VALUE")));
+      }
+      (*request.mutable_mission()->mutable_labels())[label.substr(0, equals)] = label.substr(equals + 1);
+    }
+    ReplyResult(res, service->Create(request));
+  });
+  svr.Delete("/api/v1/missions", [](const httplib::Request&, httplib::Response& res) { MethodNotAllowed(res, "GET, POST"); });
+
+  svr.Get(R"(/api/v1/missions/([^/:]+))", [service](const httplib::Request& req, httplib::Response& res) {
+    ReplyResult(res, service->Get(MissionNameOf(req)));
+  });
+  svr.Delete(R"(/api/v1/missions/([^/:]+))", [service](const httplib::Request& req, httplib::Response& res) {
+    const absl::Status status = service->Delete(MissionNameOf(req));
+    if (!status.ok()) return Reply(res, status);
+    res.set_content("{}", "application/json");
+  });
+  svr.Post(R"(/api/v1/missions/([^/:]+))", [](const httplib::Request&, httplib::Response& res) {
+    MethodNotAllowed(res, "GET, DELETE (cancel with POST .../{id}:cancel)");
+  });
+  svr.Post(R"(/api/v1/missions/([^/:]+):cancel)", [service](const httplib::Request& req, httplib::Response& res) {
+    ReplyResult(res, service->Cancel(MissionNameOf(req)));
+  });
+  svr.Get(R"(/api/v1/missions/([^/:]+):cancel)", [](const httplib::Request&, httplib::Response& res) {
+    MethodNotAllowed(res, "POST");
+  });
+
+  svr.Get(R"(/api/v1/missions/([^/:]+)/cloud\.ply)", [service](const httplib::Request& req, httplib::Response& res) {
+    ReplyFile(res, service->Artifact(MissionNameOf(req), v1::CLOUD_PLY));
+  });
+  svr.Get(R"(/api/v1/missions/([^/:]+)/live_cloud\.ply)", [service](const httplib::Request& req, httplib::Response& res) {
+    absl::StatusOr<std::string> cloud = service->LiveCloud(MissionNameOf(req));
+    if (!cloud.ok()) return Reply(res, cloud.status());
+    res.set_header("Cache-Control", "no-store");
+    res.set_content(*cloud, "application/octet-stream");
+  });
+  svr.Get(R"(/api/v1/missions/([^/:]+)/artifacts/([^/]+))", [service](const httplib::Request& req, httplib::Response& res) {
+    absl::StatusOr<v1::ArtifactKind> kind = ArtifactKindOfFile(req.matches[2].str());
+    if (!kind.ok()) return Reply(res, kind.status());
+    ReplyFile(res, service->Artifact(MissionNameOf(req), *kind));
+  });
+
+  svr.Get(R"(/api/v1/missions/([^/:]+)/events)", [this, service](const httplib::Request& req, httplib::Response& res) {
+    int64_t after = 0;
+    const std::string resume = req.has_header("Last-Event-ID") ? req.get_header_value("Last-Event-ID")
+                                                                : req.get_param_value("after");
+    if (!resume.empty() && !absl::SimpleAtoi(resume, &after)) {
+      return Reply(res, absl::InvalidArgumentError(absl::StrCat("Last-Event-ID / after '", resume, "' is not a sequence number")));
+    }
+    absl::StatusOr<std::string> id = service->CheckWatch(MissionNameOf(req), after);
+    if (!id.ok()) return Reply(res, id.status());
+    if (event_streams_.fetch_add(1) >= options_.max_event_streams) {
+      event_streams_.fetch_sub(1);
+      return Reply(res, absl::UnavailableError(absl::StrCat("too many open event streams (", options_.max_event_streams,
+                                                            "); try again later")));
+    }
+    auto stream = std::make_shared<SseStream>(service->repository(), service->hub(), *id, after,
+                                              service->limits().watch_queue_capacity);
+    res.set_header("Cache-Control", "no-cache");
+    res.set_header("X-Accel-Buffering", "no");
+    res.set_chunked_content_provider(
+        "text/event-stream",
+        [this, stream](size_t, httplib::DataSink& sink) {
+          if (stopping_.load()) return false;
+          std::optional<std::string> chunk = stream->NextChunk(std::chrono::milliseconds(1000));
+          if (!chunk.has_value()) {
+            sink.done();
+            return true;
+          }
+          return sink.write(chunk->data(), chunk->size());
+        },
+        [this, stream](bool) {
+          stream->Close();
+          event_streams_.fetch_sub(1);
+        });
+  });
+
+  svr.Post("/api/v1/compare", [service](const httplib::Request& req, httplib::Response& res) {
+    v1::CompareMissionsRequest request;
+    request.set_name(req.get_param_value("name"));
+    request.set_reference_name(req.get_param_value("reference_name"));
+    if (req.has_param("max_correspondence_m")) {
+      double d_max = 0;
+      if (!absl::SimpleAtod(req.get_param_value("max_correspondence_m"), &d_max)) {
+        return Reply(res, absl::InvalidArgumentError("max_correspondence_m is not a number"));
+      }
+      request.set_max_correspondence_m(d_max);
+    }
+    ReplyResult(res, service->Compare(request));
+  });
+  svr.Get("/api/v1/compare", [](const httplib::Request&, httplib::Response& res) { MethodNotAllowed(res, "POST"); });
+
+  if (!options_.web_dir.empty()) svr.set_mount_point("/", options_.web_dir.string());
+}
+
+}  // namespace uavrecon::server::http

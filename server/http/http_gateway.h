@@ -1,0 +1,72 @@
+// The HTTP face of the service (cpp-httplib): REST JSON over the same MissionService as gRPC,
+// Server-Sent Events for mission events, and the web viewer's static files at `/`.
+//
+//   GET    /healthz                                   "ok"
+//   GET    /api/v1/missions?page_size=&page_token=&filter=
+//   POST   /api/v1/missions?mission_id=&request_id=&label=K=V   body: MissionSpec JSON
+//          (fields it names override the defaults, as in spec files)
+//   GET    /api/v1/missions/{id}
+//   POST   /api/v1/missions/{id}:cancel
+//   DELETE /api/v1/missions/{id}
+//   GET    /api/v1/missions/{id}/cloud.ply
+//   GET    /api/v1/missions/{id}/live_cloud.ply         the running mission's current map
+//   GET    /api/v1/missions/{id}/artifacts/{file name}  cloud.ply, trajectory_true.tum, ...
+//   GET    /api/v1/missions/{id}/events                 SSE; resumes from Last-Event-ID or ?after=
+//   POST   /api/v1/compare?name=missions/A&reference_name=missions/B[&max_correspondence_m=]
+// Errors: JSON {"code", "message"} with 400/404/405/409/429/500/503. Requests run on a bounded
+// pool; at most `max_event_streams` SSE streams at once (503 past the cap), so streams never
+// take every thread from the API.
+#ifndef UAVRECON_SERVER_HTTP_HTTP_GATEWAY_H_
+#define UAVRECON_SERVER_HTTP_HTTP_GATEWAY_H_
+
+#include <atomic>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "absl/status/statusor.h"
+#include "server/mission_service.h"
+
+namespace httplib {
+class Server;
+}
+
+namespace uavrecon::server::http {
+
+struct HttpOptions {
+  // host:port; port 0 picks a free one (see HttpGateway::port()).
+  std::string address = "127.0.0.1:8080";
+  // The viewer's files, served at `/`; empty: no static files.
+  std::filesystem::path web_dir;
+  int threads = 16;
+  int max_event_streams = 12;  // must leave threads for the API
+};
+
+class HttpGateway {
+ public:
+  // INVALID_ARGUMENT for a malformed address or max_event_streams >= threads, UNAVAILABLE
+  // when the address cannot be bound.
+  static absl::StatusOr<std::unique_ptr<HttpGateway>> Start(MissionService* service, const HttpOptions& options);
+  ~HttpGateway();
+
+  int port() const { return port_; }
+  // Stops listening and ends open event streams; idempotent.
+  void Stop();
+
+ private:
+  HttpGateway() = default;
+  void Routes();
+
+  MissionService* service_ = nullptr;
+  HttpOptions options_;
+  std::unique_ptr<httplib::Server> server_;
+  std::thread thread_;
+  std::atomic<int> event_streams_{0};
+  std::atomic<bool> stopping_{false};
+  int port_ = 0;
+};
+
+}  // namespace uavrecon::server::http
+
+#endif  // UAVRECON_SERVER_HTTP_HTTP_GATEWAY_H_

@@ -1,0 +1,54 @@
+// One Server-Sent Events stream of a mission's events (GET /api/v1/missions/{id}/events):
+// the stored history after `after_sequence`, then live events until the completion, each as
+// `id: <sequence>` + `data: <MissionEvent JSON>`, so a browser's EventSource resumes from
+// Last-Event-ID without duplicates. Subscribes before reading history (see EventHub); a
+// bounded WatchQueue coalesces metrics samples for a slow client.
+#ifndef UAVRECON_SERVER_HTTP_SSE_STREAM_H_
+#define UAVRECON_SERVER_HTTP_SSE_STREAM_H_
+
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "server/event_hub.h"
+#include "server/watch_queue.h"
+#include "storage/mission_repository.h"
+
+namespace uavrecon::server::http {
+
+class SseStream : public EventSubscriber {
+ public:
+  SseStream(storage::MissionRepository* repository, EventHub* hub, std::string mission_id, int64_t after_sequence,
+            size_t queue_capacity);
+  ~SseStream() override;
+
+  void OnLiveEvent(const uavrecon::v1::MissionEvent& event) override;
+
+  // The next chunk of the stream: the waiting events as SSE records, or a keep-alive comment
+  // after `idle` without events. Empty optional: the stream is over (completion sent, or the
+  // history could not be read — then `error()` says why).
+  std::optional<std::string> NextChunk(std::chrono::milliseconds idle);
+  const std::string& error() const { return error_; }
+
+  // Stops live delivery (idempotent).
+  void Close();
+
+ private:
+  EventHub* hub_;
+  const std::string mission_id_;
+  std::mutex mutex_;
+  std::condition_variable ready_;
+  WatchQueue queue_;
+  bool replaying_ = true;
+  std::vector<uavrecon::v1::MissionEvent> live_backlog_;
+  bool subscribed_ = false;
+  bool finished_ = false;
+  std::string error_;
+};
+
+}  // namespace uavrecon::server::http
+
+#endif  // UAVRECON_SERVER_HTTP_SSE_STREAM_H_
