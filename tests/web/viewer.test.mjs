@@ -26,6 +26,10 @@ const pageErrors = [];
 
 async function newPage() {
   const page = await browser.newPage({ viewport: { width: 1400, height: 1000 } });
+  // CI runs this beside mission tests on two cores, and swiftshader renders WebGL on the CPU:
+  // loading three.js can take tens of seconds there. Generous limits, never a speed check.
+  page.setDefaultNavigationTimeout(180000);
+  page.setDefaultTimeout(60000);
   page.on('pageerror', (error) => pageErrors.push(`${page.url()}: ${error.message}`));
   return page;
 }
