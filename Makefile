@@ -38,6 +38,7 @@ demo: build
 	$(CLI) run --spec $(DEMO_DIR)/spec.json --planner helix --out $(DEMO_DIR)/helix
 	$(CLI) compare $(DEMO_DIR)/density-nbv $(DEMO_DIR)/helix
 	@echo "result folders: $(DEMO_DIR)/density-nbv and $(DEMO_DIR)/helix (cloud.ply, trajectories, metrics.csv, nbvs.csv, summary.json)"
+	@echo "to fly missions on the server and watch them in the web viewer: $(BUILD_DIR)/server/uavrecon-server & then open http://127.0.0.1:8080/ (docs/viewer.md)"
 
 # Every benchmark program, one core each, medians over repeats.
 bench: build
