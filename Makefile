@@ -38,7 +38,9 @@ demo: build
 	$(CLI) run --spec $(DEMO_DIR)/spec.json --planner helix --out $(DEMO_DIR)/helix
 	$(CLI) compare $(DEMO_DIR)/density-nbv $(DEMO_DIR)/helix
 	@echo "result folders: $(DEMO_DIR)/density-nbv and $(DEMO_DIR)/helix (cloud.ply, trajectories, metrics.csv, nbvs.csv, summary.json)"
-	@echo "to fly missions on the server and watch them in the web viewer: $(BUILD_DIR)/server/uavrecon-server & then open http://127.0.0.1:8080/ (docs/viewer.md)"
+	@echo "to see both missions in the web viewer:"
+	@echo "  $(BUILD_DIR)/server/uavrecon-server --data-dir $(DEMO_DIR)/server-data --import $(DEMO_DIR)/density-nbv --import $(DEMO_DIR)/helix"
+	@echo "  then open http://127.0.0.1:8080/mission.html?id=density-nbv and http://127.0.0.1:8080/compare.html?a=density-nbv&b=helix"
 
 # Every benchmark program, one core each, medians over repeats.
 bench: build

@@ -16,6 +16,7 @@
 #include "sim/mission/mission_runner.h"
 #include "sim/mission/result_files.h"
 #include "sim/spec/defaults.h"
+#include "sim/spec/json.h"
 
 namespace uavrecon::client {
 namespace {
@@ -107,7 +108,9 @@ int RunExperiment(const ExperimentArgs& args) {
         std::cerr << job.strategy->folder << " seed " << job.seed << ": " << job.error << "\n";
         continue;
       }
-      if (absl::Status written = mission::WriteResultDirectory(job.dir, *result); !written.ok()) {
+      absl::Status written = mission::WriteResultDirectory(job.dir, *result);
+      if (written.ok()) written = mission::WriteFileAtomically(job.dir / "spec.json", spec::MissionSpecToJson(spec));
+      if (!written.ok()) {
         job.error = std::string(written.message());
       }
       job.run = {job.strategy->label, job.seed, result->state, result->summary, result->metrics, -1};

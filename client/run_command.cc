@@ -1,6 +1,7 @@
 #include "client/run_command.h"
 
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -11,6 +12,7 @@
 #include "client/spec_loading.h"
 #include "sim/mission/mission_runner.h"
 #include "sim/mission/result_files.h"
+#include "sim/spec/json.h"
 
 namespace uavrecon::client {
 namespace {
@@ -41,7 +43,11 @@ int Run(const RunArgs& args) {
     std::cerr << result.status().message() << "\n";
     return kExitBadInput;
   }
-  if (absl::Status written = mission::WriteResultDirectory(args.out_dir, *result); !written.ok()) {
+  absl::Status written = mission::WriteResultDirectory(args.out_dir, *result);
+  if (written.ok()) {
+    written = mission::WriteFileAtomically(std::filesystem::path(args.out_dir) / "spec.json", spec::MissionSpecToJson(*spec));
+  }
+  if (!written.ok()) {
     std::cerr << written.message() << "\n";
     return kExitBadInput;
   }

@@ -12,11 +12,13 @@
 #include <cstdlib>
 #include <iostream>
 #include <thread>
+#include <vector>
 
 #include "CLI/CLI.hpp"
 #include "absl/strings/str_cat.h"
 #include "server/http/http_gateway.h"
 #include "server/recon_server.h"
+#include "server/result_import.h"
 #include "server/server_log.h"
 
 int main(int argc, char** argv) {
@@ -26,6 +28,7 @@ int main(int argc, char** argv) {
   std::string data_dir = options.data_dir.string();
   std::string assets_dir;
   double grace_period_s = 30.0;
+  std::vector<std::string> imports;
   uavrecon::server::http::HttpOptions http_options;
   std::string web_dir = UAVRECON_DEFAULT_WEB_DIR;
 
@@ -42,6 +45,10 @@ int main(int argc, char** argv) {
   app.add_option("--queue-capacity", options.queue_capacity, "Missions that may wait to start")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--assets-dir", assets_dir, "Folder whose files (meshes, textures) specs may name; default none");
+  app.add_option("--import", imports,
+                 "Result folder of `uavrecon run` / `experiment` to load as an ended mission before serving "
+                 "(repeatable; the mission id is the folder name; already imported ids are kept)")
+      ->check(CLI::ExistingDirectory);
   app.add_option("--grace-period-s", grace_period_s, "On SIGTERM, how long running missions may finish")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   CLI11_PARSE(app, argc, argv);
@@ -63,6 +70,18 @@ int main(int argc, char** argv) {
   if (!server.ok()) {
     std::cerr << "uavrecon-server: " << server.status().message() << "\n";
     return server.status().code() == absl::StatusCode::kInvalidArgument ? 2 : 1;
+  }
+  for (const std::string& dir : imports) {
+    auto imported = uavrecon::server::ImportResultDirectory((*server)->repository(), dir);
+    if (imported.ok()) {
+      ServerLog(absl::StrCat("imported ", dir, " as ", *imported));
+    } else if (imported.status().code() == absl::StatusCode::kAlreadyExists) {
+      ServerLog(absl::StrCat("not importing ", dir, ": ", imported.status().message()));
+    } else {
+      std::cerr << "uavrecon-server: --import " << dir << ": " << imported.status().message() << "\n";
+      (*server)->Shutdown(absl::ZeroDuration());
+      return 2;
+    }
   }
   std::unique_ptr<uavrecon::server::http::HttpGateway> http;
   if (!http_options.address.empty()) {
