@@ -1,6 +1,8 @@
 #include "client/experiment_command.h"
 
 #include <atomic>
+#include <fstream>
+#include <sstream>
 #include <filesystem>
 #include <iostream>
 #include <mutex>
@@ -8,10 +10,13 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_format.h"
+#include "absl/strings/str_split.h"
 #include "client/exit_codes.h"
 #include "client/experiment_report.h"
 #include "client/spec_loading.h"
+#include "google/protobuf/util/json_util.h"
 #include "sim/eval/icp_fitness.h"
 #include "sim/mission/mission_runner.h"
 #include "sim/mission/result_files.h"
@@ -29,6 +34,7 @@ struct ExperimentArgs {
   int seeds = 5;
   int jobs = 2;
   double max_sim_time_s = -1;
+  bool report_only = false;
 };
 
 struct Strategy {
@@ -56,6 +62,7 @@ std::string RunsCsv(const std::vector<Job>& jobs) {
       "strategy,seed,state,termination,sim_time_s,map_points,icp_fitness_vs_helix,recall,precision,f_score,"
       "time_to_recall_90_s,time_to_recall_95_s,path_length_m,ate_rmse_m,nbv_count,wall_time_s,real_time_factor\n";
   for (const Job& job : jobs) {
+    if (!job.error.empty()) continue;
     const v1::MissionSummary& s = job.run.summary;
     absl::StrAppendFormat(&csv, "%s,%d,%s,%s,%.1f,%d,%.4f,%.4f,%.4f,%.4f,%.1f,%.1f,%.1f,%.4f,%d,%.1f,%.2f\n",
                           job.strategy->folder, job.seed, v1::Mission::State_Name(job.run.state),
@@ -65,6 +72,52 @@ std::string RunsCsv(const std::vector<Job>& jobs) {
                           s.real_time_factor());
   }
   return csv;
+}
+
+// Reads a finished job's folder back (for --report-only): summary, metrics series, cloud.
+// False (with job.error set) when the folder is incomplete.
+bool LoadJobFromFolder(Job& job) {
+  std::ifstream summary_file(job.dir / "summary.json");
+  std::ifstream metrics_file(job.dir / "metrics.csv");
+  auto cloud = mission::ReadPlyCloud(job.dir / "cloud.ply");
+  if (!summary_file || !metrics_file || !cloud.ok()) {
+    job.error = absl::StrCat(job.dir.string(), " is incomplete (not run yet?)");
+    return false;
+  }
+  std::ostringstream text;
+  text << summary_file.rdbuf();
+  v1::MissionSummary summary;
+  if (!google::protobuf::util::JsonStringToMessage(text.str(), &summary).ok()) {
+    job.error = absl::StrCat(job.dir.string(), "/summary.json does not parse");
+    return false;
+  }
+  // metrics.csv: sim_time_s, map_points, recall, precision, f_score, ... (result_files.h).
+  std::vector<v1::MetricsSample> metrics;
+  std::string line;
+  std::getline(metrics_file, line);
+  while (std::getline(metrics_file, line)) {
+    const std::vector<std::string> cells = absl::StrSplit(line, ',');
+    v1::MetricsSample sample;
+    double t = 0, recall = 0, precision = 0;
+    int64_t points = 0;
+    if (cells.size() < 4 || !absl::SimpleAtod(cells[0], &t) || !absl::SimpleAtoi(cells[1], &points) ||
+        !absl::SimpleAtod(cells[2], &recall) || !absl::SimpleAtod(cells[3], &precision)) {
+      continue;
+    }
+    sample.set_sim_time_s(t);
+    sample.set_map_points(points);
+    sample.set_recall(recall);
+    sample.set_precision(precision);
+    metrics.push_back(sample);
+  }
+  const v1::Mission::State state =
+      summary.termination_reason() == v1::COLLISION || summary.termination_reason() == v1::SLAM_LOST ||
+              summary.termination_reason() == v1::MAX_WALL_TIME || summary.termination_reason() == v1::INTERNAL_ERROR
+          ? v1::Mission::FAILED
+          : v1::Mission::SUCCEEDED;
+  job.run = {job.strategy->label, job.seed, state, summary, std::move(metrics), -1};
+  for (const auto& p : *cloud) job.cloud.push_back(p.position_m);
+  return true;
 }
 
 int RunExperiment(const ExperimentArgs& args) {
@@ -123,9 +176,15 @@ int RunExperiment(const ExperimentArgs& args) {
                                    s.map_points(), s.recall());
     }
   };
-  std::vector<std::thread> threads;
-  for (int j = 0; j < std::max(1, args.jobs); ++j) threads.emplace_back(worker);
-  for (auto& thread : threads) thread.join();
+  if (args.report_only) {
+    for (Job& job : jobs) {
+      if (!LoadJobFromFolder(job)) std::cerr << "skipping " << job.error << "\n";
+    }
+  } else {
+    std::vector<std::thread> threads;
+    for (int j = 0; j < std::max(1, args.jobs); ++j) threads.emplace_back(worker);
+    for (auto& thread : threads) thread.join();
+  }
 
   // ICP fitness of each cloud against the helix cloud of its seed (thesis Tables 5.4, 5.9).
   for (Job& job : jobs) {
@@ -156,8 +215,9 @@ int RunExperiment(const ExperimentArgs& args) {
     }
   }
   std::cout << table;
-  std::cerr << absl::StrFormat("%d missions; table.md, runs.csv, points_recall.svg and the result folders in %s\n",
-                               jobs.size(), args.out_dir);
+  std::cerr << absl::StrFormat("%d of %d missions; table.md, runs.csv, points_recall.svg and the result folders in %s\n",
+                               runs.size(), jobs.size(), args.out_dir);
+  if (args.report_only) return runs.empty() ? kExitBadInput : kExitOk;
   return errors == 0 ? kExitOk : kExitError;
 }
 
@@ -175,6 +235,9 @@ void AddExperimentCommand(CLI::App& app, int* exit_code) {
   thesis->add_option("--jobs", args->jobs, "Missions at once (one core each)")->check(CLI::Range(1, 64))
       ->capture_default_str();
   thesis->add_option("--max-sim-time-s", args->max_sim_time_s, "Override limits.max_sim_time_s");
+  thesis->add_flag("--report-only", args->report_only,
+                   "Fly nothing: rebuild the tables and plot from the result folders already in --out "
+                   "(missing ones are skipped, e.g. after an interrupted run)");
   thesis->callback([exit_code, args] {
     std::error_code error;
     std::filesystem::create_directories(args->out_dir, error);

@@ -5,7 +5,8 @@
 // the helix cloud of the same seed (thesis 2.4, as in Tables 5.4 and 5.9), and writes
 // DIR/table.md (mean ± std per strategy), DIR/runs.csv (one row per mission) and
 // DIR/points_recall.svg. Exit 0 when every mission ran (failed missions are counted in the
-// table), 2 on bad input.
+// table), 2 on bad input. --report-only flies nothing and rebuilds the report from the folders
+// already in DIR (an interrupted run keeps every mission it finished).
 #ifndef UAVRECON_CLIENT_EXPERIMENT_COMMAND_H_
 #define UAVRECON_CLIENT_EXPERIMENT_COMMAND_H_
 
