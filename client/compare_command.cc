@@ -4,12 +4,10 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
-#include <sstream>
 
 #include "absl/strings/str_format.h"
 #include "client/exit_codes.h"
 #include "client/remote_connection.h"
-#include "google/protobuf/util/json_util.h"
 #include "sim/eval/icp_fitness.h"
 #include "sim/mission/result_files.h"
 
@@ -24,17 +22,6 @@ struct CompareArgs {
   bool json = false;
   RemoteOptions remote;
 };
-
-absl::StatusOr<v1::MissionSummary> ReadSummary(const std::filesystem::path& dir) {
-  std::ifstream file(dir / "summary.json");
-  if (!file) return absl::NotFoundError(absl::StrCat("no summary.json in ", dir.string()));
-  std::ostringstream text;
-  text << file.rdbuf();
-  v1::MissionSummary summary;
-  const auto status = google::protobuf::util::JsonStringToMessage(text.str(), &summary);
-  if (!status.ok()) return absl::InvalidArgumentError(absl::StrCat(dir.string(), "/summary.json: ", status.message().as_string()));
-  return summary;
-}
 
 // Both summaries side by side, then the ICP figures of A against B.
 void PrintComparison(const v1::MissionSummary& a, const v1::MissionSummary& b, double max_correspondence_m,
@@ -61,7 +48,8 @@ void PrintComparison(const v1::MissionSummary& a, const v1::MissionSummary& b, d
 }
 
 int CompareLocal(const CompareArgs& args) {
-  auto summary_a = ReadSummary(args.a), summary_b = ReadSummary(args.b);
+  auto summary_a = mission::ReadSummaryJson(std::filesystem::path(args.a) / "summary.json");
+  auto summary_b = mission::ReadSummaryJson(std::filesystem::path(args.b) / "summary.json");
   auto cloud_a = mission::ReadPlyCloud(std::filesystem::path(args.a) / "cloud.ply");
   auto cloud_b = mission::ReadPlyCloud(std::filesystem::path(args.b) / "cloud.ply");
   for (const absl::Status& s : {summary_a.status(), summary_b.status(), cloud_a.status(), cloud_b.status()}) {

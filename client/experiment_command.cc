@@ -2,7 +2,6 @@
 
 #include <atomic>
 #include <fstream>
-#include <sstream>
 #include <filesystem>
 #include <iostream>
 #include <mutex>
@@ -16,7 +15,6 @@
 #include "client/exit_codes.h"
 #include "client/experiment_report.h"
 #include "client/spec_loading.h"
-#include "google/protobuf/util/json_util.h"
 #include "sim/eval/icp_fitness.h"
 #include "sim/mission/mission_runner.h"
 #include "sim/mission/result_files.h"
@@ -77,18 +75,11 @@ std::string RunsCsv(const std::vector<Job>& jobs) {
 // Reads a finished job's folder back (for --report-only): summary, metrics series, cloud.
 // False (with job.error set) when the folder is incomplete.
 bool LoadJobFromFolder(Job& job) {
-  std::ifstream summary_file(job.dir / "summary.json");
+  auto summary = mission::ReadSummaryJson(job.dir / "summary.json");
   std::ifstream metrics_file(job.dir / "metrics.csv");
   auto cloud = mission::ReadPlyCloud(job.dir / "cloud.ply");
-  if (!summary_file || !metrics_file || !cloud.ok()) {
+  if (!summary.ok() || !metrics_file || !cloud.ok()) {
     job.error = absl::StrCat(job.dir.string(), " is incomplete (not run yet?)");
-    return false;
-  }
-  std::ostringstream text;
-  text << summary_file.rdbuf();
-  v1::MissionSummary summary;
-  if (!google::protobuf::util::JsonStringToMessage(text.str(), &summary).ok()) {
-    job.error = absl::StrCat(job.dir.string(), "/summary.json does not parse");
     return false;
   }
   // metrics.csv: sim_time_s, map_points, recall, precision, f_score, ... (result_files.h).
@@ -110,12 +101,8 @@ bool LoadJobFromFolder(Job& job) {
     sample.set_precision(precision);
     metrics.push_back(sample);
   }
-  const v1::Mission::State state =
-      summary.termination_reason() == v1::COLLISION || summary.termination_reason() == v1::SLAM_LOST ||
-              summary.termination_reason() == v1::MAX_WALL_TIME || summary.termination_reason() == v1::INTERNAL_ERROR
-          ? v1::Mission::FAILED
-          : v1::Mission::SUCCEEDED;
-  job.run = {job.strategy->label, job.seed, state, summary, std::move(metrics), -1};
+  job.run = {job.strategy->label, job.seed, mission::MissionStateFor(summary->termination_reason()), *summary,
+             std::move(metrics), -1};
   for (const auto& p : *cloud) job.cloud.push_back(p.position_m);
   return true;
 }

@@ -6,7 +6,6 @@
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
-#include "google/protobuf/util/json_util.h"
 #include "sim/mission/result_files.h"
 #include "sim/spec/defaults.h"
 #include "sim/spec/json.h"
@@ -22,18 +21,6 @@ absl::StatusOr<std::string> ReadWholeFile(const fs::path& path) {
   std::ostringstream bytes;
   bytes << file.rdbuf();
   return bytes.str();
-}
-
-// How a mission ended, from its summary (the result folder has no state of its own).
-v1::Mission::State StateFor(const v1::MissionSummary& summary) {
-  switch (summary.termination_reason()) {
-    case v1::COLLISION:
-    case v1::SLAM_LOST:
-    case v1::MAX_WALL_TIME:
-    case v1::INTERNAL_ERROR: return v1::Mission::FAILED;
-    case v1::CANCELLED_BY_USER: return v1::Mission::CANCELLED;
-    default: return v1::Mission::SUCCEEDED;
-  }
 }
 
 }  // namespace
@@ -59,12 +46,8 @@ absl::StatusOr<std::string> ImportResultDirectory(storage::MissionRepository& re
   if (mission_id.empty()) mission_id = MissionIdForFolder(dir);
   if (absl::Status s = storage::ValidateMissionId(mission_id); !s.ok()) return s;
 
-  absl::StatusOr<std::string> summary_text = ReadWholeFile(dir / "summary.json");
-  if (!summary_text.ok()) return summary_text.status();
-  v1::MissionSummary summary;
-  if (auto parsed = google::protobuf::util::JsonStringToMessage(*summary_text, &summary); !parsed.ok()) {
-    return absl::InvalidArgumentError(absl::StrCat((dir / "summary.json").string(), ": ", parsed.message().as_string()));
-  }
+  absl::StatusOr<v1::MissionSummary> summary = mission::ReadSummaryJson(dir / "summary.json");
+  if (!summary.ok()) return summary.status();
   // The cloud must be a readable PLY (the viewer and Compare read it).
   if (absl::StatusOr<std::vector<mission::CloudPoint>> cloud = mission::ReadPlyCloud(dir / "cloud.ply"); !cloud.ok()) {
     return cloud.status();
@@ -93,16 +76,16 @@ absl::StatusOr<std::string> ImportResultDirectory(storage::MissionRepository& re
   absl::StatusOr<storage::CreateOutcome> created = repository.CreateMission(mission, mission_id, "");
   if (!created.ok()) return created.status();
   if (absl::StatusOr<v1::Mission> started = repository.StartAttempt(mission_id); !started.ok()) return started.status();
-  const v1::Mission::State state = StateFor(summary);
+  const v1::Mission::State state = mission::MissionStateFor(summary->termination_reason());
   v1::MissionEvent completion;
   completion.set_sequence(1);
-  completion.set_sim_time_s(summary.sim_time_s());
+  completion.set_sim_time_s(summary->sim_time_s());
   completion.mutable_completion()->set_state(state);
-  *completion.mutable_completion()->mutable_summary() = summary;
-  const std::string error = state == v1::Mission::FAILED ? summary.message() : "";
+  *completion.mutable_completion()->mutable_summary() = *summary;
+  const std::string error = state == v1::Mission::FAILED ? summary->message() : "";
   completion.mutable_completion()->set_error(error);
   const std::vector<v1::MissionEvent> events = {completion};
-  absl::StatusOr<v1::Mission> finished = repository.FinishMission(mission_id, state, error, &summary, artifacts, events);
+  absl::StatusOr<v1::Mission> finished = repository.FinishMission(mission_id, state, error, &*summary, artifacts, events);
   if (!finished.ok()) return finished.status();
   return finished->name();
 }

@@ -337,14 +337,19 @@ absl::Status InsertEvents(SqliteDatabase& db, int64_t row_id, std::span<const v1
 
 absl::Status MissionRepository::AppendEvents(absl::string_view mission_id, std::span<const v1::MissionEvent> events) {
   std::lock_guard lock(mutex_);
-  absl::StatusOr<int64_t> row_id = RowIdLocked(mission_id);
-  if (!row_id.ok()) return row_id.status();
-  absl::StatusOr<v1::Mission> mission = ReadMissionLocked(*row_id);
-  if (!mission.ok()) return mission.status();
-  if (HasEnded(mission->state())) {
+  // Called for every event of a running mission: read only the row id and state (not the
+  // stored spec and labels).
+  absl::StatusOr<Statement> lookup = db_->Prepare("SELECT row_id, state FROM missions WHERE mission_id = ?;");
+  if (!lookup.ok()) return lookup.status();
+  lookup->Bind(1, mission_id);
+  absl::StatusOr<bool> row = lookup->Step();
+  if (!row.ok()) return row.status();
+  if (!*row) return absl::NotFoundError(absl::StrCat("mission '", mission_id, "' does not exist"));
+  const int64_t row_id = lookup->ColumnInt(0);
+  if (HasEnded(static_cast<v1::Mission::State>(lookup->ColumnInt(1)))) {
     return absl::FailedPreconditionError(absl::StrCat("mission '", mission_id, "' has ended"));
   }
-  return InTransaction(*db_, [&] { return InsertEvents(*db_, *row_id, events); });
+  return InTransaction(*db_, [&] { return InsertEvents(*db_, row_id, events); });
 }
 
 absl::StatusOr<std::vector<v1::MissionEvent>> MissionRepository::ListEvents(absl::string_view mission_id,

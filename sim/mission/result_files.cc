@@ -231,4 +231,26 @@ absl::StatusOr<std::vector<CloudPoint>> ReadPlyCloud(const fs::path& path) {
   return cloud;
 }
 
+absl::StatusOr<uavrecon::v1::MissionSummary> ReadSummaryJson(const fs::path& path) {
+  std::ifstream file(path);
+  if (!file) return absl::NotFoundError(absl::StrCat("cannot open ", path.string()));
+  std::ostringstream text;
+  text << file.rdbuf();
+  uavrecon::v1::MissionSummary summary;
+  const auto status = google::protobuf::util::JsonStringToMessage(text.str(), &summary);
+  if (!status.ok()) return absl::InvalidArgumentError(absl::StrCat(path.string(), ": ", status.message().as_string()));
+  return summary;
+}
+
+uavrecon::v1::Mission::State MissionStateFor(uavrecon::v1::TerminationReason reason) {
+  switch (reason) {
+    case uavrecon::v1::COLLISION:
+    case uavrecon::v1::SLAM_LOST:
+    case uavrecon::v1::MAX_WALL_TIME:
+    case uavrecon::v1::INTERNAL_ERROR: return uavrecon::v1::Mission::FAILED;
+    case uavrecon::v1::CANCELLED_BY_USER: return uavrecon::v1::Mission::CANCELLED;
+    default: return uavrecon::v1::Mission::SUCCEEDED;
+  }
+}
+
 }  // namespace uavrecon::mission

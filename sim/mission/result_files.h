@@ -38,6 +38,15 @@ absl::Status WriteResultDirectory(const std::filesystem::path& dir, const Missio
 // the reason for anything else it cannot read (truncated, wrong format). Never crashes.
 absl::StatusOr<std::vector<CloudPoint>> ReadPlyCloud(const std::filesystem::path& path);
 
+// Reads summary.json as written by SummaryJsonBytes. NOT_FOUND for a missing file,
+// INVALID_ARGUMENT naming the file when it does not parse.
+absl::StatusOr<uavrecon::v1::MissionSummary> ReadSummaryJson(const std::filesystem::path& path);
+
+// How a mission that ended for `reason` is recorded (the rule RunMission applies): COLLISION,
+// SLAM_LOST, MAX_WALL_TIME and INTERNAL_ERROR are FAILED, CANCELLED_BY_USER is CANCELLED,
+// every other ending SUCCEEDED. For result folders, which hold a summary but no state.
+uavrecon::v1::Mission::State MissionStateFor(uavrecon::v1::TerminationReason reason);
+
 }  // namespace uavrecon::mission
 
 #endif  // UAVRECON_SIM_MISSION_RESULT_FILES_H_
