@@ -21,6 +21,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # web viewer (three.js from npm) and its browser tests (/usr/bin/chromium)
   nodejs npm chromium
+  # the Kubernetes manifest test (tests/deploy) reads YAML with Debian's python3
+  python3-yaml
 )
 
 missing=()

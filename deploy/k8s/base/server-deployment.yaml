@@ -1,0 +1,99 @@
+apiVersion: apps/v1
+kind: Deployment
+metadata:
+  name: uavrecon
+  labels:
+    app.kubernetes.io/name: uavrecon
+    app.kubernetes.io/component: server
+spec:
+  # One server only: SQLite (WAL) on a ReadWriteOnce volume. Recreate stops the old pod before
+  # the new one mounts the volume; RollingUpdate would run two servers on one database.
+  replicas: 1
+  strategy:
+    type: Recreate
+  selector:
+    matchLabels:
+      app.kubernetes.io/name: uavrecon
+      app.kubernetes.io/component: server
+  template:
+    metadata:
+      labels:
+        app.kubernetes.io/name: uavrecon
+        app.kubernetes.io/component: server
+    spec:
+      # Longer than GRACE_PERIOD_S (30): SIGTERM lets running missions finish for 30 s, then the
+      # server cancels and records them and exits 0 before the kubelet would kill it.
+      terminationGracePeriodSeconds: 45
+      securityContext:
+        runAsNonRoot: true
+        runAsUser: 10001
+        runAsGroup: 10001
+        fsGroup: 10001
+        seccompProfile:
+          type: RuntimeDefault
+      containers:
+        - name: uavrecon-server
+          image: uavrecon:latest
+          # Explicit: with the tag `latest` Kubernetes would default to Always and fail on a node
+          # that has the locally built image but no registry to pull it from.
+          imagePullPolicy: IfNotPresent
+          command: [/usr/local/bin/uavrecon-server]
+          args:
+            - --data-dir=$(DATA_DIR)
+            - --grpc-address=$(GRPC_ADDRESS)
+            - --http-address=$(HTTP_ADDRESS)
+            - --web-dir=$(WEB_DIR)
+            - --workers=$(WORKERS)
+            - --queue-capacity=$(QUEUE_CAPACITY)
+            - --grace-period-s=$(GRACE_PERIOD_S)
+          envFrom:
+            - configMapRef:
+                name: uavrecon-server-config
+          ports:
+            - name: grpc
+              containerPort: 50051
+              protocol: TCP
+            - name: http
+              containerPort: 8080
+              protocol: TCP
+          # grpc.health.v1 on the gRPC port (the empty service name is the whole server).
+          startupProbe:
+            grpc:
+              port: 50051
+            periodSeconds: 2
+            failureThreshold: 60
+          readinessProbe:
+            grpc:
+              port: 50051
+            periodSeconds: 5
+            failureThreshold: 2
+          livenessProbe:
+            grpc:
+              port: 50051
+            periodSeconds: 10
+            timeoutSeconds: 5
+            failureThreshold: 3
+          resources:
+            requests:
+              cpu: "2"
+              memory: 2Gi
+            limits:
+              cpu: "3"
+              memory: 6Gi
+          securityContext:
+            allowPrivilegeEscalation: false
+            readOnlyRootFilesystem: true
+            capabilities:
+              drop: [ALL]
+          volumeMounts:
+            - name: data
+              mountPath: /var/lib/uavrecon
+            - name: tmp
+              mountPath: /tmp
+      volumes:
+        - name: data
+          persistentVolumeClaim:
+            claimName: uavrecon-data
+        - name: tmp
+          emptyDir:
+            sizeLimit: 1Gi

@@ -1,0 +1,25 @@
+# `uavrecon` in the namespace: gRPC for the CLI (uavrecon --server uavrecon:50051) and the
+# import Job, HTTP for the REST API and the web viewer.
+apiVersion: v1
+kind: Service
+metadata:
+  name: uavrecon
+  labels:
+    app.kubernetes.io/name: uavrecon
+    app.kubernetes.io/component: server
+spec:
+  type: ClusterIP
+  selector:
+    app.kubernetes.io/name: uavrecon
+    app.kubernetes.io/component: server
+  ports:
+    - name: grpc
+      port: 50051
+      targetPort: grpc
+      protocol: TCP
+      appProtocol: kubernetes.io/h2c
+    - name: http
+      port: 8080
+      targetPort: http
+      protocol: TCP
+      appProtocol: http
