@@ -1,11 +1,12 @@
 // The `uavrecon` command line: local tools (spec, render, run, compare, export-sequence) and
-// remote calls to uavrecon-server (submit, watch, get, list, cancel, delete, fetch, compare).
+// remote calls to uavrecon-server (submit, watch, get, list, cancel, delete, fetch, compare, health).
 #include <iostream>
 
 #include "CLI/CLI.hpp"
 #include "client/exit_codes.h"
 #include "client/experiment_command.h"
 #include "client/export_command.h"
+#include "client/health_command.h"
 #include "client/compare_command.h"
 #include "client/remote_commands.h"
 #include "client/render_command.h"
@@ -23,6 +24,7 @@ int main(int argc, char** argv) {
   uavrecon::client::AddExportCommand(app, &exit_code);
   uavrecon::client::AddExperimentCommand(app, &exit_code);
   uavrecon::client::AddRemoteCommands(app, &exit_code);
+  uavrecon::client::AddHealthCommand(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

@@ -177,6 +177,20 @@ TEST_F(RemoteCommandsTest, ExitCodesForBadInputUnknownIdsAndNoServer) {
   EXPECT_THAT(unreachable.err, HasSubstr("UAVRECON_SERVER"));
 }
 
+TEST_F(RemoteCommandsTest, HealthSaysServingOrUnreachable) {
+  Result health = Cli("health");
+  EXPECT_EQ(health.exit_code, 0) << health.err;
+  EXPECT_EQ(health.out, address_ + ": SERVING\n");
+  Result json = Cli("health --json");
+  ASSERT_EQ(json.exit_code, 0);
+  EXPECT_EQ(nlohmann::json::parse(json.out)["status"], "SERVING");
+  // A named service the server does not register: gRPC answers NOT_FOUND, so not healthy.
+  EXPECT_EQ(Cli("health --service no.such.Service").exit_code, 4);
+  Result dead = Run(kCli + " health --server 127.0.0.1:1 --timeout 1");
+  EXPECT_EQ(dead.exit_code, 4);
+  EXPECT_THAT(dead.err, HasSubstr("127.0.0.1:1"));
+}
+
 TEST_F(RemoteCommandsTest, LocalCompareStillTakesResultFolders) {
   Result help = Run(kCli + " compare --help");
   EXPECT_EQ(help.exit_code, 0);
