@@ -4,7 +4,7 @@ JOBS ?= 2
 CMAKE_FLAGS ?=
 CLI := $(BUILD_DIR)/client/uavrecon
 
-.PHONY: all deps configure build web test demo bench format clean
+.PHONY: all deps configure build web test demo bench format clean slurm-test
 
 all: build
 
@@ -47,6 +47,11 @@ bench: build
 	@set -e; for b in $$(find $(BUILD_DIR)/bench -maxdepth 1 -type f -executable -name '*_bench' | sort); do \
 	  echo "== $$b"; taskset -c 0 $$b --benchmark_repetitions=5 --benchmark_report_aggregates_only=true; \
 	done
+
+# A sweep through a real single-node Slurm (start-cluster.sh installs slurm-wlm and munge),
+# checked against the same sweep run by the server. Minutes, root: not part of `make test`.
+slurm-test: build
+	bash deploy/slurm/slurm-test.sh
 
 format:
 	git ls-files '*.cc' '*.h' '*.proto' | xargs clang-format -i
