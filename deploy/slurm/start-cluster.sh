@@ -44,6 +44,12 @@ fi
 
 # The slurm and munge users must reach their folders inside DIR.
 chmod 755 "$dir"
+for user in munge slurm; do
+  if ! runuser -u "$user" -- test -x "$dir"; then
+    echo "start-cluster: the $user user cannot enter $dir: a parent folder is closed (chmod o+x it)" >&2
+    exit 1
+  fi
+done
 mkdir -p "$dir/etc" "$dir/run" "$dir/log" "$dir/spool/slurmctld" "$dir/spool/slurmd" "$dir/munge"
 chmod 755 "$dir/etc" "$dir/run" "$dir/log" "$dir/spool"
 chown munge:munge "$dir/munge"
