@@ -14,7 +14,8 @@ The mutation tests break copies of the manifests on purpose and require each che
 
 Run: /usr/bin/python3 tests/deploy/k8s_manifests_test.py   (CTest: k8s_manifests_test)
 The CLI for `sweep count` is $UAVRECON_CLI, else build/client/uavrecon; when it has no `sweep`
-command the sweep file is counted here.
+command the sweep file is counted here. The server that must accept the Deployment's arguments
+is $UAVRECON_SERVER, else build/server/uavrecon-server (skipped when missing).
 """
 
 import copy
@@ -24,9 +25,11 @@ import json
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
+import time
 import unittest
 
 import yaml
@@ -36,6 +39,8 @@ K8S_DIR = os.path.join(REPO, "deploy", "k8s")
 DEFAULT_OVERLAY = os.path.join(K8S_DIR, "overlays", "lab")
 OVERLAY = os.environ.get("UAVRECON_K8S_OVERLAY", DEFAULT_OVERLAY)
 CLI = os.environ.get("UAVRECON_CLI", os.path.join(REPO, "build", "client", "uavrecon"))
+SERVER = os.environ.get("UAVRECON_SERVER",
+                        os.path.join(REPO, "build", "server", "uavrecon-server"))
 
 CLUSTER_SCOPED = {"Namespace", "PersistentVolume", "StorageClass", "ClusterRole",
                   "ClusterRoleBinding", "CustomResourceDefinition", "PriorityClass"}
@@ -622,6 +627,43 @@ class ManifestTest(unittest.TestCase):
 
     def test_import_job(self):
         self.assertNoProblems(check_import_job(self.objects))
+
+    # The built server starts with the Deployment's arguments, $(VAR)s expanded from the
+    # ConfigMap (a renamed flag or a bad value fails here); only what cannot exist here is
+    # replaced: the folders, and 0.0.0.0:port by 127.0.0.1:0.
+    def test_server_accepts_the_deployment_arguments(self):
+        if not os.access(SERVER, os.X_OK):
+            self.skipTest(f"no server at {SERVER}")
+        _, c = _server(self.objects)
+        with tempfile.TemporaryDirectory() as tmp:
+            argv = [SERVER]
+            for a in c.get("args", []):
+                flag, _, value = a.partition("=")
+                value = re.sub(r"\$\(([A-Za-z_][A-Za-z0-9_]*)\)",
+                               lambda m: str(_env_value(self.objects, c, m.group(1))), value)
+                if flag in ("--grpc-address", "--http-address"):
+                    value = "127.0.0.1:0"
+                elif flag == "--data-dir":
+                    value = os.path.join(tmp, "data")
+                elif flag == "--web-dir":
+                    value = os.path.join(REPO, "web")
+                argv.append(f"{flag}={value}" if _ else flag)
+            with open(os.path.join(tmp, "server.log"), "w+") as log:
+                proc = subprocess.Popen(argv, stdout=log, stderr=subprocess.STDOUT)
+                try:
+                    for _ in range(300):
+                        log.seek(0)
+                        text = log.read()
+                        if "listening" in text or proc.poll() is not None:
+                            break
+                        time.sleep(0.1)
+                    self.assertIsNone(proc.poll(), f"{argv} exited {proc.returncode}: {text}")
+                    self.assertIn("listening", text, f"{argv} did not listen in 30 s: {text}")
+                finally:
+                    if proc.poll() is None:
+                        proc.send_signal(signal.SIGTERM)
+                        proc.wait(timeout=60)
+                self.assertEqual(proc.returncode, 0, f"SIGTERM exit {proc.returncode}")
 
     def test_sweep_counted_like_the_cli(self):
         if not cli_has_sweep():
