@@ -11,6 +11,6 @@ add_test(NAME k8s_manifests_test
   COMMAND ${UAVRECON_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/k8s_manifests_test.py
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(k8s_manifests_test PROPERTIES
-  ENVIRONMENT "UAVRECON_CLI=$<TARGET_FILE:uavrecon>;UAVRECON_SERVER=$<TARGET_FILE:uavrecon-server>"
+  ENVIRONMENT "UAVRECON_CLI=$<TARGET_FILE:uavrecon>;UAVRECON_SERVER_BIN=$<TARGET_FILE:uavrecon-server>"
   TIMEOUT 300
   LABELS deploy)

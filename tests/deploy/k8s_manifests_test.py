@@ -15,7 +15,7 @@ The mutation tests break copies of the manifests on purpose and require each che
 Run: /usr/bin/python3 tests/deploy/k8s_manifests_test.py   (CTest: k8s_manifests_test)
 The CLI for `sweep count` is $UAVRECON_CLI, else build/client/uavrecon; when it has no `sweep`
 command the sweep file is counted here. The server that must accept the Deployment's arguments
-is $UAVRECON_SERVER, else build/server/uavrecon-server (skipped when missing).
+is $UAVRECON_SERVER_BIN, else build/server/uavrecon-server (skipped when missing).
 """
 
 import copy
@@ -39,7 +39,7 @@ K8S_DIR = os.path.join(REPO, "deploy", "k8s")
 DEFAULT_OVERLAY = os.path.join(K8S_DIR, "overlays", "lab")
 OVERLAY = os.environ.get("UAVRECON_K8S_OVERLAY", DEFAULT_OVERLAY)
 CLI = os.environ.get("UAVRECON_CLI", os.path.join(REPO, "build", "client", "uavrecon"))
-SERVER = os.environ.get("UAVRECON_SERVER",
+SERVER = os.environ.get("UAVRECON_SERVER_BIN",
                         os.path.join(REPO, "build", "server", "uavrecon-server"))
 
 CLUSTER_SCOPED = {"Namespace", "PersistentVolume", "StorageClass", "ClusterRole",
