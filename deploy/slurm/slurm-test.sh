@@ -172,8 +172,10 @@ print(sum(1 for m in missions if not states or m.get("state") in states))' "$@"
 t0=$(date +%s)
 "$cli" sweep submit "$sweep" --sweep-id server-test --server "$address" >&2
 deadline=$(( $(date +%s) + 1200 ))
-until [ "$(count_missions server-test SUCCEEDED FAILED CANCELLED)" -eq "$n" ]; do
-  [ "$(date +%s)" -lt "$deadline" ] || fail "server-test missions not ended after 1200 s"
+while :; do
+  ended=$(count_missions server-test SUCCEEDED FAILED CANCELLED 2>>"$work/poll.log") || ended=-1
+  [ "$ended" -eq "$n" ] && break
+  [ "$(date +%s)" -lt "$deadline" ] || fail "server-test: $ended of $n missions ended after 1200 s"
   sleep 3
 done
 log "server: $n missions ended after $(( $(date +%s) - t0 )) s"
@@ -189,6 +191,12 @@ for id in slurm-test server-test; do
     fail "sweep report $id wrote no report.csv / report.svg"
   fi
 done
+/usr/bin/python3 - "$work/report-slurm-test.json" <<'PY' || fail "the slurm-test report is not 3 points x 2 succeeded runs"
+import json, sys
+points = json.load(open(sys.argv[1]))["points"]
+print("slurm-test report:", [(p["point"], p["runs"], p["succeeded"]) for p in points], file=sys.stderr)
+sys.exit(0 if len(points) == 3 and all(p["runs"] == 2 and p["succeeded"] == 2 for p in points) else 1)
+PY
 /usr/bin/python3 "$here/compare_reports.py" "$work/report-slurm-test.json" slurm-test \
   "$work/report-server-test.json" server-test || fail "the two reports differ"
 
