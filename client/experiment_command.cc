@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <iostream>
 #include <mutex>
+#include <sstream>
 #include <thread>
 #include <vector>
 
@@ -77,30 +78,14 @@ std::string RunsCsv(const std::vector<Job>& jobs) {
 bool LoadJobFromFolder(Job& job) {
   auto summary = mission::ReadSummaryJson(job.dir / "summary.json");
   std::ifstream metrics_file(job.dir / "metrics.csv");
+  std::stringstream metrics_text;
+  metrics_text << metrics_file.rdbuf();
   auto cloud = mission::ReadPlyCloud(job.dir / "cloud.ply");
   if (!summary.ok() || !metrics_file || !cloud.ok()) {
     job.error = absl::StrCat(job.dir.string(), " is incomplete (not run yet?)");
     return false;
   }
-  // metrics.csv: sim_time_s, map_points, recall, precision, f_score, ... (result_files.h).
-  std::vector<v1::MetricsSample> metrics;
-  std::string line;
-  std::getline(metrics_file, line);
-  while (std::getline(metrics_file, line)) {
-    const std::vector<std::string> cells = absl::StrSplit(line, ',');
-    v1::MetricsSample sample;
-    double t = 0, recall = 0, precision = 0;
-    int64_t points = 0;
-    if (cells.size() < 4 || !absl::SimpleAtod(cells[0], &t) || !absl::SimpleAtoi(cells[1], &points) ||
-        !absl::SimpleAtod(cells[2], &recall) || !absl::SimpleAtod(cells[3], &precision)) {
-      continue;
-    }
-    sample.set_sim_time_s(t);
-    sample.set_map_points(points);
-    sample.set_recall(recall);
-    sample.set_precision(precision);
-    metrics.push_back(sample);
-  }
+  std::vector<v1::MetricsSample> metrics = mission::ParseMetricsCsv(metrics_text.str());
   job.run = {job.strategy->label, job.seed, mission::MissionStateFor(summary->termination_reason()), *summary,
              std::move(metrics), -1};
   for (const auto& p : *cloud) job.cloud.push_back(p.position_m);

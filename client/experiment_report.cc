@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <map>
 
 #include "absl/strings/str_cat.h"
@@ -95,7 +96,10 @@ std::string ExperimentTableMarkdown(const std::vector<ExperimentRun>& runs) {
 }
 
 std::string ExperimentPlotSvg(const std::vector<ExperimentRun>& runs) {
-  static const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e"};
+  static const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e",
+                                   "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
+  constexpr size_t kColourCount = std::size(kColours);
+  constexpr size_t kLegendPerRow = 3;
   constexpr double kWidth = 900, kPanelHeight = 300, kLeft = 70, kRight = 20, kTop = 30, kGap = 60;
   double max_t = 1, max_points = 1;
   for (const ExperimentRun& run : runs) {
@@ -105,7 +109,10 @@ std::string ExperimentPlotSvg(const std::vector<ExperimentRun>& runs) {
     }
   }
   const double plot_width = kWidth - kLeft - kRight;
-  const double height = kTop + 2 * kPanelHeight + kGap + 50;
+  const std::vector<std::string> strategies = StrategiesInOrder(runs);
+  const size_t legend_rows = std::max<size_t>(1, (strategies.size() + kLegendPerRow - 1) / kLegendPerRow);
+  const double legend_top = kTop + 2 * kPanelHeight + kGap + 40;
+  const double height = legend_top + 18 * static_cast<double>(legend_rows) + 10;
   std::string svg = absl::StrFormat(
       "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" font-family=\"sans-serif\" "
       "font-size=\"12\">\n<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n",
@@ -119,7 +126,6 @@ std::string ExperimentPlotSvg(const std::vector<ExperimentRun>& runs) {
       {"map points", max_points, [](const v1::MetricsSample& m) { return static_cast<double>(m.map_points()); }},
       {"recall@τ", 1.0, [](const v1::MetricsSample& m) { return m.recall(); }},
   };
-  const std::vector<std::string> strategies = StrategiesInOrder(runs);
   for (int p = 0; p < 2; ++p) {
     const double top = kTop + p * (kPanelHeight + kGap);
     const Panel& panel = panels[p];
@@ -139,7 +145,7 @@ std::string ExperimentPlotSvg(const std::vector<ExperimentRun>& runs) {
     }
     for (const ExperimentRun& run : runs) {
       const size_t colour = static_cast<size_t>(
-          std::find(strategies.begin(), strategies.end(), run.strategy) - strategies.begin()) % 5;
+          std::find(strategies.begin(), strategies.end(), run.strategy) - strategies.begin()) % kColourCount;
       std::string points;
       for (const v1::MetricsSample& m : run.metrics) {
         absl::StrAppendFormat(&points, "%.1f,%.1f ", kLeft + plot_width * m.sim_time_s() / max_t,
@@ -150,10 +156,11 @@ std::string ExperimentPlotSvg(const std::vector<ExperimentRun>& runs) {
     }
   }
   for (size_t i = 0; i < strategies.size(); ++i) {
-    const double x = kLeft + 10 + 250 * static_cast<double>(i);
-    absl::StrAppendFormat(&svg, "<rect x=\"%.0f\" y=\"%.0f\" width=\"14\" height=\"4\" fill=\"%s\"/>", x, height - 24,
-                          kColours[i % 5]);
-    absl::StrAppendFormat(&svg, "<text x=\"%.0f\" y=\"%.0f\">%s</text>\n", x + 20, height - 18, strategies[i]);
+    const double x = kLeft + 10 + 280 * static_cast<double>(i % kLegendPerRow);
+    const double y = legend_top + 18 * static_cast<double>(i / kLegendPerRow);
+    absl::StrAppendFormat(&svg, "<rect x=\"%.0f\" y=\"%.0f\" width=\"14\" height=\"4\" fill=\"%s\"/>", x, y - 6,
+                          kColours[i % kColourCount]);
+    absl::StrAppendFormat(&svg, "<text x=\"%.0f\" y=\"%.0f\">%s</text>\n", x + 20, y, strategies[i]);
   }
   absl::StrAppend(&svg, "</svg>\n");
   return svg;

@@ -1,5 +1,5 @@
 // The `uavrecon` command line: local tools (spec, render, run, compare, export-sequence) and
-// remote calls to uavrecon-server (submit, watch, get, list, cancel, delete, fetch, compare, health).
+// remote calls to uavrecon-server (submit, watch, get, list, cancel, delete, fetch, compare, health, import) and parameter sweeps.
 #include <iostream>
 
 #include "CLI/CLI.hpp"
@@ -7,11 +7,13 @@
 #include "client/experiment_command.h"
 #include "client/export_command.h"
 #include "client/health_command.h"
+#include "client/import_command.h"
 #include "client/compare_command.h"
 #include "client/remote_commands.h"
 #include "client/render_command.h"
 #include "client/run_command.h"
 #include "client/spec_command.h"
+#include "client/sweep_commands.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"uavrecon: autonomous 3D reconstruction with a simulated fully-actuated drone"};
@@ -25,6 +27,8 @@ int main(int argc, char** argv) {
   uavrecon::client::AddExperimentCommand(app, &exit_code);
   uavrecon::client::AddRemoteCommands(app, &exit_code);
   uavrecon::client::AddHealthCommand(app, &exit_code);
+  uavrecon::client::AddImportCommand(app, &exit_code);
+  uavrecon::client::AddSweepCommands(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

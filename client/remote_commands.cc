@@ -209,34 +209,15 @@ int Fetch(const RemoteOptions& options, const std::string& id, const std::string
     return kExitBadInput;
   }
   auto stub = Connect(options);
-  grpc::ClientContext context;
-  context.set_deadline(std::chrono::system_clock::now() + std::chrono::minutes(10));
-  v1::DownloadArtifactRequest request;
-  request.set_name(MissionName(id));
-  request.set_kind(kind->second);
-  auto reader = stub->DownloadArtifact(&context, request);
+  const std::string name = MissionName(id);
   std::string bytes, sha256;
-  int64_t total = -1;
-  v1::FileChunk chunk;
-  while (reader->Read(&chunk)) {
-    if (total < 0) {
-      total = chunk.total_size_bytes();
-      sha256 = chunk.sha256();
-      bytes.reserve(static_cast<size_t>(total));
-    }
-    bytes += chunk.data();
-  }
-  const grpc::Status status = reader->Finish();
+  const grpc::Status status = DownloadArtifactBytes(*stub, name, kind->second, &bytes, &sha256);
   if (!status.ok()) return ReportRpcError(options, "fetch", status);
-  if (static_cast<int64_t>(bytes.size()) != total) {
-    std::cerr << "uavrecon: fetch: received " << bytes.size() << " of " << total << " bytes\n";
-    return kExitError;
-  }
   if (absl::Status written = mission::WriteFileAtomically(out, bytes); !written.ok()) {
     std::cerr << "uavrecon: fetch: " << written.message() << "\n";
     return kExitError;
   }
-  std::cerr << absl::StrFormat("%s: %s, %d bytes, sha256 %s -> %s\n", request.name(), artifact, total, sha256, out);
+  std::cerr << absl::StrFormat("%s: %s, %d bytes, sha256 %s -> %s\n", name, artifact, bytes.size(), sha256, out);
   return kExitOk;
 }
 

@@ -1,6 +1,7 @@
 #include "client/remote_connection.h"
 
 #include <chrono>
+#include <algorithm>
 #include <cstdlib>
 #include <iostream>
 
@@ -40,6 +41,32 @@ std::unique_ptr<grpc::ClientContext> UnaryContext(const RemoteOptions& options) 
 
 std::string MissionName(const std::string& id_or_name) {
   return absl::StartsWith(id_or_name, "missions/") ? id_or_name : absl::StrCat("missions/", id_or_name);
+}
+
+grpc::Status DownloadArtifactBytes(uavrecon::v1::ReconService::Stub& stub, const std::string& name,
+                                   uavrecon::v1::ArtifactKind kind, std::string* bytes, std::string* sha256) {
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::minutes(10));
+  uavrecon::v1::DownloadArtifactRequest request;
+  request.set_name(name);
+  request.set_kind(kind);
+  auto reader = stub.DownloadArtifact(&context, request);
+  bytes->clear();
+  int64_t total = -1;
+  uavrecon::v1::FileChunk chunk;
+  while (reader->Read(&chunk)) {
+    if (total < 0) {
+      total = chunk.total_size_bytes();
+      if (sha256 != nullptr) *sha256 = chunk.sha256();
+      bytes->reserve(static_cast<size_t>(std::max<int64_t>(total, 0)));
+    }
+    *bytes += chunk.data();
+  }
+  grpc::Status status = reader->Finish();
+  if (status.ok() && static_cast<int64_t>(bytes->size()) != total) {
+    return grpc::Status(grpc::StatusCode::DATA_LOSS, absl::StrCat("received ", bytes->size(), " of ", total, " bytes"));
+  }
+  return status;
 }
 
 int ReportRpcError(const RemoteOptions& options, const std::string& what, const grpc::Status& status) {

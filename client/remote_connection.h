@@ -31,6 +31,11 @@ std::unique_ptr<grpc::ClientContext> UnaryContext(const RemoteOptions& options);
 // "abc" -> "missions/abc"; names already in that form are kept.
 std::string MissionName(const std::string& id_or_name);
 
+// Downloads a stored artifact of mission `name` whole into `bytes` (and its SHA-256 into
+// `sha256` when not null), with a 10-minute deadline. A short transfer is DATA_LOSS.
+grpc::Status DownloadArtifactBytes(uavrecon::v1::ReconService::Stub& stub, const std::string& name,
+                                   uavrecon::v1::ArtifactKind kind, std::string* bytes, std::string* sha256 = nullptr);
+
 // Prints "uavrecon: <what>: <message>" on stderr (with a hint for an unreachable server) and
 // returns the exit code for the status.
 int ReportRpcError(const RemoteOptions& options, const std::string& what, const grpc::Status& status);

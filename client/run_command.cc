@@ -12,12 +12,12 @@
 #include "client/spec_loading.h"
 #include "sim/mission/mission_runner.h"
 #include "sim/mission/result_files.h"
+#include "sim/mission/result_folder.h"
 #include "sim/spec/json.h"
 
 namespace uavrecon::client {
-namespace {
-
 namespace v1 = uavrecon::v1;
+namespace {
 
 struct RunArgs {
   std::string spec_path;
@@ -33,26 +33,34 @@ int Run(const RunArgs& args) {
     std::cerr << spec.status().message() << "\n";
     return kExitBadInput;
   }
+  return RunMissionIntoFolder(*spec, SpecBaseDir(args.spec_path), args.out_dir, args.json);
+}
 
+}  // namespace
+
+int RunMissionIntoFolder(const v1::MissionSpec& spec, const std::filesystem::path& base_dir,
+                         const std::filesystem::path& out_dir, bool json,
+                         const std::map<std::string, std::string>& labels) {
   ProgressPrinter progress;
   mission::RunOptions options;
-  options.base_dir = SpecBaseDir(args.spec_path);
-  auto result = mission::RunMission(*spec, options, &progress, nullptr);
+  options.base_dir = base_dir;
+  auto result = mission::RunMission(spec, options, &progress, nullptr);
   progress.Finish();
   if (!result.ok()) {
     std::cerr << result.status().message() << "\n";
     return kExitBadInput;
   }
-  absl::Status written = mission::WriteResultDirectory(args.out_dir, *result);
-  if (written.ok()) {
-    written = mission::WriteFileAtomically(std::filesystem::path(args.out_dir) / "spec.json", spec::MissionSpecToJson(*spec));
+  absl::Status written = mission::WriteResultDirectory(out_dir, *result);
+  if (written.ok()) written = mission::WriteFileAtomically(out_dir / "spec.json", spec::MissionSpecToJson(spec));
+  if (written.ok() && !labels.empty()) {
+    written = mission::WriteFileAtomically(out_dir / "labels.json", mission::LabelsJsonBytes(labels));
   }
   if (!written.ok()) {
     std::cerr << written.message() << "\n";
     return kExitBadInput;
   }
   const v1::MissionSummary& s = result->summary;
-  if (args.json) {
+  if (json) {
     std::cout << mission::SummaryJsonBytes(s);
   } else {
     std::cerr << absl::StrFormat(
@@ -60,7 +68,7 @@ int Run(const RunArgs& args) {
         "ATE %.3f m, path %.1f m, %d NBVs\nresults in %s\n",
         v1::Mission::State_Name(result->state), s.message(), s.sim_time_s(), s.wall_time_s(), s.real_time_factor(),
         s.map_points(), 100 * s.recall(), 100 * s.precision(), s.f_score(), s.ate_rmse_m(), s.path_length_m(),
-        s.nbv_count(), args.out_dir);
+        s.nbv_count(), out_dir.string());
     const mission::StageTimes& t = result->stage_times;
     auto pct = [&](double x) { return t.total_s > 0 ? 100 * x / t.total_s : 0.0; };
     std::cerr << absl::StrFormat(
@@ -71,8 +79,6 @@ int Run(const RunArgs& args) {
   }
   return result->state == v1::Mission::SUCCEEDED ? kExitOk : kExitMissionFailed;
 }
-
-}  // namespace
 
 void AddRunCommand(CLI::App& app, int* exit_code) {
   auto args = std::make_shared<RunArgs>();

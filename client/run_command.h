@@ -6,11 +6,24 @@
 #ifndef UAVRECON_CLIENT_RUN_COMMAND_H_
 #define UAVRECON_CLIENT_RUN_COMMAND_H_
 
+#include <filesystem>
+#include <map>
+#include <string>
+
 #include "CLI/CLI.hpp"
+#include "uavrecon/v1/mission.pb.h"
 
 namespace uavrecon::client {
 
 void AddRunCommand(CLI::App& app, int* exit_code);
+
+// What `run` does after loading its spec, shared with `sweep run-index`: runs `spec` embedded
+// (relative files resolve against `base_dir`) with the progress display on stderr, writes the
+// result files, spec.json and, when `labels` is not empty, labels.json into `out_dir`, prints
+// the summary (as JSON on stdout with `json`). Returns the exit code (0, 3 failed, 2 bad input).
+int RunMissionIntoFolder(const uavrecon::v1::MissionSpec& spec, const std::filesystem::path& base_dir,
+                         const std::filesystem::path& out_dir, bool json,
+                         const std::map<std::string, std::string>& labels = {});
 
 }  // namespace uavrecon::client
 

@@ -11,6 +11,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/strip.h"
+#include "server/result_import.h"
 #include "server/server_log.h"
 #include "sim/eval/icp_fitness.h"
 #include "sim/mission/result_files.h"
@@ -122,6 +123,45 @@ absl::StatusOr<v1::Mission> MissionService::Create(const v1::CreateMissionReques
     }
   }
   return outcome->mission;
+}
+
+absl::StatusOr<v1::Mission> MissionService::Import(const v1::ImportMissionRequest& request) {
+  if (!accepting_.load()) return absl::UnavailableError("the server is shutting down; import again after it restarts");
+  if (request.mission_id().empty()) return absl::InvalidArgumentError("mission_id is required for an import");
+  if (absl::Status s = storage::ValidateMissionId(request.mission_id()); !s.ok()) return s;
+  if (absl::Status s = ValidateLabels(request.labels()); !s.ok()) return s;
+  ImportedResults results;
+  results.mission_id = request.mission_id();
+  if (request.has_spec()) {
+    spec::ValidationOptions options;
+    options.check_files = false;  // it ran elsewhere; its meshes and textures stay there
+    if (absl::Status s = spec::ValidateMissionSpec(request.spec(), options); !s.ok()) {
+      return absl::InvalidArgumentError(absl::StrCat("spec is not valid:\n", s.message()));
+    }
+    results.spec = request.spec();
+  }
+  results.labels.insert(request.labels().begin(), request.labels().end());
+  int64_t total_bytes = 0;
+  for (const v1::ImportedArtifact& artifact : request.artifacts()) {
+    if (artifact.kind() == v1::ARTIFACT_KIND_UNSPECIFIED || !v1::ArtifactKind_IsValid(artifact.kind())) {
+      return absl::InvalidArgumentError(absl::StrCat("artifacts: kind ", artifact.kind(), " is not an artifact kind"));
+    }
+    for (const storage::ArtifactContent& earlier : results.artifacts) {
+      if (earlier.kind == artifact.kind()) {
+        return absl::InvalidArgumentError(
+            absl::StrCat("artifacts: ", v1::ArtifactKind_Name(artifact.kind()), " is given more than once"));
+      }
+    }
+    total_bytes += static_cast<int64_t>(artifact.content().size());
+    results.artifacts.push_back({artifact.kind(), artifact.content()});
+  }
+  if (total_bytes > limits_.max_upload_bytes) {
+    return absl::InvalidArgumentError(absl::StrCat("artifacts: ", total_bytes, " bytes in all, more than the limit of ",
+                                                   limits_.max_upload_bytes));
+  }
+  absl::StatusOr<v1::Mission> stored = StoreImportedResults(*repository_, results);
+  if (stored.ok()) ServerLog(absl::StrCat("imported mission ", request.mission_id()));
+  return stored;
 }
 
 absl::StatusOr<v1::Mission> MissionService::Cancel(const std::string& name) {

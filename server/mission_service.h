@@ -46,6 +46,9 @@ class MissionService {
   absl::Status Delete(const std::string& name);
   absl::StatusOr<storage::ArtifactRecord> Artifact(const std::string& name, uavrecon::v1::ArtifactKind kind);
   absl::StatusOr<uavrecon::v1::CompareMissionsResponse> Compare(const uavrecon::v1::CompareMissionsRequest& request);
+  // The ImportMission RPC (service.proto): id, labels and spec checked as in Create (the spec's
+  // files need not exist here), at most limits().max_upload_bytes of artifacts, each kind once.
+  absl::StatusOr<uavrecon::v1::Mission> Import(const uavrecon::v1::ImportMissionRequest& request);
   // The mission id of `name` for a watcher, checking that it exists and after_sequence >= 0.
   absl::StatusOr<std::string> CheckWatch(const std::string& name, int64_t after_sequence);
   // The current map of a running mission (PLY bytes), else the stored cloud (empty before

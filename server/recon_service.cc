@@ -99,4 +99,9 @@ grpc::ServerUnaryReactor* ReconServiceImpl::CompareMissions(grpc::CallbackServer
                      Take(service_->Compare(*request), response));
 }
 
+grpc::ServerUnaryReactor* ReconServiceImpl::ImportMission(grpc::CallbackServerContext* context,
+                                                          const v1::ImportMissionRequest* request, v1::Mission* response) {
+  return FinishUnary(context, "ImportMission", request->mission_id(), Take(service_->Import(*request), response));
+}
+
 }  // namespace uavrecon::server

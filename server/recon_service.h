@@ -38,6 +38,9 @@ class ReconServiceImpl final : public uavrecon::v1::ReconService::CallbackServic
   grpc::ServerUnaryReactor* CompareMissions(grpc::CallbackServerContext* context,
                                             const uavrecon::v1::CompareMissionsRequest* request,
                                             uavrecon::v1::CompareMissionsResponse* response) override;
+  grpc::ServerUnaryReactor* ImportMission(grpc::CallbackServerContext* context,
+                                          const uavrecon::v1::ImportMissionRequest* request,
+                                          uavrecon::v1::Mission* response) override;
 
  private:
   grpc::ServerWriteReactor<uavrecon::v1::FileChunk>* Download(const std::string& name, uavrecon::v1::ArtifactKind kind);

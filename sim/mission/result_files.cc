@@ -14,12 +14,14 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
+#include "sim/mission/result_folder.h"
 #include "google/protobuf/util/json_util.h"
 
 namespace uavrecon::mission {
 namespace {
 
 namespace fs = std::filesystem;
+namespace v1 = ::uavrecon::v1;
 
 void AppendLittleEndian(std::string* out, const void* value, size_t size) {
   // x86-64 and arm64 are little-endian; PLY's binary_little_endian matches memory order.
@@ -118,16 +120,16 @@ absl::Status WriteResultDirectory(const fs::path& dir, const MissionResult& resu
   std::error_code error;
   fs::create_directories(dir, error);
   if (error) return absl::InternalError(absl::StrCat("cannot create ", dir.string(), ": ", error.message()));
-  const std::pair<const char*, std::string> files[] = {
-      {"cloud.ply", PlyBytes(result.cloud)},
-      {"trajectory_true.tum", TumBytes(result.true_trajectory)},
-      {"trajectory_est.tum", TumBytes(result.estimated_trajectory)},
-      {"metrics.csv", MetricsCsvBytes(result.metrics)},
-      {"nbvs.csv", NbvsCsvBytes(result.nbv_plans)},
-      {"summary.json", SummaryJsonBytes(result.summary)},
+  const std::pair<v1::ArtifactKind, std::string> files[] = {
+      {v1::CLOUD_PLY, PlyBytes(result.cloud)},
+      {v1::TRAJECTORY_TRUE_TUM, TumBytes(result.true_trajectory)},
+      {v1::TRAJECTORY_ESTIMATED_TUM, TumBytes(result.estimated_trajectory)},
+      {v1::METRICS_CSV, MetricsCsvBytes(result.metrics)},
+      {v1::NBVS_CSV, NbvsCsvBytes(result.nbv_plans)},
+      {v1::SUMMARY_JSON, SummaryJsonBytes(result.summary)},
   };
-  for (const auto& [name, bytes] : files) {
-    if (absl::Status s = WriteFileAtomically(dir / name, bytes); !s.ok()) return s;
+  for (const auto& [kind, bytes] : files) {
+    if (absl::Status s = WriteFileAtomically(dir / ResultFileName(kind), bytes); !s.ok()) return s;
   }
   return absl::OkStatus();
 }
@@ -135,7 +137,15 @@ absl::Status WriteResultDirectory(const fs::path& dir, const MissionResult& resu
 absl::StatusOr<std::vector<CloudPoint>> ReadPlyCloud(const fs::path& path) {
   std::ifstream file(path, std::ios::binary);
   if (!file) return absl::NotFoundError(absl::StrCat("cannot open PLY file ", path.string()));
-  const std::string name = path.string();
+  return ParsePlyCloud(file, path.string());
+}
+
+absl::StatusOr<std::vector<CloudPoint>> ParsePlyCloudBytes(const std::string& bytes, const std::string& name) {
+  std::istringstream file(bytes, std::ios::binary);
+  return ParsePlyCloud(file, name);
+}
+
+absl::StatusOr<std::vector<CloudPoint>> ParsePlyCloud(std::istream& file, const std::string& name) {
   auto invalid = [&](const std::string& why) { return absl::InvalidArgumentError(absl::StrCat(name, ": ", why)); };
   std::string line;
   if (!std::getline(file, line) || line != "ply") return invalid("not a PLY file (no 'ply' magic)");
@@ -236,10 +246,39 @@ absl::StatusOr<uavrecon::v1::MissionSummary> ReadSummaryJson(const fs::path& pat
   if (!file) return absl::NotFoundError(absl::StrCat("cannot open ", path.string()));
   std::ostringstream text;
   text << file.rdbuf();
+  return ParseSummaryJson(text.str(), path.string());
+}
+
+absl::StatusOr<uavrecon::v1::MissionSummary> ParseSummaryJson(const std::string& text, const std::string& name) {
   uavrecon::v1::MissionSummary summary;
-  const auto status = google::protobuf::util::JsonStringToMessage(text.str(), &summary);
-  if (!status.ok()) return absl::InvalidArgumentError(absl::StrCat(path.string(), ": ", status.message().as_string()));
+  const auto status = google::protobuf::util::JsonStringToMessage(text, &summary);
+  if (!status.ok()) return absl::InvalidArgumentError(absl::StrCat(name, ": ", status.message().as_string()));
   return summary;
+}
+
+std::vector<v1::MetricsSample> ParseMetricsCsv(const std::string& text) {
+  std::vector<v1::MetricsSample> metrics;
+  bool header = true;
+  for (absl::string_view line : absl::StrSplit(text, '\n', absl::SkipEmpty())) {
+    if (header) {
+      header = false;
+      continue;
+    }
+    const std::vector<std::string> cells = absl::StrSplit(line, ',');
+    double t = 0, recall = 0, precision = 0;
+    int64_t points = 0;
+    if (cells.size() < 4 || !absl::SimpleAtod(cells[0], &t) || !absl::SimpleAtoi(cells[1], &points) ||
+        !absl::SimpleAtod(cells[2], &recall) || !absl::SimpleAtod(cells[3], &precision)) {
+      continue;
+    }
+    v1::MetricsSample sample;
+    sample.set_sim_time_s(t);
+    sample.set_map_points(points);
+    sample.set_recall(recall);
+    sample.set_precision(precision);
+    metrics.push_back(sample);
+  }
+  return metrics;
 }
 
 uavrecon::v1::Mission::State MissionStateFor(uavrecon::v1::TerminationReason reason) {

@@ -11,6 +11,7 @@
 #define UAVRECON_SIM_MISSION_RESULT_FILES_H_
 
 #include <filesystem>
+#include <istream>
 #include <span>
 #include <string>
 #include <vector>
@@ -37,10 +38,19 @@ absl::Status WriteResultDirectory(const std::filesystem::path& dir, const Missio
 // int/uint/uchar `observations` property. NOT_FOUND for a missing file, INVALID_ARGUMENT with
 // the reason for anything else it cannot read (truncated, wrong format). Never crashes.
 absl::StatusOr<std::vector<CloudPoint>> ReadPlyCloud(const std::filesystem::path& path);
+// The same from a stream or from bytes already in memory (an upload); `name` goes into errors.
+absl::StatusOr<std::vector<CloudPoint>> ParsePlyCloud(std::istream& stream, const std::string& name);
+absl::StatusOr<std::vector<CloudPoint>> ParsePlyCloudBytes(const std::string& bytes, const std::string& name);
 
 // Reads summary.json as written by SummaryJsonBytes. NOT_FOUND for a missing file,
 // INVALID_ARGUMENT naming the file when it does not parse.
 absl::StatusOr<uavrecon::v1::MissionSummary> ReadSummaryJson(const std::filesystem::path& path);
+// The same from JSON text; INVALID_ARGUMENT naming `name` when it does not parse.
+absl::StatusOr<uavrecon::v1::MissionSummary> ParseSummaryJson(const std::string& text, const std::string& name);
+
+// The sim time, map points, recall and precision columns of a metrics.csv written by
+// MetricsCsvBytes (the other columns are left at zero); rows that do not parse are skipped.
+std::vector<uavrecon::v1::MetricsSample> ParseMetricsCsv(const std::string& text);
 
 // How a mission that ended for `reason` is recorded (the rule RunMission applies): COLLISION,
 // SLAM_LOST, MAX_WALL_TIME and INTERNAL_ERROR are FAILED, CANCELLED_BY_USER is CANCELLED,

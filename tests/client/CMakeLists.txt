@@ -16,3 +16,8 @@ add_dependencies(uavrecon_client_remote_test uavrecon uavrecon-server)
 uavrecon_test(uavrecon_client_experiment_test
   SOURCES experiment_report_test.cc
   DEPS uavrecon_client)
+
+uavrecon_test(uavrecon_client_sweep_test
+  SOURCES sweep_spec_test.cc sweep_report_test.cc
+  DEPS uavrecon_client nlohmann_json::nlohmann_json)
+target_compile_definitions(uavrecon_client_sweep_test PRIVATE UAVRECON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -191,6 +191,63 @@ TEST_F(RemoteCommandsTest, HealthSaysServingOrUnreachable) {
   EXPECT_THAT(dead.err, HasSubstr("127.0.0.1:1"));
 }
 
+// A sweep three ways: submitted to the server; run index by index as cluster tasks would, then
+// imported; both reports agree exactly (missions are deterministic per spec and seed).
+TEST_F(RemoteCommandsTest, SweepThroughTheServerAndThroughRunIndexPlusImportAgree) {
+  const fs::path sweep = *dir_ / "sweep.json";
+  std::ofstream(sweep) << R"({"name": "cli-sweep", "base_spec": "short.json", "trials": 1,
+      "grid": {"planner.angular_velocity_rad_s": [0.2, 0.3]}, "icp_reference": "angular_velocity_rad_s=0.2"})";
+  Result count = Cli("sweep count " + sweep.string());
+  ASSERT_EQ(count.exit_code, 0) << count.err;
+  EXPECT_EQ(count.out, "2\n");
+  Result submit = Cli("sweep submit " + sweep.string());
+  ASSERT_EQ(submit.exit_code, 0) << submit.err;
+  EXPECT_EQ(submit.out, "cli-sweep\n");
+  EXPECT_THAT(submit.err, HasSubstr("2 missions created, 0 already there"));
+  EXPECT_THAT(Cli("sweep submit " + sweep.string()).err, HasSubstr("0 missions created, 2 already there"));
+
+  bool ended = false;
+  for (int i = 0; i < 600 && !ended; ++i) {
+    const nlohmann::json listed = nlohmann::json::parse(Cli("list --label sweep=cli-sweep --json").out);
+    ended = listed["missions"].size() == 2;
+    for (const auto& m : listed["missions"]) ended = ended && (m["state"] == "SUCCEEDED" || m["state"] == "FAILED");
+    if (!ended) std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  ASSERT_TRUE(ended) << "the sweep's missions did not end";
+  Result server_report = Cli("sweep report cli-sweep --json --out " + (*dir_ / "report").string());
+  ASSERT_EQ(server_report.exit_code, 0) << server_report.err;
+  const nlohmann::json from_server = nlohmann::json::parse(server_report.out);
+  ASSERT_EQ(from_server["points"].size(), 2u);
+  EXPECT_EQ(from_server["points"][0]["succeeded"], 1);
+  EXPECT_EQ(from_server["points"][1]["icp_fitness"]["count"], 1);  // against the 0.2 rad/s point
+  EXPECT_GT(from_server["points"][1]["icp_fitness"]["mean"].get<double>(), 0.5);
+  for (const char* file : {"report.md", "report.csv", "report.json", "report.svg"}) {
+    EXPECT_TRUE(fs::exists(*dir_ / "report" / file)) << file;
+  }
+
+  const fs::path results = *dir_ / "results";
+  for (int index : {0, 1}) {
+    Result task = Run(kCli + " sweep run-index " + sweep.string() + " --sweep-id cli-cluster --out " + results.string() +
+                      " --index " + std::to_string(index));
+    ASSERT_EQ(task.exit_code, 0) << task.err;
+  }
+  EXPECT_TRUE(fs::exists(results / "cli-cluster-001" / "labels.json"));
+  EXPECT_EQ(Run(kCli + " sweep run-index " + sweep.string() + " --out " + results.string() + " --index 2").exit_code, 2);
+  const std::string folders = (results / "cli-cluster-000").string() + " " + (results / "cli-cluster-001").string();
+  Result import = Cli("import " + folders);
+  ASSERT_EQ(import.exit_code, 0) << import.err;
+  EXPECT_THAT(import.out, HasSubstr("missions/cli-cluster-000 SUCCEEDED"));
+  Result again = Cli("import " + folders);
+  EXPECT_EQ(again.exit_code, 0);
+  EXPECT_THAT(again.err, HasSubstr("2 already there"));
+  EXPECT_EQ(Cli("import " + (*dir_ / "no-such-folder").string()).exit_code, 2);
+
+  Result cluster_report = Cli("sweep report cli-cluster --json");
+  ASSERT_EQ(cluster_report.exit_code, 0) << cluster_report.err;
+  EXPECT_EQ(nlohmann::json::parse(cluster_report.out), from_server);
+  EXPECT_EQ(Cli("sweep report no-such-sweep").exit_code, 5);
+}
+
 TEST_F(RemoteCommandsTest, LocalCompareStillTakesResultFolders) {
   Result help = Run(kCli + " compare --help");
   EXPECT_EQ(help.exit_code, 0);

@@ -9,6 +9,7 @@
 #include <future>
 
 #include "absl/strings/str_cat.h"
+#include "sim/mission/result_files.h"
 #include "tests/server/server_test_support.h"
 
 namespace uavrecon::server {
@@ -229,6 +230,77 @@ TEST_F(ReconServiceErrorsTest, UnknownArtifactKindAndMissingArtifacts) {
   const grpc::Status status = running_.stub->CompareMissions(Deadline().get(), compare, &comparison);
   EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_THAT(status.error_message(), HasSubstr("max_correspondence_m"));
+}
+
+// ImportMission: a good import lands as an ended mission with its files; every malformed one
+// is INVALID_ARGUMENT naming the problem, a taken id ALREADY_EXISTS, and nothing half-stored.
+TEST_F(ReconServiceErrorsTest, ImportMissionStoresResultsAndRefusesBadOnes) {
+  mission::MissionResult result;
+  result.summary.set_termination_reason(v1::POINTS_SATURATED);
+  result.summary.set_sim_time_s(30);
+  result.summary.set_map_points(2);
+  result.cloud = {{Eigen::Vector3f(1, 0, 0), 2}, {Eigen::Vector3f(0, 1, 0), 3}};
+  v1::ImportMissionRequest good;
+  good.set_mission_id("imported-one");
+  (*good.mutable_labels())["sweep"] = "s1";
+  *good.mutable_spec() = ShortSpec();
+  auto* summary = good.add_artifacts();
+  summary->set_kind(v1::SUMMARY_JSON);
+  summary->set_content(mission::SummaryJsonBytes(result.summary));
+  auto* cloud = good.add_artifacts();
+  cloud->set_kind(v1::CLOUD_PLY);
+  cloud->set_content(mission::PlyBytes(result.cloud));
+  auto import = [&](const v1::ImportMissionRequest& request) {
+    v1::Mission mission;
+    return running_.stub->ImportMission(Deadline().get(), request, &mission);
+  };
+  ASSERT_TRUE(import(good).ok());
+  v1::GetMissionRequest get;
+  get.set_name("missions/imported-one");
+  v1::Mission stored;
+  ASSERT_TRUE(running_.stub->GetMission(Deadline().get(), get, &stored).ok());
+  EXPECT_EQ(stored.state(), v1::Mission::SUCCEEDED);
+  EXPECT_EQ(stored.labels().at("sweep"), "s1");
+  EXPECT_EQ(stored.summary().map_points(), 2);
+  EXPECT_EQ(stored.spec().display_name(), "short test mission");
+  EXPECT_EQ(import(good).error_code(), grpc::StatusCode::ALREADY_EXISTS);
+
+  auto expect_refused = [&](v1::ImportMissionRequest request, const std::string& id, const std::string& words) {
+    request.set_mission_id(id);
+    const grpc::Status status = import(request);
+    EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << id;
+    EXPECT_THAT(status.error_message(), HasSubstr(words)) << id;
+    if (id.empty()) return;
+    get.set_name("missions/" + id);
+    EXPECT_EQ(running_.stub->GetMission(Deadline().get(), get, &stored).error_code(), grpc::StatusCode::NOT_FOUND) << id;
+  };
+  v1::ImportMissionRequest no_cloud = good;
+  no_cloud.mutable_artifacts()->RemoveLast();
+  expect_refused(no_cloud, "no-cloud", "CLOUD_PLY");
+  v1::ImportMissionRequest twice = good;
+  *twice.add_artifacts() = good.artifacts(1);
+  expect_refused(twice, "twice", "more than once");
+  v1::ImportMissionRequest broken_ply = good;
+  broken_ply.mutable_artifacts(1)->set_content("ply\nformat nonsense\n");
+  expect_refused(broken_ply, "broken-ply", "cloud.ply");
+  v1::ImportMissionRequest broken_summary = good;
+  broken_summary.mutable_artifacts(0)->set_content("{\"map_points\": \"many\"}");
+  expect_refused(broken_summary, "broken-summary", "summary.json");
+  v1::ImportMissionRequest bad_spec = good;
+  bad_spec.mutable_spec()->mutable_planner()->set_voxel_resolution_m(-1);
+  expect_refused(bad_spec, "bad-spec", "planner.voxel_resolution_m");
+  v1::ImportMissionRequest bad_label = good;
+  (*bad_label.mutable_labels())["Bad Key"] = "x";
+  expect_refused(bad_label, "bad-label", "Bad Key");
+  v1::ImportMissionRequest too_big = good;
+  too_big.add_artifacts()->set_kind(v1::METRICS_CSV);
+  too_big.mutable_artifacts(2)->set_content(std::string(5000, 'x'));  // the fixture's cap is 4096
+  expect_refused(too_big, "too-big", "limit");
+  v1::ImportMissionRequest bad_kind = good;
+  bad_kind.mutable_artifacts(0)->set_kind(static_cast<v1::ArtifactKind>(99));
+  expect_refused(bad_kind, "bad-kind", "99");
+  expect_refused(good, "", "mission_id");
+  ExpectStillServing();
 }
 
 // grpc.health.v1.Health/Check with the empty service name: HealthCheckRequest{} is zero bytes;

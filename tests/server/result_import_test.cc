@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "sim/mission/result_files.h"
+#include "sim/mission/result_folder.h"
 #include "storage/artifact_files.h"
 #include "tests/server/server_test_support.h"
 
@@ -65,11 +66,32 @@ TEST(ResultImportTest, FailedMissionsStayFailedAndBadFoldersAreNamed) {
   EXPECT_EQ((*repository)->GetMission("broken").status().code(), absl::StatusCode::kNotFound);
 }
 
+TEST(ResultImportTest, LabelsJsonBecomesTheMissionsLabels) {
+  const fs::path dir = testing::FreshDir("");
+  auto repository = storage::MissionRepository::Open(dir / "data");
+  ASSERT_TRUE(repository.ok());
+  const fs::path result = WriteResult(dir / "sweep-a-000", v1::POINTS_SATURATED);
+  ASSERT_TRUE(mission::WriteFileAtomically(result / "labels.json",
+                                           mission::LabelsJsonBytes({{"sweep", "a"}, {"sweep_index", "0"}})).ok());
+  ASSERT_TRUE(ImportResultDirectory(**repository, result).ok());
+  auto mission = (*repository)->GetMission("sweep-a-000");
+  ASSERT_TRUE(mission.ok());
+  EXPECT_EQ(mission->labels().at("sweep"), "a");
+  EXPECT_EQ(mission->labels().at("sweep_index"), "0");
+
+  const fs::path bad = WriteResult(dir / "bad-labels", v1::POINTS_SATURATED);
+  std::ofstream(bad / "labels.json") << R"({"sweep": 3})";
+  const absl::Status status = ImportResultDirectory(**repository, bad).status();
+  EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(status.message(), HasSubstr("labels.json"));
+  EXPECT_THAT(status.message(), HasSubstr("sweep"));
+}
+
 TEST(ResultImportTest, FolderNamesBecomeValidIds) {
-  EXPECT_EQ(MissionIdForFolder("out/helix/seed-1"), "seed-1");
-  EXPECT_EQ(MissionIdForFolder("build/demo/density-nbv/"), "density-nbv");
-  EXPECT_EQ(MissionIdForFolder("Run #3 (final)"), "run-3-final");
-  EXPECT_TRUE(storage::ValidateMissionId(MissionIdForFolder(std::string(100, 'x'))).ok());
+  EXPECT_EQ(mission::MissionIdForResultFolder("out/helix/seed-1"), "seed-1");
+  EXPECT_EQ(mission::MissionIdForResultFolder("build/demo/density-nbv/"), "density-nbv");
+  EXPECT_EQ(mission::MissionIdForResultFolder("Run #3 (final)"), "run-3-final");
+  EXPECT_TRUE(storage::ValidateMissionId(mission::MissionIdForResultFolder(std::string(100, 'x'))).ok());
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 #include "sim/mission/result_files.h"
+#include "sim/mission/result_folder.h"
 
 #include <filesystem>
 #include <fstream>
@@ -52,6 +53,52 @@ TEST(ResultFilesTest, TumRowsHaveEightColumns) {
   pose.T_world_camera.translation() = Eigen::Vector3d(1, 2, 3);
   const std::string tum = TumBytes(std::vector<TimedPose>{pose});
   EXPECT_EQ(tum, "1.500000 1 2 3 0 0 0 1\n");
+}
+
+}  // namespace
+}  // namespace uavrecon::mission
+
+namespace uavrecon::mission {
+namespace {
+namespace v1 = ::uavrecon::v1;
+
+TEST(ResultFilesTest, MetricsCsvParsesBackTheColumnsReportsUse) {
+  std::vector<v1::MetricsSample> samples(3);
+  for (int i = 0; i < 3; ++i) {
+    samples[i].set_sim_time_s(i + 1.0);
+    samples[i].set_map_points(100 * (i + 1));
+    samples[i].set_recall(0.25 * i);
+    samples[i].set_precision(0.5);
+  }
+  const std::vector<v1::MetricsSample> parsed = ParseMetricsCsv(MetricsCsvBytes(samples) + "garbage,row\n");
+  ASSERT_EQ(parsed.size(), 3u);
+  EXPECT_DOUBLE_EQ(parsed[2].sim_time_s(), 3.0);
+  EXPECT_EQ(parsed[2].map_points(), 300);
+  EXPECT_NEAR(parsed[2].recall(), 0.5, 1e-6);
+  EXPECT_NEAR(parsed[1].precision(), 0.5, 1e-6);
+  EXPECT_TRUE(ParseMetricsCsv("").empty());
+}
+
+TEST(ResultFolderTest, ReadsWhatWriteResultDirectoryWroteWithLabels) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "result_folder_test";
+  std::filesystem::remove_all(dir);
+  MissionResult result;  // an empty mission still writes all six files
+  result.cloud = {{Eigen::Vector3f(1, 2, 3), 4}};
+  ASSERT_TRUE(WriteResultDirectory(dir, result).ok());
+  ASSERT_TRUE(WriteFileAtomically(dir / "labels.json", LabelsJsonBytes({{"sweep", "s"}, {"trial", "0"}})).ok());
+  absl::StatusOr<ResultFolder> folder = ReadResultFolder(dir);
+  ASSERT_TRUE(folder.ok()) << folder.status();
+  EXPECT_EQ(folder->files.size(), ResultFileKinds().size());
+  EXPECT_FALSE(folder->spec.has_value());
+  EXPECT_EQ(folder->labels.at("sweep"), "s");
+  EXPECT_EQ(folder->files.front().first, v1::CLOUD_PLY);
+  EXPECT_EQ(folder->files.front().second, PlyBytes(result.cloud));
+
+  std::filesystem::remove(dir / "summary.json");
+  const absl::Status missing = ReadResultFolder(dir).status();
+  EXPECT_EQ(missing.code(), absl::StatusCode::kNotFound);
+  EXPECT_THAT(missing.message(), HasSubstr("summary.json"));
+  EXPECT_EQ(ReadResultFolder(dir / "absent").status().code(), absl::StatusCode::kNotFound);
 }
 
 }  // namespace
