@@ -665,6 +665,48 @@ class ManifestTest(unittest.TestCase):
                         proc.wait(timeout=60)
                 self.assertEqual(proc.returncode, 0, f"SIGTERM exit {proc.returncode}")
 
+    # The import Job's script, run by its own shell with a stand-in CLI that records its
+    # calls: every index's folder is imported, a missing one is named and fails the Job.
+    def test_import_job_script(self):
+        sweep_job, _ = _sweep_job(self.objects)
+        job = [j for j in _by_kind(self.objects, "Job") if j is not sweep_job][0]
+        c = job["spec"]["template"]["spec"]["containers"][0]
+        cm = _find(self.objects, "ConfigMap", "uavrecon-sweep")
+        sweep_id = cm["data"]["sweep-id"]
+        with tempfile.TemporaryDirectory() as tmp:
+            sweeps, results = os.path.join(tmp, "sweeps"), os.path.join(tmp, "results")
+            os.makedirs(sweeps)
+            for key, text in cm["data"].items():
+                with open(os.path.join(sweeps, key), "w", encoding="utf-8") as f:
+                    f.write(text)
+            n, _ = count_sweep(os.path.join(sweeps, "sweep.json"))
+            fake = os.path.join(tmp, "uavrecon")
+            with open(fake, "w") as f:
+                f.write(f"#!/bin/sh\necho \"$*\" >> {tmp}/calls\n"
+                        f"[ \"$1 $2\" = \"sweep count\" ] && echo {n}\nexit 0\n")
+            os.chmod(fake, 0o755)
+            script = (c["args"][0].replace("/usr/local/bin/uavrecon", fake)
+                      .replace("/sweeps/", sweeps + "/").replace("/results/", results + "/"))
+            env = {**os.environ, **{e["name"]: e["value"] for e in c["env"] if "value" in e},
+                   "SWEEP_ID": sweep_id}
+            dirs = [os.path.join(results, "%s-%03d" % (sweep_id, i)) for i in range(n)]
+            for d in dirs[:-1]:
+                os.makedirs(d)
+                open(os.path.join(d, "summary.json"), "w").close()
+            r = subprocess.run(c["command"] + [script], env=env, capture_output=True, text=True)
+            self.assertNotEqual(r.returncode, 0, "a missing folder must fail the import Job")
+            self.assertIn(dirs[-1], r.stderr)
+            os.makedirs(dirs[-1])
+            open(os.path.join(dirs[-1], "summary.json"), "w").close()
+            os.remove(os.path.join(tmp, "calls"))
+            r = subprocess.run(c["command"] + [script], env=env, capture_output=True, text=True)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            with open(os.path.join(tmp, "calls")) as f:
+                calls = f.read().splitlines()
+            server = env["UAVRECON_SERVER"]
+            self.assertEqual(calls[0], f"health --server {server}")
+            self.assertEqual(calls[-1], "import " + " ".join(dirs) + f" --server {server}")
+
     def test_sweep_counted_like_the_cli(self):
         if not cli_has_sweep():
             self.skipTest(f"{CLI} has no `sweep count`")
