@@ -1,5 +1,5 @@
 uavrecon_library(uavrecon_server
-  SOURCES asset_policy.cc event_hub.cc watch_queue.cc mission_worker_pool.cc server_log.cc
+  SOURCES asset_policy.cc event_hub.cc watch_queue.cc replay_buffer.cc mission_worker_pool.cc server_log.cc
           mission_executor.cc mission_service.cc stream_reactors.cc recon_service.cc recon_server.cc
           result_import.cc
   DEPS uavrecon_storage uavrecon_sim_mission uavrecon_proto gRPC::grpc++ absl::status absl::time

@@ -9,40 +9,30 @@ namespace v1 = ::uavrecon::v1;
 
 WatchReactor::WatchReactor(storage::MissionRepository* repository, EventHub* hub, std::string mission_id,
                            int64_t after_sequence, size_t queue_capacity)
-    : hub_(hub), mission_id_(std::move(mission_id)), queue_(after_sequence, queue_capacity) {
-  // Live events that arrive while the history is read wait in live_backlog_, so the history
-  // (older sequences) enters the queue first.
-  hub_->Subscribe(mission_id_, this);
-  absl::StatusOr<std::vector<v1::MissionEvent>> history = repository->ListEvents(mission_id_, after_sequence, 1 << 30);
+    : hub_(hub), mission_id_(std::move(mission_id)), replay_(after_sequence, queue_capacity) {
+  absl::StatusOr<std::vector<v1::MissionEvent>> history =
+      replay_.SubscribeThenReadHistory(*repository, *hub_, mission_id_, this);
   std::lock_guard lock(mutex_);
-  replaying_ = false;
   if (!history.ok()) {
     finished_ = true;
     Finish(grpc::Status(static_cast<grpc::StatusCode>(history.status().code()), std::string(history.status().message())));
     return;
   }
-  for (const v1::MissionEvent& event : *history) queue_.Push(event);
-  for (const v1::MissionEvent& event : live_backlog_) queue_.Push(event);
-  live_backlog_.clear();
+  replay_.FinishReplay(*history);
   SendNextLocked();
 }
 
 void WatchReactor::OnLiveEvent(const v1::MissionEvent& event) {
   std::lock_guard lock(mutex_);
   if (finished_) return;
-  if (replaying_) {
-    live_backlog_.push_back(event);
-    return;
-  }
-  queue_.Push(event);
-  if (!writing_) SendNextLocked();
+  if (replay_.OnLive(event) && !writing_) SendNextLocked();
 }
 
 void WatchReactor::SendNextLocked() {
   if (finished_ || writing_) return;
-  std::optional<v1::MissionEvent> next = queue_.Pop();
+  std::optional<v1::MissionEvent> next = replay_.queue().Pop();
   if (!next.has_value()) {
-    if (queue_.completion_seen()) {
+    if (replay_.queue().completion_seen()) {
       finished_ = true;
       Finish(grpc::Status::OK);
     }

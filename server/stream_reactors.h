@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "server/event_hub.h"
-#include "server/watch_queue.h"
+#include "server/replay_buffer.h"
 #include "storage/mission_repository.h"
 #include "uavrecon/v1/service.pb.h"
 
@@ -47,9 +47,7 @@ class WatchReactor : public grpc::ServerWriteReactor<uavrecon::v1::MissionEvent>
   EventHub* hub_;
   const std::string mission_id_;
   std::mutex mutex_;
-  WatchQueue queue_;
-  bool replaying_ = true;
-  std::vector<uavrecon::v1::MissionEvent> live_backlog_;
+  ReplayBuffer replay_;
   uavrecon::v1::MissionEvent in_flight_;
   bool writing_ = false;
   bool finished_ = false;

@@ -8,20 +8,17 @@ namespace v1 = ::uavrecon::v1;
 
 SseStream::SseStream(storage::MissionRepository* repository, EventHub* hub, std::string mission_id,
                      int64_t after_sequence, size_t queue_capacity)
-    : hub_(hub), mission_id_(std::move(mission_id)), queue_(after_sequence, queue_capacity) {
-  hub_->Subscribe(mission_id_, this);
-  subscribed_ = true;
-  absl::StatusOr<std::vector<v1::MissionEvent>> history = repository->ListEvents(mission_id_, after_sequence, 1 << 30);
+    : hub_(hub), mission_id_(std::move(mission_id)), replay_(after_sequence, queue_capacity) {
+  absl::StatusOr<std::vector<v1::MissionEvent>> history =
+      replay_.SubscribeThenReadHistory(*repository, *hub_, mission_id_, this);
   std::lock_guard lock(mutex_);
-  replaying_ = false;
+  subscribed_ = true;
   if (!history.ok()) {
     error_ = std::string(history.status().message());
     finished_ = true;
     return;
   }
-  for (const v1::MissionEvent& event : *history) queue_.Push(event);
-  for (const v1::MissionEvent& event : live_backlog_) queue_.Push(event);
-  live_backlog_.clear();
+  replay_.FinishReplay(*history);
 }
 
 SseStream::~SseStream() { Close(); }
@@ -41,25 +38,22 @@ void SseStream::Close() {
 void SseStream::OnLiveEvent(const v1::MissionEvent& event) {
   {
     std::lock_guard lock(mutex_);
-    if (replaying_) {
-      live_backlog_.push_back(event);
-      return;
-    }
-    queue_.Push(event);
+    if (!replay_.OnLive(event)) return;
   }
   ready_.notify_all();
 }
 
 std::optional<std::string> SseStream::NextChunk(std::chrono::milliseconds idle) {
   std::unique_lock lock(mutex_);
-  ready_.wait_for(lock, idle, [this] { return !queue_.empty() || finished_; });
-  if (queue_.empty()) {
+  WatchQueue& queue = replay_.queue();
+  ready_.wait_for(lock, idle, [this, &queue] { return !queue.empty() || finished_; });
+  if (queue.empty()) {
     if (finished_) return std::nullopt;
     return std::string(": keep-alive\n\n");
   }
   std::string chunk;
   bool completed = false;
-  while (std::optional<v1::MissionEvent> event = queue_.Pop()) {
+  while (std::optional<v1::MissionEvent> event = queue.Pop()) {
     absl::StrAppend(&chunk, "id: ", event->sequence(), "\ndata: ", ToJson(*event), "\n\n");
     if (event->has_completion()) completed = true;
   }

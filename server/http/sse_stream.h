@@ -1,7 +1,7 @@
 // One Server-Sent Events stream of a mission's events (GET /api/v1/missions/{id}/events):
 // the stored history after `after_sequence`, then live events until the completion, each as
 // `id: <sequence>` + `data: <MissionEvent JSON>`, so a browser's EventSource resumes from
-// Last-Event-ID without duplicates. Subscribes before reading history (see EventHub); a
+// Last-Event-ID without duplicates. Subscribes before reading history (ReplayBuffer); a
 // bounded WatchQueue coalesces metrics samples for a slow client.
 #ifndef UAVRECON_SERVER_HTTP_SSE_STREAM_H_
 #define UAVRECON_SERVER_HTTP_SSE_STREAM_H_
@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "server/event_hub.h"
-#include "server/watch_queue.h"
+#include "server/replay_buffer.h"
 #include "storage/mission_repository.h"
 
 namespace uavrecon::server::http {
@@ -41,9 +41,7 @@ class SseStream : public EventSubscriber {
   const std::string mission_id_;
   std::mutex mutex_;
   std::condition_variable ready_;
-  WatchQueue queue_;
-  bool replaying_ = true;
-  std::vector<uavrecon::v1::MissionEvent> live_backlog_;
+  ReplayBuffer replay_;
   bool subscribed_ = false;
   bool finished_ = false;
   std::string error_;

@@ -8,6 +8,7 @@
 
 #include "server/asset_policy.h"
 #include "server/mission_worker_pool.h"
+#include "server/replay_buffer.h"
 #include "server/watch_queue.h"
 #include "tests/server/server_test_support.h"
 
@@ -108,6 +109,21 @@ TEST(WatchQueueTest, NeverDropsStateChangesEvenWhenFull) {
     queue.Push(log);
   }
   EXPECT_EQ(queue.size(), 10u);
+}
+
+// Live events that arrive while the history is read (sequences 4 and 5, while the stored
+// history holds 2..4) come after the history, once each; without holding them back, 4 and 5
+// would be accepted first and the history's 2 and 3 dropped as old.
+TEST(ReplayBufferTest, HistoryFirstThenHeldBackLiveEventsWithoutDuplicates) {
+  ReplayBuffer buffer(/*after_sequence=*/1, /*capacity=*/100);
+  EXPECT_FALSE(buffer.OnLive(Metrics(4)));
+  EXPECT_FALSE(buffer.OnLive(Metrics(5)));
+  EXPECT_TRUE(buffer.queue().empty());
+  buffer.FinishReplay({Metrics(2), Metrics(3), Metrics(4)});
+  EXPECT_TRUE(buffer.OnLive(Metrics(6)));
+  std::vector<int64_t> order;
+  while (auto e = buffer.queue().Pop()) order.push_back(e->sequence());
+  EXPECT_EQ(order, (std::vector<int64_t>{2, 3, 4, 5, 6}));
 }
 
 TEST(MissionWorkerPoolTest, RunsInOrderCancelsQueuedAndBoundsTheQueue) {
