@@ -248,11 +248,23 @@ TEST_F(RemoteCommandsTest, SweepThroughTheServerAndThroughRunIndexPlusImportAgre
   EXPECT_EQ(Cli("sweep report no-such-sweep").exit_code, 5);
 }
 
+// `compare` with two folders compares locally (no server is asked: --server points nowhere).
 TEST_F(RemoteCommandsTest, LocalCompareStillTakesResultFolders) {
   Result help = Run(kCli + " compare --help");
   EXPECT_EQ(help.exit_code, 0);
   EXPECT_THAT(help.out, HasSubstr("result folders"));
   EXPECT_THAT(help.out, HasSubstr("ids of stored missions"));
+  const std::string spec = (*dir_ / "short.json").string();
+  const fs::path a = *dir_ / "local-a", b = *dir_ / "local-b";
+  ASSERT_EQ(Run(kCli + " run --spec " + spec + " --out " + a.string()).exit_code, 0);
+  ASSERT_EQ(Run(kCli + " run --spec " + spec + " --seed 2 --out " + b.string()).exit_code, 0);
+  Result compare = Run(kCli + " compare " + a.string() + " " + b.string() + " --server 127.0.0.1:1");
+  ASSERT_EQ(compare.exit_code, 0) << compare.err;
+  EXPECT_THAT(compare.out, HasSubstr("ICP fitness of A against B"));
+  fs::create_directories(*dir_ / "empty-folder");
+  Result incomplete = Run(kCli + " compare " + a.string() + " " + (*dir_ / "empty-folder").string());
+  EXPECT_EQ(incomplete.exit_code, 2);
+  EXPECT_THAT(incomplete.err, HasSubstr("empty-folder"));
 }
 
 }  // namespace

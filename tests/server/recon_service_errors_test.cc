@@ -217,7 +217,11 @@ TEST_F(ReconServiceErrorsTest, UnknownArtifactKindAndMissingArtifacts) {
   ASSERT_TRUE(testing::Create(*running_.stub, ShortSpec(100.0), &mission, "kinds").ok());
   EXPECT_EQ(testing::Fetch(*running_.stub, "missions/kinds", v1::ARTIFACT_KIND_UNSPECIFIED).status.error_code(),
             grpc::StatusCode::INVALID_ARGUMENT);
-  // Nothing is stored before the mission ends.
+  // Nothing is stored before the mission ends (it is queued or flying its 100 s now).
+  EXPECT_EQ(testing::Fetch(*running_.stub, "missions/kinds", v1::CLOUD_PLY).status.error_code(),
+            grpc::StatusCode::NOT_FOUND);
+  EXPECT_EQ(testing::Fetch(*running_.stub, "missions/kinds", v1::SUMMARY_JSON).status.error_code(),
+            grpc::StatusCode::NOT_FOUND);
   v1::CancelMissionRequest cancel;
   cancel.set_name("missions/kinds");
   ASSERT_TRUE(running_.stub->CancelMission(Deadline().get(), cancel, &mission).ok());
