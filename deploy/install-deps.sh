@@ -2,11 +2,18 @@
 # Installs exactly the Debian 12 (bookworm) packages uavrecon needs to build, test and run.
 # Idempotent: when every package is already installed it returns in about a second without
 # touching the network. Runs as root, or through sudo when it is available.
+#
+#   install-deps.sh               everything: build, format, tests, benchmarks, browser tests
+#   install-deps.sh --build-only  only what building the server, the CLI and the viewer needs
+#                                 (the container's build stage: no chromium, no test libraries)
+#   install-deps.sh --runtime     only the shared libraries the built binaries load
+#                                 (the container's runtime stage)
 set -euo pipefail
 
-packages=(
+# What building uavrecon-server, uavrecon and the web viewer needs.
+build_packages=(
   # toolchain
-  build-essential cmake pkg-config clang-format
+  build-essential cmake pkg-config
   # API contract: protobuf and gRPC with their compilers
   libprotobuf-dev protobuf-compiler libgrpc++-dev protobuf-compiler-grpc
   # core libraries
@@ -16,14 +23,46 @@ packages=(
   # perception and geometry
   libopencv-dev libceres-dev libpcl-dev
   # service: storage, HTTP, CLI, JSON
-  libsqlite3-dev sqlite3 libcpp-httplib-dev libcli11-dev nlohmann-json3-dev
-  # tests and benchmarks
+  libsqlite3-dev libcpp-httplib-dev libcli11-dev nlohmann-json3-dev
+  # web viewer (three.js from npm)
+  nodejs npm
+)
+
+# What development needs on top: formatting, the sqlite3 shell, tests and benchmarks, and the
+# viewer's browser tests (/usr/bin/chromium).
+dev_packages=(
+  clang-format sqlite3
   libgtest-dev libgmock-dev libbenchmark-dev
-  # web viewer (three.js from npm) and its browser tests (/usr/bin/chromium)
-  nodejs npm chromium
+  chromium
   # the Kubernetes manifest test (tests/deploy) reads YAML with Debian's python3
   python3-yaml
 )
+
+# The shared libraries uavrecon-server and uavrecon load (their DT_NEEDED entries, each mapped
+# to its package with `readelf -d BINARY` + `dpkg -S`; apt brings the libraries those load).
+# Keep in step with build_packages: a new -dev package usually means a new runtime package
+# here. deploy/Dockerfile fails its build if a library of either binary is not found.
+runtime_packages=(
+  libc6 libgcc-s1 libstdc++6
+  libprotobuf32 libgrpc29 libgrpc++1.51 libabsl20220623 libssl3
+  libembree3-3 libbullet3.24 libassimp5
+  libopencv-core406 libopencv-imgproc406 libopencv-imgcodecs406 libopencv-features2d406
+  libopencv-calib3d406
+  # Ceres's link interface: glog, SuiteSparse, ATLAS (libf77blas.so.3 is ATLAS's own)
+  libgoogle-glog0v6 libcholmod3 libcxsparse3 libatlas3-base
+  libpcl-common1.13 libpcl-kdtree1.13 libpcl-octree1.13 libpcl-search1.13
+  libsqlite3-0 libcpp-httplib0.11
+)
+
+case "${1:-}" in
+  "") packages=("${build_packages[@]}" "${dev_packages[@]}") ;;
+  --build-only) packages=("${build_packages[@]}") ;;
+  --runtime) packages=("${runtime_packages[@]}") ;;
+  *)
+    echo "install-deps: unknown option '$1' (expected nothing, --build-only or --runtime)" >&2
+    exit 2
+    ;;
+esac
 
 missing=()
 for package in "${packages[@]}"; do
