@@ -174,6 +174,7 @@ int Report(const SweepArgs& args) {
   std::vector<SweepRun> runs;
   std::map<std::pair<std::string, int>, std::string> by_point_trial;  // -> mission name
   int64_t first_start_s = 0, last_end_s = 0;
+  double mission_wall_s = 0;  // the missions' own wall time, also known for imported ones
   int unfinished = 0;
   for (const v1::Mission& m : *missions) {
     SweepRun run;
@@ -198,6 +199,7 @@ int Report(const SweepArgs& args) {
         first_start_s = m.start_time().seconds();
       }
       last_end_s = std::max<int64_t>(last_end_s, m.end_time().seconds());
+      mission_wall_s += m.summary().wall_time_s();
     }
     by_point_trial[{run.point, run.trial}] = m.name();
     runs.push_back(std::move(run));
@@ -245,9 +247,13 @@ int Report(const SweepArgs& args) {
     std::cout << table;
     if (!reference.empty()) std::cout << "ICP fitness: against point '" << reference << "', same trial\n";
   }
-  std::cerr << absl::StrFormat("sweep %s: %d missions, %d not ended yet; first start to last end %d s of wall time%s\n",
-                               args.sweep_id, runs.size(), unfinished, std::max<int64_t>(0, last_end_s - first_start_s),
-                               args.out_dir.empty() ? "" : absl::StrCat("; files in ", args.out_dir));
+  // Imported missions start and end at their import, so the span only means something for
+  // missions the server ran; their own wall times add up wherever they ran.
+  std::cerr << absl::StrFormat(
+      "sweep %s: %d missions, %d not ended yet; on this server first start to last end %d s; the ended missions' "
+      "own wall time %.0f s in all%s\n",
+      args.sweep_id, runs.size(), unfinished, std::max<int64_t>(0, last_end_s - first_start_s), mission_wall_s,
+      args.out_dir.empty() ? "" : absl::StrCat("; files in ", args.out_dir));
   return kExitOk;
 }
 
