@@ -4,7 +4,7 @@ JOBS ?= 2
 CMAKE_FLAGS ?=
 CLI := $(BUILD_DIR)/client/uavrecon
 
-.PHONY: all deps configure build web test demo bench format clean slurm-test
+.PHONY: all deps configure build web test demo bench format clean container-test slurm-test
 
 all: build
 
@@ -47,6 +47,13 @@ bench: build
 	@set -e; for b in $$(find $(BUILD_DIR)/bench -maxdepth 1 -type f -executable -name '*_bench' | sort); do \
 	  echo "== $$b"; taskset -c 0 $$b --benchmark_repetitions=5 --benchmark_report_aggregates_only=true; \
 	done
+
+# The container image (deploy/Dockerfile) built with podman and used from the outside by this
+# tree's CLI: deploy/container-test.sh. Slow (the image build compiles everything on 2 cores),
+# so it is not part of `make test`. Needs root or sudo.
+container-test: configure
+	cmake --build $(BUILD_DIR) -j $(JOBS) --target uavrecon
+	bash deploy/container-test.sh $(CLI)
 
 # A sweep through a real single-node Slurm (start-cluster.sh installs slurm-wlm and munge),
 # checked against the same sweep run by the server. Minutes, root: not part of `make test`.
