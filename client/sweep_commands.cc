@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <thread>
 
 #include "absl/strings/numbers.h"
@@ -33,30 +34,30 @@ struct SweepArgs {
   RemoteOptions remote;
 };
 
-absl::StatusOr<Sweep> Load(const SweepArgs& args, bool files_are_remote) {
+// The sweep, or nothing after printing why (every command then exits kExitBadInput).
+std::optional<Sweep> Load(const SweepArgs& args, bool files_are_remote) {
   SweepLoadOptions options;
   options.sweep_id = args.sweep_id;
   options.files_are_remote = files_are_remote;
   options.trials = args.trials;
-  return LoadSweep(args.sweep_path, options);
+  absl::StatusOr<Sweep> sweep = LoadSweep(args.sweep_path, options);
+  if (!sweep.ok()) {
+    std::cerr << "uavrecon: " << sweep.status().message() << "\n";
+    return std::nullopt;
+  }
+  return *std::move(sweep);
 }
 
 int Count(const SweepArgs& args) {
-  absl::StatusOr<Sweep> sweep = Load(args, false);
-  if (!sweep.ok()) {
-    std::cerr << "uavrecon: " << sweep.status().message() << "\n";
-    return kExitBadInput;
-  }
+  std::optional<Sweep> sweep = Load(args, false);
+  if (!sweep.has_value()) return kExitBadInput;
   std::cout << sweep->missions.size() << "\n";
   return kExitOk;
 }
 
 int Expand(const SweepArgs& args) {
-  absl::StatusOr<Sweep> sweep = Load(args, false);
-  if (!sweep.ok()) {
-    std::cerr << "uavrecon: " << sweep.status().message() << "\n";
-    return kExitBadInput;
-  }
+  std::optional<Sweep> sweep = Load(args, false);
+  if (!sweep.has_value()) return kExitBadInput;
   if (args.json) {
     nlohmann::ordered_json missions = nlohmann::ordered_json::array();
     for (const SweepMission& m : sweep->missions) {
@@ -77,11 +78,8 @@ int Expand(const SweepArgs& args) {
 }
 
 int Submit(const SweepArgs& args) {
-  absl::StatusOr<Sweep> sweep = Load(args, true);
-  if (!sweep.ok()) {
-    std::cerr << "uavrecon: " << sweep.status().message() << "\n";
-    return kExitBadInput;
-  }
+  std::optional<Sweep> sweep = Load(args, true);
+  if (!sweep.has_value()) return kExitBadInput;
   auto stub = Connect(args.remote);
   int created = 0, existing = 0;
   for (const SweepMission& m : sweep->missions) {
@@ -121,11 +119,8 @@ int Submit(const SweepArgs& args) {
 }
 
 int RunIndex(const SweepArgs& args) {
-  absl::StatusOr<Sweep> sweep = Load(args, false);
-  if (!sweep.ok()) {
-    std::cerr << "uavrecon: " << sweep.status().message() << "\n";
-    return kExitBadInput;
-  }
+  std::optional<Sweep> sweep = Load(args, false);
+  if (!sweep.has_value()) return kExitBadInput;
   if (args.index < 0 || args.index >= static_cast<int>(sweep->missions.size())) {
     std::cerr << "uavrecon: --index " << args.index << " is outside the sweep's 0.." << sweep->missions.size() - 1 << "\n";
     return kExitBadInput;
