@@ -32,9 +32,10 @@ struct Point {
   std::vector<Setting> settings;
 };
 
-// The node at a dotted `path` in `root`, or nullptr when a part is missing.
-Json* Find(Json& root, const std::string& path) {
-  Json* node = &root;
+// The node at a dotted `path` in `root`, or nullptr when a part is missing (const or not).
+template <typename JsonT>
+JsonT* Find(JsonT& root, const std::string& path) {
+  JsonT* node = &root;
   for (absl::string_view part : absl::StrSplit(path, '.')) {
     if (!node->is_object()) return nullptr;
     auto it = node->find(std::string(part));
@@ -61,8 +62,7 @@ class SweepReader {
 
   // Checks one `set` object or grid key against the spec's fields.
   absl::Status CheckPath(const std::string& field, const std::string& path) const {
-    Json copy = defaults_;
-    if (path.empty() || Find(copy, path) == nullptr) {
+    if (path.empty() || Find(defaults_, path) == nullptr) {
       return Error(field, absl::StrCat("'", path, "' is not a spec field (`uavrecon spec default` prints them all)"));
     }
     return absl::OkStatus();
