@@ -15,6 +15,10 @@ namespace {
 using uavrecon::v1::FlightPhase;
 using uavrecon::v1::PlannerSpec;
 
+// NBV+ (d): points this close to the ground plane (z = 0, where the vehicle took off) are not
+// used to measure the object's extent: stereo depth noise on the ground reaches them.
+constexpr double kGroundBand_m = 0.25;
+
 // Bearing of a position about the z axis; `fallback_rad` on the axis.
 double Bearing(const Eigen::Vector3d& position_m, double fallback_rad) {
   return position_m.head<2>().norm() > 1e-9 ? std::atan2(position_m.y(), position_m.x())
@@ -183,8 +187,14 @@ void CoveragePlanner::StartHelix(double now_s, double rotations, double height_m
 void CoveragePlanner::AdaptGeometry(const PlannerInput& input) {
   // NBV+ (d): the object's extent from the cloud of the initial helix, so the user need not
   // know its size. Never closer than the cloud's farthest point plus the standoff.
-  const CloudExtent extent = MeasureCloudExtent(CropToPolarBox(
-      input.map, {crop_radius_m_, spec_.crop_box().min_z_m(), spec_.crop_box().max_z_m()}));
+  // NBV+ (f): only supported points above the ground band count, so one mismatched stereo
+  // point or ground noise cannot widen the cylinder (a seed-1 run before this rule flew its NBVs
+  // 6.4 m from the axis of a 1 m cylinder).
+  const CloudExtent extent = MeasureSurfaceExtent(
+      CropToPolarBox(input.map,
+                     {crop_radius_m_, spec_.crop_box().min_z_m(), spec_.crop_box().max_z_m()}),
+      spec_.voxel_resolution_m(), spec_.nbv_plus().min_support_points(),
+      std::max(spec_.crop_box().min_z_m(), kGroundBand_m));
   if (extent.points < spec_.normal_neighbours()) return;  // too little to judge
   const double standoff_m = spec_.nbv_plus().standoff_m();
   const double new_radius_m = extent.max_radius_m + standoff_m;
@@ -220,6 +230,8 @@ NbvPipelineOptions CoveragePlanner::PipelineOptions() const {
     options.max_visits_per_voxel = spec_.nbv_plus().max_visits_per_voxel();
     options.cover_top = spec_.nbv_plus().cover_top();
     options.top_pitch_rad = geometry::DegToRad(spec_.nbv_plus().top_pitch_deg());
+    options.min_support_points = spec_.nbv_plus().min_support_points();
+    options.top_view_max_distance_m = spec_.nbv_plus().top_view_max_distance_m();
   }
   options.fallback_theta_rad = Bearing(trajectory_.EndSetpoint().position_m, 0.0);
   return options;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 
 namespace uavrecon::planner {
 namespace {
@@ -25,6 +26,17 @@ CloudExtent MeasureCloudExtent(const std::vector<Eigen::Vector3f>& cloud_m) {
   return extent;
 }
 
+CloudExtent MeasureSurfaceExtent(const std::vector<Eigen::Vector3f>& cloud_m, double resolution_m,
+                                 int min_support_points, double min_z_m) {
+  const VoxelSupport support(cloud_m, resolution_m);
+  std::vector<Eigen::Vector3f> surface;
+  surface.reserve(cloud_m.size());
+  for (const Eigen::Vector3f& p : cloud_m) {
+    if (p.z() >= min_z_m && support.PointsAround(p) >= min_support_points) surface.push_back(p);
+  }
+  return MeasureCloudExtent(surface);
+}
+
 NbvPipelineResult PlanNextBestViews(std::span<const MapPoint> map,
                                     const NbvPipelineOptions& options,
                                     const std::map<VoxelKey, int>& visits) {
@@ -33,12 +45,27 @@ NbvPipelineResult PlanNextBestViews(std::span<const MapPoint> map,
   std::vector<Eigen::Vector3f> cloud = CropToPolarBox(map, options.crop);
   result.cropped = MeasureCloudExtent(cloud);
   if (cloud.empty()) return result;
+  std::optional<VoxelSupport> support;
+  // The top that NBV+ (e) covers: of the supported points only under (f).
+  double top_z_m = result.cropped.max_z_m;
+  if (options.min_support_points > 0) {
+    support.emplace(cloud, options.voxel_resolution_m);
+    top_z_m = -std::numeric_limits<double>::infinity();
+    for (const Eigen::Vector3f& p : cloud) {
+      if (support->PointsAround(p) >= options.min_support_points) top_z_m = std::max(top_z_m, double{p.z()});
+    }
+  }
   const DensityOctree octree(std::move(cloud), options.voxel_resolution_m);
   // Thesis Algorithm 2: centroids of low-density voxels (eq. 3.4), sorted by key.
   for (const DensityVoxel& voxel : octree.LowDensityVoxels(options.nop_threshold)) {
     if (options.max_visits_per_voxel > 0) {
       const auto it = visits.find(voxel.key);
       if (it != visits.end() && it->second >= options.max_visits_per_voxel) continue;
+    }
+    // NBV+ (f): a sparse voxel with sparse surroundings is SLAM noise, not thin surface.
+    if (support && support->PointsAround(voxel.key) < options.min_support_points) {
+      ++result.unsupported_voxels;
+      continue;
     }
     // Thesis 3.4: the local surface normal from neighbouring map points.
     const std::vector<Eigen::Vector3f> neighbours =
@@ -52,12 +79,17 @@ NbvPipelineResult PlanNextBestViews(std::span<const MapPoint> map,
     candidate.key = voxel.key;
     candidate.voxel_centroid_m = voxel.centroid_m;
     candidate.voxel_points = voxel.points;
-    const bool near_top =
-        voxel.centroid_m.z() >= result.cropped.max_z_m - options.voxel_resolution_m;
+    const bool near_top = voxel.centroid_m.z() >= top_z_m - options.voxel_resolution_m;
     if (options.cover_top && near_top && normal.z() >= kTopNormalMinZ) {
       candidate.top_view = true;
       candidate.view = PositionTopView(voxel.centroid_m, options.placement.polar_radius_m,
                                        options.top_pitch_rad, options.fallback_theta_rad);
+      // A side view cannot see an upward surface either: out of range means no NBV.
+      if (options.top_view_max_distance_m > 0 &&
+          (candidate.view.position_m - voxel.centroid_m).norm() > options.top_view_max_distance_m) {
+        ++result.top_voxels_out_of_range;
+        continue;
+      }
     } else {
       // Thesis Algorithm 3 and 4.2.
       candidate.view = PositionNbvOnCylinder(voxel.centroid_m, normal, options.placement);

@@ -1,6 +1,6 @@
 // One NBV planning pass over the map (thesis 3.3-3.4, Algorithms 2 and 3): crop box, octree,
 // low-density voxel centroids, surface normals, NBVs on the polar cylinder; plus NBV+'s
-// per-voxel visit limit (a) and top views (e).
+// per-voxel visit limit (a), top views (e) and the outlier rule (f).
 #ifndef UAVRECON_SIM_PLANNER_NBV_PIPELINE_H_
 #define UAVRECON_SIM_PLANNER_NBV_PIPELINE_H_
 
@@ -27,7 +27,13 @@ struct NbvPipelineOptions {
   // of the cloud's top become views from above at top_pitch_rad (> 0).
   bool cover_top = false;
   double top_pitch_rad = 0.0;
+  // ... and a top voxel whose top view would be farther than this from it (along the optical
+  // axis) gets no NBV at all; 0 = no limit.
+  double top_view_max_distance_m = 0.0;
   double fallback_theta_rad = 0.0;  // bearing for a top centroid on the axis (the vehicle's)
+  // NBV+ (f): low-density voxels whose 3x3x3 neighbourhood holds fewer points are outliers and
+  // give no NBV (VoxelSupport); 0 disables (the thesis).
+  int min_support_points = 0;
 };
 
 struct NbvCandidate {
@@ -48,6 +54,8 @@ struct CloudExtent {
 struct NbvPipelineResult {
   std::vector<NbvCandidate> nbvs;  // sorted by voxel key
   CloudExtent cropped;             // of the points after the crop box
+  int unsupported_voxels = 0;      // low-density voxels dropped by NBV+ (f)
+  int top_voxels_out_of_range = 0;  // dropped by NBV+ (e)'s top_view_max_distance_m
 };
 
 // Runs the pass. `visits` counts the visits per voxel (NBV+ (a); ignored when
@@ -57,6 +65,13 @@ NbvPipelineResult PlanNextBestViews(std::span<const MapPoint> map,
                                     const std::map<VoxelKey, int>& visits);
 
 CloudExtent MeasureCloudExtent(const std::vector<Eigen::Vector3f>& cloud_m);
+
+// NBV+ (d) with (f): the extent of the observed surface. Counts only points at or above
+// `min_z_m` (ground noise near z = 0 cannot be told from the object's base) whose voxel of
+// `resolution_m` has at least `min_support_points` points around it (0: every point).
+// `points` is the number of points counted.
+CloudExtent MeasureSurfaceExtent(const std::vector<Eigen::Vector3f>& cloud_m, double resolution_m,
+                                 int min_support_points, double min_z_m);
 
 }  // namespace uavrecon::planner
 

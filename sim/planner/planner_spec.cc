@@ -65,6 +65,10 @@ absl::Status ValidatePlannerSpec(const PlannerSpec& spec) {
           "> 0 with adapt_geometry", plus.standoff_m());
     check(!plus.cover_top() || (plus.top_pitch_deg() > 0 && plus.top_pitch_deg() < 90),
           "nbv_plus.top_pitch_deg", "in (0, 90) with cover_top", plus.top_pitch_deg());
+    check(plus.min_support_points() >= 0, "nbv_plus.min_support_points", ">= 0",
+          plus.min_support_points());
+    check(plus.top_view_max_distance_m() >= 0, "nbv_plus.top_view_max_distance_m", ">= 0",
+          plus.top_view_max_distance_m());
   }
   if (problems.empty()) return absl::OkStatus();
   return absl::InvalidArgumentError(absl::StrJoin(problems, "; "));

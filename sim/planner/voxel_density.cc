@@ -27,6 +27,33 @@ std::vector<Eigen::Vector3f> CropToPolarBox(std::span<const MapPoint> map,
   return cropped;
 }
 
+VoxelKey VoxelKeyOf(const Eigen::Vector3f& p, double resolution_m) {
+  VoxelKey key{};
+  for (int axis = 0; axis < 3; ++axis) {
+    key[axis] = static_cast<int>(std::floor(double{p[axis]} / resolution_m));
+  }
+  return key;
+}
+
+VoxelSupport::VoxelSupport(const std::vector<Eigen::Vector3f>& cloud_m, double resolution_m)
+    : resolution_m_(resolution_m) {
+  assert(resolution_m > 0);
+  for (const Eigen::Vector3f& p : cloud_m) ++points_per_voxel_[VoxelKeyOf(p, resolution_m)];
+}
+
+int VoxelSupport::PointsAround(const VoxelKey& key) const {
+  int points = 0;
+  for (int dx = -1; dx <= 1; ++dx) {
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dz = -1; dz <= 1; ++dz) {
+        const auto it = points_per_voxel_.find({key[0] + dx, key[1] + dy, key[2] + dz});
+        if (it != points_per_voxel_.end()) points += it->second;
+      }
+    }
+  }
+  return points;
+}
+
 struct DensityOctree::Impl {
   explicit Impl(double resolution_m)
       : cloud(new pcl::PointCloud<pcl::PointXYZ>), octree(resolution_m) {}

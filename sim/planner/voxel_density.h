@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <map>
 #include <memory>
 #include <span>
 #include <vector>
@@ -28,6 +29,25 @@ std::vector<Eigen::Vector3f> CropToPolarBox(std::span<const MapPoint> map, const
 // [i, i+1) x [j, j+1) x [k, k+1) times the resolution. Stable across updates, so it can key
 // per-voxel state (NBV+ visit counts). Ordered lexicographically (x, y, z).
 using VoxelKey = std::array<int, 3>;
+
+// The voxel holding `p` in the grid of `resolution_m` (floor of p / resolution_m per axis).
+VoxelKey VoxelKeyOf(const Eigen::Vector3f& p, double resolution_m);
+
+// Points per voxel of a cloud, for NBV+ (f): how many points lie in the 3x3x3 voxels around
+// a voxel (its own included). An isolated cluster of SLAM outliers has a few; observed surface,
+// even a thin patch of it, has the points of its neighbours on the same surface. Thread-safe
+// (const after construction).
+class VoxelSupport {
+ public:
+  // Requires resolution_m > 0.
+  VoxelSupport(const std::vector<Eigen::Vector3f>& cloud_m, double resolution_m);
+  int PointsAround(const VoxelKey& key) const;
+  int PointsAround(const Eigen::Vector3f& p) const { return PointsAround(VoxelKeyOf(p, resolution_m_)); }
+
+ private:
+  double resolution_m_;
+  std::map<VoxelKey, int> points_per_voxel_;
+};
 
 struct DensityVoxel {
   VoxelKey key{};

@@ -158,6 +158,13 @@ void FillPlanner(uavrecon::v1::PlannerSpec* planner) {
   plus->set_cover_top(true);
   // Within the default vehicle's hover pitch range (-14 .. +26 deg at 30 deg rotor tilt, docs/vehicle.md).
   plus->set_top_pitch_deg(25.0);
+  // Ours (NBV+ (f)): a wall voxel of the default map holds about 100 points and its
+  // neighbourhood about 900; the outlier clusters seen after a helix (stereo mismatches on
+  // the horizon, cloud ends of noisy triangulation) hold 1-12 (docs/planner.md).
+  plus->set_min_support_points(30);
+  // Inside the default camera's close range of 40 baselines = 4.4 m (docs/slam.md): a seed-1
+  // mission lost track between top views 4.05 m and 4.4 m from their voxels (docs/planner.md).
+  plus->set_top_view_max_distance_m(4.0);
 }
 
 void FillEval(uavrecon::v1::EvalSpec* eval) {

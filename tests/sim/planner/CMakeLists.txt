@@ -6,4 +6,5 @@ uavrecon_test(uavrecon_sim_planner_test
     nbv_ordering_test.cc
     termination_test.cc
     coverage_planner_test.cc
+    nbv_pipeline_test.cc
   DEPS uavrecon_sim_planner)

@@ -272,6 +272,39 @@ TEST(CoveragePlannerTest, NbvPlusStopsRecurringVoxelsThenStopsWhenNoNbvsAreLeft)
   EXPECT_NEAR((run.final_setpoint.position_m - Eigen::Vector3d(4, 0, 0)).norm(), 0.0, 1e-9);
 }
 
+TEST(CoveragePlannerTest, NbvPlusAdaptedRadiusIgnoresOutliersAndGroundNoise) {
+  // The wall plus what real helices leave: an outlier cluster 3.3 m from the axis at the top
+  // (stereo mismatches on the horizon) and ground noise 10 cm up, out to 3 m.
+  std::vector<MapPoint> cloud = CylinderCloud(6000);
+  for (int i = 0; i < 5; ++i) {
+    cloud.push_back({Eigen::Vector3f(3.3f + 0.03f * i, -0.3f, 4.69f), 2});
+  }
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int i = 0; i < 2000; ++i) {
+    const double r = 1.2 + 1.8 * unit(rng), a = 2 * kPi * unit(rng);
+    cloud.push_back({Eigen::Vector3f(static_cast<float>(r * std::cos(a)),
+                                     static_cast<float>(r * std::sin(a)), 0.1f),
+                     2});
+  }
+  uavrecon::v1::PlannerSpec spec = Spec(uavrecon::v1::DENSITY_NBV_PLUS);
+  spec.set_polar_radius_m(5.0);
+  const FlightLog plus = Drive(spec, [&](double) { return cloud; }, 60.0);
+  EXPECT_NEAR(plus.final_radius_m, 1.0 + 3.0, 0.01);  // the wall's radius plus the standoff
+  for (const auto& plan : plus.plans) {
+    for (const auto& view : plan.views()) {
+      const bool at_the_cluster =
+          std::hypot(view.voxel_centroid_m().x(), view.voxel_centroid_m().y()) > 2.0 &&
+          view.voxel_centroid_m().z() > 4.0;
+      EXPECT_FALSE(at_the_cluster) << view.ShortDebugString();
+    }
+  }
+  // Without the rule the outliers set the radius (3.4 m + 3 m).
+  spec.mutable_nbv_plus()->set_min_support_points(0);
+  const FlightLog thesis_extent = Drive(spec, [&](double) { return cloud; }, 60.0);
+  EXPECT_GT(thesis_extent.final_radius_m, 6.0);
+}
+
 TEST(CoveragePlannerTest, NbvPlusTourIsShorterThanTheThesisOrder) {
   const std::vector<MapPoint> cloud = CylinderCloud(6000);
   uavrecon::v1::PlannerSpec thesis = Spec(uavrecon::v1::DENSITY_NBV);

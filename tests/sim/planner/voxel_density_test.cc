@@ -128,5 +128,31 @@ TEST(DensityOctreeTest, EmptyCloudHasNoVoxels) {
   EXPECT_TRUE(octree.NearestPoints(Eigen::Vector3d::Zero(), 5).empty());
 }
 
+TEST(VoxelSupportTest, CountsThePointsOfTheThreeByThreeByThreeVoxelsAround) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> coordinate(-1.0f, 1.0f);
+  std::vector<Eigen::Vector3f> cloud;
+  for (int i = 0; i < 3000; ++i) cloud.emplace_back(coordinate(rng), coordinate(rng), coordinate(rng));
+  const double resolution_m = 0.3;
+  const VoxelSupport support(cloud, resolution_m);
+  const std::map<VoxelKey, int> counts = BruteForceCounts(cloud, resolution_m);
+  for (int i = 0; i < 50; ++i) {
+    const VoxelKey key = VoxelKeyOf(cloud[i], resolution_m);
+    int expected = 0;
+    for (const auto& [other, count] : counts) {
+      if (std::abs(other[0] - key[0]) <= 1 && std::abs(other[1] - key[1]) <= 1 &&
+          std::abs(other[2] - key[2]) <= 1) {
+        expected += count;
+      }
+    }
+    EXPECT_EQ(support.PointsAround(key), expected);
+    EXPECT_EQ(support.PointsAround(cloud[i]), expected);
+  }
+  // Far from every point: nothing around.
+  EXPECT_EQ(support.PointsAround(VoxelKey{100, 0, 0}), 0);
+  // Negative coordinates round down, as the octree's world-aligned grid does.
+  EXPECT_EQ(VoxelKeyOf(Eigen::Vector3f(-0.01f, 0.29f, 0.31f), resolution_m), (VoxelKey{-1, 0, 1}));
+}
+
 }  // namespace
 }  // namespace uavrecon::planner
