@@ -1,9 +1,11 @@
 // Real-time factor of the reference mission (issue 7): the default spec (thesis Table 5.3,
 // 640x480 stereo at 10 Hz, 1000 features, DENSITY_NBV), the first 40 sim seconds (take-off
 // and the start of the initial helix: rendering, SLAM with keyframes and BA, planner updates
-// and metrics every second), on one core (`make bench` pins to core 0).
-// Counters: rtf (sim s per wall s; target >= 5), the share of wall time of each stage, and
-// the process's peak resident memory (target <= 512 MiB).
+// and metrics every second). Argument: mission threads (RunOptions::threads): 1 on one core
+// (`taskset -c 0`), 2 for the render/SLAM pipeline on two cores.
+// Counters: rtf (sim s per wall s; target >= 5), the share of wall time of each stage (with
+// two threads the stages overlap, so the shares add up to more than 1), and the process's peak
+// resident memory (target <= 512 MiB).
 #include <benchmark/benchmark.h>
 
 #include "sim/mission/mission_runner.h"
@@ -15,10 +17,12 @@ namespace {
 void BM_ReferenceMission40s(benchmark::State& state) {
   uavrecon::v1::MissionSpec spec = spec::DefaultMissionSpec();
   spec.mutable_limits()->set_max_sim_time_s(40.0);
+  RunOptions options;
+  options.threads = static_cast<int>(state.range(0));
   StageTimes times;
   double sim_s = 0, peak_bytes = 0;
   for (auto _ : state) {
-    auto result = RunMission(spec, {}, nullptr, nullptr);
+    auto result = RunMission(spec, options, nullptr, nullptr);
     if (!result.ok()) {
       state.SkipWithError(std::string(result.status().message()).c_str());
       return;
@@ -49,7 +53,7 @@ void BM_ReferenceMission40s(benchmark::State& state) {
   state.counters["physics"] = share(times.physics_s);
   state.counters["peak_rss_MiB"] = peak_bytes / (1 << 20);
 }
-BENCHMARK(BM_ReferenceMission40s)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_ReferenceMission40s)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 
 }  // namespace
 }  // namespace uavrecon::mission

@@ -5,6 +5,7 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <thread>
 
 #include "absl/strings/str_format.h"
 #include "client/exit_codes.h"
@@ -25,6 +26,7 @@ struct RunArgs {
   std::string planner;
   int64_t seed = -1;
   bool json = false;
+  int threads = DefaultMissionThreads();
 };
 
 int Run(const RunArgs& args) {
@@ -33,17 +35,21 @@ int Run(const RunArgs& args) {
     std::cerr << spec.status().message() << "\n";
     return kExitBadInput;
   }
-  return RunMissionIntoFolder(*spec, SpecBaseDir(args.spec_path), args.out_dir, args.json);
+  return RunMissionIntoFolder(*spec, SpecBaseDir(args.spec_path), args.out_dir, args.json, {},
+                              args.threads);
 }
 
 }  // namespace
 
+int DefaultMissionThreads() { return std::thread::hardware_concurrency() >= 2 ? 2 : 1; }
+
 int RunMissionIntoFolder(const v1::MissionSpec& spec, const std::filesystem::path& base_dir,
                          const std::filesystem::path& out_dir, bool json,
-                         const std::map<std::string, std::string>& labels) {
+                         const std::map<std::string, std::string>& labels, int threads) {
   ProgressPrinter progress;
   mission::RunOptions options;
   options.base_dir = base_dir;
+  options.threads = threads;
   auto result = mission::RunMission(spec, options, &progress, nullptr);
   progress.Finish();
   if (!result.ok()) {
@@ -88,6 +94,10 @@ void AddRunCommand(CLI::App& app, int* exit_code) {
   run->add_option("--planner", args->planner, "Override the strategy: helix, double-helix, nbv, nbv-plus");
   run->add_option("--seed", args->seed, "Override the seed");
   run->add_flag("--json", args->json, "Print the summary as JSON on stdout");
+  run->add_option("--threads", args->threads,
+                  "1, or 2 to render the next frame while SLAM tracks this one (same results)")
+      ->check(CLI::Range(1, 2))
+      ->capture_default_str();
   run->callback([exit_code, args] { *exit_code = Run(*args); });
 }
 

@@ -17,13 +17,18 @@ namespace uavrecon::client {
 
 void AddRunCommand(CLI::App& app, int* exit_code);
 
+// `run`'s default for --threads: 2 (the render/SLAM pipeline) on a machine with two or more
+// cores, else 1. Results do not depend on it (mission::RunOptions::threads).
+int DefaultMissionThreads();
+
 // What `run` does after loading its spec, shared with `sweep run-index`: runs `spec` embedded
 // (relative files resolve against `base_dir`) with the progress display on stderr, writes the
 // result files, spec.json and, when `labels` is not empty, labels.json into `out_dir`, prints
-// the summary (as JSON on stdout with `json`). Returns the exit code (0, 3 failed, 2 bad input).
+// the summary (as JSON on stdout with `json`). `threads` is mission::RunOptions::threads.
+// Returns the exit code (0, 3 failed, 2 bad input).
 int RunMissionIntoFolder(const uavrecon::v1::MissionSpec& spec, const std::filesystem::path& base_dir,
                          const std::filesystem::path& out_dir, bool json,
-                         const std::map<std::string, std::string>& labels = {});
+                         const std::map<std::string, std::string>& labels = {}, int threads = 1);
 
 }  // namespace uavrecon::client
 

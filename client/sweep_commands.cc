@@ -29,6 +29,7 @@ struct SweepArgs {
   std::string sweep_id;
   int trials = 0;
   int index = -1;
+  int threads = 1;
   std::string out_dir;
   bool json = false;
   RemoteOptions remote;
@@ -128,7 +129,8 @@ int RunIndex(const SweepArgs& args) {
   const SweepMission& m = sweep->missions[static_cast<size_t>(args.index)];
   std::cerr << absl::StrFormat("sweep %s mission %d/%d: %s, point %s, trial %d\n", sweep->id, m.index,
                                sweep->missions.size(), m.mission_id, m.point, m.trial);
-  return RunMissionIntoFolder(m.spec, sweep->spec_base_dir, fs::path(args.out_dir) / m.mission_id, args.json, m.labels);
+  return RunMissionIntoFolder(m.spec, sweep->spec_base_dir, fs::path(args.out_dir) / m.mission_id, args.json, m.labels,
+                              args.threads);
 }
 
 // Every mission labelled sweep=`sweep_id`, all pages.
@@ -286,6 +288,10 @@ void AddSweepCommands(CLI::App& app, int* exit_code) {
   run_index->add_option("--out", args->out_dir, "Folder that receives <mission id>/")->required();
   run_index->add_option("--sweep-id", args->sweep_id, "Sweep id (default: the file's name)");
   run_index->add_flag("--json", args->json, "Print the summary as JSON on stdout");
+  run_index->add_option("--threads", args->threads,
+                        "1 (one core per task), or 2 to pipeline rendering and SLAM (same results)")
+      ->check(CLI::Range(1, 2))
+      ->capture_default_str();
   run_index->callback([args, exit_code] { *exit_code = RunIndex(*args); });
 
   CLI::App* report = sweep->add_subcommand("report", "Mean ± std per point of a sweep's missions on a server");

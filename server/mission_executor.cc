@@ -114,7 +114,9 @@ void MissionExecutor::Run(const std::string& mission_id, const mission::CancelTo
     error = absl::StrCat("cannot start: ", resolved.status().message());
     summary.set_termination_reason(v1::INTERNAL_ERROR);
   } else {
-    absl::StatusOr<mission::MissionResult> result = mission::RunMission(*resolved, {}, &observer, &cancel);
+    mission::RunOptions run_options;
+    run_options.threads = mission_threads_;
+    absl::StatusOr<mission::MissionResult> result = mission::RunMission(*resolved, run_options, &observer, &cancel);
     if (!result.ok()) {
       error = absl::StrCat("cannot start: ", result.status().message());
       summary.set_termination_reason(v1::INTERNAL_ERROR);

@@ -22,10 +22,15 @@ namespace uavrecon::server {
 
 class MissionExecutor {
  public:
-  // `live_clouds` receives the running mission's map every metrics period.
+  // `live_clouds` receives the running mission's map every metrics period. Each mission runs
+  // with `mission_threads` threads (mission::RunOptions::threads: 1 or 2).
   MissionExecutor(storage::MissionRepository* repository, EventHub* hub, const AssetPolicy* assets,
-                  LiveClouds* live_clouds)
-      : repository_(repository), hub_(hub), assets_(assets), live_clouds_(live_clouds) {}
+                  LiveClouds* live_clouds, int mission_threads = 1)
+      : repository_(repository),
+        hub_(hub),
+        assets_(assets),
+        live_clouds_(live_clouds),
+        mission_threads_(mission_threads) {}
 
   // Runs the mission if it is PENDING (a mission cancelled while queued is skipped). Every
   // outcome, including failures to start, ends recorded in the repository.
@@ -44,6 +49,7 @@ class MissionExecutor {
   EventHub* hub_;
   const AssetPolicy* assets_;
   LiveClouds* live_clouds_;
+  int mission_threads_;
   std::atomic<bool> shutting_down_{false};
 };
 

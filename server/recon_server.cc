@@ -12,6 +12,10 @@ namespace uavrecon::server {
 
 absl::StatusOr<std::unique_ptr<ReconServer>> ReconServer::Start(const ServerOptions& options) {
   if (options.workers < 1) return absl::InvalidArgumentError(absl::StrCat("workers must be >= 1, got ", options.workers));
+  if (options.mission_threads != 1 && options.mission_threads != 2) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("mission_threads must be 1 or 2, got ", options.mission_threads));
+  }
   if (options.queue_capacity < 0) {
     return absl::InvalidArgumentError(absl::StrCat("queue_capacity must be >= 0, got ", options.queue_capacity));
   }
@@ -31,7 +35,7 @@ absl::StatusOr<std::unique_ptr<ReconServer>> ReconServer::Start(const ServerOpti
   }
   server->assets_ = std::make_unique<AssetPolicy>(options.assets_dir);
   server->executor_ = std::make_unique<MissionExecutor>(server->repository_.get(), &server->hub_, server->assets_.get(),
-                                                        &server->live_clouds_);
+                                                        &server->live_clouds_, options.mission_threads);
   MissionExecutor* executor = server->executor_.get();
   server->pool_ = std::make_unique<MissionWorkerPool>(
       options.workers, options.queue_capacity,

@@ -25,6 +25,8 @@ struct ServerOptions {
   // host:port; port 0 picks a free one (see ReconServer::port()).
   std::string grpc_address = "127.0.0.1:50051";
   int workers = 2;
+  // Threads per mission (mission::RunOptions::threads): 1, or 2 to pipeline rendering and SLAM.
+  int mission_threads = 1;
   int queue_capacity = 64;
   // Folder whose files specs may name; empty: none (built-in shapes, textures and uploads only).
   std::filesystem::path assets_dir;

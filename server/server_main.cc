@@ -1,7 +1,7 @@
 // uavrecon-server: hosts reconstruction missions in worker threads and serves ReconService.
 //
 //   uavrecon-server [--data-dir DIR] [--grpc-address HOST:PORT] [--http-address HOST:PORT]
-//                   [--web-dir DIR] [--workers N] [--queue-capacity N] [--assets-dir DIR]
+//                   [--web-dir DIR] [--workers N] [--mission-threads 1|2] [--queue-capacity N] [--assets-dir DIR]
 //                   [--grace-period-s S]
 //
 // SIGTERM / SIGINT: stop accepting missions, let running ones finish for the grace period,
@@ -40,6 +40,10 @@ int main(int argc, char** argv) {
                  "host:port for REST JSON, event streams and the web viewer (port 0: any free port; empty: no HTTP)")
       ->capture_default_str();
   app.add_option("--web-dir", web_dir, "The viewer's static files, served at /")->capture_default_str();
+  app.add_option("--mission-threads", options.mission_threads,
+                 "Threads per mission: 1, or 2 to render the next frame while SLAM tracks this one")
+      ->check(CLI::Range(1, 2))
+      ->capture_default_str();
   app.add_option("--workers", options.workers, "Missions run at once (default: cores)")
       ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--queue-capacity", options.queue_capacity, "Missions that may wait to start")

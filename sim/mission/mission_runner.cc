@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <future>
 #include <optional>
+#include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -173,6 +175,10 @@ absl::StatusOr<MissionResult> RunMission(const v1::MissionSpec& spec, const RunO
   validation.base_dir = options.base_dir;
   validation.inspect_mesh = world::InspectMeshFile;
   if (absl::Status valid = spec::ValidateMissionSpec(spec, validation); !valid.ok()) return valid;
+  if (options.threads != 1 && options.threads != 2) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("threads must be 1 or 2, got ", options.threads));
+  }
   auto built = BuildMission(spec, options);
   if (!built.ok()) return built.status();
   Mission& m = *built;
@@ -189,7 +195,10 @@ absl::StatusOr<MissionResult> RunMission(const v1::MissionSpec& spec, const RunO
 
   v1::FlightPhase phase = m.planner->phase();
   events.State(0, v1::Mission::RUNNING, phase, "mission started");
-  camera::StereoFrame frame;
+  // Two buffers: with threads = 2, SLAM may still read frame k's images (the ORB pyramid's
+  // level 0 shares them) while frame k+1 is rendered.
+  camera::StereoFrame frames[2];
+  int buffer = 0;
   slam::FrameResult tracked;
   Eigen::Vector3d estimated_body_position = m.vehicle->state().position_m;
   const Eigen::Isometry3d T_camera_body = m.renderer->T_body_camera().inverse();
@@ -208,10 +217,59 @@ absl::StatusOr<MissionResult> RunMission(const v1::MissionSpec& spec, const RunO
     return std::chrono::duration<double>(Clock::now() - start).count();
   };
 
+  // SLAM's result for one frame, applied in frame order: trajectories, ATE pairs and the
+  // SLAM-lost limit. False when the mission must fail (reason and error set).
+  auto apply_tracking = [&](const slam::FrameResult& r, const Eigen::Isometry3d& T_world_camera_true,
+                            int64_t index) {
+    tracked = r;
+    times.orb_s += r.timings.orb_ms * 1e-3;
+    times.stereo_s += r.timings.stereo_ms * 1e-3;
+    times.tracking_s += r.timings.tracking_ms * 1e-3;
+    times.local_mapping_s += r.timings.local_mapping_ms * 1e-3;
+    times.bundle_adjustment_s += r.timings.bundle_adjustment_ms * 1e-3;
+    result.true_trajectory.push_back({r.timestamp_s, T_world_camera_true});
+    if (r.pose_valid()) {
+      without_pose_s = 0;
+      result.estimated_trajectory.push_back({r.timestamp_s, r.T_world_camera});
+      estimated_body_position = (r.T_world_camera * T_camera_body).translation();
+      ate_estimated.push_back(r.T_world_camera.translation());
+      ate_true.push_back(T_world_camera_true.translation());
+    } else if (index > 0) {
+      without_pose_s += 1.0 / spec.camera().frame_rate_hz();
+      if (without_pose_s > spec.limits().max_slam_lost_s()) {
+        final_state = v1::Mission::FAILED;
+        reason = v1::SLAM_LOST;
+        error = absl::StrFormat("SLAM had no pose for %.1f s (state %s) at t = %.1f s: the %s texture gives too few features to track",
+                                without_pose_s, v1::TrackingState_Name(r.state), r.timestamp_s,
+                                v1::TextureKind_Name(spec.scene().texture().kind()));
+        return false;
+      }
+    }
+    return true;
+  };
+  // threads = 2: the frame whose tracking runs on the helper thread.
+  struct InFlight {
+    std::future<slam::FrameResult> result;
+    Eigen::Isometry3d T_world_camera_true;
+    int64_t index = 0;
+  };
+  std::optional<InFlight> in_flight;
+  // Waits for the frame in flight and applies it; false when the mission must fail.
+  auto settle = [&]() {
+    if (!in_flight) return true;
+    const slam::FrameResult r = in_flight->result.get();
+    const InFlight done = std::move(*in_flight);
+    in_flight.reset();
+    if (apply_tracking(r, done.T_world_camera_true, done.index)) return true;
+    t = r.timestamp_s;  // the mission ends at the frame that exceeded the limit
+    return false;
+  };
+
   for (int64_t step = 0;; ++step) {
     t = step * dt;
     if (step % steps_per_frame == 0) {
       if (cancel != nullptr && cancel->cancelled()) {
+        if (!settle()) break;
         final_state = v1::Mission::CANCELLED;
         reason = v1::CANCELLED_BY_USER;
         error = "cancelled";
@@ -219,38 +277,43 @@ absl::StatusOr<MissionResult> RunMission(const v1::MissionSpec& spec, const RunO
       }
       const vehicle::VehicleState vehicle_state = m.vehicle->state();
       const Eigen::Isometry3d T_world_body = BodyPose(vehicle_state);
+      camera::StereoFrame& frame = frames[buffer];
+      const int64_t index = frame_index++;
       const Clock::time_point render_start = Clock::now();
-      m.renderer->RenderStereo(T_world_body, t, frame_index++, false, &frame);
+      m.renderer->RenderStereo(T_world_body, t, index, false, &frame);
       times.render_s += seconds_since(render_start);
       const Eigen::Isometry3d T_world_camera_true = T_world_body * m.renderer->T_body_camera();
-      if (options.frame_sink) options.frame_sink(frame, vehicle_state, T_world_camera_true);
-      tracked = m.slam->Track(frame.left, frame.right, t);
-      times.orb_s += tracked.timings.orb_ms * 1e-3;
-      times.stereo_s += tracked.timings.stereo_ms * 1e-3;
-      times.tracking_s += tracked.timings.tracking_ms * 1e-3;
-      times.local_mapping_s += tracked.timings.local_mapping_ms * 1e-3;
-      times.bundle_adjustment_s += tracked.timings.bundle_adjustment_ms * 1e-3;
-      result.true_trajectory.push_back({t, T_world_camera_true});
-      if (tracked.pose_valid()) {
-        without_pose_s = 0;
-        result.estimated_trajectory.push_back({t, tracked.T_world_camera});
-        estimated_body_position = (tracked.T_world_camera * T_camera_body).translation();
-        ate_estimated.push_back(tracked.T_world_camera.translation());
-        ate_true.push_back(T_world_camera_true.translation());
-      } else if (frame_index > 1) {
-        without_pose_s += 1.0 / spec.camera().frame_rate_hz();
-        if (without_pose_s > spec.limits().max_slam_lost_s()) {
-          final_state = v1::Mission::FAILED;
-          reason = v1::SLAM_LOST;
-          error = absl::StrFormat("SLAM had no pose for %.1f s (state %s) at t = %.1f s: the %s texture gives too few features to track",
-                                  without_pose_s, v1::TrackingState_Name(tracked.state), t,
-                                  v1::TextureKind_Name(spec.scene().texture().kind()));
-          break;
-        }
+      if (options.threads == 1) {
+        if (options.frame_sink) options.frame_sink(frame, vehicle_state, T_world_camera_true);
+        if (!apply_tracking(m.slam->Track(frame.left, frame.right, t), T_world_camera_true, index)) break;
+      } else {
+        // The right image's features on the helper thread, the left's here, while the
+        // previous frame's tracking may still run; then that frame is applied and this one
+        // handed to the helper.
+        auto right_features = std::async(std::launch::async, [&m, &frame] {
+          const Clock::time_point start = Clock::now();
+          slam::OrbFeatures features = m.slam->ExtractFeatures(frame.right);
+          return std::make_pair(std::move(features), std::chrono::duration<double>(Clock::now() - start).count());
+        });
+        const Clock::time_point orb_start = Clock::now();
+        slam::OrbFeatures left_features = m.slam->ExtractFeatures(frame.left);
+        times.orb_s += seconds_since(orb_start);
+        auto [features, right_s] = right_features.get();
+        times.orb_s += right_s;
+        if (!settle()) break;
+        if (options.frame_sink) options.frame_sink(frame, vehicle_state, T_world_camera_true);
+        in_flight = InFlight{
+            std::async(std::launch::async,
+                       [&m, l = std::move(left_features), r = std::move(features), t]() mutable {
+                         return m.slam->TrackFeatures(std::move(l), std::move(r), t);
+                       }),
+            T_world_camera_true, index};
+        buffer = 1 - buffer;
       }
     }
 
     if (step % steps_per_plan == 0 && step > 0) {
+      if (!settle()) break;
       const Clock::time_point planner_start = Clock::now();
       planner_map.clear();
       for (const auto& point : m.slam->MapPoints()) {
@@ -274,6 +337,7 @@ absl::StatusOr<MissionResult> RunMission(const v1::MissionSpec& spec, const RunO
     }
 
     if (step % steps_per_metrics == 0 && step > 0) {
+      if (!settle()) break;
       const Clock::time_point eval_start = Clock::now();
       CropForEval(planner_map, spec.planner(), &eval_cloud);
       const eval::SurfaceScores scores = m.metrics->Evaluate(eval_cloud);
@@ -308,10 +372,12 @@ absl::StatusOr<MissionResult> RunMission(const v1::MissionSpec& spec, const RunO
     }
 
     if (step >= max_steps) {
+      if (!settle()) break;
       reason = v1::MAX_SIM_TIME;
       break;
     }
     if (step % steps_per_frame == 0 && wall_s() > spec.limits().max_wall_time_s()) {
+      if (!settle()) break;
       final_state = v1::Mission::FAILED;
       reason = v1::MAX_WALL_TIME;
       error = absl::StrFormat("wall time limit of %.0f s reached at sim time %.1f s", spec.limits().max_wall_time_s(), t);
@@ -321,6 +387,7 @@ absl::StatusOr<MissionResult> RunMission(const v1::MissionSpec& spec, const RunO
     m.vehicle->Step(m.planner->SetpointAt(t));
     times.physics_s += seconds_since(physics_start);
     if (!m.vehicle->collisions().empty()) {
+      if (!settle()) break;
       const auto& c = m.vehicle->collisions().front();
       final_state = v1::Mission::FAILED;
       reason = v1::COLLISION;
@@ -330,7 +397,8 @@ absl::StatusOr<MissionResult> RunMission(const v1::MissionSpec& spec, const RunO
     }
   }
 
-  // What was built, whatever the ending.
+  // What was built, whatever the ending (no frame is in flight after the loop: every break
+  // settles it first).
   for (const auto& point : m.slam->MapPoints()) {
     result.cloud.push_back({point.position_world_m.cast<float>(), point.observing_keyframes});
   }

@@ -38,6 +38,13 @@ struct RunOptions {
   std::filesystem::path base_dir;
   // Optional; see FrameSink.
   FrameSink frame_sink;
+  // 1: every stage on the calling thread. 2: a pipeline over two cores: frame k+1 is
+  // rendered while SLAM tracks and maps frame k, and the two images' ORB features are
+  // extracted at once. SLAM consumers (planner updates, metrics, the end of the mission) wait
+  // for the frame in flight, so the results are the same bytes as with 1, with one exception:
+  // a SLAM_LOST failure is acted on when the next frame is rendered, so the vehicle has flown
+  // one camera period more (path length, energy). Other values are INVALID_ARGUMENT.
+  int threads = 1;
 };
 
 // Runs the mission to its end. Returns INVALID_ARGUMENT (every problem of the spec) or

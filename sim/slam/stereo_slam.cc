@@ -63,6 +63,14 @@ FrameResult StereoSlam::Track(const cv::Mat& left, const cv::Mat& right, double 
   return impl_->tracker.Track(left, right, timestamp_s);
 }
 
+OrbFeatures StereoSlam::ExtractFeatures(const cv::Mat& image) const {
+  return impl_->tracker.extractor().Extract(image);
+}
+
+FrameResult StereoSlam::TrackFeatures(OrbFeatures left, OrbFeatures right, double timestamp_s) {
+  return impl_->tracker.TrackFeatures(std::move(left), std::move(right), timestamp_s);
+}
+
 std::vector<MapPointSnapshot> StereoSlam::MapPoints() const {
   std::vector<MapPointSnapshot> out;
   const Map& map = impl_->tracker.map();

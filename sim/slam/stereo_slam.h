@@ -8,9 +8,12 @@
 // The facade takes rectified CV_8UC1 stereo pairs with timestamps and the camera model; it
 // knows nothing of the world, the vehicle or ground truth.
 //
-// Threading: one StereoSlam is used from one thread. Local mapping runs inside Track() (the
-// spec's `mapping_thread` is accepted but mapping always runs inline, which keeps the map
-// bit-for-bit deterministic: the same frames give the same map and poses). Stage timings are
+// Threading: one StereoSlam is used from one thread at a time, except ExtractFeatures, which
+// is const and may run on other threads at any time (a caller can extract the next pair's
+// features while Track runs). Local mapping runs inside Track() (the spec's `mapping_thread`
+// is accepted but mapping always runs inline, which keeps the map bit-for-bit deterministic:
+// the same frames give the same map and poses; TrackFeatures of ExtractFeatures' output gives
+// exactly what Track gives). Stage timings are
 // measured with std::chrono::steady_clock for reporting only; they never influence results.
 #ifndef UAVRECON_SIM_SLAM_STEREO_SLAM_H_
 #define UAVRECON_SIM_SLAM_STEREO_SLAM_H_
@@ -24,6 +27,7 @@
 #include <opencv2/core.hpp>
 
 #include "absl/status/statusor.h"
+#include "sim/slam/orb_extractor.h"
 #include "sim/slam/types.h"
 #include "uavrecon/v1/mission.pb.h"
 
@@ -108,6 +112,12 @@ class StereoSlam {
   // Processes the next rectified pair (CV_8UC1, the camera model's size). Timestamps must
   // increase; dropped frames are allowed (tracking then relocalises if it must).
   FrameResult Track(const cv::Mat& left, const cv::Mat& right, double timestamp_s);
+
+  // Track in two parts: ORB features of one image (thread-safe, no effect on the map), then
+  // the pair's stereo matching, tracking and mapping. timings.orb_ms is 0 in the result of
+  // TrackFeatures (the caller timed the extraction).
+  OrbFeatures ExtractFeatures(const cv::Mat& image) const;
+  FrameResult TrackFeatures(OrbFeatures left, OrbFeatures right, double timestamp_s);
 
   // Snapshots of the current map, ordered by id.
   std::vector<MapPointSnapshot> MapPoints() const;

@@ -44,11 +44,18 @@ constexpr double kMaxSpeed_m_s = 2.0;
 Frame BuildStereoFrame(const OrbExtractor& extractor, const StereoCameraModel& camera,
                        const cv::Mat& left, const cv::Mat& right, double timestamp_s,
                        int64_t frame_id, StageTimings* timings) {
-  auto start = Clock::now();
+  const auto start = Clock::now();
   OrbFeatures fl = extractor.Extract(left);
   OrbFeatures fr = extractor.Extract(right);
   timings->orb_ms = MsSince(start);
-  start = Clock::now();
+  return BuildStereoFrame(extractor, camera, std::move(fl), std::move(fr), timestamp_s, frame_id,
+                          timings);
+}
+
+Frame BuildStereoFrame(const OrbExtractor& extractor, const StereoCameraModel& camera,
+                       OrbFeatures fl, OrbFeatures fr, double timestamp_s, int64_t frame_id,
+                       StageTimings* timings) {
+  const auto start = Clock::now();
   StereoMatches stereo = MatchStereo(fl, fr, extractor.scales(), camera);
   timings->stereo_ms = MsSince(start);
   Frame f;
@@ -87,11 +94,21 @@ Tracker::Tracker(const uavrecon::v1::SlamSpec& spec, const StereoCameraModel& ca
 }
 
 FrameResult Tracker::Track(const cv::Mat& left, const cv::Mat& right, double timestamp_s) {
+  const auto start = Clock::now();
+  OrbFeatures fl = extractor_.Extract(left);
+  OrbFeatures fr = extractor_.Extract(right);
+  const double orb_ms = MsSince(start);
+  FrameResult result = TrackFeatures(std::move(fl), std::move(fr), timestamp_s);
+  result.timings.orb_ms = orb_ms;
+  return result;
+}
+
+FrameResult Tracker::TrackFeatures(OrbFeatures left, OrbFeatures right, double timestamp_s) {
   FrameResult result;
   result.frame_index = frame_count_;
   result.timestamp_s = timestamp_s;
-  Frame frame = BuildStereoFrame(extractor_, camera_, left, right, timestamp_s, frame_count_,
-                                 &result.timings);
+  Frame frame = BuildStereoFrame(extractor_, camera_, std::move(left), std::move(right),
+                                 timestamp_s, frame_count_, &result.timings);
   ++frame_count_;
   result.keypoints = frame.size();
   for (double d : frame.depth_m) result.stereo_keypoints += d > 0 ? 1 : 0;

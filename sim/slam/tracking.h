@@ -37,6 +37,10 @@ struct TrackingOptions {
 Frame BuildStereoFrame(const OrbExtractor& extractor, const StereoCameraModel& camera,
                        const cv::Mat& left, const cv::Mat& right, double timestamp_s,
                        int64_t frame_id, StageTimings* timings);
+// The same from features already extracted from the pair; reports the stereo time.
+Frame BuildStereoFrame(const OrbExtractor& extractor, const StereoCameraModel& camera,
+                       OrbFeatures left, OrbFeatures right, double timestamp_s, int64_t frame_id,
+                       StageTimings* timings);
 
 class Tracker {
  public:
@@ -44,6 +48,8 @@ class Tracker {
           const Eigen::Isometry3d& T_world_camera_first, const StereoSlamOptions& options);
 
   FrameResult Track(const cv::Mat& left, const cv::Mat& right, double timestamp_s);
+  FrameResult TrackFeatures(OrbFeatures left, OrbFeatures right, double timestamp_s);
+  const OrbExtractor& extractor() const { return extractor_; }
 
   const Map& map() const { return map_; }
   uavrecon::v1::TrackingState state() const { return state_; }

@@ -149,6 +149,23 @@ TEST_F(MissionRunnerTest, SameSpecGivesTheSameBytes) {
   EXPECT_EQ(NbvsCsvBytes(again->nbv_plans), NbvsCsvBytes(result_->nbv_plans));
 }
 
+TEST_F(MissionRunnerTest, TwoThreadsGiveTheSameBytesAsOne) {
+  ASSERT_NE(result_, nullptr);
+  RunOptions options;
+  options.threads = 2;
+  auto pipelined = RunMission(ShortMission(), options, nullptr, nullptr);
+  ASSERT_TRUE(pipelined.ok()) << pipelined.status();
+  EXPECT_EQ(PlyBytes(pipelined->cloud), PlyBytes(result_->cloud));
+  EXPECT_EQ(TumBytes(pipelined->true_trajectory), TumBytes(result_->true_trajectory));
+  EXPECT_EQ(TumBytes(pipelined->estimated_trajectory), TumBytes(result_->estimated_trajectory));
+  EXPECT_EQ(MetricsCsvBytes(pipelined->metrics), MetricsCsvBytes(result_->metrics));
+  EXPECT_EQ(NbvsCsvBytes(pipelined->nbv_plans), NbvsCsvBytes(result_->nbv_plans));
+  EXPECT_EQ(pipelined->summary.sim_time_s(), result_->summary.sim_time_s());
+  EXPECT_EQ(pipelined->summary.path_length_m(), result_->summary.path_length_m());
+  EXPECT_EQ(pipelined->summary.energy_j(), result_->summary.energy_j());
+  EXPECT_EQ(pipelined->summary.keyframes(), result_->summary.keyframes());
+}
+
 TEST(MissionRunnerStopTest, CancellationStopsWithinACameraPeriod) {
   CancelToken token;
   CancellingObserver observer(&token);
@@ -177,6 +194,58 @@ TEST(MissionRunnerStopTest, WindIntoTheObjectEndsInACollision) {
   EXPECT_NEAR(std::hypot(c.contact_point_m().x(), c.contact_point_m().y()), 1.0, 0.02);
   EXPECT_GT(c.contact_point_m().x(), 0.5);
   EXPECT_THAT(result->error, HasSubstr("collision with the object"));
+}
+
+// The pipeline (threads = 2) ends the way the single thread does on each kind of stop.
+TEST(MissionRunnerPipelineTest, CancellationCollisionAndSlamLostEndAsWithOneThread) {
+  RunOptions two;
+  two.threads = 2;
+  {
+    CancelToken token;
+    CancellingObserver observer(&token);
+    auto result = RunMission(ShortMission(), two, &observer, &token);
+    ASSERT_TRUE(result.ok());
+    EXPECT_EQ(result->state, v1::Mission::CANCELLED);
+    EXPECT_LE(result->summary.sim_time_s(), 3.0 + 0.1 + 1e-9);
+    EXPECT_FALSE(result->cloud.empty());
+  }
+  {
+    v1::MissionSpec spec = ShortMission();
+    spec.mutable_vehicle()->set_max_rotor_thrust_n(4.8);
+    spec.mutable_vehicle()->set_linear_drag_n_s_m(2.0);
+    spec.mutable_vehicle()->mutable_wind()->mutable_constant_velocity_m_s()->set_x(-25.0);
+    auto one = RunMission(spec, {}, nullptr, nullptr);
+    auto pipelined = RunMission(spec, two, nullptr, nullptr);
+    ASSERT_TRUE(one.ok() && pipelined.ok());
+    EXPECT_EQ(pipelined->summary.termination_reason(), v1::COLLISION);
+    EXPECT_EQ(pipelined->summary.sim_time_s(), one->summary.sim_time_s());
+    EXPECT_EQ(pipelined->error, one->error);
+    EXPECT_EQ(PlyBytes(pipelined->cloud), PlyBytes(one->cloud));
+  }
+  {
+    // Glass with nothing else in view: SLAM loses track within seconds.
+    v1::MissionSpec spec = ShortMission();
+    spec.mutable_scene()->mutable_texture()->set_kind(v1::GLASS);
+    spec.mutable_scene()->mutable_ground()->set_enabled(false);
+    auto one = RunMission(spec, {}, nullptr, nullptr);
+    auto pipelined = RunMission(spec, two, nullptr, nullptr);
+    ASSERT_TRUE(one.ok() && pipelined.ok());
+    ASSERT_EQ(one->summary.termination_reason(), v1::SLAM_LOST);
+    EXPECT_EQ(pipelined->summary.termination_reason(), v1::SLAM_LOST);
+    // The same frame fails; only the flight runs on for one camera period before it is acted on.
+    EXPECT_EQ(pipelined->summary.sim_time_s(), one->summary.sim_time_s());
+    EXPECT_EQ(pipelined->error, one->error);
+    EXPECT_EQ(TumBytes(pipelined->estimated_trajectory), TumBytes(one->estimated_trajectory));
+    EXPECT_EQ(pipelined->true_trajectory.size(), one->true_trajectory.size());
+  }
+}
+
+TEST(MissionRunnerPipelineTest, ThreadCountOtherThanOneOrTwoIsRefused) {
+  RunOptions options;
+  options.threads = 3;
+  auto result = RunMission(ShortMission(), options, nullptr, nullptr);
+  EXPECT_EQ(result.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(result.status().message()), HasSubstr("threads must be 1 or 2, got 3"));
 }
 
 TEST(MissionRunnerStopTest, InvalidSpecIsRefusedBeforeFlying) {
