@@ -9,6 +9,7 @@
 #include "client/health_command.h"
 #include "client/import_command.h"
 #include "client/compare_command.h"
+#include "client/evaluate_command.h"
 #include "client/remote_commands.h"
 #include "client/render_command.h"
 #include "client/run_command.h"
@@ -23,6 +24,7 @@ int main(int argc, char** argv) {
   uavrecon::client::AddRenderCommand(app, &exit_code);
   uavrecon::client::AddRunCommand(app, &exit_code);
   uavrecon::client::AddCompareCommand(app, &exit_code);
+  uavrecon::client::AddEvaluateCommand(app, &exit_code);
   uavrecon::client::AddExportCommand(app, &exit_code);
   uavrecon::client::AddExperimentCommand(app, &exit_code);
   uavrecon::client::AddRemoteCommands(app, &exit_code);

@@ -17,6 +17,7 @@
 #include "sim/eval/trajectory_metrics.h"
 #include "sim/geometry/angles.h"
 #include "sim/geometry/pose.h"
+#include "sim/mission/cloud_evaluation.h"
 #include "sim/mission/result_files.h"
 #include "sim/planner/coverage_planner.h"
 #include "sim/slam/stereo_slam.h"
@@ -48,27 +49,11 @@ int64_t PeakResidentBytes() {
   return static_cast<int64_t>(usage.ru_maxrss) * 1024;
 }
 
-// The planner's crop box (thesis 3.3), also used to pick the object's points for metrics.
-bool InsideCropBox(const Eigen::Vector3f& p, const v1::PlannerSpec& planner) {
-  const double radius = planner.polar_radius_m() - planner.crop_box().radial_margin_m();
-  return std::hypot(p.x(), p.y()) < radius && p.z() > planner.crop_box().min_z_m() &&
-         p.z() < planner.crop_box().max_z_m();
-}
-
 Eigen::Isometry3d BodyPose(const vehicle::VehicleState& state) {
   Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
   T_world_body.translation() = state.position_m;
   T_world_body.linear() = state.orientation.toRotationMatrix();
   return T_world_body;
-}
-
-// The map points that count as the object's model: those inside the planner's crop box.
-template <typename Points>
-void CropForEval(const Points& points, const v1::PlannerSpec& planner, std::vector<Eigen::Vector3f>* cloud) {
-  cloud->clear();
-  for (const auto& p : points) {
-    if (InsideCropBox(p.position_m, planner)) cloud->push_back(p.position_m);
-  }
 }
 
 class EventSink {
@@ -155,7 +140,7 @@ absl::StatusOr<Mission> BuildMission(const v1::MissionSpec& spec, const RunOptio
 
   const world::Scene* scene_ptr = m.scene.get();
   m.metrics = std::make_unique<eval::SurfaceMetrics>(
-      m.scene->SampleSurface(spec.eval().ground_truth_density_per_m2(), spec.seed() ^ 0x5a5a5a5aull).points_m,
+      MissionGroundTruth(spec, *m.scene).points_m,
       [scene_ptr](const Eigen::Vector3d& p) { return scene_ptr->DistanceToSurface_m(p); },
       spec.eval().recall_threshold_m(), spec.eval().precision_threshold_m());
 
@@ -339,7 +324,7 @@ absl::StatusOr<MissionResult> RunMission(const v1::MissionSpec& spec, const RunO
     if (step % steps_per_metrics == 0 && step > 0) {
       if (!settle()) break;
       const Clock::time_point eval_start = Clock::now();
-      CropForEval(planner_map, spec.planner(), &eval_cloud);
+      CropForEvaluation(planner_map, spec.planner(), &eval_cloud);
       const eval::SurfaceScores scores = m.metrics->Evaluate(eval_cloud);
       const double ate_rmse_m = eval::AbsoluteTrajectoryError(ate_estimated, ate_true).rmse_raw_m;
       times.eval_s += seconds_since(eval_start);
@@ -402,7 +387,7 @@ absl::StatusOr<MissionResult> RunMission(const v1::MissionSpec& spec, const RunO
   for (const auto& point : m.slam->MapPoints()) {
     result.cloud.push_back({point.position_world_m.cast<float>(), point.observing_keyframes});
   }
-  CropForEval(result.cloud, spec.planner(), &eval_cloud);
+  CropForEvaluation(result.cloud, spec.planner(), &eval_cloud);
   const eval::SurfaceScores scores = m.metrics->Evaluate(eval_cloud);
   const eval::AteResult ate = eval::AbsoluteTrajectoryError(ate_estimated, ate_true);
   const vehicle::VehicleState state = m.vehicle->state();

@@ -267,4 +267,32 @@ TEST_F(RemoteCommandsTest, LocalCompareStillTakesResultFolders) {
   EXPECT_THAT(incomplete.err, HasSubstr("empty-folder"));
 }
 
+TEST_F(RemoteCommandsTest, EvaluateRescoresAResultFolderAsTheMissionDidWithRegions) {
+  const std::string spec = (*dir_ / "short.json").string();
+  const fs::path run = *dir_ / "evaluate-run";
+  ASSERT_EQ(Run(kCli + " run --spec " + spec + " --out " + run.string()).exit_code, 0);
+  Result evaluated = Run(kCli + " evaluate " + run.string() + " --bands 3 --json");
+  ASSERT_EQ(evaluated.exit_code, 0) << evaluated.err;
+  const auto json = nlohmann::json::parse(evaluated.out);
+  // The same crop, ground truth and metric as the mission: the summary's recall exactly.
+  EXPECT_EQ(json["recall"].get<double>(), json["summary_recall"].get<double>());
+  ASSERT_EQ(json["regions"].size(), 4u);  // top + 3 bands of the cylinder's wall
+  EXPECT_EQ(json["regions"][0]["region"], "top");
+  double shares = 0, weighted = 0;
+  for (const auto& region : json["regions"]) {
+    shares += region["share"].get<double>();
+    weighted += region["share"].get<double>() * region["recall"].get<double>();
+  }
+  EXPECT_NEAR(shares, 1.0, 1e-9);
+  // Regions partition the samples, so their recalls average to the overall one.
+  EXPECT_NEAR(weighted, json["recall"].get<double>(), 1e-9);
+  Result table = Run(kCli + " evaluate " + run.string());
+  EXPECT_EQ(table.exit_code, 0);
+  EXPECT_THAT(table.out, HasSubstr("recall lost"));
+  fs::create_directories(*dir_ / "no-results");
+  Result missing = Run(kCli + " evaluate " + (*dir_ / "no-results").string());
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_THAT(missing.err, HasSubstr("spec.json"));
+}
+
 }  // namespace

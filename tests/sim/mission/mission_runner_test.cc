@@ -8,6 +8,8 @@
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "sim/eval/surface_metrics.h"
+#include "sim/mission/cloud_evaluation.h"
 #include "sim/mission/result_files.h"
 #include "sim/spec/defaults.h"
 
@@ -147,6 +149,24 @@ TEST_F(MissionRunnerTest, SameSpecGivesTheSameBytes) {
   EXPECT_EQ(TumBytes(again->estimated_trajectory), TumBytes(result_->estimated_trajectory));
   EXPECT_EQ(MetricsCsvBytes(again->metrics), MetricsCsvBytes(result_->metrics));
   EXPECT_EQ(NbvsCsvBytes(again->nbv_plans), NbvsCsvBytes(result_->nbv_plans));
+}
+
+TEST_F(MissionRunnerTest, CloudEvaluationRescoresTheFinalCloudAsTheSummary) {
+  ASSERT_NE(result_, nullptr);
+  const v1::MissionSpec spec = ShortMission();
+  auto scene = world::Scene::Create(spec.scene(), spec.seed(), {});
+  ASSERT_TRUE(scene.ok());
+  const world::SurfaceSamples truth = MissionGroundTruth(spec, **scene);
+  std::vector<Eigen::Vector3f> cropped;
+  CropForEvaluation(result_->cloud, spec.planner(), &cropped);
+  const world::Scene* scene_ptr = scene->get();
+  const eval::SurfaceMetrics metrics(
+      truth.points_m, [scene_ptr](const Eigen::Vector3d& p) { return scene_ptr->DistanceToSurface_m(p); },
+      spec.eval().recall_threshold_m(), spec.eval().precision_threshold_m());
+  const eval::SurfaceScores scores = metrics.Evaluate(cropped);
+  EXPECT_EQ(scores.recall, result_->summary.recall());
+  EXPECT_EQ(scores.precision, result_->summary.precision());
+  EXPECT_LT(cropped.size(), result_->cloud.size());  // the ground's points are cropped
 }
 
 TEST_F(MissionRunnerTest, TwoThreadsGiveTheSameBytesAsOne) {

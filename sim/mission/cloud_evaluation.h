@@ -1,0 +1,44 @@
+// How a mission scores a map cloud against ground truth, shared by RunMission and
+// `uavrecon evaluate` (which re-scores a result folder): the map points inside the planner's
+// crop box (thesis 3.3) count as the object's model, and the ground truth is the spec's scene
+// sampled at eval.ground_truth_density_per_m2 with a seed derived from the spec's seed.
+#ifndef UAVRECON_SIM_MISSION_CLOUD_EVALUATION_H_
+#define UAVRECON_SIM_MISSION_CLOUD_EVALUATION_H_
+
+#include <cmath>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "sim/world/ground_truth.h"
+#include "sim/world/scene.h"
+#include "uavrecon/v1/mission.pb.h"
+
+namespace uavrecon::mission {
+
+// Inside the crop box of `planner`: radius below polar_radius_m - crop_box.radial_margin_m,
+// crop_box.min_z_m < z < crop_box.max_z_m.
+inline bool InsideEvaluationCrop(const Eigen::Vector3f& p, const uavrecon::v1::PlannerSpec& planner) {
+  const double radius = planner.polar_radius_m() - planner.crop_box().radial_margin_m();
+  return std::hypot(p.x(), p.y()) < radius && p.z() > planner.crop_box().min_z_m() &&
+         p.z() < planner.crop_box().max_z_m();
+}
+
+// The positions of `points` (anything with a Eigen::Vector3f position_m) inside the crop box,
+// in order, into `cloud` (cleared first).
+template <typename Points>
+void CropForEvaluation(const Points& points, const uavrecon::v1::PlannerSpec& planner,
+                       std::vector<Eigen::Vector3f>* cloud) {
+  cloud->clear();
+  for (const auto& p : points) {
+    if (InsideEvaluationCrop(p.position_m, planner)) cloud->push_back(p.position_m);
+  }
+}
+
+// The ground-truth samples (with normals) a mission of `spec` is scored against; `scene` is
+// built from spec.scene(). Deterministic for a spec.
+world::SurfaceSamples MissionGroundTruth(const uavrecon::v1::MissionSpec& spec, const world::Scene& scene);
+
+}  // namespace uavrecon::mission
+
+#endif  // UAVRECON_SIM_MISSION_CLOUD_EVALUATION_H_
