@@ -139,6 +139,34 @@ test('a finished mission\'s page draws its points on the canvas', async () => {
   await page.close();
 });
 
+test('the compare page shows the server\'s ICP fitness and both missions\' curves', async () => {
+  await waitForState(server.base, 'short', ['SUCCEEDED'], 180000);
+  await waitForState(server.base, 'live', ['SUCCEEDED'], 240000);
+  const expected = await api(server.base, 'POST',
+    '/api/v1/compare?name=missions%2Flive&reference_name=missions%2Fshort');
+  const page = await newPage();
+  await page.goto(`${server.base}/compare.html?a=live&b=short`);
+  await page.waitForFunction(() => /^\d\.\d{4}$/.test(document.getElementById('icp-fitness').textContent),
+    null, { timeout: 60000 });
+  assert.equal(await page.locator('#icp-fitness').innerText(), expected.icp_fitness.toFixed(4));
+  assert.match(await page.locator('#title-a').innerText(), /^live/);
+  assert.match(await page.locator('#title-b').innerText(), /^short/);
+  // Both plots carry ink: the two missions' map points and recall against sim time.
+  for (const id of ['plot-points', 'plot-recall']) {
+    const ink = await page.evaluate((plotId) => {
+      const c = document.getElementById(plotId);
+      const { data } = c.getContext('2d').getImageData(0, 0, c.width, c.height);
+      let n = 0;
+      for (let i = 3; i < data.length; i += 4) if (data[i] > 0) n++;
+      return n;
+    }, id);
+    assert.ok(ink > 100, `${id} is blank`);
+  }
+  assert.equal(await page.locator('#error').isVisible(), false);
+  await shot(page, 'compare');
+  await page.close();
+});
+
 test('submitting the form creates a mission', async () => {
   const page = await newPage();
   await page.goto(`${server.base}/`);
