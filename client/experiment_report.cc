@@ -49,6 +49,13 @@ std::string FormatMeanStd(const MeanStd& value, int decimals, int runs) {
   return text;
 }
 
+double TimeToRecall_s(const std::vector<v1::MetricsSample>& metrics, double recall) {
+  for (const v1::MetricsSample& sample : metrics) {
+    if (sample.recall() >= recall) return sample.sim_time_s();
+  }
+  return -1;
+}
+
 std::string ExperimentTableMarkdown(const std::vector<ExperimentRun>& runs) {
   struct Column {
     const char* header;
@@ -62,6 +69,9 @@ std::string ExperimentTableMarkdown(const std::vector<ExperimentRun>& runs) {
       {"recall@τ", 3, [](const ExperimentRun& r) { return r.summary.recall(); }},
       {"precision@τ", 3, [](const ExperimentRun& r) { return r.summary.precision(); }},
       {"F", 3, [](const ExperimentRun& r) { return r.summary.f_score(); }},
+      // A level every strategy reaches in our simulator (none reaches 95%, docs/experiments.md),
+      // so "sooner to the same recall" can be compared at all.
+      {"time to 85% recall [s]", 0, [](const ExperimentRun& r) { return TimeToRecall_s(r.metrics, 0.85); }},
       {"time to 90% recall [s]", 0, [](const ExperimentRun& r) { return r.summary.time_to_recall_90_s(); }},
       {"time to 95% recall [s]", 0, [](const ExperimentRun& r) { return r.summary.time_to_recall_95_s(); }},
       {"path [m]", 0, [](const ExperimentRun& r) { return r.summary.path_length_m(); }},

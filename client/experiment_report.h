@@ -34,6 +34,9 @@ MeanStd MeanStdOfNonNegative(const std::vector<double>& values);
 // had a value (e.g. reached 95% recall).
 std::string FormatMeanStd(const MeanStd& value, int decimals, int runs);
 
+// Sim time of the first metrics sample with at least `recall`; -1 when none has.
+double TimeToRecall_s(const std::vector<uavrecon::v1::MetricsSample>& metrics, double recall);
+
 // The Markdown table, one row per strategy in first-appearance order.
 std::string ExperimentTableMarkdown(const std::vector<ExperimentRun>& runs);
 

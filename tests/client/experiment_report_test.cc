@@ -44,6 +44,15 @@ TEST(ExperimentReportTest, TableHasOneRowPerStrategyInOrder) {
   EXPECT_THAT(table, HasSubstr("| nbv | 2 (1 failed) | 210 ± 14 |"));
   EXPECT_THAT(table, HasSubstr("150 ± 0 (1/2)"));
   EXPECT_LT(table.find("| helix"), table.find("| nbv"));
+  EXPECT_THAT(table, HasSubstr("| time to 85% recall [s] |"));
+}
+
+TEST(ExperimentReportTest, TimeToRecallIsTheFirstSampleAtTheLevel) {
+  const ExperimentRun run = MakeRun("helix", 3, 100, -1);  // recall 0.3, 0.6, 0.9 at 1, 2, 3 s
+  EXPECT_EQ(TimeToRecall_s(run.metrics, 0.6), 2);
+  EXPECT_EQ(TimeToRecall_s(run.metrics, 0.85), 3);
+  EXPECT_EQ(TimeToRecall_s(run.metrics, 0.95), -1);
+  EXPECT_EQ(TimeToRecall_s({}, 0.1), -1);
 }
 
 TEST(ExperimentReportTest, PlotHasTwoPanelsWithALinePerRun) {
