@@ -186,10 +186,11 @@ void CoveragePlanner::StartHelix(double now_s, double rotations, double height_m
 
 void CoveragePlanner::AdaptGeometry(const PlannerInput& input) {
   // NBV+ (d): the object's extent from the cloud of the initial helix, so the user need not
-  // know its size. Never closer than the cloud's farthest point plus the standoff.
+  // know its size. Never closer than the observed surface's farthest point plus the standoff.
   // NBV+ (f): only supported points above the ground band count, so one mismatched stereo
   // point or ground noise cannot widen the cylinder (a seed-1 run before this rule flew its NBVs
-  // 6.4 m from the axis of a 1 m cylinder).
+  // 6.4 m from the axis of a 1 m cylinder). The price: a real part seen by fewer than
+  // min_support_points points around it (a thin pole) does not count either.
   const CloudExtent extent = MeasureSurfaceExtent(
       CropToPolarBox(input.map,
                      {crop_radius_m_, spec_.crop_box().min_z_m(), spec_.crop_box().max_z_m()}),
