@@ -47,11 +47,8 @@ int Evaluate(const EvaluateArgs& args) {
   const world::SurfaceSamples truth = mission::MissionGroundTruth(*spec, **scene);
   std::vector<Eigen::Vector3f> cropped;
   mission::CropForEvaluation(*cloud, spec->planner(), &cropped);
-  const world::Scene* scene_ptr = scene->get();
-  const eval::SurfaceMetrics metrics(
-      truth.points_m, [scene_ptr](const Eigen::Vector3d& p) { return scene_ptr->DistanceToSurface_m(p); },
-      spec->eval().recall_threshold_m(), spec->eval().precision_threshold_m());
-  const eval::SurfaceScores scores = metrics.Evaluate(cropped);
+  const auto metrics = mission::MissionSurfaceMetrics(*spec, **scene, truth.points_m);
+  const eval::SurfaceScores scores = metrics->Evaluate(cropped);
   auto regions = eval::RecallByRegion(cropped, truth.points_m, truth.normals, spec->eval().recall_threshold_m(), args.bands);
   if (!regions.ok()) {
     std::cerr << regions.status().message() << "\n";

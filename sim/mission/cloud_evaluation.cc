@@ -7,4 +7,13 @@ world::SurfaceSamples MissionGroundTruth(const uavrecon::v1::MissionSpec& spec, 
   return scene.SampleSurface(spec.eval().ground_truth_density_per_m2(), spec.seed() ^ 0x5a5a5a5aull);
 }
 
+std::unique_ptr<eval::SurfaceMetrics> MissionSurfaceMetrics(const uavrecon::v1::MissionSpec& spec,
+                                                            const world::Scene& scene,
+                                                            std::vector<Eigen::Vector3f> samples) {
+  const world::Scene* scene_ptr = &scene;
+  return std::make_unique<eval::SurfaceMetrics>(
+      std::move(samples), [scene_ptr](const Eigen::Vector3d& p) { return scene_ptr->DistanceToSurface_m(p); },
+      spec.eval().recall_threshold_m(), spec.eval().precision_threshold_m());
+}
+
 }  // namespace uavrecon::mission

@@ -6,10 +6,12 @@
 #define UAVRECON_SIM_MISSION_CLOUD_EVALUATION_H_
 
 #include <cmath>
+#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "sim/eval/surface_metrics.h"
 #include "sim/world/ground_truth.h"
 #include "sim/world/scene.h"
 #include "uavrecon/v1/mission.pb.h"
@@ -38,6 +40,12 @@ void CropForEvaluation(const Points& points, const uavrecon::v1::PlannerSpec& pl
 // The ground-truth samples (with normals) a mission of `spec` is scored against; `scene` is
 // built from spec.scene(). Deterministic for a spec.
 world::SurfaceSamples MissionGroundTruth(const uavrecon::v1::MissionSpec& spec, const world::Scene& scene);
+
+// The metrics a mission of `spec` reports, over `samples` (MissionGroundTruth's points) with
+// the exact distance to `scene`'s surface and the spec's thresholds. `scene` must outlive it.
+std::unique_ptr<eval::SurfaceMetrics> MissionSurfaceMetrics(const uavrecon::v1::MissionSpec& spec,
+                                                            const world::Scene& scene,
+                                                            std::vector<Eigen::Vector3f> samples);
 
 }  // namespace uavrecon::mission
 

@@ -138,11 +138,7 @@ absl::StatusOr<Mission> BuildMission(const v1::MissionSpec& spec, const RunOptio
   if (!planner.ok()) return planner.status();
   m.planner = std::move(*planner);
 
-  const world::Scene* scene_ptr = m.scene.get();
-  m.metrics = std::make_unique<eval::SurfaceMetrics>(
-      MissionGroundTruth(spec, *m.scene).points_m,
-      [scene_ptr](const Eigen::Vector3d& p) { return scene_ptr->DistanceToSurface_m(p); },
-      spec.eval().recall_threshold_m(), spec.eval().precision_threshold_m());
+  m.metrics = MissionSurfaceMetrics(spec, *m.scene, MissionGroundTruth(spec, *m.scene).points_m);
 
   if (!spec.eval().reference_cloud_path().empty()) {
     auto reference = ReadPlyCloud(spec::ResolveSpecPath(options.base_dir, spec.eval().reference_cloud_path()));

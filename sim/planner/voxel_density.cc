@@ -39,9 +39,16 @@ VoxelSupport::VoxelSupport(const std::vector<Eigen::Vector3f>& cloud_m, double r
     : resolution_m_(resolution_m) {
   assert(resolution_m > 0);
   for (const Eigen::Vector3f& p : cloud_m) ++points_per_voxel_[VoxelKeyOf(p, resolution_m)];
+  // Queries are nearly always for occupied voxels (a point's, a low-density voxel's).
+  for (const auto& [key, count] : points_per_voxel_) points_around_.emplace(key, SumAround(key));
 }
 
 int VoxelSupport::PointsAround(const VoxelKey& key) const {
+  const auto it = points_around_.find(key);
+  return it != points_around_.end() ? it->second : SumAround(key);
+}
+
+int VoxelSupport::SumAround(const VoxelKey& key) const {
   int points = 0;
   for (int dx = -1; dx <= 1; ++dx) {
     for (int dy = -1; dy <= 1; ++dy) {

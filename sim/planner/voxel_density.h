@@ -45,8 +45,10 @@ class VoxelSupport {
   int PointsAround(const Eigen::Vector3f& p) const { return PointsAround(VoxelKeyOf(p, resolution_m_)); }
 
  private:
+  int SumAround(const VoxelKey& key) const;
   double resolution_m_;
   std::map<VoxelKey, int> points_per_voxel_;
+  std::map<VoxelKey, int> points_around_;  // SumAround of every occupied voxel, computed once
 };
 
 struct DensityVoxel {

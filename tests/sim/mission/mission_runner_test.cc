@@ -159,11 +159,8 @@ TEST_F(MissionRunnerTest, CloudEvaluationRescoresTheFinalCloudAsTheSummary) {
   const world::SurfaceSamples truth = MissionGroundTruth(spec, **scene);
   std::vector<Eigen::Vector3f> cropped;
   CropForEvaluation(result_->cloud, spec.planner(), &cropped);
-  const world::Scene* scene_ptr = scene->get();
-  const eval::SurfaceMetrics metrics(
-      truth.points_m, [scene_ptr](const Eigen::Vector3d& p) { return scene_ptr->DistanceToSurface_m(p); },
-      spec.eval().recall_threshold_m(), spec.eval().precision_threshold_m());
-  const eval::SurfaceScores scores = metrics.Evaluate(cropped);
+  const eval::SurfaceScores scores =
+      MissionSurfaceMetrics(spec, **scene, truth.points_m)->Evaluate(cropped);
   EXPECT_EQ(scores.recall, result_->summary.recall());
   EXPECT_EQ(scores.precision, result_->summary.precision());
   EXPECT_LT(cropped.size(), result_->cloud.size());  // the ground's points are cropped
