@@ -18,6 +18,10 @@ set(UAVRECON_MARCH "x86-64-v2" CACHE STRING "-march for our code on x86_64 (empt
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND UAVRECON_MARCH)
   add_compile_options(-march=${UAVRECON_MARCH})
 endif()
+# Never fuse a*b+c into one FMA: with -march=native (or any -march with FMA) GCC would, and
+# results would depend on the build machine. The portable build (x86-64-v2) has no FMA at all;
+# this keeps other -march builds' scalar code rounding the same way (docs/determinism.md).
+add_compile_options(-ffp-contract=off)
 option(UAVRECON_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
 include(cmake/UavreconTargets.cmake)
@@ -44,6 +48,7 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common octree kdtree search filters fe
 add_subdirectory(proto)
 add_subdirectory(sim/spec)
 add_subdirectory(sim/geometry)
+uavrecon_add_module(sim/numerics)
 uavrecon_add_module(sim/world)
 uavrecon_add_module(sim/camera)
 uavrecon_add_module(sim/vehicle)

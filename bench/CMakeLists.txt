@@ -1,4 +1,8 @@
 # Google Benchmark programs (`make bench` runs them all).
+# Every program's main (portable libm first; cmake/UavreconTargets.cmake).
+add_library(uavrecon_bench_main STATIC bench_main.cc)
+target_link_libraries(uavrecon_bench_main PUBLIC benchmark::benchmark PRIVATE uavrecon_sim_numerics)
+uavrecon_warnings(uavrecon_bench_main)
 # Each module's benchmarks live in their own file, included here.
 if(NOT "sim/camera" IN_LIST UAVRECON_SKIP_MODULES)
   include(${CMAKE_CURRENT_SOURCE_DIR}/camera.cmake OPTIONAL)

@@ -40,4 +40,4 @@ BENCHMARK(BM_RenderStereoPair_NoEdgeAA)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// main: bench/bench_main.cc (portable libm first, then the benchmarks).

@@ -58,4 +58,4 @@ BENCHMARK(BM_ReferenceMission40s)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Use
 }  // namespace
 }  // namespace uavrecon::mission
 
-BENCHMARK_MAIN();
+// main: bench/bench_main.cc (portable libm first, then the benchmarks).

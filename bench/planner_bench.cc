@@ -124,4 +124,4 @@ BENCHMARK(BM_CylinderTourSetpoint);
 }  // namespace
 }  // namespace uavrecon::planner
 
-BENCHMARK_MAIN();
+// main: bench/bench_main.cc (portable libm first, then the benchmarks).

@@ -148,4 +148,4 @@ BENCHMARK(BM_200WatchStreams)->Unit(benchmark::kMillisecond)->UseRealTime()->Ite
 }  // namespace
 }  // namespace uavrecon::server
 
-BENCHMARK_MAIN();
+// main: bench/bench_main.cc (portable libm first, then the benchmarks).

@@ -115,4 +115,4 @@ BENCHMARK(BM_TrackHelix)->Unit(benchmark::kMillisecond)->Iterations(1);
 }  // namespace
 }  // namespace uavrecon
 
-BENCHMARK_MAIN();
+// main: bench/bench_main.cc (portable libm first, then the benchmarks).

@@ -62,4 +62,4 @@ BENCHMARK(BM_HexarotorStepNearObject);
 }  // namespace
 }  // namespace uavrecon::vehicle
 
-BENCHMARK_MAIN();
+// main: bench/bench_main.cc (portable libm first, then the benchmarks).

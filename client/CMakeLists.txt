@@ -6,5 +6,5 @@ uavrecon_library(uavrecon_client
   PRIVATE_DEPS opencv_imgcodecs absl::strings absl::str_format nlohmann_json::nlohmann_json)
 
 add_executable(uavrecon main.cc)
-target_link_libraries(uavrecon PRIVATE uavrecon_client)
+target_link_libraries(uavrecon PRIVATE uavrecon_client uavrecon_sim_numerics)
 uavrecon_warnings(uavrecon)

@@ -15,8 +15,14 @@
 #include "client/run_command.h"
 #include "client/spec_command.h"
 #include "client/sweep_commands.h"
+#include "sim/numerics/portable_libm.h"
 
 int main(int argc, char** argv) {
+  // Missions run here (run, experiment, sweep run-index) give the same bytes on every x86-64
+  // CPU only with glibc's portable math functions (docs/determinism.md); may restart once.
+  if (absl::Status libm = uavrecon::numerics::EnsurePortableLibm(argv); !libm.ok()) {
+    std::cerr << "uavrecon: warning: " << libm.message() << "\n";
+  }
   CLI::App app{"uavrecon: autonomous 3D reconstruction with a simulated fully-actuated drone"};
   app.require_subcommand(1);
   int exit_code = uavrecon::client::kExitOk;

@@ -16,13 +16,15 @@ function(uavrecon_library name)
 endfunction()
 
 # uavrecon_test(NAME SOURCES a_test.cc DEPS libs... [WHOLE_BINARY]): a GoogleTest binary
-# registered with CTest, one CTest test per TEST by default. WHOLE_BINARY registers the binary
+# registered with CTest, one CTest test per TEST by default. Its main (tests/test_main.cc)
+# pins glibc's math functions first, as the server's and the CLI's do, so that results
+# measured by a test are the same on every x86-64 CPU. WHOLE_BINARY registers the binary
 # as one CTest test instead, for suites whose tests share an expensive SetUpTestSuite (a
 # mission run) that per-test processes would repeat.
 function(uavrecon_test name)
   cmake_parse_arguments(ARG "WHOLE_BINARY" "" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gmock GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gmock uavrecon_test_main)
   uavrecon_warnings(${name})
   if(ARG_WHOLE_BINARY)
     add_test(NAME ${name} COMMAND ${name})
@@ -32,11 +34,12 @@ function(uavrecon_test name)
   endif()
 endfunction()
 
-# uavrecon_benchmark(NAME SOURCES a_bench.cc DEPS libs...)
+# uavrecon_benchmark(NAME SOURCES a_bench.cc DEPS libs...): main is bench/bench_main.cc (the
+# portable math functions, as the programs being measured use them).
 function(uavrecon_benchmark name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark uavrecon_bench_main)
   uavrecon_warnings(${name})
 endfunction()
 

@@ -11,7 +11,7 @@ target_link_libraries(uavrecon_server PUBLIC -Wl,--no-as-needed gRPC::grpc++_ref
 add_subdirectory(http)
 
 add_executable(uavrecon-server server_main.cc)
-target_link_libraries(uavrecon-server PRIVATE uavrecon_server uavrecon_server_http CLI11::CLI11)
+target_link_libraries(uavrecon-server PRIVATE uavrecon_server uavrecon_server_http uavrecon_sim_numerics CLI11::CLI11)
 # The viewer's files ship with the sources; --web-dir overrides.
 target_compile_definitions(uavrecon-server PRIVATE UAVRECON_DEFAULT_WEB_DIR="${PROJECT_SOURCE_DIR}/web")
 uavrecon_warnings(uavrecon-server)

@@ -20,9 +20,15 @@
 #include "server/recon_server.h"
 #include "server/result_import.h"
 #include "server/server_log.h"
+#include "sim/numerics/portable_libm.h"
 
 int main(int argc, char** argv) {
   using uavrecon::server::ServerLog;
+  // Missions give the same bytes on every x86-64 CPU only with glibc's portable math functions
+  // (docs/determinism.md). Restarts the process once, before any thread starts, if needed.
+  if (absl::Status libm = uavrecon::numerics::EnsurePortableLibm(argv); !libm.ok()) {
+    std::cerr << "uavrecon-server: warning: " << libm.message() << "\n";
+  }
   uavrecon::server::ServerOptions options;
   options.workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::string data_dir = options.data_dir.string();

@@ -1,6 +1,11 @@
 # GoogleTest suites, mirroring the source tree.
+# Every suite's main (portable libm first; cmake/UavreconTargets.cmake).
+add_library(uavrecon_test_main STATIC test_main.cc)
+target_link_libraries(uavrecon_test_main PUBLIC GTest::gtest PRIVATE uavrecon_sim_numerics)
+uavrecon_warnings(uavrecon_test_main)
 add_subdirectory(sim/spec)
 add_subdirectory(sim/geometry)
+uavrecon_add_module(sim/numerics)
 uavrecon_add_module(sim/world)
 uavrecon_add_module(sim/camera)
 uavrecon_add_module(sim/vehicle)
