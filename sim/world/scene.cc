@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
+#include <string_view>
 
 #include "absl/strings/str_cat.h"
 #include "sim/geometry/angles.h"
 #include "sim/world/mesh_loader.h"
+#include "sim/world/portable_triangles.h"
 #include "sim/world/shapes.h"
 
 namespace uavrecon::world {
@@ -51,7 +54,8 @@ bool ClosestTriangleCallback(RTCPointQueryFunctionArguments* args) {
   const double distance = (closest - state->point).norm();
   if (distance < state->best_distance) {
     state->best_distance = distance;
-    args->query->radius = static_cast<float>(distance);
+    // Rounded up, so that no box holding an equally close triangle is culled.
+    args->query->radius = std::nextafter(static_cast<float>(distance), std::numeric_limits<float>::infinity());
     return true;  // the query radius shrank
   }
   return false;
@@ -115,34 +119,47 @@ absl::StatusOr<std::unique_ptr<Scene>> Scene::Create(const uavrecon::v1::SceneSp
   return scene;
 }
 
+namespace {
+
+absl::StatusOr<std::string> EmbreeDeviceConfig() {
+  // One build thread: the BVH is the same on every run (not that hits depend on it).
+  std::string config = "threads=1";
+  const char* max_isa = std::getenv("UAVRECON_EMBREE_MAX_ISA");
+  if (max_isa == nullptr || *max_isa == '\0') return config;
+  const absl::string_view value(max_isa);
+  for (absl::string_view known : {"sse2", "sse4.2", "avx", "avx2", "avx512"}) {
+    if (value == known) return absl::StrCat(config, ",max_isa=", value);
+  }
+  return absl::InvalidArgumentError(absl::StrCat(
+      "UAVRECON_EMBREE_MAX_ISA must be sse2, sse4.2, avx, avx2 or avx512, got '", value, "'"));
+}
+
+}  // namespace
+
 absl::Status Scene::BuildBvh() {
-  // One build thread: the BVH (and so every image) is the same on every run.
-  embree_device_ = rtcNewDevice("threads=1");
+  auto config = EmbreeDeviceConfig();
+  if (!config.ok()) return config.status();
+  embree_device_ = rtcNewDevice(config->c_str());
   if (embree_device_ == nullptr) return absl::InternalError("Embree device could not be created");
   embree_scene_ = rtcNewScene(embree_device_);
+  // Robust traversal and padded boxes (portable_triangles.h): no candidate is ever skipped.
   rtcSetSceneFlags(embree_scene_, RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(embree_scene_, RTC_BUILD_QUALITY_HIGH);
-  RTCGeometry geometry = rtcNewGeometry(embree_device_, RTC_GEOMETRY_TYPE_TRIANGLE);
-  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
-      geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh_.vertices.size()));
-  for (size_t i = 0; i < mesh_.vertices.size(); ++i) {
-    vertices[3 * i] = mesh_.vertices[i].x();
-    vertices[3 * i + 1] = mesh_.vertices[i].y();
-    vertices[3 * i + 2] = mesh_.vertices[i].z();
+  triangles_ = std::make_unique<internal::PortableTriangles>(mesh_);
+  if (absl::Status attached = triangles_->AttachTo(embree_device_, embree_scene_, 0); !attached.ok()) {
+    return attached;
   }
-  auto* indices = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
-      geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), mesh_.triangles.size()));
-  for (size_t i = 0; i < mesh_.triangles.size(); ++i) {
-    for (int k = 0; k < 3; ++k) indices[3 * i + k] = mesh_.triangles[i][k];
-  }
-  rtcCommitGeometry(geometry);
-  rtcAttachGeometryByID(embree_scene_, geometry, 0);
-  rtcReleaseGeometry(geometry);
   rtcCommitScene(embree_scene_);
   if (rtcGetDeviceError(embree_device_) != RTC_ERROR_NONE) {
     return absl::InternalError("Embree could not build the object's BVH");
   }
   return absl::OkStatus();
+}
+
+std::string Scene::ray_kernels() const {
+  if (rtcGetDeviceProperty(embree_device_, RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED)) return "avx512";
+  if (rtcGetDeviceProperty(embree_device_, RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED)) return "avx";
+  return "sse";
 }
 
 double Scene::DistanceToSurface_m(const Eigen::Vector3d& point_m) const {

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <string>
 
 #include <Eigen/Geometry>
 
@@ -23,11 +24,19 @@
 
 namespace uavrecon::world {
 
+namespace internal {
+class PortableTriangles;
+}  // namespace internal
+
 class Scene {
  public:
   // Builds the scene of `spec` (object, textures, ground, light). Files named by the spec
   // resolve against `base_dir`. Texture patterns derive from `seed`. Errors name the file:
-  // NOT_FOUND for missing files, INVALID_ARGUMENT for files that do not parse.
+  // NOT_FOUND for missing files, INVALID_ARGUMENT for files that do not parse, and
+  // INVALID_ARGUMENT for a value of UAVRECON_EMBREE_MAX_ISA other than sse2, sse4.2, avx,
+  // avx2 or avx512. That environment variable limits Embree's kernels as on a CPU without
+  // the newer extensions; images do not depend on it (docs/determinism.md), and the
+  // portability test uses it to prove so.
   static absl::StatusOr<std::unique_ptr<Scene>> Create(const uavrecon::v1::SceneSpec& spec,
                                                        uint64_t seed,
                                                        const std::filesystem::path& base_dir = {});
@@ -59,8 +68,12 @@ class Scene {
   // Uniform area samples of the visible surface (see ground_truth.h).
   SurfaceSamples SampleSurface(double density_per_m2, uint64_t seed) const;
 
-  // The committed Embree scene holding the object as geometry 0 (for ray casting).
+  // The committed Embree scene holding the object as geometry 0 (for ray casting). Hits are
+  // decided by sim/world/portable_triangles.h: the same on every x86-64 CPU.
   RTCScene embree_scene() const { return embree_scene_; }
+  // Embree's ray kernels on this machine: "sse" (4-wide), "avx" (8-wide) or "avx512"
+  // (16-wide). For reports; results do not depend on them.
+  std::string ray_kernels() const;
 
  private:
   Scene(uavrecon::v1::SceneSpec spec, TriangleMesh mesh, Texture object_texture,
@@ -74,6 +87,7 @@ class Scene {
   Eigen::Vector3d light_direction_;
   Eigen::AlignedBox3d bounds_;
   double footprint_radius_m_ = 0;
+  std::unique_ptr<internal::PortableTriangles> triangles_;  // read by embree_scene_'s callbacks
   RTCDevice embree_device_ = nullptr;
   RTCScene embree_scene_ = nullptr;
 };

@@ -1,0 +1,57 @@
+// The object's triangles for Embree, with every hit decided by our own arithmetic, so that
+// images are the same bytes on every x86-64 CPU (docs/determinism.md). Internal to sim/world.
+//
+// Why not Embree's own triangles: Embree picks its kernels at run time (SSE4.2, AVX, AVX2 or
+// AVX-512), builds a BVH of a different width for each, and its triangle test divides with
+// rcpps plus one Newton step, whose last bits also differ between CPU vendors. A ray passing
+// within about 1e-7 of an edge or a silhouette then hits another triangle, or none, on another
+// machine; one grey level later SLAM builds another map. (Measured: the suite's short cuboid
+// mission gave precision@5 cm 0.62 with Embree's AVX2 kernels and 0.80 with its SSE4.2 ones.)
+//
+// How: the triangles are Embree user geometry. Embree builds and traverses its BVH over our
+// bounding boxes, padded by 0.1 mm so that no rounding of traversal skips a triangle a ray
+// hits, and calls our test for each candidate. The test is Moller-Trumbore (Moller and Trumbore,
+// "Fast, minimum storage ray/triangle intersection", 1997) in IEEE double with true division,
+// two rays at a time in SSE2: no FMA, no approximation, the same bits on every x86-64 CPU.
+// Barycentrics are accepted within 1e-9 outside the triangle, so a ray on a shared edge hits
+// at least one of its two triangles (no cracks). A candidate replaces the current hit when its
+// t (as float) is smaller, or equal with a smaller primitive id, so the closest hit does not
+// depend on the order in which traversal visits candidates. The hit (primitive, t, u, v) is a
+// function of the ray and the mesh only; u and v follow Embree's convention
+// (p = (1 - u - v) v0 + u v1 + v v2). Ng is the unnormalised e1 x e2.
+//
+// Cost: about 10% more per rendered stereo pair than Embree's own triangles (bench/camera_bench).
+#ifndef UAVRECON_SIM_WORLD_PORTABLE_TRIANGLES_H_
+#define UAVRECON_SIM_WORLD_PORTABLE_TRIANGLES_H_
+
+#include <embree3/rtcore.h>
+
+#include <vector>
+
+#include "absl/status/status.h"
+#include "sim/world/mesh.h"
+
+namespace uavrecon::world::internal {
+
+class PortableTriangles {
+ public:
+  explicit PortableTriangles(const TriangleMesh& mesh);
+  PortableTriangles(const PortableTriangles&) = delete;
+  PortableTriangles& operator=(const PortableTriangles&) = delete;
+
+  // Attaches the triangles to `scene` as geometry `geometry_id`; primitive i is
+  // mesh.triangles[i]. Embree's callbacks read this object: it must outlive `scene`.
+  absl::Status AttachTo(RTCDevice device, RTCScene scene, unsigned geometry_id) const;
+
+  int size() const { return static_cast<int>(packed_.size() / kDoublesPerTriangle); }
+  // Vertex 0 and the edges e1 = v1 - v0, e2 = v2 - v0 of triangle `i`, 9 doubles.
+  const double* packed(int i) const { return packed_.data() + kDoublesPerTriangle * i; }
+
+ private:
+  static constexpr int kDoublesPerTriangle = 9;
+  std::vector<double> packed_;
+};
+
+}  // namespace uavrecon::world::internal
+
+#endif  // UAVRECON_SIM_WORLD_PORTABLE_TRIANGLES_H_
