@@ -19,6 +19,7 @@
 #include "sim/geometry/pose.h"
 #include "sim/mission/cloud_evaluation.h"
 #include "sim/mission/result_files.h"
+#include "sim/numerics/numerics_report.h"
 #include "sim/planner/coverage_planner.h"
 #include "sim/slam/stereo_slam.h"
 #include "sim/spec/validate.h"
@@ -425,6 +426,8 @@ absl::StatusOr<MissionResult> RunMission(const v1::MissionSpec& spec, const RunO
     if (icp.ok()) summary.set_icp_fitness(icp->fitness);
   }
   summary.set_peak_resident_bytes(PeakResidentBytes());
+  *summary.mutable_numerics() = numerics::DescribeProcessNumerics();
+  summary.mutable_numerics()->set_ray_kernels(m.scene->ray_kernels());
   summary.set_message(error.empty() ? absl::StrCat("ended: ", v1::TerminationReason_Name(reason)) : error);
   result.state = final_state;
   result.error = error;
