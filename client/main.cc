@@ -15,13 +15,15 @@
 #include "client/run_command.h"
 #include "client/spec_command.h"
 #include "client/sweep_commands.h"
-#include "sim/numerics/portable_libm.h"
+#include "sim/numerics/numerics_mode.h"
 
 int main(int argc, char** argv) {
   // Missions run here (run, experiment, sweep run-index) give the same bytes on every x86-64
   // CPU only with glibc's portable math functions (docs/determinism.md); may restart once.
-  if (absl::Status libm = uavrecon::numerics::EnsurePortableLibm(argv); !libm.ok()) {
-    std::cerr << "uavrecon: warning: " << libm.message() << "\n";
+  if (absl::Status numerics = uavrecon::numerics::ConfigureProcessNumerics(argv); !numerics.ok()) {
+    std::cerr << "uavrecon: " << (numerics.code() == absl::StatusCode::kInvalidArgument ? "" : "warning: ")
+              << numerics.message() << "\n";
+    if (numerics.code() == absl::StatusCode::kInvalidArgument) return uavrecon::client::kExitBadInput;
   }
   CLI::App app{"uavrecon: autonomous 3D reconstruction with a simulated fully-actuated drone"};
   app.require_subcommand(1);

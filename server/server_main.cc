@@ -20,14 +20,16 @@
 #include "server/recon_server.h"
 #include "server/result_import.h"
 #include "server/server_log.h"
-#include "sim/numerics/portable_libm.h"
+#include "sim/numerics/numerics_mode.h"
 
 int main(int argc, char** argv) {
   using uavrecon::server::ServerLog;
   // Missions give the same bytes on every x86-64 CPU only with glibc's portable math functions
   // (docs/determinism.md). Restarts the process once, before any thread starts, if needed.
-  if (absl::Status libm = uavrecon::numerics::EnsurePortableLibm(argv); !libm.ok()) {
-    std::cerr << "uavrecon-server: warning: " << libm.message() << "\n";
+  if (absl::Status numerics = uavrecon::numerics::ConfigureProcessNumerics(argv); !numerics.ok()) {
+    std::cerr << "uavrecon-server: " << (numerics.code() == absl::StatusCode::kInvalidArgument ? "" : "warning: ")
+              << numerics.message() << "\n";
+    if (numerics.code() == absl::StatusCode::kInvalidArgument) return 2;
   }
   uavrecon::server::ServerOptions options;
   options.workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

@@ -4,11 +4,12 @@
 #include <cstdio>
 
 #include "gtest/gtest.h"
-#include "sim/numerics/portable_libm.h"
+#include "sim/numerics/numerics_mode.h"
 
 int main(int argc, char** argv) {
-  if (absl::Status libm = uavrecon::numerics::EnsurePortableLibm(argv); !libm.ok()) {
-    std::fprintf(stderr, "warning: %s\n", std::string(libm.message()).c_str());
+  if (absl::Status numerics = uavrecon::numerics::ConfigureProcessNumerics(argv); !numerics.ok()) {
+    std::fprintf(stderr, "%s\n", std::string(numerics.message()).c_str());
+    if (numerics.code() == absl::StatusCode::kInvalidArgument) return 2;
   }
   ::testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();

@@ -10,6 +10,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/strip.h"
+#include "sim/numerics/numerics_mode.h"
 #include "sim/numerics/portable_libm.h"
 
 #ifndef UAVRECON_BUILD_MARCH
@@ -57,7 +58,9 @@ bool BuildIsPortable() { return BuildFlags() == kPortableBuild; }
 
 uavrecon::v1::NumericsInfo DescribeProcessNumerics() {
   uavrecon::v1::NumericsInfo info;
-  info.set_portable(LibmIsPortable() && BuildIsPortable());
+  const bool portable_mode = ProcessNumericsMode() == NumericsMode::kPortable;
+  info.set_portable(portable_mode && LibmIsPortable() && BuildIsPortable());
+  info.set_mode(portable_mode ? "portable" : "native");
   info.set_libm(LibmVariant());
   info.set_build(BuildFlags());
   info.set_cpu(CpuModel());

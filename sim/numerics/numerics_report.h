@@ -16,8 +16,8 @@ const char* BuildFlags();
 // for another -march uses other vector code in Eigen and ours, and other results.
 bool BuildIsPortable();
 
-// Thread-safe. `portable` is LibmIsPortable() && BuildIsPortable(); `ray_kernels` is left
-// empty (the scene's Embree device knows it).
+// Thread-safe. `portable` is portable mode (numerics_mode.h) && LibmIsPortable() &&
+// BuildIsPortable(); `ray_kernels` is left empty (the scene's Embree device knows it).
 uavrecon::v1::NumericsInfo DescribeProcessNumerics();
 
 }  // namespace uavrecon::numerics

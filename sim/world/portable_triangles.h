@@ -20,12 +20,18 @@
 // function of the ray and the mesh only; u and v follow Embree's convention
 // (p = (1 - u - v) v0 + u v1 + v v2). Ng is the unnormalised e1 x e2.
 //
-// Cost: about 10% more per rendered stereo pair than Embree's own triangles (bench/camera_bench).
+// Slivers get several boxes: a triangle whose bounding box is longer than four times its width
+// (the cylinder's 4.5 m x 8.7 mm wall strips, the fan of its top) is covered by pieces of that
+// length along the box's longest axis, each piece a BVH primitive whose test is the whole
+// triangle's. Embree's spatial splits do the same for its own triangles; without them a ray
+// met dozens of full-height strips. Several pieces may report the same triangle: same t, same
+// id, so the result does not change.
 #ifndef UAVRECON_SIM_WORLD_PORTABLE_TRIANGLES_H_
 #define UAVRECON_SIM_WORLD_PORTABLE_TRIANGLES_H_
 
 #include <embree3/rtcore.h>
 
+#include <cstdint>
 #include <vector>
 
 #include "absl/status/status.h"
@@ -39,17 +45,23 @@ class PortableTriangles {
   PortableTriangles(const PortableTriangles&) = delete;
   PortableTriangles& operator=(const PortableTriangles&) = delete;
 
-  // Attaches the triangles to `scene` as geometry `geometry_id`; primitive i is
-  // mesh.triangles[i]. Embree's callbacks read this object: it must outlive `scene`.
-  absl::Status AttachTo(RTCDevice device, RTCScene scene, unsigned geometry_id) const;
+  // Attaches the triangles to the empty `scene` as geometry 0 and commits it; hits report
+  // primID i for mesh.triangles[i]. Embree's callbacks read this object: it must outlive
+  // `scene`. Call once.
+  absl::Status BuildScene(RTCDevice device, RTCScene scene);
 
-  int size() const { return static_cast<int>(packed_.size() / kDoublesPerTriangle); }
-  // Vertex 0 and the edges e1 = v1 - v0, e2 = v2 - v0 of triangle `i`, 9 doubles.
-  const double* packed(int i) const { return packed_.data() + kDoublesPerTriangle * i; }
+  // For Embree's callbacks. Vertex 0 and the edges e1 = v1 - v0, e2 = v2 - v0 of triangle
+  // `i`, 9 doubles; the triangle of BVH primitive `piece`; the box of a piece (lower xyz,
+  // upper xyz), until the scene is built.
+  const double* packed(uint32_t i) const { return packed_.data() + kDoublesPerTriangle * i; }
+  uint32_t triangle_of_piece(unsigned piece) const { return piece_triangle_[piece]; }
+  const float* piece_box(unsigned piece) const { return piece_boxes_.data() + 6 * piece; }
 
  private:
   static constexpr int kDoublesPerTriangle = 9;
   std::vector<double> packed_;
+  std::vector<uint32_t> piece_triangle_;  // compact: read for every candidate
+  std::vector<float> piece_boxes_;         // only while Embree builds its BVH
 };
 
 }  // namespace uavrecon::world::internal

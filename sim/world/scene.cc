@@ -8,6 +8,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "sim/geometry/angles.h"
+#include "sim/numerics/numerics_mode.h"
 #include "sim/world/mesh_loader.h"
 #include "sim/world/portable_triangles.h"
 #include "sim/world/shapes.h"
@@ -41,13 +42,16 @@ Eigen::Vector3d ClosestPointOnTriangle(const Eigen::Vector3d& p, const Eigen::Ve
 
 struct PointQueryState {
   const TriangleMesh* mesh;
+  const internal::PortableTriangles* triangles;  // null in native mode: primID is the triangle
   Eigen::Vector3d point;
   double best_distance;
 };
 
 bool ClosestTriangleCallback(RTCPointQueryFunctionArguments* args) {
   auto* state = static_cast<PointQueryState*>(args->userPtr);
-  const auto& t = state->mesh->triangles[args->primID];
+  // A portable scene's primitives are pieces of triangles (portable_triangles.h).
+  const uint32_t triangle = state->triangles != nullptr ? state->triangles->triangle_of_piece(args->primID) : args->primID;
+  const auto& t = state->mesh->triangles[triangle];
   const Eigen::Vector3d closest = ClosestPointOnTriangle(
       state->point, state->mesh->vertices[t[0]].cast<double>(),
       state->mesh->vertices[t[1]].cast<double>(), state->mesh->vertices[t[2]].cast<double>());
@@ -134,6 +138,33 @@ absl::StatusOr<std::string> EmbreeDeviceConfig() {
       "UAVRECON_EMBREE_MAX_ISA must be sse2, sse4.2, avx, avx2 or avx512, got '", value, "'"));
 }
 
+// UAVRECON_NUMERICS=native: Embree's own triangles decide the hits (machine-specific).
+absl::Status BuildEmbreeTriangles(const TriangleMesh& mesh, RTCDevice device, RTCScene scene) {
+  RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
+      geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.vertices.size()));
+  auto* indices = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
+      geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), mesh.triangles.size()));
+  if (vertices == nullptr || indices == nullptr) {
+    rtcReleaseGeometry(geometry);
+    return absl::InternalError("Embree could not allocate the object's triangles");
+  }
+  for (size_t i = 0; i < mesh.vertices.size(); ++i) {
+    for (int k = 0; k < 3; ++k) vertices[3 * i + k] = mesh.vertices[i][k];
+  }
+  for (size_t i = 0; i < mesh.triangles.size(); ++i) {
+    for (int k = 0; k < 3; ++k) indices[3 * i + k] = mesh.triangles[i][k];
+  }
+  rtcCommitGeometry(geometry);
+  rtcAttachGeometryByID(scene, geometry, 0);
+  rtcReleaseGeometry(geometry);
+  rtcCommitScene(scene);
+  if (rtcGetDeviceError(device) != RTC_ERROR_NONE) {
+    return absl::InternalError("Embree could not build the object's BVH");
+  }
+  return absl::OkStatus();
+}
+
 }  // namespace
 
 absl::Status Scene::BuildBvh() {
@@ -145,15 +176,11 @@ absl::Status Scene::BuildBvh() {
   // Robust traversal and padded boxes (portable_triangles.h): no candidate is ever skipped.
   rtcSetSceneFlags(embree_scene_, RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(embree_scene_, RTC_BUILD_QUALITY_HIGH);
+  if (numerics::ProcessNumericsMode() == numerics::NumericsMode::kNative) {
+    return BuildEmbreeTriangles(mesh_, embree_device_, embree_scene_);
+  }
   triangles_ = std::make_unique<internal::PortableTriangles>(mesh_);
-  if (absl::Status attached = triangles_->AttachTo(embree_device_, embree_scene_, 0); !attached.ok()) {
-    return attached;
-  }
-  rtcCommitScene(embree_scene_);
-  if (rtcGetDeviceError(embree_device_) != RTC_ERROR_NONE) {
-    return absl::InternalError("Embree could not build the object's BVH");
-  }
-  return absl::OkStatus();
+  return triangles_->BuildScene(embree_device_, embree_scene_);
 }
 
 std::string Scene::ray_kernels() const {
@@ -170,7 +197,7 @@ double Scene::DistanceToSurface_m(const Eigen::Vector3d& point_m) const {
     case uavrecon::v1::DOME: return DomeDistance_m(object.dome(), point_m);
     default: break;
   }
-  PointQueryState state{&mesh_, point_m, std::numeric_limits<double>::infinity()};
+  PointQueryState state{&mesh_, triangles_.get(), point_m, std::numeric_limits<double>::infinity()};
   RTCPointQuery query;
   query.x = static_cast<float>(point_m.x());
   query.y = static_cast<float>(point_m.y());

@@ -69,7 +69,8 @@ class Scene {
   SurfaceSamples SampleSurface(double density_per_m2, uint64_t seed) const;
 
   // The committed Embree scene holding the object as geometry 0 (for ray casting). Hits are
-  // decided by sim/world/portable_triangles.h: the same on every x86-64 CPU.
+  // decided by sim/world/portable_triangles.h, the same on every x86-64 CPU; with
+  // UAVRECON_NUMERICS=native by Embree's own triangles (machine-specific).
   RTCScene embree_scene() const { return embree_scene_; }
   // Embree's ray kernels on this machine: "sse" (4-wide), "avx" (8-wide) or "avx512"
   // (16-wide). For reports; results do not depend on them.

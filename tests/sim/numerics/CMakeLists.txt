@@ -1,5 +1,5 @@
 uavrecon_test(uavrecon_sim_numerics_test
-  SOURCES portable_libm_test.cc numerics_report_test.cc
+  SOURCES portable_libm_test.cc numerics_mode_test.cc numerics_report_test.cc
   DEPS uavrecon_sim_numerics)
 
 # Six short missions through the CLI (two at a time): one CTest test.

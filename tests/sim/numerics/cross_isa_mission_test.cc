@@ -129,6 +129,7 @@ class CrossIsaMissionTest : public ::testing::Test {
     ASSERT_EQ(exit_codes_->at(variant), 0) << ReadFile(*dir_ / (variant + ".log"));
     const nlohmann::json numerics = Numerics(variant);
     EXPECT_TRUE(numerics.value("portable", false)) << numerics.dump();
+    EXPECT_EQ(numerics.value("mode", ""), "portable");
     EXPECT_EQ(numerics.value("libm", ""), "sse2");
     for (const char* file : kResultFiles) {
       const std::string reference = ReadFile(*dir_ / "reference" / file);

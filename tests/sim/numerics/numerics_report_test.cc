@@ -13,6 +13,7 @@ TEST(NumericsReportTest, TheSuiteRunsThePortableBuildAndLibm) {
   const uavrecon::v1::NumericsInfo info = DescribeProcessNumerics();
   EXPECT_TRUE(BuildIsPortable()) << BuildFlags();
   EXPECT_TRUE(info.portable());
+  EXPECT_EQ(info.mode(), "portable");
   EXPECT_EQ(info.libm(), "sse2");
   EXPECT_EQ(info.build(), "x86-64-v2 -ffp-contract=off");
   EXPECT_FALSE(info.cpu().empty());
