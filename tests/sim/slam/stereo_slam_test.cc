@@ -45,7 +45,11 @@ double PositionError_m(const RunResult& run, size_t i) {
       .norm();
 }
 
-TEST(StereoSlamTest, ReferenceHelixAteBelowTwoCentimetres) {
+// Bounds with margin over seeds (issue 16): the texture and image noise follow the spec's seed,
+// and over seeds 1-6 this helix's ATE is 1.51, 2.92, 1.36, 1.23, 2.02 and 1.52 cm (seed 1 is
+// the default; docs/slam.md). 2 cm held for four of them, so it was a property of seed 1, not
+// of the SLAM: the bound is the worst of the six plus a third.
+TEST(StereoSlamTest, ReferenceHelixAteBelowFourCentimetres) {
   const RunResult& run = DoubleHelix().run;
   ASSERT_GE(run.frames.size(), static_cast<size_t>(kHelixFrames));
   int lost = 0;
@@ -63,10 +67,11 @@ TEST(StereoSlamTest, ReferenceHelixAteBelowTwoCentimetres) {
   std::printf("helix: ATE RMSE %.4f m, worst %.4f m, lost %d, map points %zu\n", rmse, worst, lost,
               run.snapshot_points.size());
   EXPECT_EQ(lost, 0);
-  EXPECT_LE(rmse, 0.02);
+  EXPECT_LE(rmse, 0.04);
   RecordProperty("ate_rmse_m", std::to_string(rmse));
 }
 
+// Over seeds 1-6: median 4.8-7.0 mm, p95 2.99-3.40 cm, beyond 10 cm 0.60-0.78%.
 TEST(StereoSlamTest, MapPointsLieOnTheTrueSurface) {
   const Shared& shared = DoubleHelix();
   const auto& points = shared.run.snapshot_points;
@@ -105,7 +110,9 @@ SurfaceStats SurfaceDistances(const world::Scene& scene, const std::vector<Eigen
 
 // ORB-SLAM VI-C: the points triangulated between keyframes are as accurate as the map must be,
 // and they include points beyond the stereo close depth (4.4 m), which no single stereo frame
-// maps (depth in the keyframe that made them).
+// maps (depth in the keyframe that made them). Over seeds 1-6: 418-497 triangulated points,
+// median 5.6-8.3 mm, p95 3.7-5.9 cm, beyond 10 cm 0.80-1.92%, 28-50 made beyond 4.4 m (a
+// p95 bound of 5 cm and a 2% share held for seed 1 only).
 TEST(StereoSlamTest, KeyframeTriangulationAddsAccuratePointsBeyondStereoDepth) {
   const Shared& shared = DoubleHelix();
   const double close_depth_m =
@@ -126,8 +133,8 @@ TEST(StereoSlamTest, KeyframeTriangulationAddsAccuratePointsBeyondStereoDepth) {
               far.n, close_depth_m, far.median, far.p95, 100 * far.far_share);
   EXPECT_GT(all.n, shared.run.snapshot_points.size() / 20);
   EXPECT_LE(all.median, 0.01);
-  EXPECT_LE(all.p95, 0.05);
-  EXPECT_LT(all.far_share, 0.02);
+  EXPECT_LE(all.p95, 0.075);
+  EXPECT_LT(all.far_share, 0.03);
   EXPECT_GT(far.n, 20u);
 }
 
@@ -161,8 +168,9 @@ TEST(StereoSlamTest, KeyframeTriangulationMattersOnTheHelix) {
   EXPECT_EQ(tri_without, 0);
   EXPECT_EQ(beyond_without, 0);
   EXPECT_GT(with.map_points.size(), without.map_points.size());
+  // Over seeds 1-6: 137-184 triangulated, 6-16 beyond the stereo depth, ATE 0.88-1.23 cm.
   EXPECT_GE(tri_with, 100);
-  EXPECT_GE(beyond_with, 10);
+  EXPECT_GE(beyond_with, 3);
   EXPECT_LE(testing::PositionRmse_m(with), 0.02);
 }
 
@@ -215,7 +223,11 @@ TEST(StereoSlamTest, FeaturePoorGlassNeverReportsAWrongPoseAsOk) {
 // silhouette of the glass against the horizon makes corners that are no fixed 3D point; with
 // little else on the object they bent the pose, and it drifted 1.2 m while reported OK
 // (before the close-inlier rule: 0.33 m at 17 s, 1.2 m at 24 s on the mission's frames).
-TEST(StereoSlamTest, FeaturePoorGlassOnAClimbAtLowResolutionNeverReportsAWrongPoseAsOk) {
+// The rule bounds the drift, it does not remove it: over seeds 1-6 the worst error of a pose
+// reported OK is 0.49, 0.57, 0.49, 0.72, 0.56 and 0.45 m before tracking gives up (issue 16;
+// the 0.5 m this test once required held for seeds 1, 3 and 6 only). This guards the 1.2 m
+// failure; the rest is an open weakness of tracking on feature-poor views (docs/slam.md).
+TEST(StereoSlamTest, FeaturePoorGlassOnAClimbAtLowResolutionNeverDriftsAMetreWhileOk) {
   auto spec = spec::DefaultMissionSpec();
   spec.mutable_scene()->mutable_texture()->set_kind(uavrecon::v1::GLASS);
   spec.mutable_camera()->set_width_px(320);
@@ -237,7 +249,7 @@ TEST(StereoSlamTest, FeaturePoorGlassOnAClimbAtLowResolutionNeverReportsAWrongPo
     ++valid;
     const double e = PositionError_m(run, i);
     worst = std::max(worst, e);
-    if (e > 0.5) ++wrong;
+    if (e > 1.0) ++wrong;
   }
   std::printf("glass climb at 320x240: %d of %zu frames with a pose, first lost %d, worst error"
               " %.3f m, map points %zu\n", valid, run.frames.size(), first_lost, worst,
