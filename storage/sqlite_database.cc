@@ -1,5 +1,7 @@
 #include "storage/sqlite_database.h"
 
+#include <sqlite3.h>
+
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 

@@ -3,19 +3,24 @@
 //
 // Not thread-safe: one SqliteDatabase (and its statements) must be used by one thread at a
 // time; the repository serialises access with its own mutex.
+//
+// sqlite3.h stays out of this header (only the .cc includes it), so code that uses the store
+// does not compile against SQLite or see its macros.
 #ifndef UAVRECON_STORAGE_SQLITE_DATABASE_H_
 #define UAVRECON_STORAGE_SQLITE_DATABASE_H_
-
-#include <sqlite3.h>
 
 #include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <string>
-#include "absl/strings/string_view.h"
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+
+// SQLite's handle types, as sqlite3.h declares them.
+struct sqlite3;
+struct sqlite3_stmt;
 
 namespace uavrecon::storage {
 
@@ -31,20 +36,22 @@ class SqliteDatabase {
   SqliteDatabase(const SqliteDatabase&) = delete;
   SqliteDatabase& operator=(const SqliteDatabase&) = delete;
 
-  // Runs one or more statements without results. INTERNAL with SQLite's message on error.
+  // Runs one or more statements without results. On error INTERNAL naming the SQL (its first
+  // 60 characters) with SQLite's message.
   absl::Status Exec(absl::string_view sql);
-  // Compiles one statement. INTERNAL with SQLite's message on error.
+  // Compiles one statement. On error INTERNAL naming the SQL (its first 60 characters) with
+  // SQLite's message.
   absl::StatusOr<Statement> Prepare(absl::string_view sql);
 
   // `BEGIN IMMEDIATE` (takes the write lock now, so the busy handler applies), `COMMIT`,
-  // `ROLLBACK`.
+  // `ROLLBACK`. Rollback does nothing outside a transaction.
   absl::Status Begin();
   absl::Status Commit();
   void Rollback();
 
   int64_t LastInsertRowId() const;
+  // Rows changed by the last INSERT, UPDATE or DELETE.
   int Changes() const;
-  sqlite3* handle() const { return db_; }
 
  private:
   explicit SqliteDatabase(sqlite3* db) : db_(db) {}
@@ -64,16 +71,18 @@ class Statement {
   Statement& BindBlob(int index, absl::string_view bytes);
   Statement& BindNull(int index);
 
-  // True when a row is available, false when done; INTERNAL (with the statement's SQL and
-  // SQLite's message) on error, including constraint violations (see IsConstraintError).
+  // True when a row is available, false when done; INTERNAL (with the statement's SQL, its
+  // first 60 characters, and SQLite's message) on error, including constraint violations (see
+  // IsConstraintError).
   absl::StatusOr<bool> Step();
   // Step() expecting no row.
   absl::Status Run();
+  // Makes the statement ready to run again, with every parameter unbound (NULL).
   void Reset();
 
   int64_t ColumnInt(int column) const;
   double ColumnDouble(int column) const;
-  std::string ColumnText(int column) const;
+  std::string ColumnText(int column) const;  // "" for NULL
   std::string ColumnBlob(int column) const;
   bool ColumnIsNull(int column) const;
 
