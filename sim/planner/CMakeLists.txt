@@ -10,6 +10,7 @@ uavrecon_library(uavrecon_sim_planner
     termination.cc
     planner_spec.cc
     coverage_planner.cc
+    planner.cc
   DEPS uavrecon_sim_spec uavrecon_sim_geometry uavrecon_proto absl::status absl::statusor
        absl::strings Eigen3::Eigen
   PRIVATE_DEPS ${PCL_LIBRARIES})

@@ -8,6 +8,7 @@
 #include "sim/geometry/angles.h"
 #include "sim/geometry/pose.h"
 #include "sim/planner/nbv_ordering.h"
+#include "sim/spec/validate.h"
 
 namespace uavrecon::planner {
 namespace {
@@ -51,7 +52,7 @@ void AddLineWaypoint(std::vector<LineWaypoint>& waypoints, const LineWaypoint& w
 absl::StatusOr<std::unique_ptr<CoveragePlanner>> CoveragePlanner::Create(
     const PlannerSpec& spec, const Eigen::Vector3d& start_position_m, double start_yaw_rad,
     double start_time_s) {
-  if (absl::Status status = ValidatePlannerSpec(spec); !status.ok()) return status;
+  if (absl::Status status = spec::ValidatePlannerSpec(spec); !status.ok()) return status;
   if (!start_position_m.allFinite() || !std::isfinite(start_yaw_rad) ||
       !std::isfinite(start_time_s)) {
     return absl::InvalidArgumentError("planner start pose and time must be finite");

@@ -2,19 +2,8 @@
 // baselines (HELIX, DOUBLE_HELIX), the thesis's density-driven NBV method (DENSITY_NBV) and
 // ours, DENSITY_NBV_PLUS (the thesis's future work, 6.2).
 //
-// Inputs are only what a real vehicle has: the SLAM map (points, observation counts) and the
-// vehicle's position. Outputs: pose setpoints with feed-forward (SetpointAt), the flight phase,
-// each new NBV plan once, and the termination reason when done.
-//
-// Usage by the mission loop:
-//   auto planner = CoveragePlanner::Create(spec.planner(), start_position, start_yaw).value();
-//   every physics step:        controller.Track(planner->SetpointAt(t));
-//   every update_period_s:     planner->Update({t, map_points, estimated_position});
-//                              if (auto plan = planner->TakeNewPlan()) Publish(*plan);
-//                              if (planner->done()) ...;
-//
-// Thread-safety: not thread-safe; call from the mission thread. SetpointAt is const, reads no
-// mutable state and may run concurrently with other const calls.
+// It is a Planner (planner.h: inputs, outputs, how the mission loop calls it, thread-safety);
+// the mission creates it through CreatePlanner.
 #ifndef UAVRECON_SIM_PLANNER_COVERAGE_PLANNER_H_
 #define UAVRECON_SIM_PLANNER_COVERAGE_PLANNER_H_
 
@@ -30,6 +19,7 @@
 #include "sim/geometry/setpoint.h"
 #include "sim/planner/map_point.h"
 #include "sim/planner/nbv_pipeline.h"
+#include "sim/planner/planner.h"
 #include "sim/planner/planner_spec.h"
 #include "sim/planner/polar_trajectory.h"
 #include "sim/planner/termination.h"
@@ -38,13 +28,7 @@
 
 namespace uavrecon::planner {
 
-struct PlannerInput {
-  double sim_time_s = 0.0;
-  std::span<const MapPoint> map;  // the whole current SLAM map; only read during the call
-  Eigen::Vector3d vehicle_position_m = Eigen::Vector3d::Zero();  // the SLAM estimate
-};
-
-class CoveragePlanner {
+class CoveragePlanner : public Planner {
  public:
   // Validates `spec` (INVALID_ARGUMENT on error) and plans the take-off from the start pose
   // (at rest, pitch 0) at start_time_s: lift to initial_height_m (eq. 3.3), turning to face the
@@ -58,25 +42,23 @@ class CoveragePlanner {
   // time, acceleration too except where the time limit cuts a tour mid-blend; holds the last
   // pose at rest when nothing is planned. Any time may be asked (not only increasing ones).
   // O(log n), no allocation: meant for the physics rate.
-  geometry::PoseSetpoint SetpointAt(double sim_time_s) const { return trajectory_.At(sim_time_s); }
+  geometry::PoseSetpoint SetpointAt(double sim_time_s) const override { return trajectory_.At(sim_time_s); }
 
   // Advances the state machine (Algorithm 1) with the current map and vehicle position; call
   // every update_period_s with non-decreasing times. Map reading and NBV planning happen here.
-  void Update(const PlannerInput& input);
+  void Update(const PlannerInput& input) override;
 
-  uavrecon::v1::FlightPhase phase() const { return phase_; }
-  // True in DONE (after the return for the NBV strategies, at the helix end for the helices).
-  bool done() const { return phase_ == uavrecon::v1::DONE; }
+  // DONE after the return for the NBV strategies, at the helix end for the helices.
+  uavrecon::v1::FlightPhase phase() const override { return phase_; }
   // Why the planner stopped: PLANNER_DONE (helix finished), POINTS_SATURATED (3.7),
   // NO_NBVS_LEFT (NBV+ (b)) or MAX_SIM_TIME (planner's max_mission_time_s, counted from
   // start_time_s; a tour in flight is stopped smoothly at the limit). UNSPECIFIED until
   // decided; decided when the return starts. Saturation and NO_NBVS_LEFT are checked between
   // tours.
-  uavrecon::v1::TerminationReason termination_reason() const { return termination_reason_; }
-  // The newest NBV plan not yet taken (each plan is returned once), views in flight order.
-  std::optional<uavrecon::v1::NbvPlan> TakeNewPlan();
+  uavrecon::v1::TerminationReason termination_reason() const override { return termination_reason_; }
+  std::optional<uavrecon::v1::NbvPlan> TakeNewPlan() override;
   // NBVs of the current tour not yet reached at the last Update.
-  int pending_nbvs() const;
+  int pending_nbvs() const override;
 
   // The polar radius and flight envelope top in use (NBV+ (d) adapts them after the helix).
   double polar_radius_m() const { return radius_m_; }

@@ -1,4 +1,5 @@
-// Checks of the PlannerSpec fields the planner uses, and the motion limits derived from them.
+// The motion limits derived from a PlannerSpec, and the planner's own constants. (The spec's
+// rules for the planner section are spec::ValidatePlannerSpec, sim/spec/validate.h.)
 #ifndef UAVRECON_SIM_PLANNER_PLANNER_SPEC_H_
 #define UAVRECON_SIM_PLANNER_PLANNER_SPEC_H_
 
@@ -7,9 +8,6 @@
 #include "uavrecon/v1/mission.pb.h"
 
 namespace uavrecon::planner {
-
-// Returns OK or INVALID_ARGUMENT naming every bad field of `spec` the planner uses.
-absl::Status ValidatePlannerSpec(const uavrecon::v1::PlannerSpec& spec);
 
 // Motion limits on a cylinder of `radius_m` from the spec's rates: tangential speed
 // omega * radius for straight horizontal moves, and blend windows long enough to keep the peak

@@ -7,4 +7,5 @@ uavrecon_test(uavrecon_sim_planner_test
     termination_test.cc
     coverage_planner_test.cc
     nbv_pipeline_test.cc
-  DEPS uavrecon_sim_planner)
+    planner_spec_test.cc
+  DEPS uavrecon_sim_planner uavrecon_sim_spec)

@@ -1,0 +1,26 @@
+#include "sim/planner/planner.h"
+
+#include "absl/strings/str_cat.h"
+#include "sim/planner/coverage_planner.h"
+
+namespace uavrecon::planner {
+
+absl::StatusOr<std::unique_ptr<Planner>> CreatePlanner(const uavrecon::v1::PlannerSpec& spec,
+                                                       const Eigen::Vector3d& start_position_m,
+                                                       double start_yaw_rad, double start_time_s) {
+  switch (spec.strategy()) {
+    case uavrecon::v1::HELIX:
+    case uavrecon::v1::DOUBLE_HELIX:
+    case uavrecon::v1::DENSITY_NBV:
+    case uavrecon::v1::DENSITY_NBV_PLUS: {
+      auto planner = CoveragePlanner::Create(spec, start_position_m, start_yaw_rad, start_time_s);
+      if (!planner.ok()) return planner.status();
+      return std::unique_ptr<Planner>(std::move(*planner));
+    }
+    default:
+      return absl::InvalidArgumentError(absl::StrCat(
+          "planner.strategy must be set, got ", uavrecon::v1::PlannerStrategy_Name(spec.strategy())));
+  }
+}
+
+}  // namespace uavrecon::planner

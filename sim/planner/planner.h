@@ -1,0 +1,76 @@
+// What the mission loop asks of a planner (docs/architecture.md, "The mission loop"). Every
+// strategy implements it: the built-in ones in CoveragePlanner (coverage_planner.h), and the
+// planners the next issues add (a coverage planner on the dense model, external planners).
+//
+// Inputs are only what a real vehicle has: the SLAM map (points, observation counts) and SLAM's
+// estimate of the vehicle's position. Outputs: pose setpoints with feed-forward, the flight
+// phase, each new NBV plan once, and the termination reason when done.
+//
+// Usage by the mission loop (sim/mission/mission_loop.cc):
+//   auto planner = CreatePlanner(spec.planner(), start_position_m, start_yaw_rad).value();
+//   every physics step:        vehicle->Step(planner->SetpointAt(t));
+//   every update_period_s:     planner->Update({t, map_points, estimated_position_m});
+//                              if (auto plan = planner->TakeNewPlan()) Publish(*plan);
+//                              if (planner->done()) End(planner->termination_reason());
+//
+// Thread-safety: not thread-safe; call from the mission thread. SetpointAt is const, reads no
+// mutable state and may run concurrently with other const calls.
+#ifndef UAVRECON_SIM_PLANNER_PLANNER_H_
+#define UAVRECON_SIM_PLANNER_PLANNER_H_
+
+#include <memory>
+#include <optional>
+#include <span>
+
+#include <Eigen/Core>
+
+#include "absl/status/statusor.h"
+#include "sim/geometry/setpoint.h"
+#include "sim/planner/map_point.h"
+#include "uavrecon/v1/mission.pb.h"
+
+namespace uavrecon::planner {
+
+struct PlannerInput {
+  double sim_time_s = 0.0;
+  std::span<const MapPoint> map;  // the whole current SLAM map; only read during the call
+  Eigen::Vector3d vehicle_position_m = Eigen::Vector3d::Zero();  // the SLAM estimate
+};
+
+class Planner {
+ public:
+  virtual ~Planner() = default;
+
+  // The setpoint at `sim_time_s`: position, velocity and acceleration feed-forward, yaw, yaw
+  // rate and pitch; holds the last pose at rest when nothing is planned. Any time may be asked
+  // (not only increasing ones). Called at the physics rate: no allocation.
+  virtual geometry::PoseSetpoint SetpointAt(double sim_time_s) const = 0;
+
+  // Advances the planner with the current map and vehicle position; called every
+  // planner.update_period_s with non-decreasing times.
+  virtual void Update(const PlannerInput& input) = 0;
+
+  // The newest NBV plan not yet taken (each plan is returned once), views in flight order.
+  virtual std::optional<uavrecon::v1::NbvPlan> TakeNewPlan() = 0;
+
+  virtual uavrecon::v1::FlightPhase phase() const = 0;
+  // True once the planner has finished (phase DONE): the mission ends with
+  // termination_reason().
+  bool done() const { return phase() == uavrecon::v1::DONE; }
+  // Why the planner stopped; TERMINATION_REASON_UNSPECIFIED until it decides.
+  virtual uavrecon::v1::TerminationReason termination_reason() const = 0;
+  // Planned views not yet reached (for progress reports).
+  virtual int pending_nbvs() const = 0;
+};
+
+// The planner of spec.strategy(), starting at rest at the start pose at start_time_s.
+// INVALID_ARGUMENT for a spec it cannot fly (every problem named). HELIX, DOUBLE_HELIX,
+// DENSITY_NBV and DENSITY_NBV_PLUS are CoveragePlanner's.
+absl::StatusOr<std::unique_ptr<Planner>> CreatePlanner(const uavrecon::v1::PlannerSpec& spec,
+                                                       const Eigen::Vector3d& start_position_m,
+                                                       double start_yaw_rad,
+                                                       double start_time_s = 0.0);
+
+}  // namespace uavrecon::planner
+
+#endif  // UAVRECON_SIM_PLANNER_PLANNER_H_
