@@ -38,7 +38,7 @@ std::string MatrixRowMajor(const Eigen::Matrix4d& m) {
 
 // EuRoC's camera sensor.yaml: body-to-sensor transform, rate, resolution, pinhole intrinsics.
 std::string SensorYaml(const char* comment, const Eigen::Isometry3d& T_body_sensor, double rate_hz,
-                       const camera::StereoIntrinsics& k) {
+                       const geometry::StereoCameraModel& k) {
   return absl::StrFormat(
       "%%YAML:1.0\n# uavrecon simulated stereo camera, %s\nsensor_type: camera\ncomment: %s\n"
       "T_BS:\n  cols: 4\n  rows: 4\n  data: [%s]\nrate_hz: %g\nresolution: [%d, %d]\n"
@@ -65,7 +65,7 @@ int Export(const ExportArgs& args) {
       return kExitBadInput;
     }
   }
-  const camera::StereoIntrinsics k = camera::IntrinsicsFromSpec(spec->camera());
+  const geometry::StereoCameraModel k = camera::IntrinsicsFromSpec(spec->camera());
   const Eigen::Isometry3d T_body_left = camera::CameraMountFromSpec(spec->camera());
   Eigen::Isometry3d T_left_right = Eigen::Isometry3d::Identity();
   T_left_right.translation().x() = k.baseline_m;

@@ -8,6 +8,8 @@
 #include <numbers>
 
 #include "absl/strings/str_cat.h"
+#include "sim/camera/shading.h"
+#include "sim/spec/validate.h"
 
 namespace uavrecon::camera {
 namespace {
@@ -101,19 +103,18 @@ void SampleTextured(const world::Texture& texture, internal::TexturedHit* hits, 
 absl::StatusOr<std::unique_ptr<StereoRenderer>> StereoRenderer::Create(
     const uavrecon::v1::CameraSpec& spec, const world::Scene* scene, uint64_t seed) {
   if (scene == nullptr) return absl::InvalidArgumentError("renderer needs a scene");
-  if (spec.width_px() < 1 || spec.height_px() < 1 || spec.width_px() > 8192 || spec.height_px() > 8192) {
-    return absl::InvalidArgumentError(absl::StrCat("camera size must be 1..8192 px, got ",
-                                                   spec.width_px(), "x", spec.height_px()));
-  }
-  if (!(spec.horizontal_fov_deg() > 0 && spec.horizontal_fov_deg() < 180)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("camera.horizontal_fov_deg must be in (0, 180), got ", spec.horizontal_fov_deg()));
-  }
-  if (!(spec.baseline_m() > 0)) {
-    return absl::InvalidArgumentError(absl::StrCat("camera.baseline_m must be > 0, got ", spec.baseline_m()));
-  }
+  // The spec's rules for the camera section (sim/spec/section_rules.cc).
+  if (absl::Status rules = spec::ValidateCameraSpec(spec); !rules.ok()) return rules;
   return std::unique_ptr<StereoRenderer>(new StereoRenderer(spec, scene, seed));
 }
+
+struct StereoRenderer::Shading {
+  internal::ObjectBound object_bound;
+  std::vector<internal::TriangleShading> triangle_shading;
+  internal::ShadeParams shade;
+};
+
+StereoRenderer::~StereoRenderer() = default;
 
 StereoRenderer::StereoRenderer(const uavrecon::v1::CameraSpec& spec, const world::Scene* scene,
                                uint64_t seed)
@@ -122,39 +123,42 @@ StereoRenderer::StereoRenderer(const uavrecon::v1::CameraSpec& spec, const world
       seed_(seed),
       intrinsics_(IntrinsicsFromSpec(spec)),
       T_body_camera_(CameraMountFromSpec(spec)),
-      triangle_shading_(internal::BuildTriangleShading(scene->object_mesh())) {
+      shading_(std::make_unique<Shading>()) {
+  shading_->triangle_shading = internal::BuildTriangleShading(scene->object_mesh());
+  internal::ObjectBound& bound = shading_->object_bound;
+  internal::ShadeParams& shade = shading_->shade;
   object_bounds_ = scene->object_bounds();
   object_bounds_.min().array() -= 1e-3;
   object_bounds_.max().array() += 1e-3;
   // 1 cm of margin: well above float rounding of the culling test for cameras within ~100 m.
   for (int axis = 0; axis < 3; ++axis) {
-    object_bound_.lo[axis] = static_cast<float>(object_bounds_.min()[axis] - 0.01);
-    object_bound_.hi[axis] = static_cast<float>(object_bounds_.max()[axis] + 0.01);
+    bound.lo[axis] = static_cast<float>(object_bounds_.min()[axis] - 0.01);
+    bound.hi[axis] = static_cast<float>(object_bounds_.max()[axis] + 0.01);
   }
   const double radius_m = scene->object_footprint_radius_m() + 0.01;
-  object_bound_.radius_sq = static_cast<float>(radius_m * radius_m);
+  bound.radius_sq = static_cast<float>(radius_m * radius_m);
 
   const float inverse_fx = static_cast<float>(1.0 / intrinsics_.fx_px);
-  shade_.triangles = triangle_shading_.data();
-  shade_.object_texture = &scene->object_texture();
-  shade_.object_lod_offset = std::log2(inverse_fx) + scene->object_texture().log2_texels_per_m();
-  shade_.ambient = static_cast<float>(scene->ambient());
-  for (int i = 0; i < 3; ++i) shade_.light[i] = static_cast<float>(scene->light_direction()[i]);
-  shade_.ground_light = shade_.ambient + (1.0f - shade_.ambient) * std::max(0.0f, shade_.light[2]);
-  shade_.sky = static_cast<float>(scene->sky_brightness());
+  shade.triangles = shading_->triangle_shading.data();
+  shade.object_texture = &scene->object_texture();
+  shade.object_lod_offset = std::log2(inverse_fx) + scene->object_texture().log2_texels_per_m();
+  shade.ambient = static_cast<float>(scene->ambient());
+  for (int i = 0; i < 3; ++i) shade.light[i] = static_cast<float>(scene->light_direction()[i]);
+  shade.ground_light = shade.ambient + (1.0f - shade.ambient) * std::max(0.0f, shade.light[2]);
+  shade.sky = static_cast<float>(scene->sky_brightness());
   if (scene->has_ground()) {
     const world::Texture* ground = scene->ground_texture();
-    shade_.ground_texture = ground;
-    shade_.ground_half_m = static_cast<float>(scene->ground_half_size_m());
+    shade.ground_texture = ground;
+    shade.ground_half_m = static_cast<float>(scene->ground_half_size_m());
     // Beyond the textured patch the ground is plain, at the texture's mean albedo.
-    shade_.ground_plain_albedo = ground->SampleLevel(ground->level_count() - 1, 0, 0);
-    shade_.ground_lod_offset = std::log2(inverse_fx) + ground->log2_texels_per_m();
+    shade.ground_plain_albedo = ground->SampleLevel(ground->level_count() - 1, 0, 0);
+    shade.ground_lod_offset = std::log2(inverse_fx) + ground->log2_texels_per_m();
   }
 }
 
 void StereoRenderer::ObjectPixelRect(const Eigen::Isometry3d& T_world_camera, int* x0, int* y0,
                                      int* x1, int* y1) const {
-  const StereoIntrinsics& k = intrinsics_;
+  const geometry::StereoCameraModel& k = intrinsics_;
   *x0 = 0, *y0 = 0, *x1 = k.width_px, *y1 = k.height_px;
   const Eigen::Isometry3d T_camera_world = T_world_camera.inverse();
   double min_u = std::numeric_limits<double>::infinity(), max_u = -min_u, min_v = min_u, max_v = -min_u;
@@ -176,7 +180,7 @@ void StereoRenderer::ObjectPixelRect(const Eigen::Isometry3d& T_world_camera, in
 
 void StereoRenderer::RenderView(const Eigen::Isometry3d& T_world_camera, bool with_depth,
                                 uint64_t noise_key, RenderedView* view) const {
-  const StereoIntrinsics& k = intrinsics_;
+  const geometry::StereoCameraModel& k = intrinsics_;
   const int width = k.width_px, height = k.height_px;
   view->image.create(height, width, CV_8UC1);
   view->surface_class.create(height, width, CV_8UC1);
@@ -217,7 +221,7 @@ void StereoRenderer::RenderView(const Eigen::Isometry3d& T_world_camera, bool wi
       for (int i = 0; i < kPacket; ++i) {
         packet.valid[i] = tx + i % kTile < width && ty + i / kTile < height ? -1 : 0;
       }
-      internal::CullRays(object_bound_, rays.origin, dir_x, dir_y, dir_z, kPacket, packet.valid);
+      internal::CullRays(shading_->object_bound, rays.origin, dir_x, dir_y, dir_z, kPacket, packet.valid);
       if (!packet.Trace(scene_->embree_scene(), &context, rays.origin)) continue;
       for (int i = 0; i < kPacket; ++i) {
         if (!packet.Hit(i)) continue;
@@ -240,7 +244,7 @@ void StereoRenderer::RenderView(const Eigen::Isometry3d& T_world_camera, bool wi
       // The row's direction is base + column[0] * a[x].
       float base[3];
       rays.Direction(0.0f, b[y], &base[0], &base[1], &base[2]);
-      internal::TraceRowToGround(shade_, rays.origin, base, rays.column[0], a.data(), width, &row);
+      internal::TraceRowToGround(shading_->shade, rays.origin, base, rays.column[0], a.data(), width, &row);
       int object_count = 0, ground_count = 0;
       for (int x = 0; x < width; ++x) {
         const float ground_t = row.ground_t[x];
@@ -251,28 +255,28 @@ void StereoRenderer::RenderView(const Eigen::Isometry3d& T_world_camera, bool wi
           surface = SampleClass::kObject;
           depth = t;
           object_hits[object_count] =
-              internal::PrepareObject(shade_, row.dx[x], row.dy[x], row.dz[x], row.inverse_norm[x], t,
+              internal::PrepareObject(shading_->shade, row.dx[x], row.dy[x], row.dz[x], row.inverse_norm[x], t,
                                       row_prim[x], row_u[x], row_v[x]);
           object_x[object_count++] = x;
         } else if (ground_t < kInf) {
           surface = SampleClass::kGround;
           depth = ground_t;
           const float gx = row.ground_x[x], gy = row.ground_y[x];
-          if (std::abs(gx) <= shade_.ground_half_m && std::abs(gy) <= shade_.ground_half_m) {
-            ground_hits[ground_count] = {gx, gy, row.ground_lod[x], shade_.ground_light};
+          if (std::abs(gx) <= shading_->shade.ground_half_m && std::abs(gy) <= shading_->shade.ground_half_m) {
+            ground_hits[ground_count] = {gx, gy, row.ground_lod[x], shading_->shade.ground_light};
             ground_x[ground_count++] = x;
           } else {
-            image_row[x] = internal::ToGrey(shade_.ground_plain_albedo * shade_.ground_light);
+            image_row[x] = internal::ToGrey(shading_->shade.ground_plain_albedo * shading_->shade.ground_light);
           }
         } else {
-          image_row[x] = internal::ToGrey(shade_.sky);
+          image_row[x] = internal::ToGrey(shading_->shade.sky);
         }
         class_row[x] = static_cast<uint8_t>(surface);
         if (depth_row != nullptr) depth_row[x] = depth;
       }
-      SampleTextured(*shade_.object_texture, object_hits.data(), object_x.data(), object_count, image_row);
+      SampleTextured(*shading_->shade.object_texture, object_hits.data(), object_x.data(), object_count, image_row);
       if (ground_count > 0) {
-        SampleTextured(*shade_.ground_texture, ground_hits.data(), ground_x.data(), ground_count, image_row);
+        SampleTextured(*shading_->shade.ground_texture, ground_hits.data(), ground_x.data(), ground_count, image_row);
       }
       // Reset for the next row of tiles (only the traced span can hold hits).
       std::fill(row_t + std::min(tile_x0, width), row_t + std::min(rect_x1 + kTile, width), kInf);
@@ -308,7 +312,7 @@ void StereoRenderer::RenderView(const Eigen::Isometry3d& T_world_camera, bool wi
 
 void StereoRenderer::AntiAliasEdges(const Eigen::Isometry3d& T_world_camera, int samples_per_axis,
                                     RenderedView* view) const {
-  const StereoIntrinsics& k = intrinsics_;
+  const geometry::StereoCameraModel& k = intrinsics_;
   const int width = k.width_px, height = k.height_px;
   // Silhouette pixels: the class differs from a 4-neighbour's (a branch-free mask per row).
   std::vector<uint8_t> mask(static_cast<size_t>(width) * height);
@@ -365,7 +369,7 @@ void StereoRenderer::AntiAliasEdges(const Eigen::Isometry3d& T_world_camera, int
       packet.rays.ray.dir_z[i] = dz;
       packet.valid[i] = i < n ? -1 : 0;
     }
-    internal::CullRays(object_bound_, rays.origin, packet.rays.ray.dir_x, packet.rays.ray.dir_y,
+    internal::CullRays(shading_->object_bound, rays.origin, packet.rays.ray.dir_x, packet.rays.ray.dir_y,
                        packet.rays.ray.dir_z, kPacket, packet.valid);
     packet.Trace(scene_->embree_scene(), &context, rays.origin);
     for (int i = 0; i < n; ++i) {
@@ -373,7 +377,7 @@ void StereoRenderer::AntiAliasEdges(const Eigen::Isometry3d& T_world_camera, int
       SampleClass surface;
       float depth;
       sums[(start + i) / per_pixel] += internal::ShadeSample(
-          shade_, rays.origin, packet.rays.ray.dir_x[i], packet.rays.ray.dir_y[i],
+          shading_->shade, rays.origin, packet.rays.ray.dir_x[i], packet.rays.ray.dir_y[i],
           packet.rays.ray.dir_z[i], hit ? packet.rays.ray.tfar[i] : kInf,
           hit ? packet.rays.hit.primID[i] : 0, hit ? packet.rays.hit.u[i] : 0.0f,
           hit ? packet.rays.hit.v[i] : 0.0f, &surface, &depth);

@@ -19,7 +19,6 @@
 #include <opencv2/core.hpp>
 
 #include "absl/status/statusor.h"
-#include "sim/camera/shading.h"
 #include "sim/camera/stereo_camera.h"
 #include "sim/world/scene.h"
 #include "uavrecon/v1/mission.pb.h"
@@ -46,12 +45,14 @@ struct StereoFrame {
 
 class StereoRenderer {
  public:
-  // `scene` must outlive the renderer. INVALID_ARGUMENT for camera settings that cannot render
-  // (zero size, non-positive FOV or baseline). `seed` drives the image noise.
+  // `scene` must outlive the renderer. INVALID_ARGUMENT for a camera section that breaks the
+  // spec's rules (spec::ValidateCameraSpec, the same FindSpecProblems applies). `seed` drives
+  // the image noise.
   static absl::StatusOr<std::unique_ptr<StereoRenderer>> Create(
       const uavrecon::v1::CameraSpec& spec, const world::Scene* scene, uint64_t seed);
+  ~StereoRenderer();
 
-  const StereoIntrinsics& intrinsics() const { return intrinsics_; }
+  const geometry::StereoCameraModel& intrinsics() const { return intrinsics_; }
   // Left camera optical frame in the vehicle body frame.
   const Eigen::Isometry3d& T_body_camera() const { return T_body_camera_; }
 
@@ -79,12 +80,13 @@ class StereoRenderer {
   uavrecon::v1::CameraSpec spec_;
   const world::Scene* scene_;
   uint64_t seed_;
-  StereoIntrinsics intrinsics_;
+  geometry::StereoCameraModel intrinsics_;
   Eigen::Isometry3d T_body_camera_;
   Eigen::AlignedBox3d object_bounds_;
-  internal::ObjectBound object_bound_;
-  std::vector<internal::TriangleShading> triangle_shading_;
-  internal::ShadeParams shade_;
+  // The culling bound and the shading tables (sim/camera/shading.h, internal): built once from
+  // the scene, read by every render.
+  struct Shading;
+  std::unique_ptr<Shading> shading_;
 };
 
 }  // namespace uavrecon::camera

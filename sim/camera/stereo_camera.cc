@@ -7,8 +7,8 @@
 
 namespace uavrecon::camera {
 
-StereoIntrinsics IntrinsicsFromSpec(const uavrecon::v1::CameraSpec& spec) {
-  StereoIntrinsics k;
+geometry::StereoCameraModel IntrinsicsFromSpec(const uavrecon::v1::CameraSpec& spec) {
+  geometry::StereoCameraModel k;
   k.width_px = spec.width_px();
   k.height_px = spec.height_px();
   k.fx_px = 0.5 * spec.width_px() / std::tan(0.5 * geometry::DegToRad(spec.horizontal_fov_deg()));

@@ -1,7 +1,7 @@
 // Small shared types of the stereo SLAM module: the camera model it is given, the ORB
 // descriptor, the image pyramid's scale tables and the constants of ORB-SLAM2.
 //
-// sim/slam knows nothing of the world, the vehicle or ground truth (ARCHITECTURE.md): it sees
+// sim/slam knows nothing of the world, the vehicle or ground truth (docs/architecture.md, "Dependency direction"): it sees
 // rectified stereo grey images, their timestamps and this camera model only.
 #ifndef UAVRECON_SIM_SLAM_TYPES_H_
 #define UAVRECON_SIM_SLAM_TYPES_H_
@@ -10,19 +10,12 @@
 #include <cstdint>
 #include <vector>
 
+#include "sim/geometry/stereo_camera_model.h"
+
 namespace uavrecon::slam {
 
-// Ideal rectified pinhole stereo pair: the right camera sits `baseline_m` along the left
-// camera's +x axis with the same orientation and intrinsics. Pixel centres at integers.
-struct StereoCameraModel {
-  int width_px = 0;
-  int height_px = 0;
-  double fx_px = 0, fy_px = 0, cx_px = 0, cy_px = 0;
-  double baseline_m = 0;
-
-  // fx * baseline: disparity (px) times depth (m).
-  double bf() const { return fx_px * baseline_m; }
-};
+// The ideal rectified pinhole stereo pair SLAM is given (the renderer's own type).
+using geometry::StereoCameraModel;
 
 // 256-bit binary descriptor (rBRIEF), compared by Hamming distance.
 using Descriptor = std::array<uint64_t, 4>;

@@ -7,8 +7,6 @@
 #ifndef UAVRECON_SIM_WORLD_SCENE_H_
 #define UAVRECON_SIM_WORLD_SCENE_H_
 
-#include <embree3/rtcore.h>
-
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -21,6 +19,11 @@
 #include "sim/world/mesh.h"
 #include "sim/world/texture.h"
 #include "uavrecon/v1/mission.pb.h"
+
+// Embree's two handles, declared as embree3/rtcore.h declares them, so that this header does
+// not pull in Embree (only sim/world and the renderer's .cc include it).
+typedef struct RTCDeviceTy* RTCDevice;
+typedef struct RTCSceneTy* RTCScene;
 
 namespace uavrecon::world {
 

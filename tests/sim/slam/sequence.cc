@@ -9,24 +9,15 @@
 
 namespace uavrecon::slam::testing {
 
-Rig MakeRig(const uavrecon::v1::MissionSpec& spec) {
-  Rig rig;
-  rig.spec = spec;
+void MakeRig(const uavrecon::v1::MissionSpec& spec, Rig* rig) {
+  rig->spec = spec;
   auto scene = world::Scene::Create(spec.scene(), spec.seed());
-  EXPECT_TRUE(scene.ok()) << scene.status();
-  rig.scene = std::move(*scene);
-  auto renderer = camera::StereoRenderer::Create(spec.camera(), rig.scene.get(), spec.seed());
-  EXPECT_TRUE(renderer.ok()) << renderer.status();
-  rig.renderer = std::move(*renderer);
-  const auto& k = rig.renderer->intrinsics();
-  rig.camera.width_px = k.width_px;
-  rig.camera.height_px = k.height_px;
-  rig.camera.fx_px = k.fx_px;
-  rig.camera.fy_px = k.fy_px;
-  rig.camera.cx_px = k.cx_px;
-  rig.camera.cy_px = k.cy_px;
-  rig.camera.baseline_m = k.baseline_m;
-  return rig;
+  ASSERT_TRUE(scene.ok()) << scene.status();
+  rig->scene = std::move(*scene);
+  auto renderer = camera::StereoRenderer::Create(spec.camera(), rig->scene.get(), spec.seed());
+  ASSERT_TRUE(renderer.ok()) << renderer.status();
+  rig->renderer = std::move(*renderer);
+  rig->camera = rig->renderer->intrinsics();  // the renderer's model is the one SLAM is given
 }
 
 std::vector<Eigen::Isometry3d> HelixBodyPoses(const HelixOptions& o) {
@@ -47,11 +38,11 @@ std::vector<Eigen::Isometry3d> HelixBodyPoses(const HelixOptions& o) {
   return poses;
 }
 
-RunResult RunSequence(const Rig& rig, const std::vector<Eigen::Isometry3d>& body_poses,
-                      double rate_hz, const std::function<bool(int)>& skip, int snapshot_after,
-                      const uavrecon::v1::SlamSpec* slam_spec,
-                      const StereoSlamOptions& options) {
-  RunResult run;
+void RunSequence(const Rig& rig, const std::vector<Eigen::Isometry3d>& body_poses, double rate_hz,
+                 RunResult* result, const std::function<bool(int)>& skip, int snapshot_after,
+                 const uavrecon::v1::SlamSpec* slam_spec, const StereoSlamOptions& options) {
+  RunResult& run = *result;
+  run = RunResult();
   std::unique_ptr<StereoSlam> slam;
   camera::StereoFrame frame;
   for (int i = 0; i < static_cast<int>(body_poses.size()); ++i) {
@@ -60,7 +51,7 @@ RunResult RunSequence(const Rig& rig, const std::vector<Eigen::Isometry3d>& body
     if (!slam) {
       auto created = StereoSlam::Create(slam_spec ? *slam_spec : rig.spec.slam(), rig.camera,
                                         T_world_camera, options);
-      EXPECT_TRUE(created.ok()) << created.status();
+      ASSERT_TRUE(created.ok()) << created.status();
       slam = std::move(*created);
     }
     rig.renderer->RenderStereo(body_poses[i], i / rate_hz, i, false, &frame);
@@ -73,7 +64,6 @@ RunResult RunSequence(const Rig& rig, const std::vector<Eigen::Isometry3d>& body
     run.map_points = slam->MapPoints();
     run.keyframes = slam->KeyFrames();
   }
-  return run;
 }
 
 double PositionRmse_m(const RunResult& run) {

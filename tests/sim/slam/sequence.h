@@ -23,7 +23,9 @@ struct Rig {
   StereoCameraModel camera;
 };
 
-Rig MakeRig(const uavrecon::v1::MissionSpec& spec);
+// Fills `rig` for `spec`. ASSERTs that the scene and the renderer can be made, so call it as
+// ASSERT_NO_FATAL_FAILURE(MakeRig(spec, &rig)).
+void MakeRig(const uavrecon::v1::MissionSpec& spec, Rig* rig);
 
 struct HelixOptions {
   double radius_m = 4.0;
@@ -49,13 +51,12 @@ struct RunResult {
   std::vector<MapPointSnapshot> snapshot_points;
 };
 
-// Renders each body pose (skipping indices where `skip` returns true) and tracks it; the SLAM
-// is anchored at the first rendered camera pose.
-RunResult RunSequence(const Rig& rig, const std::vector<Eigen::Isometry3d>& body_poses,
-                      double rate_hz, const std::function<bool(int)>& skip = nullptr,
-                      int snapshot_after = -1,
-                      const uavrecon::v1::SlamSpec* slam_spec = nullptr,
-                      const StereoSlamOptions& options = {});
+// Renders each body pose (skipping indices where `skip` returns true) and tracks it into
+// `run`; the SLAM is anchored at the first rendered camera pose. ASSERTs that the SLAM can be
+// made: call it as ASSERT_NO_FATAL_FAILURE(RunSequence(...)).
+void RunSequence(const Rig& rig, const std::vector<Eigen::Isometry3d>& body_poses, double rate_hz,
+                 RunResult* run, const std::function<bool(int)>& skip = nullptr, int snapshot_after = -1,
+                 const uavrecon::v1::SlamSpec* slam_spec = nullptr, const StereoSlamOptions& options = {});
 
 // RMSE of estimated vs true camera positions over frames with a valid pose.
 double PositionRmse_m(const RunResult& run);
