@@ -9,6 +9,7 @@
 #include <opencv2/core/utility.hpp>
 
 #include "absl/strings/str_cat.h"
+#include "sim/spec/validate.h"
 #include "sim/slam/tracking.h"
 
 namespace uavrecon::slam {
@@ -32,28 +33,8 @@ absl::StatusOr<std::unique_ptr<StereoSlam>> StereoSlam::Create(
                      camera.fx_px, ", fy ", camera.fy_px, ", baseline_m ", camera.baseline_m,
                      " must all be positive"));
   }
-  if (spec.pyramid_levels() < 1 || spec.pyramid_levels() > 16) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("slam.pyramid_levels: ", spec.pyramid_levels(), " is not in 1..16"));
-  }
-  if (spec.pyramid_scale_factor() <= 1.0) {
-    return absl::InvalidArgumentError(absl::StrCat("slam.pyramid_scale_factor: ",
-                                                   spec.pyramid_scale_factor(), " must be > 1"));
-  }
-  if (spec.num_features() < 100) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("slam.num_features: ", spec.num_features(), " must be >= 100"));
-  }
-  if (spec.fast_threshold_initial() < 1 || spec.fast_threshold_initial() > 255 ||
-      spec.fast_threshold_min() < 1 || spec.fast_threshold_min() > 255) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "slam.fast_threshold_initial / fast_threshold_min: ", spec.fast_threshold_initial(), " / ",
-        spec.fast_threshold_min(), " must be in 1..255"));
-  }
-  if (spec.max_depth_baselines() <= 0) {
-    return absl::InvalidArgumentError(absl::StrCat("slam.max_depth_baselines: ",
-                                                   spec.max_depth_baselines(), " must be > 0"));
-  }
+  // The spec's rules for the SLAM section (sim/spec/section_rules.cc).
+  if (absl::Status rules = spec::ValidateSlamSpec(spec); !rules.ok()) return rules;
   cv::setNumThreads(1);
   auto impl = std::make_unique<Impl>(spec, camera, T_world_camera_first, options);
   return std::unique_ptr<StereoSlam>(new StereoSlam(std::move(impl)));

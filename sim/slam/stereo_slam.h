@@ -11,7 +11,7 @@
 // Threading: one StereoSlam is used from one thread at a time, except ExtractFeatures, which
 // is const and may run on other threads at any time (a caller can extract the next pair's
 // features while Track runs). Local mapping runs inside Track() (the spec's `mapping_thread`
-// is accepted but mapping always runs inline, which keeps the map bit-for-bit deterministic:
+// must be false, which keeps the map bit-for-bit deterministic:
 // the same frames give the same map and poses; TrackFeatures of ExtractFeatures' output gives
 // exactly what Track gives). Stage timings are
 // measured with std::chrono::steady_clock for reporting only; they never influence results.
@@ -96,9 +96,9 @@ struct StereoSlamOptions {
 
 class StereoSlam {
  public:
-  // INVALID_ARGUMENT for a camera model or spec that cannot work (non-positive size, focal
-  // length or baseline; fewer than 1 pyramid level, scale factor <= 1, num_features < 100,
-  // FAST thresholds outside 1..255, max_depth_baselines <= 0). `T_world_camera_first` is the
+  // INVALID_ARGUMENT for a camera model that cannot work (non-positive size, focal length or
+  // baseline) or a SLAM section that breaks the spec's rules (spec::ValidateSlamSpec, the same
+  // FindSpecProblems applies). `T_world_camera_first` is the
   // left camera's pose at the first frame: it anchors the map in the world frame.
   // Calls cv::setNumThreads(1) (process-wide) so OpenCV runs single-threaded.
   static absl::StatusOr<std::unique_ptr<StereoSlam>> Create(

@@ -9,92 +9,20 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
+#include "sim/spec/checker.h"
 #include "sim/spec/defaults.h"
 
 namespace uavrecon::spec {
 namespace {
+
+using internal::Checker;
+using internal::Num;
 
 namespace fs = std::filesystem;
 using uavrecon::v1::MissionSpec;
 
 // Clearance kept between the vehicle's collision sphere and the object's footprint.
 constexpr double kMinClearance_m = 0.5;
-// Total rotor thrust along the vertical must exceed the weight by this factor, so the
-// controller keeps authority for manoeuvres while hovering.
-constexpr double kMinHoverThrustRatio = 1.25;
-
-std::string Num(double value) {
-  if (std::isnan(value)) return "NaN";
-  if (std::isinf(value)) return value > 0 ? "Infinity" : "-Infinity";
-  return absl::StrFormat("%.10g", value);
-}
-
-class Checker {
- public:
-  explicit Checker(std::vector<SpecProblem>* problems) : problems_(problems) {}
-
-  void Add(const std::string& path, const std::string& sentence) {
-    problems_->push_back({path, absl::StrCat(path, " ", sentence)});
-  }
-
-  // Each returns whether the value passed, so cross-field checks can skip broken inputs.
-  bool Finite(const std::string& path, double value) {
-    if (std::isfinite(value)) return true;
-    Add(path, absl::StrCat("must be a finite number, got ", Num(value)));
-    return false;
-  }
-  bool Positive(const std::string& path, double value) {
-    if (!Finite(path, value)) return false;
-    if (value > 0) return true;
-    Add(path, absl::StrCat("must be > 0, got ", Num(value)));
-    return false;
-  }
-  bool NonNegative(const std::string& path, double value) {
-    if (!Finite(path, value)) return false;
-    if (value >= 0) return true;
-    Add(path, absl::StrCat("must be >= 0, got ", Num(value)));
-    return false;
-  }
-  // Inclusive range.
-  bool InRange(const std::string& path, double value, double low, double high) {
-    if (!Finite(path, value)) return false;
-    if (value >= low && value <= high) return true;
-    Add(path, absl::StrCat("must be in [", Num(low), ", ", Num(high), "], got ", Num(value)));
-    return false;
-  }
-  // Range open at the low end: (low, high].
-  bool AboveUpTo(const std::string& path, double value, double low, double high) {
-    if (!Finite(path, value)) return false;
-    if (value > low && value <= high) return true;
-    Add(path, absl::StrCat("must be in (", Num(low), ", ", Num(high), "], got ", Num(value)));
-    return false;
-  }
-  bool IntInRange(const std::string& path, long long value, long long low, long long high) {
-    if (value >= low && value <= high) return true;
-    Add(path, absl::StrCat("must be in [", low, ", ", high, "], got ", value));
-    return false;
-  }
-  bool FiniteVector(const std::string& path, const uavrecon::v1::Vector3& v) {
-    const bool x = Finite(path + ".x", v.x());
-    const bool y = Finite(path + ".y", v.y());
-    const bool z = Finite(path + ".z", v.z());
-    return x && y && z;
-  }
-  template <typename IsValidFn, typename NameFn>
-  bool EnumSet(const std::string& path, int value, IsValidFn is_valid, NameFn name) {
-    if (value != 0 && is_valid(value)) return true;
-    if (value == 0) {
-      Add(path, absl::StrCat("must be set, got ", name(value)));
-    } else {
-      Add(path, absl::StrCat("has no value numbered ", value));
-    }
-    return false;
-  }
-
- private:
-  std::vector<SpecProblem>* problems_;
-};
-
 std::string LowerExtension(const std::string& path) {
   std::string extension = fs::path(path).extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(),
@@ -216,149 +144,39 @@ double CheckScene(Checker& check, const ValidationOptions& options,
   return footprint_m;
 }
 
-void CheckVehicle(Checker& check, const uavrecon::v1::VehicleSpec& vehicle) {
-  const bool mass = check.AboveUpTo("vehicle.mass_kg", vehicle.mass_kg(), 0.0, 1000.0);
-  check.Positive("vehicle.inertia_kg_m2.x", vehicle.inertia_kg_m2().x());
-  check.Positive("vehicle.inertia_kg_m2.y", vehicle.inertia_kg_m2().y());
-  check.Positive("vehicle.inertia_kg_m2.z", vehicle.inertia_kg_m2().z());
-  check.AboveUpTo("vehicle.arm_length_m", vehicle.arm_length_m(), 0.0, 10.0);
-  const bool tilt = check.InRange("vehicle.rotor_tilt_deg", vehicle.rotor_tilt_deg(), 0.0, 60.0);
-  const bool thrust = check.Positive("vehicle.max_rotor_thrust_n", vehicle.max_rotor_thrust_n());
-  check.InRange("vehicle.rotor_time_constant_s", vehicle.rotor_time_constant_s(), 0.0, 1.0);
-  check.NonNegative("vehicle.rotor_drag_torque_m", vehicle.rotor_drag_torque_m());
-  check.NonNegative("vehicle.linear_drag_n_s_m", vehicle.linear_drag_n_s_m());
-  check.NonNegative("vehicle.angular_drag_n_m_s_rad", vehicle.angular_drag_n_m_s_rad());
-  check.AboveUpTo("vehicle.collision_radius_m", vehicle.collision_radius_m(), 0.0, 10.0);
-  check.FiniteVector("vehicle.start_pose.position_m", vehicle.start_pose().position_m());
-  if (std::isfinite(vehicle.start_pose().position_m().z()) &&
-      vehicle.start_pose().position_m().z() < 0) {
-    check.Add("vehicle.start_pose.position_m.z",
-              absl::StrCat("must be >= 0 (on or above the ground), got ",
-                           Num(vehicle.start_pose().position_m().z())));
-  }
-  check.Finite("vehicle.start_pose.yaw_deg", vehicle.start_pose().yaw_deg());
-  check.InRange("vehicle.start_pose.pitch_deg", vehicle.start_pose().pitch_deg(), -45.0, 45.0);
-  check.AboveUpTo("vehicle.physics_rate_hz", vehicle.physics_rate_hz(), 0.0, 20000.0);
-  check.FiniteVector("vehicle.wind.constant_velocity_m_s",
-                     vehicle.wind().constant_velocity_m_s());
-  check.InRange("vehicle.wind.gust_stddev_m_s", vehicle.wind().gust_stddev_m_s(), 0.0, 30.0);
-  check.Positive("vehicle.wind.gust_time_constant_s", vehicle.wind().gust_time_constant_s());
-
-  if (mass && tilt && thrust) {
-    const double tilt_rad = vehicle.rotor_tilt_deg() * std::numbers::pi / 180.0;
-    const double vertical_thrust_n = 6.0 * vehicle.max_rotor_thrust_n() * std::cos(tilt_rad);
-    const double needed_n = kMinHoverThrustRatio * vehicle.mass_kg() * kGravity_m_s2;
-    if (vertical_thrust_n < needed_n) {
-      check.Add("vehicle.max_rotor_thrust_n",
-                absl::StrCat("is too low to hover with margin: six rotors at ",
-                             Num(vehicle.rotor_tilt_deg()), " deg tilt give ",
-                             Num(vertical_thrust_n), " N upward, need at least ", Num(needed_n),
-                             " N (", Num(kMinHoverThrustRatio), " x weight); got ",
-                             Num(vehicle.max_rotor_thrust_n())));
-    }
+// Cross-section rules: the camera period is a whole number of physics steps; the polar
+// cylinder encloses the object with room for the vehicle (thesis 3.1), and the vehicle starts
+// outside the object.
+void CheckCameraRate(Checker& check, const uavrecon::v1::CameraSpec& camera, double physics_rate_hz) {
+  if (!(camera.frame_rate_hz() > 0) || !std::isfinite(camera.frame_rate_hz())) return;
+  if (!std::isfinite(physics_rate_hz) || physics_rate_hz <= 0) return;
+  const double ratio = physics_rate_hz / camera.frame_rate_hz();
+  if (ratio < 1.0 - 1e-9 || std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
+    check.Add("camera.frame_rate_hz",
+              absl::StrCat("must divide vehicle.physics_rate_hz (", Num(physics_rate_hz),
+                           ") into a whole number of steps, got ", Num(camera.frame_rate_hz())));
   }
 }
 
-void CheckCamera(Checker& check, const uavrecon::v1::CameraSpec& camera, double physics_rate_hz) {
-  check.IntInRange("camera.width_px", camera.width_px(), 16, 4096);
-  check.IntInRange("camera.height_px", camera.height_px(), 16, 4096);
-  check.InRange("camera.horizontal_fov_deg", camera.horizontal_fov_deg(), 10.0, 160.0);
-  check.AboveUpTo("camera.baseline_m", camera.baseline_m(), 0.0, 5.0);
-  const bool rate = check.AboveUpTo("camera.frame_rate_hz", camera.frame_rate_hz(), 0.0, 1000.0);
-  check.FiniteVector("camera.mount_offset_m", camera.mount_offset_m());
-  check.InRange("camera.mount_pitch_deg", camera.mount_pitch_deg(), -90.0, 90.0);
-  check.InRange("camera.noise_stddev_levels", camera.noise_stddev_levels(), 0.0, 64.0);
-  check.IntInRange("camera.edge_samples_per_pixel", camera.edge_samples_per_pixel(), 1, 16);
-  if (rate && std::isfinite(physics_rate_hz) && physics_rate_hz > 0) {
-    const double ratio = physics_rate_hz / camera.frame_rate_hz();
-    if (ratio < 1.0 - 1e-9 || std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
-      check.Add("camera.frame_rate_hz",
-                absl::StrCat("must divide vehicle.physics_rate_hz (", Num(physics_rate_hz),
-                             ") into a whole number of steps, got ", Num(camera.frame_rate_hz())));
-    }
-  }
-}
-
-void CheckSlam(Checker& check, const uavrecon::v1::SlamSpec& slam) {
-  check.IntInRange("slam.num_features", slam.num_features(), 50, 20000);
-  check.IntInRange("slam.pyramid_levels", slam.pyramid_levels(), 1, 16);
-  check.AboveUpTo("slam.pyramid_scale_factor", slam.pyramid_scale_factor(), 1.0, 2.0);
-  const bool initial =
-      check.IntInRange("slam.fast_threshold_initial", slam.fast_threshold_initial(), 1, 255);
-  const bool min = check.IntInRange("slam.fast_threshold_min", slam.fast_threshold_min(), 1, 255);
-  if (initial && min && slam.fast_threshold_min() > slam.fast_threshold_initial()) {
-    check.Add("slam.fast_threshold_min",
-              absl::StrCat("must be <= slam.fast_threshold_initial (",
-                           slam.fast_threshold_initial(), "), got ", slam.fast_threshold_min()));
-  }
-  check.AboveUpTo("slam.max_depth_baselines", slam.max_depth_baselines(), 0.0, 1000.0);
-}
-
-void CheckPlanner(Checker& check, const uavrecon::v1::PlannerSpec& planner, double footprint_m,
-                  const uavrecon::v1::VehicleSpec& vehicle) {
-  check.EnumSet("planner.strategy", planner.strategy(), uavrecon::v1::PlannerStrategy_IsValid,
-                [](int v) { return uavrecon::v1::PlannerStrategy_Name(v); });
-  const bool radius = check.AboveUpTo("planner.polar_radius_m", planner.polar_radius_m(), 0.0, 500.0);
-  check.AboveUpTo("planner.angular_velocity_rad_s", planner.angular_velocity_rad_s(), 0.0, 3.0);
-  check.AboveUpTo("planner.vertical_velocity_m_s", planner.vertical_velocity_m_s(), 0.0, 5.0);
-  check.InRange("planner.initial_height_m", planner.initial_height_m(), 0.0, 500.0);
-  check.AboveUpTo("planner.helix_height_m", planner.helix_height_m(), 0.0, 500.0);
-  check.AboveUpTo("planner.initial_helix_rotations", planner.initial_helix_rotations(), 0.0, 100.0);
-  check.AboveUpTo("planner.baseline_helix_rotations", planner.baseline_helix_rotations(), 0.0,
-                  100.0);
-  check.AboveUpTo("planner.double_helix_rotations_per_leg",
-                  planner.double_helix_rotations_per_leg(), 0.0, 100.0);
-  check.InRange("planner.helix_pitch_deg", planner.helix_pitch_deg(), -45.0, 45.0);
-  check.AboveUpTo("planner.voxel_resolution_m", planner.voxel_resolution_m(), 0.0, 50.0);
-  check.IntInRange("planner.nop_threshold", planner.nop_threshold(), 1, 1000000);
-  check.InRange("planner.nbv_z_offset_m", planner.nbv_z_offset_m(), -10.0, 10.0);
-  check.InRange("planner.nbv_pitch_deg", planner.nbv_pitch_deg(), -45.0, 45.0);
-  check.IntInRange("planner.normal_neighbours", planner.normal_neighbours(), 3, 1000);
-  const auto& crop = planner.crop_box();
-  const bool margin = check.NonNegative("planner.crop_box.radial_margin_m", crop.radial_margin_m());
-  const bool min_z = check.Finite("planner.crop_box.min_z_m", crop.min_z_m());
-  const bool max_z = check.Finite("planner.crop_box.max_z_m", crop.max_z_m());
-  if (min_z && max_z && crop.max_z_m() <= crop.min_z_m()) {
-    check.Add("planner.crop_box.max_z_m",
-              absl::StrCat("must be > planner.crop_box.min_z_m (", Num(crop.min_z_m()), "), got ",
-                           Num(crop.max_z_m())));
-  }
-  if (margin && radius && crop.radial_margin_m() >= planner.polar_radius_m()) {
-    check.Add("planner.crop_box.radial_margin_m",
-              absl::StrCat("must be < planner.polar_radius_m (", Num(planner.polar_radius_m()),
-                           "), got ", Num(crop.radial_margin_m())));
-  }
-  check.InRange("planner.dwell_time_s", planner.dwell_time_s(), 0.0, 600.0);
-  check.AboveUpTo("planner.update_period_s", planner.update_period_s(), 0.0, 600.0);
-  const auto& termination = planner.termination();
-  check.IntInRange("planner.termination.points_growth_threshold",
-                   termination.points_growth_threshold(), 0, 100000000);
-  check.AboveUpTo("planner.termination.growth_window_s", termination.growth_window_s(), 0.0,
-                  100000.0);
-  check.Positive("planner.termination.max_mission_time_s", termination.max_mission_time_s());
-  const auto& plus = planner.nbv_plus();
-  check.IntInRange("planner.nbv_plus.max_visits_per_voxel", plus.max_visits_per_voxel(), 1, 1000);
-  check.AboveUpTo("planner.nbv_plus.standoff_m", plus.standoff_m(), 0.0, 500.0);
-  check.InRange("planner.nbv_plus.top_pitch_deg", plus.top_pitch_deg(), 0.0, 60.0);
-
-  // Thesis 3.1: the polar cylinder must enclose the object, with room for the vehicle.
+void CheckEnclosure(Checker& check, const uavrecon::v1::PlannerSpec& planner, double footprint_m,
+                    const uavrecon::v1::VehicleSpec& vehicle) {
   const double vehicle_radius_m = vehicle.collision_radius_m();
-  if (radius && footprint_m >= 0 && std::isfinite(vehicle_radius_m) && vehicle_radius_m > 0) {
-    const double needed_m = footprint_m + vehicle_radius_m + kMinClearance_m;
-    if (planner.polar_radius_m() < needed_m) {
-      check.Add("planner.polar_radius_m",
-                absl::StrCat("must leave ", Num(kMinClearance_m), " m between the vehicle (radius ",
-                             Num(vehicle_radius_m), " m) and the object (footprint radius ",
-                             Num(footprint_m), " m): need >= ", Num(needed_m), ", got ",
-                             Num(planner.polar_radius_m())));
-    }
-    const auto& start = vehicle.start_pose().position_m();
-    const double start_radius_m = std::hypot(start.x(), start.y());
-    if (std::isfinite(start_radius_m) && start_radius_m < footprint_m + vehicle_radius_m) {
-      check.Add("vehicle.start_pose.position_m",
-                absl::StrCat("must be outside the object: ", Num(start_radius_m),
-                             " m from its axis, need >= ", Num(footprint_m + vehicle_radius_m)));
-    }
+  const double radius_m = planner.polar_radius_m();
+  if (footprint_m < 0 || !std::isfinite(vehicle_radius_m) || vehicle_radius_m <= 0) return;
+  if (!std::isfinite(radius_m) || radius_m <= 0) return;
+  const double needed_m = footprint_m + vehicle_radius_m + kMinClearance_m;
+  if (radius_m < needed_m) {
+    check.Add("planner.polar_radius_m",
+              absl::StrCat("must leave ", Num(kMinClearance_m), " m between the vehicle (radius ",
+                           Num(vehicle_radius_m), " m) and the object (footprint radius ", Num(footprint_m),
+                           " m): need >= ", Num(needed_m), ", got ", Num(radius_m)));
+  }
+  const auto& start = vehicle.start_pose().position_m();
+  const double start_radius_m = std::hypot(start.x(), start.y());
+  if (std::isfinite(start_radius_m) && start_radius_m < footprint_m + vehicle_radius_m) {
+    check.Add("vehicle.start_pose.position_m",
+              absl::StrCat("must be outside the object: ", Num(start_radius_m), " m from its axis, need >= ",
+                           Num(footprint_m + vehicle_radius_m)));
   }
 }
 
@@ -403,6 +221,11 @@ fs::path ResolveSpecPath(const fs::path& base_dir, const std::string& path) {
   return base_dir / file;
 }
 
+using internal::CheckCamera;
+using internal::CheckPlanner;
+using internal::CheckSlam;
+using internal::CheckVehicle;
+
 std::vector<SpecProblem> FindSpecProblems(const MissionSpec& spec,
                                           const ValidationOptions& options) {
   std::vector<SpecProblem> problems;
@@ -413,21 +236,30 @@ std::vector<SpecProblem> FindSpecProblems(const MissionSpec& spec,
   }
   const double footprint_m = CheckScene(check, options, spec.scene());
   CheckVehicle(check, spec.vehicle());
-  CheckCamera(check, spec.camera(), spec.vehicle().physics_rate_hz());
+  CheckCamera(check, spec.camera());
+  CheckCameraRate(check, spec.camera(), spec.vehicle().physics_rate_hz());
   CheckSlam(check, spec.slam());
-  CheckPlanner(check, spec.planner(), footprint_m, spec.vehicle());
+  CheckPlanner(check, spec.planner());
+  CheckEnclosure(check, spec.planner(), footprint_m, spec.vehicle());
   CheckEval(check, options, spec.eval());
   CheckLimits(check, spec.limits());
   return problems;
 }
 
 absl::Status ValidateMissionSpec(const MissionSpec& spec, const ValidationOptions& options) {
-  const std::vector<SpecProblem> problems = FindSpecProblems(spec, options);
+  return internal::ProblemsToStatus(FindSpecProblems(spec, options));
+}
+
+namespace internal {
+
+absl::Status ProblemsToStatus(const std::vector<SpecProblem>& problems) {
   if (problems.empty()) return absl::OkStatus();
   std::vector<std::string> lines;
   lines.reserve(problems.size());
   for (const SpecProblem& problem : problems) lines.push_back(problem.message);
   return absl::InvalidArgumentError(absl::StrJoin(lines, "\n"));
 }
+
+}  // namespace internal
 
 }  // namespace uavrecon::spec

@@ -51,6 +51,15 @@ std::vector<SpecProblem> FindSpecProblems(const uavrecon::v1::MissionSpec& spec,
 absl::Status ValidateMissionSpec(const uavrecon::v1::MissionSpec& spec,
                                  const ValidationOptions& options = {});
 
+// The rules of one section, for the module that consumes it: OK, or INVALID_ARGUMENT naming
+// every problem of the section (one per line, with its field path and value). FindSpecProblems
+// applies the same rules; a module may add only what needs its own internals (the vehicle's
+// rotor allocation rank, the SLAM camera model). Thread-safe.
+absl::Status ValidateVehicleSpec(const uavrecon::v1::VehicleSpec& vehicle);  // Hexarotor::Create
+absl::Status ValidateCameraSpec(const uavrecon::v1::CameraSpec& camera);     // StereoRenderer::Create
+absl::Status ValidateSlamSpec(const uavrecon::v1::SlamSpec& slam);           // StereoSlam::Create
+absl::Status ValidatePlannerSpec(const uavrecon::v1::PlannerSpec& planner);  // CreatePlanner
+
 // `path` resolved against `base_dir` when relative.
 std::filesystem::path ResolveSpecPath(const std::filesystem::path& base_dir,
                                       const std::string& path);

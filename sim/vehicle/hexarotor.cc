@@ -12,6 +12,7 @@
 #include "sim/geometry/angles.h"
 #include "sim/geometry/pose.h"
 #include "sim/spec/defaults.h"
+#include "sim/spec/validate.h"
 #include "sim/vehicle/bullet_obstacle.h"
 
 namespace uavrecon::vehicle {
@@ -19,45 +20,12 @@ namespace {
 
 using uavrecon::v1::VehicleSpec;
 
-// Bounds of the physics rate: outside them the step is meaningless for a vehicle.
-constexpr double kMaxPhysicsRate_hz = 100000.0;
-// Bounds on positions, sizes and wind that keep the float Bullet world well conditioned.
-constexpr double kMaxWorldSize_m = 10000.0;
-constexpr double kMaxWind_m_s = 100.0;
-// Steepest tilt the layout supports (validation range of the spec).
-constexpr double kMaxTilt_deg = 60.0;
 // Contact points closer than this count as touching. Bullet's solver stops an approaching body
 // at the surface (speculative contact), so a hit shows up as a distance of about zero, whose
 // sign is float rounding; 0.1 mm is far above that and far below any planning clearance.
 constexpr double kContactTolerance_m = 1e-4;
 // Below this ratio of smallest to largest singular value the allocation counts as singular.
 constexpr double kMinAllocationConditioning = 1e-3;
-
-absl::Status Invalid(const char* field, const char* requirement, double value) {
-  return absl::InvalidArgumentError(
-      absl::StrFormat("vehicle.%s must be %s, got %.10g", field, requirement, value));
-}
-
-absl::Status CheckPositive(const char* field, double value) {
-  if (std::isfinite(value) && value > 0.0) return absl::OkStatus();
-  return Invalid(field, "a finite number > 0", value);
-}
-
-absl::Status CheckNonNegative(const char* field, double value) {
-  if (std::isfinite(value) && value >= 0.0) return absl::OkStatus();
-  return Invalid(field, "a finite number >= 0", value);
-}
-
-absl::Status CheckFinite(const char* field, double value) {
-  if (std::isfinite(value)) return absl::OkStatus();
-  return Invalid(field, "finite", value);
-}
-
-// Inclusive range; the bounds keep Bullet's single-precision world well inside its float range.
-absl::Status CheckInRange(const char* field, double value, double low, double high) {
-  if (value >= low && value <= high) return absl::OkStatus();  // false for NaN
-  return Invalid(field, absl::StrFormat("in [%g, %g]", low, high).c_str(), value);
-}
 
 Eigen::Vector3d ToEigen(const uavrecon::v1::Vector3& v) { return {v.x(), v.y(), v.z()}; }
 Eigen::Vector3d ToEigen(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
@@ -98,70 +66,9 @@ struct Hexarotor::Physics {
 };
 
 absl::Status Hexarotor::ValidateSpec(const VehicleSpec& spec) {
-  const absl::Status checks[] = {
-      CheckPositive("mass_kg", spec.mass_kg()),
-      CheckPositive("inertia_kg_m2.x", spec.inertia_kg_m2().x()),
-      CheckPositive("inertia_kg_m2.y", spec.inertia_kg_m2().y()),
-      CheckPositive("inertia_kg_m2.z", spec.inertia_kg_m2().z()),
-      CheckPositive("arm_length_m", spec.arm_length_m()),
-      CheckPositive("max_rotor_thrust_n", spec.max_rotor_thrust_n()),
-      CheckNonNegative("rotor_time_constant_s", spec.rotor_time_constant_s()),
-      CheckNonNegative("rotor_drag_torque_m", spec.rotor_drag_torque_m()),
-      CheckNonNegative("linear_drag_n_s_m", spec.linear_drag_n_s_m()),
-      CheckNonNegative("angular_drag_n_m_s_rad", spec.angular_drag_n_m_s_rad()),
-      CheckPositive("collision_radius_m", spec.collision_radius_m()),
-      CheckInRange("collision_radius_m", spec.collision_radius_m(), 0.0, kMaxWorldSize_m),
-      CheckInRange("physics_rate_hz", spec.physics_rate_hz(), 1.0, kMaxPhysicsRate_hz),
-      CheckInRange("start_pose.position_m.x", spec.start_pose().position_m().x(), -kMaxWorldSize_m,
-                   kMaxWorldSize_m),
-      CheckInRange("start_pose.position_m.y", spec.start_pose().position_m().y(), -kMaxWorldSize_m,
-                   kMaxWorldSize_m),
-      CheckInRange("start_pose.position_m.z", spec.start_pose().position_m().z(), -kMaxWorldSize_m,
-                   kMaxWorldSize_m),
-      CheckFinite("start_pose.yaw_deg", spec.start_pose().yaw_deg()),
-      CheckFinite("start_pose.pitch_deg", spec.start_pose().pitch_deg()),
-      CheckInRange("wind.constant_velocity_m_s.x", spec.wind().constant_velocity_m_s().x(),
-                   -kMaxWind_m_s, kMaxWind_m_s),
-      CheckInRange("wind.constant_velocity_m_s.y", spec.wind().constant_velocity_m_s().y(),
-                   -kMaxWind_m_s, kMaxWind_m_s),
-      CheckInRange("wind.constant_velocity_m_s.z", spec.wind().constant_velocity_m_s().z(),
-                   -kMaxWind_m_s, kMaxWind_m_s),
-      CheckInRange("wind.gust_stddev_m_s", spec.wind().gust_stddev_m_s(), 0.0, kMaxWind_m_s),
-  };
-  for (const absl::Status& status : checks) {
-    if (!status.ok()) return status;
-  }
-  // Drag is applied explicitly once per step, which is stable only while its time constant
-  // (mass / drag, inertia / angular drag) is longer than the step.
-  const double step_s = 1.0 / spec.physics_rate_hz();
-  const double min_inertia_kg_m2 =
-      std::min({spec.inertia_kg_m2().x(), spec.inertia_kg_m2().y(), spec.inertia_kg_m2().z()});
-  if (spec.linear_drag_n_s_m() * step_s >= spec.mass_kg()) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "vehicle.linear_drag_n_s_m = %.10g is too large: its time constant mass / drag = %.3g s "
-        "must exceed the physics step %.3g s",
-        spec.linear_drag_n_s_m(), spec.mass_kg() / spec.linear_drag_n_s_m(), step_s));
-  }
-  if (spec.angular_drag_n_m_s_rad() * step_s >= min_inertia_kg_m2) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "vehicle.angular_drag_n_m_s_rad = %.10g is too large: its time constant inertia / drag "
-        "= %.3g s must exceed the physics step %.3g s",
-        spec.angular_drag_n_m_s_rad(), min_inertia_kg_m2 / spec.angular_drag_n_m_s_rad(), step_s));
-  }
+  // The spec's rules (sim/spec/section_rules.cc), then what needs the rotor layout.
+  if (absl::Status rules = spec::ValidateVehicleSpec(spec); !rules.ok()) return rules;
   const double tilt_deg = spec.rotor_tilt_deg();
-  if (!std::isfinite(tilt_deg) || tilt_deg < 0.0 || tilt_deg > kMaxTilt_deg) {
-    return Invalid("rotor_tilt_deg", "in [0, 60]", tilt_deg);
-  }
-  if (std::abs(spec.start_pose().pitch_deg()) >= 90.0) {
-    return Invalid("start_pose.pitch_deg", "in (-90, 90)", spec.start_pose().pitch_deg());
-  }
-  if (spec.wind().gust_stddev_m_s() > 0.0) {
-    if (auto status =
-            CheckPositive("wind.gust_time_constant_s", spec.wind().gust_time_constant_s());
-        !status.ok()) {
-      return status;
-    }
-  }
   const double tilt_rad = geometry::DegToRad(tilt_deg);
   const Eigen::JacobiSVD<Matrix6d> svd(
       AllocationMatrix(spec.arm_length_m(), tilt_rad, spec.rotor_drag_torque_m()));
@@ -171,14 +78,6 @@ absl::Status Hexarotor::ValidateSpec(const VehicleSpec& spec) {
         "vehicle.rotor_tilt_deg = %.10g leaves the rotor allocation without full rank (smallest "
         "/ largest singular value %.3g); the fully-actuated controller needs a tilt > 0",
         tilt_deg, conditioning));
-  }
-  const double upward_n = kNumRotors * spec.max_rotor_thrust_n() * std::cos(tilt_rad);
-  const double weight_n = spec.mass_kg() * spec::kGravity_m_s2;
-  if (upward_n <= weight_n) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "vehicle.max_rotor_thrust_n = %.10g cannot hover: six rotors at %.10g deg tilt give "
-        "%.10g N upward, the weight is %.10g N",
-        spec.max_rotor_thrust_n(), tilt_deg, upward_n, weight_n));
   }
   return absl::OkStatus();
 }

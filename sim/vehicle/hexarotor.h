@@ -71,6 +71,14 @@ struct VehicleState {
   bool ground_contact = false;  // the sphere touched the ground in the last step
   double energy_j = 0.0;        // cumulative electrical energy estimate
   double path_length_m = 0.0;   // cumulative distance travelled by the body centre
+
+  // The body pose in the world (body -> world).
+  Eigen::Isometry3d T_world_body() const {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.translation() = position_m;
+    T.linear() = orientation.toRotationMatrix();
+    return T;
+  }
 };
 
 struct CollisionEvent {
@@ -94,7 +102,9 @@ class Hexarotor {
                                                            uint64_t seed,
                                                            const ControllerGains& gains = {});
 
-  // The checks Create makes on the spec alone. Thread-safe.
+  // The checks Create makes on the spec alone: the spec's rules for the vehicle section
+  // (spec::ValidateVehicleSpec, the same FindSpecProblems applies) and that the rotor layout
+  // has a full-rank allocation (not at tilt 0). Thread-safe.
   static absl::Status ValidateSpec(const uavrecon::v1::VehicleSpec& spec);
 
   ~Hexarotor();

@@ -203,7 +203,8 @@ TEST(HexarotorCreateTest, RejectsInvalidSpecsWithTheFieldName) {
         return s;
       }(),
       ObstacleShape{}, 1);
-  EXPECT_EQ(mass.status().message(), "vehicle.mass_kg must be a finite number > 0, got 0");
+  // The spec's own rule (spec::ValidateVehicleSpec): one source for Create and validation.
+  EXPECT_EQ(mass.status().message(), "vehicle.mass_kg must be in (0, 1000], got 0");
 }
 
 // Every number of the spec set to hostile values: Create either refuses with INVALID_ARGUMENT

@@ -1,0 +1,208 @@
+// The rules of the vehicle, camera, SLAM and planner sections: the one place they are written.
+// FindSpecProblems (validate.cc) applies them to a whole spec, and the module that consumes a
+// section (Hexarotor::Create, StereoRenderer::Create, StereoSlam::Create, CreatePlanner)
+// applies the same function to its own section.
+#include <cmath>
+#include <numbers>
+
+#include "absl/strings/str_cat.h"
+#include "sim/spec/checker.h"
+#include "sim/spec/defaults.h"
+
+namespace uavrecon::spec::internal {
+namespace {
+
+// Total rotor thrust along the vertical must exceed the weight by this factor, so the
+// controller keeps authority for manoeuvres while hovering.
+constexpr double kMinHoverThrustRatio = 1.25;
+// Positions and wind that keep Bullet's single-precision world well conditioned.
+constexpr double kMaxWorldSize_m = 10000.0;
+constexpr double kMaxWind_m_s = 100.0;
+// Tracking is lost below 100 close stereo inliers (sim/slam/types.h); fewer features can
+// never be tracked.
+constexpr int kMinFeatures = 100;
+
+// Drag is applied explicitly once per physics step, which is stable only while its time
+// constant (mass / drag, inertia / angular drag) is longer than the step.
+void CheckDragStability(Checker& check, const uavrecon::v1::VehicleSpec& vehicle) {
+  const double step_s = 1.0 / vehicle.physics_rate_hz();
+  const auto& inertia = vehicle.inertia_kg_m2();
+  const double min_inertia_kg_m2 = std::min({inertia.x(), inertia.y(), inertia.z()});
+  if (vehicle.linear_drag_n_s_m() * step_s >= vehicle.mass_kg()) {
+    check.Add("vehicle.linear_drag_n_s_m",
+              absl::StrCat("is too large: its time constant mass / drag = ",
+                           Num(vehicle.mass_kg() / vehicle.linear_drag_n_s_m()),
+                           " s must exceed the physics step ", Num(step_s), " s; got ",
+                           Num(vehicle.linear_drag_n_s_m())));
+  }
+  if (vehicle.angular_drag_n_m_s_rad() * step_s >= min_inertia_kg_m2) {
+    check.Add("vehicle.angular_drag_n_m_s_rad",
+              absl::StrCat("is too large: its time constant inertia / drag = ",
+                           Num(min_inertia_kg_m2 / vehicle.angular_drag_n_m_s_rad()),
+                           " s must exceed the physics step ", Num(step_s), " s; got ",
+                           Num(vehicle.angular_drag_n_m_s_rad())));
+  }
+}
+
+void CheckHover(Checker& check, const uavrecon::v1::VehicleSpec& vehicle) {
+  const double tilt_rad = vehicle.rotor_tilt_deg() * std::numbers::pi / 180.0;
+  const double vertical_thrust_n = 6.0 * vehicle.max_rotor_thrust_n() * std::cos(tilt_rad);
+  const double needed_n = kMinHoverThrustRatio * vehicle.mass_kg() * kGravity_m_s2;
+  if (vertical_thrust_n >= needed_n) return;
+  check.Add("vehicle.max_rotor_thrust_n",
+            absl::StrCat("is too low to hover with margin: six rotors at ", Num(vehicle.rotor_tilt_deg()),
+                         " deg tilt give ", Num(vertical_thrust_n), " N upward, need at least ",
+                         Num(needed_n), " N (", Num(kMinHoverThrustRatio), " x weight); got ",
+                         Num(vehicle.max_rotor_thrust_n())));
+}
+
+}  // namespace
+
+void CheckVehicle(Checker& check, const uavrecon::v1::VehicleSpec& vehicle) {
+  const bool mass = check.AboveUpTo("vehicle.mass_kg", vehicle.mass_kg(), 0.0, 1000.0);
+  const bool ix = check.Positive("vehicle.inertia_kg_m2.x", vehicle.inertia_kg_m2().x());
+  const bool iy = check.Positive("vehicle.inertia_kg_m2.y", vehicle.inertia_kg_m2().y());
+  const bool iz = check.Positive("vehicle.inertia_kg_m2.z", vehicle.inertia_kg_m2().z());
+  check.AboveUpTo("vehicle.arm_length_m", vehicle.arm_length_m(), 0.0, 10.0);
+  const bool tilt = check.InRange("vehicle.rotor_tilt_deg", vehicle.rotor_tilt_deg(), 0.0, 60.0);
+  const bool thrust = check.Positive("vehicle.max_rotor_thrust_n", vehicle.max_rotor_thrust_n());
+  check.InRange("vehicle.rotor_time_constant_s", vehicle.rotor_time_constant_s(), 0.0, 1.0);
+  check.NonNegative("vehicle.rotor_drag_torque_m", vehicle.rotor_drag_torque_m());
+  const bool linear_drag = check.NonNegative("vehicle.linear_drag_n_s_m", vehicle.linear_drag_n_s_m());
+  const bool angular_drag =
+      check.NonNegative("vehicle.angular_drag_n_m_s_rad", vehicle.angular_drag_n_m_s_rad());
+  check.AboveUpTo("vehicle.collision_radius_m", vehicle.collision_radius_m(), 0.0, 10.0);
+  const auto& position = vehicle.start_pose().position_m();
+  check.InRange("vehicle.start_pose.position_m.x", position.x(), -kMaxWorldSize_m, kMaxWorldSize_m);
+  check.InRange("vehicle.start_pose.position_m.y", position.y(), -kMaxWorldSize_m, kMaxWorldSize_m);
+  if (check.Finite("vehicle.start_pose.position_m.z", position.z()) && position.z() < 0) {
+    check.Add("vehicle.start_pose.position_m.z",
+              absl::StrCat("must be >= 0 (on or above the ground), got ", Num(position.z())));
+  } else if (position.z() > kMaxWorldSize_m) {
+    check.InRange("vehicle.start_pose.position_m.z", position.z(), 0.0, kMaxWorldSize_m);
+  }
+  check.Finite("vehicle.start_pose.yaw_deg", vehicle.start_pose().yaw_deg());
+  check.InRange("vehicle.start_pose.pitch_deg", vehicle.start_pose().pitch_deg(), -45.0, 45.0);
+  const bool rate = check.AboveUpTo("vehicle.physics_rate_hz", vehicle.physics_rate_hz(), 0.0, 20000.0);
+  const auto& wind = vehicle.wind().constant_velocity_m_s();
+  check.InRange("vehicle.wind.constant_velocity_m_s.x", wind.x(), -kMaxWind_m_s, kMaxWind_m_s);
+  check.InRange("vehicle.wind.constant_velocity_m_s.y", wind.y(), -kMaxWind_m_s, kMaxWind_m_s);
+  check.InRange("vehicle.wind.constant_velocity_m_s.z", wind.z(), -kMaxWind_m_s, kMaxWind_m_s);
+  check.InRange("vehicle.wind.gust_stddev_m_s", vehicle.wind().gust_stddev_m_s(), 0.0, 30.0);
+  check.Positive("vehicle.wind.gust_time_constant_s", vehicle.wind().gust_time_constant_s());
+  if (mass && ix && iy && iz && rate && linear_drag && angular_drag) CheckDragStability(check, vehicle);
+  if (mass && tilt && thrust) CheckHover(check, vehicle);
+}
+
+void CheckCamera(Checker& check, const uavrecon::v1::CameraSpec& camera) {
+  check.IntInRange("camera.width_px", camera.width_px(), 16, 4096);
+  check.IntInRange("camera.height_px", camera.height_px(), 16, 4096);
+  check.InRange("camera.horizontal_fov_deg", camera.horizontal_fov_deg(), 10.0, 160.0);
+  check.AboveUpTo("camera.baseline_m", camera.baseline_m(), 0.0, 5.0);
+  check.AboveUpTo("camera.frame_rate_hz", camera.frame_rate_hz(), 0.0, 1000.0);
+  check.FiniteVector("camera.mount_offset_m", camera.mount_offset_m());
+  check.InRange("camera.mount_pitch_deg", camera.mount_pitch_deg(), -90.0, 90.0);
+  check.InRange("camera.noise_stddev_levels", camera.noise_stddev_levels(), 0.0, 64.0);
+  check.IntInRange("camera.edge_samples_per_pixel", camera.edge_samples_per_pixel(), 1, 16);
+}
+
+void CheckSlam(Checker& check, const uavrecon::v1::SlamSpec& slam) {
+  check.IntInRange("slam.num_features", slam.num_features(), kMinFeatures, 20000);
+  check.IntInRange("slam.pyramid_levels", slam.pyramid_levels(), 1, 16);
+  check.AboveUpTo("slam.pyramid_scale_factor", slam.pyramid_scale_factor(), 1.0, 2.0);
+  const bool initial = check.IntInRange("slam.fast_threshold_initial", slam.fast_threshold_initial(), 1, 255);
+  const bool min = check.IntInRange("slam.fast_threshold_min", slam.fast_threshold_min(), 1, 255);
+  if (initial && min && slam.fast_threshold_min() > slam.fast_threshold_initial()) {
+    check.Add("slam.fast_threshold_min",
+              absl::StrCat("must be <= slam.fast_threshold_initial (", slam.fast_threshold_initial(),
+                           "), got ", slam.fast_threshold_min()));
+  }
+  check.AboveUpTo("slam.max_depth_baselines", slam.max_depth_baselines(), 0.0, 1000.0);
+  // Mapping always runs inside tracking, which keeps a mission's results deterministic
+  // (docs/slam.md); the field stays so that older specs still load.
+  if (slam.mapping_thread()) {
+    check.Add("slam.mapping_thread",
+              "must be false: local mapping runs inside tracking so that results are the same bytes on every run "
+              "(docs/slam.md), got true");
+  }
+}
+
+void CheckPlanner(Checker& check, const uavrecon::v1::PlannerSpec& planner) {
+  check.EnumSet("planner.strategy", planner.strategy(), uavrecon::v1::PlannerStrategy_IsValid,
+                [](int v) { return uavrecon::v1::PlannerStrategy_Name(v); });
+  const bool radius = check.AboveUpTo("planner.polar_radius_m", planner.polar_radius_m(), 0.0, 500.0);
+  check.AboveUpTo("planner.angular_velocity_rad_s", planner.angular_velocity_rad_s(), 0.0, 3.0);
+  check.AboveUpTo("planner.vertical_velocity_m_s", planner.vertical_velocity_m_s(), 0.0, 5.0);
+  check.InRange("planner.initial_height_m", planner.initial_height_m(), 0.0, 500.0);
+  check.AboveUpTo("planner.helix_height_m", planner.helix_height_m(), 0.0, 500.0);
+  check.AboveUpTo("planner.initial_helix_rotations", planner.initial_helix_rotations(), 0.0, 100.0);
+  check.AboveUpTo("planner.baseline_helix_rotations", planner.baseline_helix_rotations(), 0.0, 100.0);
+  check.AboveUpTo("planner.double_helix_rotations_per_leg", planner.double_helix_rotations_per_leg(), 0.0,
+                  100.0);
+  check.InRange("planner.helix_pitch_deg", planner.helix_pitch_deg(), -45.0, 45.0);
+  check.AboveUpTo("planner.voxel_resolution_m", planner.voxel_resolution_m(), 0.0, 50.0);
+  check.IntInRange("planner.nop_threshold", planner.nop_threshold(), 1, 1000000);
+  check.InRange("planner.nbv_z_offset_m", planner.nbv_z_offset_m(), -10.0, 10.0);
+  check.InRange("planner.nbv_pitch_deg", planner.nbv_pitch_deg(), -45.0, 45.0);
+  check.IntInRange("planner.normal_neighbours", planner.normal_neighbours(), 3, 1000);
+  const auto& crop = planner.crop_box();
+  const bool margin = check.NonNegative("planner.crop_box.radial_margin_m", crop.radial_margin_m());
+  const bool min_z = check.Finite("planner.crop_box.min_z_m", crop.min_z_m());
+  const bool max_z = check.Finite("planner.crop_box.max_z_m", crop.max_z_m());
+  if (min_z && max_z && crop.max_z_m() <= crop.min_z_m()) {
+    check.Add("planner.crop_box.max_z_m", absl::StrCat("must be > planner.crop_box.min_z_m (",
+                                                       Num(crop.min_z_m()), "), got ", Num(crop.max_z_m())));
+  }
+  if (margin && radius && crop.radial_margin_m() >= planner.polar_radius_m()) {
+    check.Add("planner.crop_box.radial_margin_m",
+              absl::StrCat("must be < planner.polar_radius_m (", Num(planner.polar_radius_m()), "), got ",
+                           Num(crop.radial_margin_m())));
+  }
+  check.InRange("planner.dwell_time_s", planner.dwell_time_s(), 0.0, 600.0);
+  check.AboveUpTo("planner.update_period_s", planner.update_period_s(), 0.0, 600.0);
+  const auto& termination = planner.termination();
+  check.IntInRange("planner.termination.points_growth_threshold", termination.points_growth_threshold(), 0,
+                   100000000);
+  check.AboveUpTo("planner.termination.growth_window_s", termination.growth_window_s(), 0.0, 100000.0);
+  check.Positive("planner.termination.max_mission_time_s", termination.max_mission_time_s());
+  const auto& plus = planner.nbv_plus();
+  check.IntInRange("planner.nbv_plus.max_visits_per_voxel", plus.max_visits_per_voxel(), 1, 1000);
+  check.AboveUpTo("planner.nbv_plus.standoff_m", plus.standoff_m(), 0.0, 500.0);
+  check.AboveUpTo("planner.nbv_plus.top_pitch_deg", plus.top_pitch_deg(), 0.0, 60.0);
+  check.IntInRange("planner.nbv_plus.min_support_points", plus.min_support_points(), 0, 1000000);
+  check.InRange("planner.nbv_plus.top_view_max_distance_m", plus.top_view_max_distance_m(), 0.0, 500.0);
+}
+
+}  // namespace uavrecon::spec::internal
+
+namespace uavrecon::spec {
+
+absl::Status ValidateVehicleSpec(const uavrecon::v1::VehicleSpec& vehicle) {
+  std::vector<SpecProblem> problems;
+  internal::Checker check(&problems);
+  internal::CheckVehicle(check, vehicle);
+  return internal::ProblemsToStatus(problems);
+}
+
+absl::Status ValidateCameraSpec(const uavrecon::v1::CameraSpec& camera) {
+  std::vector<SpecProblem> problems;
+  internal::Checker check(&problems);
+  internal::CheckCamera(check, camera);
+  return internal::ProblemsToStatus(problems);
+}
+
+absl::Status ValidateSlamSpec(const uavrecon::v1::SlamSpec& slam) {
+  std::vector<SpecProblem> problems;
+  internal::Checker check(&problems);
+  internal::CheckSlam(check, slam);
+  return internal::ProblemsToStatus(problems);
+}
+
+absl::Status ValidatePlannerSpec(const uavrecon::v1::PlannerSpec& planner) {
+  std::vector<SpecProblem> problems;
+  internal::Checker check(&problems);
+  internal::CheckPlanner(check, planner);
+  return internal::ProblemsToStatus(problems);
+}
+
+}  // namespace uavrecon::spec
