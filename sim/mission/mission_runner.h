@@ -1,4 +1,5 @@
-// One reconstruction mission: the fixed-step loop of ARCHITECTURE.md.
+// One reconstruction mission: the fixed-step loop of docs/architecture.md ("The mission
+// loop"; sim/mission/mission_loop.h holds it).
 //
 //   every physics step (vehicle.physics_rate_hz): planner setpoint -> controller -> Bullet
 //   every camera period: render the true pose -> stereo SLAM

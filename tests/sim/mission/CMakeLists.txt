@@ -9,3 +9,7 @@ uavrecon_test(uavrecon_sim_mission_shapes_test
   SOURCES object_shapes_test.cc
   DEPS uavrecon_sim_mission uavrecon_sim_spec
   LABELS mission)
+
+uavrecon_test(uavrecon_sim_mission_rules_test
+  SOURCES section_rules_agree_test.cc
+  DEPS uavrecon_sim_mission uavrecon_sim_spec)

@@ -1,0 +1,86 @@
+#include "sim/mission/frame_pipeline.h"
+
+#include <chrono>
+#include <utility>
+
+
+namespace uavrecon::mission::internal {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// SLAM's own stage timings of one frame (orb_ms is 0 for TrackFeatures: the pipeline timed it).
+void AddSlamTimes(const slam::FrameResult& r, StageTimes* times) {
+  times->orb_s += r.timings.orb_ms * 1e-3;
+  times->stereo_s += r.timings.stereo_ms * 1e-3;
+  times->tracking_s += r.timings.tracking_ms * 1e-3;
+  times->local_mapping_s += r.timings.local_mapping_ms * 1e-3;
+  times->bundle_adjustment_s += r.timings.bundle_adjustment_ms * 1e-3;
+}
+
+}  // namespace
+
+FramePipeline::FramePipeline(const camera::StereoRenderer* renderer, slam::StereoSlam* slam,
+                             int threads, FrameSink sink, StageTimes* times)
+    : renderer_(renderer),
+      slam_(slam),
+      threads_(threads),
+      sink_(std::move(sink)),
+      times_(times),
+      helper_(threads == 2 ? std::make_unique<SerialWorker>() : nullptr) {}
+
+FramePipeline::~FramePipeline() {
+  if (in_flight_) in_flight_->result.wait();
+}
+
+bool FramePipeline::Process(const vehicle::VehicleState& state, double t_s, int64_t index,
+                            const ApplyTracking& apply) {
+  const Eigen::Isometry3d T_world_body = state.T_world_body();
+  camera::StereoFrame& frame = frames_[buffer_];
+  const Clock::time_point render_start = Clock::now();
+  renderer_->RenderStereo(T_world_body, t_s, index, false, &frame);
+  times_->render_s += SecondsSince(render_start);
+  const Eigen::Isometry3d T_world_camera_true = T_world_body * renderer_->T_body_camera();
+
+  if (threads_ == 1) {
+    if (sink_) sink_(frame, state, T_world_camera_true);
+    const slam::FrameResult result = slam_->Track(frame.left, frame.right, t_s);
+    AddSlamTimes(result, times_);
+    return apply({result, T_world_camera_true, index});
+  }
+
+  // The right image's features on the helper (after the previous frame's tracking there), the
+  // left's here; then the previous frame is applied and this one handed to the helper.
+  auto right_features = helper_->Submit([this, &frame] {
+    const Clock::time_point start = Clock::now();
+    slam::OrbFeatures features = slam_->ExtractFeatures(frame.right);
+    return std::make_pair(std::move(features), SecondsSince(start));
+  });
+  const Clock::time_point orb_start = Clock::now();
+  slam::OrbFeatures left_features = slam_->ExtractFeatures(frame.left);
+  times_->orb_s += SecondsSince(orb_start);
+  auto [features, right_s] = right_features.get();
+  times_->orb_s += right_s;
+  if (!Settle(apply)) return false;
+  if (sink_) sink_(frame, state, T_world_camera_true);
+  in_flight_ = InFlight{helper_->Submit([this, l = std::move(left_features), r = std::move(features), t_s]() mutable {
+                          return slam_->TrackFeatures(std::move(l), std::move(r), t_s);
+                        }),
+                        T_world_camera_true, index};
+  buffer_ = 1 - buffer_;
+  return true;
+}
+
+bool FramePipeline::Settle(const ApplyTracking& apply) {
+  if (!in_flight_) return true;
+  TrackedFrame done{in_flight_->result.get(), in_flight_->T_world_camera_true, in_flight_->index};
+  in_flight_.reset();
+  AddSlamTimes(done.slam, times_);
+  return apply(done);
+}
+
+}  // namespace uavrecon::mission::internal

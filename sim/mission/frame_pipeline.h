@@ -1,0 +1,82 @@
+// Camera frames from the renderer to SLAM, on one thread or as a two-stage pipeline. Internal
+// to sim/mission (mission_loop.h).
+//
+// threads = 1: each frame is rendered and tracked on the calling thread.
+// threads = 2: frame k+1 is rendered, and its left image's features extracted, on the calling
+// thread while one long-lived helper thread finishes tracking and mapping frame k and then
+// extracts frame k+1's right-image features. Frame k's result is handed back when frame k+1
+// has been rendered (or by Settle). SLAM sees the same calls in the same order either way, so
+// the results are the same bytes (docs/mission.md, "The pipeline").
+#ifndef UAVRECON_SIM_MISSION_FRAME_PIPELINE_H_
+#define UAVRECON_SIM_MISSION_FRAME_PIPELINE_H_
+
+#include <cstdint>
+#include <functional>
+#include <future>
+#include <memory>
+#include <optional>
+
+#include <Eigen/Geometry>
+
+#include "sim/camera/renderer.h"
+#include "sim/mission/mission_result.h"
+#include "sim/mission/mission_runner.h"
+#include "sim/mission/serial_worker.h"
+#include "sim/slam/stereo_slam.h"
+#include "sim/vehicle/hexarotor.h"
+
+namespace uavrecon::mission::internal {
+
+// SLAM's result for one frame, and the true left-camera pose it was rendered from.
+struct TrackedFrame {
+  slam::FrameResult slam;
+  Eigen::Isometry3d T_world_camera_true = Eigen::Isometry3d::Identity();
+  int64_t index = 0;
+};
+
+// Called with each frame's result, in frame order; returns false when the mission must end
+// at that frame (SLAM without a pose for too long).
+using ApplyTracking = std::function<bool(const TrackedFrame& frame)>;
+
+class FramePipeline {
+ public:
+  // `renderer` and `slam` must outlive the pipeline; `times` (render, ORB and SLAM wall time)
+  // too. `threads` is 1 or 2 (RunOptions::threads, checked by the caller). `sink` may be empty.
+  FramePipeline(const camera::StereoRenderer* renderer, slam::StereoSlam* slam, int threads,
+                FrameSink sink, StageTimes* times);
+  // Waits for the frame in flight, if any (its result is dropped).
+  ~FramePipeline();
+
+  // Renders frame `index` at sim time `t_s` from the vehicle's true state, passes it to the
+  // sink and to SLAM, and calls `apply` for the frame whose tracking completed: this one with
+  // one thread; the previous one with two (before this frame reaches the sink or SLAM). Returns
+  // false, leaving this frame untracked, as soon as `apply` does.
+  bool Process(const vehicle::VehicleState& state, double t_s, int64_t index, const ApplyTracking& apply);
+
+  // Waits for the frame in flight, if any, and applies it; returns what `apply` returned (true
+  // when nothing was in flight).
+  bool Settle(const ApplyTracking& apply);
+
+ private:
+  struct InFlight {
+    std::future<slam::FrameResult> result;
+    Eigen::Isometry3d T_world_camera_true;
+    int64_t index = 0;
+  };
+
+  const camera::StereoRenderer* renderer_;
+  slam::StereoSlam* slam_;
+  const int threads_;
+  FrameSink sink_;
+  StageTimes* times_;
+  // Two buffers: with two threads SLAM may still read frame k's images (the ORB pyramid's
+  // level 0 shares them) while frame k+1 is rendered into the other.
+  camera::StereoFrame frames_[2];
+  int buffer_ = 0;
+  std::optional<InFlight> in_flight_;
+  std::unique_ptr<SerialWorker> helper_;  // threads = 2 only
+};
+
+}  // namespace uavrecon::mission::internal
+
+#endif  // UAVRECON_SIM_MISSION_FRAME_PIPELINE_H_

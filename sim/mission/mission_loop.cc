@@ -1,0 +1,346 @@
+#include "sim/mission/mission_loop.h"
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "sim/eval/icp_fitness.h"
+#include "sim/eval/trajectory_metrics.h"
+#include "sim/geometry/angles.h"
+#include "sim/mission/cloud_evaluation.h"
+#include "sim/mission/result_files.h"
+#include "sim/numerics/numerics_report.h"
+#include "sim/spec/validate.h"
+
+namespace uavrecon::mission::internal {
+namespace {
+
+namespace v1 = uavrecon::v1;
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+void ToProto(const Eigen::Isometry3d& T, v1::Pose* pose) {
+  const Eigen::Quaterniond q(T.linear());
+  pose->mutable_position_m()->set_x(T.translation().x());
+  pose->mutable_position_m()->set_y(T.translation().y());
+  pose->mutable_position_m()->set_z(T.translation().z());
+  pose->mutable_orientation()->set_x(q.x());
+  pose->mutable_orientation()->set_y(q.y());
+  pose->mutable_orientation()->set_z(q.z());
+  pose->mutable_orientation()->set_w(q.w());
+}
+
+int64_t PeakResidentBytes() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<int64_t>(usage.ru_maxrss) * 1024;
+}
+
+// The vehicle's obstacle: the analytic object, or the mesh's triangles for MESH.
+vehicle::ObstacleShape Obstacle(const v1::MissionSpec& spec, const world::Scene& scene) {
+  vehicle::ObstacleShape obstacle = vehicle::ObstacleFromObjectSpec(spec.scene().object());
+  if (obstacle.kind == vehicle::ObstacleShape::Kind::kMesh) {
+    const auto& mesh = scene.object_mesh();
+    obstacle.vertices = mesh.vertices;
+    for (const auto& t : mesh.triangles) {
+      obstacle.triangle_indices.insert(obstacle.triangle_indices.end(), t.begin(), t.end());
+    }
+  }
+  return obstacle;
+}
+
+}  // namespace
+
+v1::MissionEvent* EventSink::Begin(double sim_time_s) {
+  event_.Clear();
+  event_.set_sequence(++sequence_);
+  event_.set_sim_time_s(sim_time_s);
+  return &event_;
+}
+
+void EventSink::Send() {
+  if (observer_ != nullptr) observer_->OnEvent(event_);
+}
+
+void EventSink::State(double sim_time_s, v1::Mission::State state, v1::FlightPhase phase,
+                      const std::string& reason) {
+  auto* change = Begin(sim_time_s)->mutable_state_change();
+  change->set_state(state);
+  change->set_phase(phase);
+  change->set_reason(reason);
+  Send();
+}
+
+absl::StatusOr<std::unique_ptr<MissionLoop>> MissionLoop::Create(const v1::MissionSpec& spec,
+                                                                 const RunOptions& options,
+                                                                 MissionObserver* observer) {
+  std::unique_ptr<MissionLoop> loop(new MissionLoop(spec, options, observer));
+  if (absl::Status built = loop->Build(); !built.ok()) return built;
+  return loop;
+}
+
+MissionLoop::MissionLoop(const v1::MissionSpec& spec, const RunOptions& options, MissionObserver* observer)
+    : spec_(spec), options_(options), observer_(observer), events_(observer) {}
+
+absl::Status MissionLoop::Build() {
+  auto scene = world::Scene::Create(spec_.scene(), spec_.seed(), options_.base_dir);
+  if (!scene.ok()) return scene.status();
+  scene_ = std::move(*scene);
+  auto vehicle = vehicle::Hexarotor::Create(spec_.vehicle(), Obstacle(spec_, *scene_), spec_.seed());
+  if (!vehicle.ok()) return vehicle.status();
+  vehicle_ = std::move(*vehicle);
+  auto renderer = camera::StereoRenderer::Create(spec_.camera(), scene_.get(), spec_.seed());
+  if (!renderer.ok()) return renderer.status();
+  renderer_ = std::move(*renderer);
+  const vehicle::VehicleState start = vehicle_->state();
+  // The map is anchored at the known take-off pose (docs/architecture.md).
+  auto slam = slam::StereoSlam::Create(spec_.slam(), renderer_->intrinsics(),
+                                       start.T_world_body() * renderer_->T_body_camera());
+  if (!slam.ok()) return slam.status();
+  slam_ = std::move(*slam);
+  auto planner = planner::CreatePlanner(spec_.planner(), start.position_m,
+                                        geometry::DegToRad(spec_.vehicle().start_pose().yaw_deg()));
+  if (!planner.ok()) return planner.status();
+  planner_ = std::move(*planner);
+  metrics_ = MissionSurfaceMetrics(spec_, *scene_, MissionGroundTruth(spec_, *scene_).points_m);
+  if (!spec_.eval().reference_cloud_path().empty()) {
+    auto reference = ReadPlyCloud(spec::ResolveSpecPath(options_.base_dir, spec_.eval().reference_cloud_path()));
+    if (!reference.ok()) return reference.status();
+    for (const auto& p : *reference) reference_cloud_.push_back(p.position_m);
+  }
+  return absl::OkStatus();
+}
+
+MissionResult MissionLoop::Run(const CancelToken* cancel) {
+  wall_start_ = Clock::now();
+  dt_s_ = 1.0 / spec_.vehicle().physics_rate_hz();
+  steps_per_frame_ = std::llround(spec_.vehicle().physics_rate_hz() / spec_.camera().frame_rate_hz());
+  steps_per_plan_ = std::max<int64_t>(1, std::llround(spec_.planner().update_period_s() / dt_s_));
+  steps_per_metrics_ = std::max<int64_t>(1, std::llround(spec_.eval().metrics_period_s() / dt_s_));
+  max_steps_ = std::llround(spec_.limits().max_sim_time_s() / dt_s_);
+  phase_ = planner_->phase();
+  estimated_body_position_m_ = vehicle_->state().position_m;
+  T_camera_body_ = renderer_->T_body_camera().inverse();
+  pipeline_ = std::make_unique<FramePipeline>(renderer_.get(), slam_.get(), options_.threads,
+                                              options_.frame_sink, &result_.stage_times);
+  events_.State(0, v1::Mission::RUNNING, phase_, "mission started");
+  for (int64_t step = 0;; ++step) {
+    t_s_ = step * dt_s_;
+    if (step % steps_per_frame_ == 0 && !OnCameraFrame(cancel)) break;
+    if (step % steps_per_plan_ == 0 && step > 0 && !OnPlannerTick()) break;
+    if (step % steps_per_metrics_ == 0 && step > 0 && !OnMetricsTick()) break;
+    if (!OnLimits(step)) break;
+    if (!OnPhysicsStep()) break;
+  }
+  // Every ending settled the frame in flight first: SLAM's state is final.
+  return Summarise();
+}
+
+bool MissionLoop::OnCameraFrame(const CancelToken* cancel) {
+  if (cancel != nullptr && cancel->cancelled()) {
+    if (!Settle()) return false;
+    End(v1::Mission::CANCELLED, v1::CANCELLED_BY_USER, "cancelled");
+    return false;
+  }
+  return pipeline_->Process(vehicle_->state(), t_s_, frame_index_++, apply_frame_);
+}
+
+bool MissionLoop::OnPlannerTick() {
+  if (!Settle()) return false;
+  const Clock::time_point start = Clock::now();
+  planner_map_.clear();
+  for (const auto& point : slam_->MapPoints()) {
+    planner_map_.push_back({point.position_world_m.cast<float>(), point.observing_keyframes});
+  }
+  planner_->Update({t_s_, planner_map_, estimated_body_position_m_});
+  result_.stage_times.planner_s += SecondsSince(start);
+  if (auto plan = planner_->TakeNewPlan()) {
+    *events_.Begin(t_s_)->mutable_nbv_plan() = *plan;
+    events_.Send();
+    result_.nbv_plans.push_back(std::move(*plan));
+  }
+  if (planner_->phase() != phase_) {
+    phase_ = planner_->phase();
+    events_.State(t_s_, v1::Mission::RUNNING, phase_, absl::StrCat("phase ", v1::FlightPhase_Name(phase_)));
+  }
+  if (!planner_->done()) return true;
+  End(v1::Mission::SUCCEEDED, planner_->termination_reason(), "");
+  return false;
+}
+
+bool MissionLoop::OnMetricsTick() {
+  if (!Settle()) return false;
+  const Clock::time_point start = Clock::now();
+  CropForEvaluation(planner_map_, spec_.planner(), &eval_cloud_);
+  const eval::SurfaceScores scores = metrics_->Evaluate(eval_cloud_);
+  v1::MetricsSample sample = Sample(scores);
+  result_.stage_times.eval_s += SecondsSince(start);
+  sample.set_wall_time_s(WallSeconds());
+  sample.set_real_time_factor(t_s_ / std::max(WallSeconds(), 1e-9));
+  *events_.Begin(t_s_)->mutable_metrics() = sample;
+  events_.Send();
+  result_.metrics.push_back(std::move(sample));
+  if (observer_ != nullptr && observer_->WantsMapSnapshots()) {
+    snapshot_.clear();
+    for (const planner::MapPoint& p : planner_map_) snapshot_.push_back({p.position_m, p.observations});
+    observer_->OnMapSnapshot(snapshot_);
+  }
+  return true;
+}
+
+// The metrics sample of this tick, without its wall-clock fields. Reads the map as the last
+// planner tick saw it.
+v1::MetricsSample MissionLoop::Sample(const eval::SurfaceScores& scores) {
+  const double ate_rmse_m = eval::AbsoluteTrajectoryError(ate_estimated_, ate_true_).rmse_raw_m;
+  const vehicle::VehicleState state = vehicle_->state();
+  v1::MetricsSample sample;
+  sample.set_sim_time_s(t_s_);
+  sample.set_map_points(static_cast<int64_t>(planner_map_.size()));
+  sample.set_recall(scores.recall);
+  sample.set_precision(scores.precision);
+  sample.set_f_score(scores.f_score);
+  sample.set_ate_rmse_m(ate_rmse_m);
+  sample.set_path_length_m(state.path_length_m);
+  sample.set_energy_j(state.energy_j);
+  sample.set_phase(phase_);
+  ToProto(state.T_world_body(), sample.mutable_true_pose());
+  if (tracked_.pose_valid()) ToProto(tracked_.T_world_camera * T_camera_body_, sample.mutable_estimated_pose());
+  sample.set_tracking_state(tracked_.state);
+  sample.set_keyframes(tracked_.num_keyframes);
+  sample.set_pending_nbvs(planner_->pending_nbvs());
+  return sample;
+}
+
+bool MissionLoop::OnLimits(int64_t step) {
+  if (step >= max_steps_) {
+    if (!Settle()) return false;
+    End(v1::Mission::SUCCEEDED, v1::MAX_SIM_TIME, "");
+    return false;
+  }
+  if (step % steps_per_frame_ == 0 && WallSeconds() > spec_.limits().max_wall_time_s()) {
+    if (!Settle()) return false;
+    End(v1::Mission::FAILED, v1::MAX_WALL_TIME,
+        absl::StrFormat("wall time limit of %.0f s reached at sim time %.1f s", spec_.limits().max_wall_time_s(), t_s_));
+    return false;
+  }
+  return true;
+}
+
+bool MissionLoop::OnPhysicsStep() {
+  const Clock::time_point start = Clock::now();
+  vehicle_->Step(planner_->SetpointAt(t_s_));
+  result_.stage_times.physics_s += SecondsSince(start);
+  if (vehicle_->collisions().empty()) return true;
+  if (!Settle()) return false;
+  const auto& c = vehicle_->collisions().front();
+  End(v1::Mission::FAILED, v1::COLLISION,
+      absl::StrFormat("collision with the object at t = %.3f s at (%.3f, %.3f, %.3f) m", c.sim_time_s,
+                      c.contact_point_m.x(), c.contact_point_m.y(), c.contact_point_m.z()));
+  return false;
+}
+
+bool MissionLoop::ApplyFrame(const TrackedFrame& frame) {
+  const slam::FrameResult& r = frame.slam;
+  tracked_ = r;
+  result_.true_trajectory.push_back({r.timestamp_s, frame.T_world_camera_true});
+  if (r.pose_valid()) {
+    without_pose_s_ = 0;
+    result_.estimated_trajectory.push_back({r.timestamp_s, r.T_world_camera});
+    estimated_body_position_m_ = (r.T_world_camera * T_camera_body_).translation();
+    ate_estimated_.push_back(r.T_world_camera.translation());
+    ate_true_.push_back(frame.T_world_camera_true.translation());
+    return true;
+  }
+  if (frame.index == 0) return true;  // not initialised yet: no limit runs
+  without_pose_s_ += 1.0 / spec_.camera().frame_rate_hz();
+  if (without_pose_s_ <= spec_.limits().max_slam_lost_s()) return true;
+  End(v1::Mission::FAILED, v1::SLAM_LOST,
+      absl::StrFormat("SLAM had no pose for %.1f s (state %s) at t = %.1f s: the %s texture gives too few "
+                      "features to track",
+                      without_pose_s_, v1::TrackingState_Name(r.state), r.timestamp_s,
+                      v1::TextureKind_Name(spec_.scene().texture().kind())));
+  t_s_ = r.timestamp_s;  // the mission ends at the frame that exceeded the limit
+  return false;
+}
+
+bool MissionLoop::Settle() { return pipeline_->Settle(apply_frame_); }
+
+void MissionLoop::End(v1::Mission::State state, v1::TerminationReason reason, std::string error) {
+  final_state_ = state;
+  reason_ = reason;
+  error_ = std::move(error);
+}
+
+double MissionLoop::WallSeconds() const { return SecondsSince(wall_start_); }
+
+MissionResult MissionLoop::Summarise() {
+  for (const auto& point : slam_->MapPoints()) {
+    result_.cloud.push_back({point.position_world_m.cast<float>(), point.observing_keyframes});
+  }
+  CropForEvaluation(result_.cloud, spec_.planner(), &eval_cloud_);
+  const eval::SurfaceScores scores = metrics_->Evaluate(eval_cloud_);
+  const eval::AteResult ate = eval::AbsoluteTrajectoryError(ate_estimated_, ate_true_);
+  const vehicle::VehicleState state = vehicle_->state();
+  v1::MissionSummary& summary = result_.summary;
+  summary.set_termination_reason(reason_);
+  summary.set_sim_time_s(t_s_);
+  summary.set_wall_time_s(WallSeconds());
+  result_.stage_times.total_s = summary.wall_time_s();
+  summary.set_real_time_factor(t_s_ / std::max(summary.wall_time_s(), 1e-9));
+  summary.set_map_points(static_cast<int64_t>(result_.cloud.size()));
+  summary.set_recall(scores.recall);
+  summary.set_precision(scores.precision);
+  summary.set_f_score(scores.f_score);
+  auto time_to = [&](double share) {
+    for (const auto& sample : result_.metrics) {
+      if (sample.recall() >= share) return sample.sim_time_s();
+    }
+    return -1.0;
+  };
+  summary.set_time_to_recall_90_s(time_to(0.90));
+  summary.set_time_to_recall_95_s(time_to(0.95));
+  summary.set_time_to_recall_99_s(time_to(0.99));
+  summary.set_ate_rmse_m(ate.rmse_raw_m);
+  summary.set_ate_rmse_aligned_m(ate.rmse_aligned_m);
+  summary.set_path_length_m(state.path_length_m);
+  summary.set_energy_j(state.energy_j);
+  int nbvs = 0;
+  for (const auto& plan : result_.nbv_plans) nbvs += plan.views_size();
+  summary.set_nbv_count(nbvs);
+  for (const auto& c : vehicle_->collisions()) {
+    auto* collision = summary.add_collisions();
+    collision->set_sim_time_s(c.sim_time_s);
+    collision->mutable_contact_point_m()->set_x(c.contact_point_m.x());
+    collision->mutable_contact_point_m()->set_y(c.contact_point_m.y());
+    collision->mutable_contact_point_m()->set_z(c.contact_point_m.z());
+  }
+  summary.set_keyframes(slam_->num_keyframes());
+  summary.set_icp_fitness(-1.0);
+  if (!reference_cloud_.empty() && eval_cloud_.size() >= 3) {
+    auto icp = eval::CompareClouds(eval_cloud_, reference_cloud_, spec_.eval().icp_max_correspondence_m());
+    if (icp.ok()) summary.set_icp_fitness(icp->fitness);
+  }
+  summary.set_peak_resident_bytes(PeakResidentBytes());
+  *summary.mutable_numerics() = numerics::DescribeProcessNumerics();
+  summary.mutable_numerics()->set_ray_kernels(scene_->ray_kernels());
+  summary.set_message(error_.empty() ? absl::StrCat("ended: ", v1::TerminationReason_Name(reason_)) : error_);
+  result_.state = final_state_;
+  result_.error = error_;
+
+  events_.State(t_s_, final_state_, phase_, summary.message());
+  auto* completion = events_.Begin(t_s_)->mutable_completion();
+  completion->set_state(final_state_);
+  *completion->mutable_summary() = summary;
+  completion->set_error(error_);
+  events_.Send();
+  return std::move(result_);
+}
+
+}  // namespace uavrecon::mission::internal

@@ -1,0 +1,133 @@
+// The mission loop of RunMission (mission_runner.h) as a type: one object per mission, one
+// method per thing the loop does. Internal to sim/mission; docs/architecture.md describes it.
+//
+//   Create     build the mission from the spec (scene, vehicle, camera, SLAM, planner, metrics)
+//   Run        the fixed-step loop on the sim clock, then Summarise:
+//     every camera period       OnCameraFrame   render the true pose, SLAM (FramePipeline)
+//     every planner period      OnPlannerTick   the planner reads SLAM's map and pose
+//     every metrics period      OnMetricsTick   metrics against ground truth, an event
+//     every step                OnLimits        sim- and wall-time limits
+//     every step                OnPhysicsStep   setpoint -> controller -> Bullet; collisions
+//
+// Each On... returns false when the mission has ended (End recorded how). Everything that
+// reads SLAM's state waits for the frame in flight first (FramePipeline::Settle), so one and
+// two threads give the same bytes.
+#ifndef UAVRECON_SIM_MISSION_MISSION_LOOP_H_
+#define UAVRECON_SIM_MISSION_MISSION_LOOP_H_
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "absl/status/statusor.h"
+#include "sim/camera/renderer.h"
+#include "sim/eval/surface_metrics.h"
+#include "sim/mission/frame_pipeline.h"
+#include "sim/mission/mission_result.h"
+#include "sim/mission/mission_runner.h"
+#include "sim/planner/planner.h"
+#include "sim/slam/stereo_slam.h"
+#include "sim/vehicle/hexarotor.h"
+#include "sim/world/scene.h"
+#include "uavrecon/v1/mission.pb.h"
+
+namespace uavrecon::mission::internal {
+
+// Numbers the mission's events from 1 and hands them to the observer (which may be null).
+class EventSink {
+ public:
+  explicit EventSink(MissionObserver* observer) : observer_(observer) {}
+  // A new event at `sim_time_s` to fill in, then Send().
+  uavrecon::v1::MissionEvent* Begin(double sim_time_s);
+  void Send();
+  void State(double sim_time_s, uavrecon::v1::Mission::State state, uavrecon::v1::FlightPhase phase,
+             const std::string& reason);
+
+ private:
+  MissionObserver* observer_;
+  uavrecon::v1::MissionEvent event_;
+  int64_t sequence_ = 0;
+};
+
+class MissionLoop {
+ public:
+  // Builds every part of the mission from a valid spec (RunMission validates first). NOT_FOUND
+  // for a missing file, INVALID_ARGUMENT for what a part refuses. `observer` may be null.
+  static absl::StatusOr<std::unique_ptr<MissionLoop>> Create(const uavrecon::v1::MissionSpec& spec,
+                                                             const RunOptions& options,
+                                                             MissionObserver* observer);
+  MissionLoop(const MissionLoop&) = delete;
+  MissionLoop& operator=(const MissionLoop&) = delete;
+
+  // Flies the mission to its end and returns what was built. Call once. `cancel` may be null.
+  MissionResult Run(const CancelToken* cancel);
+
+ private:
+  MissionLoop(const uavrecon::v1::MissionSpec& spec, const RunOptions& options, MissionObserver* observer);
+  absl::Status Build();
+
+  bool OnCameraFrame(const CancelToken* cancel);
+  bool OnPlannerTick();
+  bool OnMetricsTick();
+  bool OnLimits(int64_t step);
+  bool OnPhysicsStep();
+
+  // SLAM's result for one frame, in frame order: trajectories, ATE pairs and the SLAM-lost
+  // limit. False (and the mission ended) when SLAM has had no pose for too long.
+  bool ApplyFrame(const TrackedFrame& frame);
+  // Waits for the frame in flight and applies it; false when that ended the mission.
+  bool Settle();
+  void End(uavrecon::v1::Mission::State state, uavrecon::v1::TerminationReason reason, std::string error);
+  double WallSeconds() const;
+  uavrecon::v1::MetricsSample Sample(const eval::SurfaceScores& scores);
+  // The summary, the final cloud and the closing events.
+  MissionResult Summarise();
+
+  const uavrecon::v1::MissionSpec spec_;
+  const RunOptions options_;
+  MissionObserver* const observer_;
+  EventSink events_;
+
+  // The mission's parts (Build), in the order they are made and the reverse of destruction.
+  std::unique_ptr<world::Scene> scene_;
+  std::unique_ptr<vehicle::Hexarotor> vehicle_;
+  std::unique_ptr<camera::StereoRenderer> renderer_;
+  std::unique_ptr<slam::StereoSlam> slam_;
+  std::unique_ptr<planner::Planner> planner_;
+  std::unique_ptr<eval::SurfaceMetrics> metrics_;
+  std::vector<Eigen::Vector3f> reference_cloud_;
+  std::unique_ptr<FramePipeline> pipeline_;  // after slam_ and renderer_: destroyed first
+  const ApplyTracking apply_frame_ = [this](const TrackedFrame& frame) { return ApplyFrame(frame); };
+
+  // The clock: physics steps per camera frame, planner tick and metrics tick.
+  double dt_s_ = 0;
+  int64_t steps_per_frame_ = 1, steps_per_plan_ = 1, steps_per_metrics_ = 1, max_steps_ = 0;
+  double t_s_ = 0;
+  int64_t frame_index_ = 0;
+  std::chrono::steady_clock::time_point wall_start_;
+
+  // What the autonomy stack knows, and what the evaluation keeps.
+  MissionResult result_;
+  uavrecon::v1::FlightPhase phase_ = uavrecon::v1::FLIGHT_PHASE_UNSPECIFIED;
+  slam::FrameResult tracked_;  // the newest applied frame
+  Eigen::Vector3d estimated_body_position_m_ = Eigen::Vector3d::Zero();
+  Eigen::Isometry3d T_camera_body_ = Eigen::Isometry3d::Identity();
+  double without_pose_s_ = 0;
+  std::vector<Eigen::Vector3d> ate_estimated_, ate_true_;
+  std::vector<planner::MapPoint> planner_map_;
+  std::vector<Eigen::Vector3f> eval_cloud_;
+  std::vector<CloudPoint> snapshot_;
+
+  // How it ended.
+  uavrecon::v1::Mission::State final_state_ = uavrecon::v1::Mission::SUCCEEDED;
+  uavrecon::v1::TerminationReason reason_ = uavrecon::v1::TERMINATION_REASON_UNSPECIFIED;
+  std::string error_;
+};
+
+}  // namespace uavrecon::mission::internal
+
+#endif  // UAVRECON_SIM_MISSION_MISSION_LOOP_H_
