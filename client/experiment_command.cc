@@ -134,7 +134,7 @@ int RunExperiment(const ExperimentArgs& args) {
         continue;
       }
       absl::Status written = mission::WriteResultDirectory(job.dir, *result);
-      if (written.ok()) written = mission::WriteFileAtomically(job.dir / "spec.json", spec::MissionSpecToJson(spec));
+      if (written.ok()) written = WriteSpecJson(job.dir / "spec.json", spec);
       if (!written.ok()) {
         job.error = std::string(written.message());
       }

@@ -15,19 +15,24 @@
 #include "client/exit_codes.h"
 #include "client/progress_printer.h"
 #include "client/spec_loading.h"
-#include "google/protobuf/util/json_util.h"
+#include "proto/artifact_kinds.h"
+#include "proto/json.h"
 #include "sim/mission/result_files.h"
 
 namespace uavrecon::client {
 namespace {
 namespace v1 = ::uavrecon::v1;
 
-std::string Json(const google::protobuf::Message& message) {
-  std::string out;
-  google::protobuf::util::JsonPrintOptions options;
-  options.preserve_proto_field_names = true;
-  (void)google::protobuf::util::MessageToJsonString(message, &out, options);
-  return out;
+// Prints `message` as one line of the API's JSON. False, with the reason on stderr, when
+// protobuf cannot print it.
+bool PrintJson(const google::protobuf::Message& message) {
+  absl::StatusOr<std::string> json = proto::MessageToJson(message, proto::JsonStyle::kCompact);
+  if (!json.ok()) {
+    std::cerr << "uavrecon: " << json.status().message() << "\n";
+    return false;
+  }
+  std::cout << *json << "\n" << std::flush;
+  return true;
 }
 
 std::string FormatTimestamp(const google::protobuf::Timestamp& t) {
@@ -105,7 +110,7 @@ int Submit(const RemoteOptions& options, const std::string& spec_path, const std
   const grpc::Status status = stub->CreateMission(UnaryContext(options).get(), request, &mission);
   if (!status.ok()) return ReportRpcError(options, "submit", status);
   if (options.json && !watch) {
-    std::cout << Json(mission) << "\n";
+    if (!PrintJson(mission)) return kExitError;
   } else {
     std::cout << mission.name() << "\n";
   }
@@ -121,7 +126,7 @@ int Get(const RemoteOptions& options, const std::string& id) {
   const grpc::Status status = stub->GetMission(UnaryContext(options).get(), request, &mission);
   if (!status.ok()) return ReportRpcError(options, "get", status);
   if (options.json) {
-    std::cout << Json(mission) << "\n";
+    if (!PrintJson(mission)) return kExitError;
   } else {
     PrintMission(mission);
   }
@@ -152,7 +157,7 @@ int List(const RemoteOptions& options, const std::string& state, const std::vect
   if (options.json) {
     v1::ListMissionsResponse all;
     for (const auto& m : missions) *all.add_missions() = m;
-    std::cout << Json(all) << "\n";
+    if (!PrintJson(all)) return kExitError;
     return kExitOk;
   }
   std::cout << absl::StrFormat("%-24s %-10s %-19s %-17s %8s %7s  %s\n", "ID", "STATE", "CREATED", "STRATEGY", "POINTS",
@@ -177,7 +182,7 @@ int Cancel(const RemoteOptions& options, const std::string& id) {
   const grpc::Status status = stub->CancelMission(UnaryContext(options).get(), request, &mission);
   if (!status.ok()) return ReportRpcError(options, "cancel", status);
   if (options.json) {
-    std::cout << Json(mission) << "\n";
+    if (!PrintJson(mission)) return kExitError;
   } else {
     std::cerr << mission.name() << ": "
               << (mission.state() == v1::Mission::CANCELLED ? "cancelled" : "cancelling (it stops within one camera frame)")
@@ -197,21 +202,29 @@ int Delete(const RemoteOptions& options, const std::string& id) {
   return kExitOk;
 }
 
+// `fetch --artifact` names a result file without its extension ("cloud", "trajectory_est").
+std::string ArtifactStem(const proto::ArtifactFile& file) {
+  return std::filesystem::path(file.file_name).stem().string();
+}
+
+std::string ArtifactStemList() {
+  return absl::StrJoin(proto::ArtifactFiles(), ", ",
+                       [](std::string* out, const proto::ArtifactFile& file) { out->append(ArtifactStem(file)); });
+}
+
 int Fetch(const RemoteOptions& options, const std::string& id, const std::string& artifact, const std::string& out) {
-  static const std::map<std::string, v1::ArtifactKind> kKinds = {
-      {"cloud", v1::CLOUD_PLY},        {"trajectory_true", v1::TRAJECTORY_TRUE_TUM},
-      {"trajectory_est", v1::TRAJECTORY_ESTIMATED_TUM}, {"metrics", v1::METRICS_CSV},
-      {"nbvs", v1::NBVS_CSV},          {"summary", v1::SUMMARY_JSON}};
-  const auto kind = kKinds.find(artifact);
-  if (kind == kKinds.end()) {
-    std::cerr << "uavrecon: --artifact must be cloud, trajectory_true, trajectory_est, metrics, nbvs or summary, got '"
-              << artifact << "'\n";
+  std::optional<v1::ArtifactKind> kind;
+  for (const proto::ArtifactFile& file : proto::ArtifactFiles()) {
+    if (ArtifactStem(file) == artifact) kind = file.kind;
+  }
+  if (!kind.has_value()) {
+    std::cerr << "uavrecon: --artifact must be one of " << ArtifactStemList() << ", got '" << artifact << "'\n";
     return kExitBadInput;
   }
   auto stub = Connect(options);
   const std::string name = MissionName(id);
   std::string bytes, sha256;
-  const grpc::Status status = DownloadArtifactBytes(*stub, name, kind->second, &bytes, &sha256);
+  const grpc::Status status = DownloadArtifactBytes(*stub, name, *kind, &bytes, &sha256);
   if (!status.ok()) return ReportRpcError(options, "fetch", status);
   if (absl::Status written = mission::WriteFileAtomically(out, bytes); !written.ok()) {
     std::cerr << "uavrecon: fetch: " << written.message() << "\n";
@@ -236,7 +249,7 @@ int FollowMission(v1::ReconService::Stub& stub, const RemoteOptions& options, co
   bool completed = false;
   while (reader->Read(&event)) {
     if (options.json) {
-      std::cout << Json(event) << "\n" << std::flush;
+      if (!PrintJson(event)) return kExitError;
     } else {
       progress.OnEvent(event);
     }
@@ -320,7 +333,7 @@ void AddRemoteCommands(CLI::App& app, int* exit_code) {
 
   CLI::App* fetch = app.add_subcommand("fetch", "Download a mission's result file" + remote_note);
   fetch->add_option("id", args->id, "Mission id or missions/ID")->required();
-  fetch->add_option("--artifact", args->artifact, "cloud, trajectory_true, trajectory_est, metrics, nbvs or summary")
+  fetch->add_option("--artifact", args->artifact, "Which result file, without its extension: " + ArtifactStemList())
       ->capture_default_str();
   fetch->add_option("-o,--out", args->out, "Where to write it")->required();
   AddRemoteOptions(fetch, &args->remote);

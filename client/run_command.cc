@@ -57,7 +57,7 @@ int RunMissionIntoFolder(const v1::MissionSpec& spec, const std::filesystem::pat
     return kExitBadInput;
   }
   absl::Status written = mission::WriteResultDirectory(out_dir, *result);
-  if (written.ok()) written = mission::WriteFileAtomically(out_dir / "spec.json", spec::MissionSpecToJson(spec));
+  if (written.ok()) written = WriteSpecJson(out_dir / "spec.json", spec);
   if (written.ok() && !labels.empty()) {
     written = mission::WriteFileAtomically(out_dir / "labels.json", mission::LabelsJsonBytes(labels));
   }
@@ -67,7 +67,12 @@ int RunMissionIntoFolder(const v1::MissionSpec& spec, const std::filesystem::pat
   }
   const v1::MissionSummary& s = result->summary;
   if (json) {
-    std::cout << mission::SummaryJsonBytes(s);
+    absl::StatusOr<std::string> summary_json = mission::SummaryJsonBytes(s);
+    if (!summary_json.ok()) {
+      std::cerr << summary_json.status().message() << "\n";
+      return kExitError;
+    }
+    std::cout << *summary_json;
   } else {
     std::cerr << absl::StrFormat(
         "%s: %s after %.1f s sim (%.1f s wall, RTF %.2f): %d points, recall %.1f%%, precision %.1f%%, F %.3f, "

@@ -4,17 +4,26 @@
 #include <memory>
 #include <string>
 
+#include "client/exit_codes.h"
 #include "sim/spec/defaults.h"
 #include "sim/spec/json.h"
 #include "client/spec_loading.h"
 
 namespace uavrecon::client {
 namespace {
+namespace v1 = ::uavrecon::v1;
 
-int PrintDefault() {
-  std::cout << spec::MissionSpecToJson(spec::DefaultMissionSpec());
+int PrintSpec(const v1::MissionSpec& spec) {
+  absl::StatusOr<std::string> json = spec::MissionSpecToJson(spec);
+  if (!json.ok()) {
+    std::cerr << json.status().message() << "\n";
+    return kExitError;
+  }
+  std::cout << *json;
   return kExitOk;
 }
+
+int PrintDefault() { return PrintSpec(spec::DefaultMissionSpec()); }
 
 int Validate(const std::string& path) {
   auto spec = LoadAndValidateSpec(path);
@@ -22,8 +31,7 @@ int Validate(const std::string& path) {
     std::cerr << spec.status().message() << "\n";
     return kExitBadInput;
   }
-  std::cout << spec::MissionSpecToJson(*spec);
-  return kExitOk;
+  return PrintSpec(*spec);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <map>
 
 #include "absl/strings/str_cat.h"
+#include "sim/mission/result_files.h"
 #include "sim/spec/json.h"
 #include "sim/world/mesh_loader.h"
 
@@ -65,6 +66,12 @@ absl::StatusOr<uavrecon::v1::MissionSpec> LoadSpecWithOverrides(const std::strin
   if (overrides.max_sim_time_s > 0) spec->mutable_limits()->set_max_sim_time_s(overrides.max_sim_time_s);
   if (absl::Status problems = SpecProblems(*spec, path, overrides.files_are_remote); !problems.ok()) return problems;
   return spec;
+}
+
+absl::Status WriteSpecJson(const std::filesystem::path& path, const uavrecon::v1::MissionSpec& spec) {
+  absl::StatusOr<std::string> json = spec::MissionSpecToJson(spec);
+  if (!json.ok()) return json.status();
+  return mission::WriteFileAtomically(path, *json);
 }
 
 }  // namespace uavrecon::client

@@ -37,6 +37,10 @@ struct SpecOverrides {
 absl::StatusOr<uavrecon::v1::MissionSpec> LoadSpecWithOverrides(const std::string& path,
                                                                  const SpecOverrides& overrides);
 
+// Writes `spec` as spec.json's JSON (spec::MissionSpecToJson) to `path`, atomically: the
+// copy of the spec a result folder keeps. INTERNAL when it cannot be printed or written.
+absl::Status WriteSpecJson(const std::filesystem::path& path, const uavrecon::v1::MissionSpec& spec);
+
 }  // namespace uavrecon::client
 
 #endif  // UAVRECON_CLIENT_SPEC_LOADING_H_

@@ -161,7 +161,9 @@ absl::StatusOr<std::pair<Json, fs::path>> BaseSpec(const Json& root, const fs::p
           absl::StrCat(file, ": base_spec: must be \"default\", a spec file name or an object of spec fields"));
     }
   }
-  return std::make_pair(Json::parse(spec::MissionSpecToJson(spec)), base_dir);
+  absl::StatusOr<std::string> printed = spec::MissionSpecToJson(spec);
+  if (!printed.ok()) return absl::InternalError(absl::StrCat(file, ": base_spec: ", printed.status().message()));
+  return std::make_pair(Json::parse(*printed), base_dir);
 }
 
 }  // namespace

@@ -23,6 +23,11 @@ foreach(proto_name ${proto_names})
   list(APPEND generated_sources ${out_base}.pb.cc ${out_base}.grpc.pb.cc)
 endforeach()
 
-add_library(uavrecon_proto STATIC ${generated_sources})
-target_include_directories(uavrecon_proto PUBLIC ${gen_dir})
-target_link_libraries(uavrecon_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
+# The generated code, plus the few hand-written helpers that belong to the contract and that
+# every library using it needs (included by path: "proto/artifact_kinds.h"). Only the helpers
+# get our warnings; generated code is compiled without -Werror.
+set(helper_sources artifact_kinds.cc json.cc)
+add_library(uavrecon_proto STATIC ${generated_sources} ${helper_sources})
+target_include_directories(uavrecon_proto PUBLIC ${gen_dir} ${PROJECT_SOURCE_DIR})
+target_link_libraries(uavrecon_proto PUBLIC protobuf::libprotobuf gRPC::grpc++ absl::strings)
+set_source_files_properties(${helper_sources} PROPERTIES COMPILE_OPTIONS "-Wall;-Wextra;-Wpedantic;-Werror")

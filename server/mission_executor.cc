@@ -75,15 +75,12 @@ class StoringObserver : public mission::MissionObserver {
   v1::MissionEvent completion_;
 };
 
-std::vector<storage::ArtifactContent> ArtifactsOf(const mission::MissionResult& result) {
-  return {
-      {v1::CLOUD_PLY, mission::PlyBytes(result.cloud)},
-      {v1::TRAJECTORY_TRUE_TUM, mission::TumBytes(result.true_trajectory)},
-      {v1::TRAJECTORY_ESTIMATED_TUM, mission::TumBytes(result.estimated_trajectory)},
-      {v1::METRICS_CSV, mission::MetricsCsvBytes(result.metrics)},
-      {v1::NBVS_CSV, mission::NbvsCsvBytes(result.nbv_plans)},
-      {v1::SUMMARY_JSON, mission::SummaryJsonBytes(result.summary)},
-  };
+absl::StatusOr<std::vector<storage::ArtifactContent>> ArtifactsOf(const mission::MissionResult& result) {
+  absl::StatusOr<std::vector<mission::ResultFileBytes>> files = mission::ResultFilesOf(result);
+  if (!files.ok()) return files.status();
+  std::vector<storage::ArtifactContent> artifacts;
+  for (auto& file : *files) artifacts.push_back({file.kind, std::move(file.bytes)});
+  return artifacts;
 }
 
 }  // namespace
@@ -127,7 +124,14 @@ void MissionExecutor::Run(const std::string& mission_id, const mission::CancelTo
         error = "the server shut down before the mission finished (grace period over)";
       }
       summary = result->summary;
-      artifacts = ArtifactsOf(*result);
+      absl::StatusOr<std::vector<storage::ArtifactContent>> files = ArtifactsOf(*result);
+      if (files.ok()) {
+        artifacts = *std::move(files);
+      } else {  // stored as a failure with its reason rather than with a half-written result
+        state = v1::Mission::FAILED;
+        error = absl::StrCat("cannot store the result: ", files.status().message());
+        summary.set_termination_reason(v1::INTERNAL_ERROR);
+      }
     }
   }
   summary.set_message(summary.message().empty() ? error : summary.message());

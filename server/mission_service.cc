@@ -11,6 +11,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/strip.h"
+#include "proto/artifact_kinds.h"
 #include "server/result_import.h"
 #include "server/server_log.h"
 #include "sim/eval/icp_fitness.h"
@@ -227,7 +228,7 @@ absl::StatusOr<std::string> MissionService::CheckWatch(const std::string& name, 
 absl::StatusOr<storage::ArtifactRecord> MissionService::Artifact(const std::string& name, v1::ArtifactKind kind) {
   absl::StatusOr<std::string> id = MissionIdFromName("name", name);
   if (!id.ok()) return id.status();
-  if (storage::ArtifactFileName(kind).empty()) {
+  if (proto::ArtifactFileName(kind).empty()) {
     return absl::InvalidArgumentError(
         absl::StrCat("kind ", kind, " is not an artifact kind (use CLOUD_PLY, TRAJECTORY_TRUE_TUM, ...)"));
   }

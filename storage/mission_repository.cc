@@ -7,6 +7,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "proto/artifact_kinds.h"
 #include "storage/artifact_files.h"
 #include "storage/list_query.h"
 #include "storage/migrations.h"
@@ -52,18 +53,6 @@ absl::Status InTransaction(SqliteDatabase& db, Body&& body) {
 }
 
 }  // namespace
-
-std::string ArtifactFileName(v1::ArtifactKind kind) {
-  switch (kind) {
-    case v1::CLOUD_PLY: return "cloud.ply";
-    case v1::TRAJECTORY_TRUE_TUM: return "trajectory_true.tum";
-    case v1::TRAJECTORY_ESTIMATED_TUM: return "trajectory_est.tum";
-    case v1::METRICS_CSV: return "metrics.csv";
-    case v1::NBVS_CSV: return "nbvs.csv";
-    case v1::SUMMARY_JSON: return "summary.json";
-    default: return "";
-  }
-}
 
 absl::Status ValidateMissionId(absl::string_view mission_id) {
   const bool length_ok = !mission_id.empty() && mission_id.size() <= 63;
@@ -397,7 +386,7 @@ absl::StatusOr<v1::Mission> MissionRepository::FinishMission(absl::string_view m
     if (absl::Status s = SyncDirectory(dir.parent_path()); !s.ok()) return s;
   }
   for (const ArtifactContent& artifact : artifacts) {
-    const std::string file_name = ArtifactFileName(artifact.kind);
+    const std::string file_name = proto::ArtifactFileName(artifact.kind);
     if (file_name.empty()) return absl::InvalidArgumentError(absl::StrCat("unknown artifact kind ", artifact.kind));
     if (absl::Status s = WriteFileDurably(dir / file_name, artifact.bytes); !s.ok()) return s;
     records.push_back({artifact.kind, dir / file_name, static_cast<int64_t>(artifact.bytes.size()), Sha256Hex(artifact.bytes)});

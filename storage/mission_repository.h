@@ -53,9 +53,6 @@ struct CreateOutcome {
   bool created = true;  // false when `request_id` matched an earlier create (AIP-155)
 };
 
-// The file name an artifact kind is stored under (`cloud.ply`, ...).
-std::string ArtifactFileName(uavrecon::v1::ArtifactKind kind);
-
 // `mission_id` rules: 1-63 characters of [a-z0-9-], starting with a letter or digit.
 // INVALID_ARGUMENT naming the value otherwise.
 absl::Status ValidateMissionId(absl::string_view mission_id);

@@ -3,15 +3,12 @@
 #include "absl/strings/str_cat.h"
 #include "google/protobuf/util/json_util.h"
 #include "nlohmann/json.hpp"
+#include "proto/json.h"
 
 namespace uavrecon::server::http {
 
-std::string ToJson(const google::protobuf::Message& message) {
-  std::string out;
-  google::protobuf::util::JsonPrintOptions options;
-  options.preserve_proto_field_names = true;
-  (void)google::protobuf::util::MessageToJsonString(message, &out, options);
-  return out;
+absl::StatusOr<std::string> ToJson(const google::protobuf::Message& message) {
+  return proto::MessageToJson(message, proto::JsonStyle::kCompact);
 }
 
 absl::Status FromJson(const std::string& text, google::protobuf::Message* message) {

@@ -7,11 +7,13 @@
 #include <string>
 
 #include "absl/status/status.h"
+#include "absl/status/statusor.h"
 #include "google/protobuf/message.h"
 
 namespace uavrecon::server::http {
 
-std::string ToJson(const google::protobuf::Message& message);
+// `message` as the API's compact JSON (proto/json.h); INTERNAL when protobuf cannot print it.
+absl::StatusOr<std::string> ToJson(const google::protobuf::Message& message);
 // INVALID_ARGUMENT naming what does not parse.
 absl::Status FromJson(const std::string& text, google::protobuf::Message* message);
 

@@ -54,7 +54,11 @@ std::optional<std::string> SseStream::NextChunk(std::chrono::milliseconds idle) 
   std::string chunk;
   bool completed = false;
   while (std::optional<v1::MissionEvent> event = queue.Pop()) {
-    absl::StrAppend(&chunk, "id: ", event->sequence(), "\ndata: ", ToJson(*event), "\n\n");
+    // An event protobuf cannot print goes out as an error event of the same id, so the
+    // client sees the gap named instead of a silently missing sequence number.
+    absl::StatusOr<std::string> json = ToJson(*event);
+    absl::StrAppend(&chunk, "id: ", event->sequence(), json.ok() ? "" : "\nevent: error",
+                    "\ndata: ", json.ok() ? *json : ErrorJson(json.status()), "\n\n");
     if (event->has_completion()) completed = true;
   }
   if (completed) finished_ = true;

@@ -14,6 +14,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
+#include "proto/json.h"
 #include "sim/mission/result_folder.h"
 #include "google/protobuf/util/json_util.h"
 
@@ -106,29 +107,31 @@ std::string NbvsCsvBytes(std::span<const uavrecon::v1::NbvPlan> plans) {
   return out;
 }
 
-std::string SummaryJsonBytes(const uavrecon::v1::MissionSummary& summary) {
-  google::protobuf::util::JsonPrintOptions options;
-  options.add_whitespace = true;
-  options.always_print_primitive_fields = true;
-  options.preserve_proto_field_names = true;
-  std::string json;
-  (void)google::protobuf::util::MessageToJsonString(summary, &json, options);
-  return json;
+absl::StatusOr<std::string> SummaryJsonBytes(const uavrecon::v1::MissionSummary& summary) {
+  return proto::MessageToJson(summary, proto::JsonStyle::kDocument);
+}
+
+absl::StatusOr<std::vector<ResultFileBytes>> ResultFilesOf(const MissionResult& result) {
+  absl::StatusOr<std::string> summary = SummaryJsonBytes(result.summary);
+  if (!summary.ok()) return summary.status();
+  std::vector<ResultFileBytes> files = {
+      {v1::CLOUD_PLY, PlyBytes(result.cloud)},
+      {v1::TRAJECTORY_TRUE_TUM, TumBytes(result.true_trajectory)},
+      {v1::TRAJECTORY_ESTIMATED_TUM, TumBytes(result.estimated_trajectory)},
+      {v1::METRICS_CSV, MetricsCsvBytes(result.metrics)},
+      {v1::NBVS_CSV, NbvsCsvBytes(result.nbv_plans)},
+      {v1::SUMMARY_JSON, *std::move(summary)},
+  };
+  return files;
 }
 
 absl::Status WriteResultDirectory(const fs::path& dir, const MissionResult& result) {
   std::error_code error;
   fs::create_directories(dir, error);
   if (error) return absl::InternalError(absl::StrCat("cannot create ", dir.string(), ": ", error.message()));
-  const std::pair<v1::ArtifactKind, std::string> files[] = {
-      {v1::CLOUD_PLY, PlyBytes(result.cloud)},
-      {v1::TRAJECTORY_TRUE_TUM, TumBytes(result.true_trajectory)},
-      {v1::TRAJECTORY_ESTIMATED_TUM, TumBytes(result.estimated_trajectory)},
-      {v1::METRICS_CSV, MetricsCsvBytes(result.metrics)},
-      {v1::NBVS_CSV, NbvsCsvBytes(result.nbv_plans)},
-      {v1::SUMMARY_JSON, SummaryJsonBytes(result.summary)},
-  };
-  for (const auto& [kind, bytes] : files) {
+  absl::StatusOr<std::vector<ResultFileBytes>> files = ResultFilesOf(result);
+  if (!files.ok()) return files.status();
+  for (const auto& [kind, bytes] : *files) {
     if (absl::Status s = WriteFileAtomically(dir / ResultFileName(kind), bytes); !s.ok()) return s;
   }
   return absl::OkStatus();

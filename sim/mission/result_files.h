@@ -1,4 +1,4 @@
-// The files of a mission result (ARCHITECTURE.md formats):
+// The files of a mission result (docs/architecture.md, "Formats of a result folder"):
 //   cloud.ply            binary little-endian PLY: float x y z, int observations
 //   trajectory_true.tum  TUM format `t x y z qx qy qz qw` (left camera, world frame)
 //   trajectory_est.tum   the same for SLAM's estimate (frames with a pose only)
@@ -19,6 +19,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "sim/mission/mission_result.h"
+#include "uavrecon/v1/service.pb.h"
 
 namespace uavrecon::mission {
 
@@ -29,7 +30,16 @@ std::string PlyBytes(std::span<const CloudPoint> cloud);
 std::string TumBytes(std::span<const TimedPose> trajectory);
 std::string MetricsCsvBytes(std::span<const uavrecon::v1::MetricsSample> metrics);
 std::string NbvsCsvBytes(std::span<const uavrecon::v1::NbvPlan> plans);
-std::string SummaryJsonBytes(const uavrecon::v1::MissionSummary& summary);
+// INTERNAL when protobuf cannot print the summary (proto/json.h).
+absl::StatusOr<std::string> SummaryJsonBytes(const uavrecon::v1::MissionSummary& summary);
+
+struct ResultFileBytes {
+  uavrecon::v1::ArtifactKind kind;
+  std::string bytes;
+};
+// The contents of every result file of `result`, the summary last: what WriteResultDirectory
+// writes and what the server stores. INTERNAL when the summary cannot be printed.
+absl::StatusOr<std::vector<ResultFileBytes>> ResultFilesOf(const MissionResult& result);
 
 // Creates `dir` if needed and writes all six files.
 absl::Status WriteResultDirectory(const std::filesystem::path& dir, const MissionResult& result);

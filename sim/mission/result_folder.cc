@@ -6,6 +6,7 @@
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "nlohmann/json.hpp"
+#include "proto/artifact_kinds.h"
 #include "sim/spec/json.h"
 
 namespace uavrecon::mission {
@@ -23,21 +24,13 @@ absl::StatusOr<std::string> ReadWholeFile(const fs::path& path) {
 
 }  // namespace
 
-std::string ResultFileName(v1::ArtifactKind kind) {
-  switch (kind) {
-    case v1::CLOUD_PLY: return "cloud.ply";
-    case v1::TRAJECTORY_TRUE_TUM: return "trajectory_true.tum";
-    case v1::TRAJECTORY_ESTIMATED_TUM: return "trajectory_est.tum";
-    case v1::METRICS_CSV: return "metrics.csv";
-    case v1::NBVS_CSV: return "nbvs.csv";
-    case v1::SUMMARY_JSON: return "summary.json";
-    default: return "";
-  }
-}
+// Both from the one table next to the proto, which the server's store uses too.
+std::string ResultFileName(v1::ArtifactKind kind) { return proto::ArtifactFileName(kind); }
 
 std::vector<v1::ArtifactKind> ResultFileKinds() {
-  return {v1::CLOUD_PLY, v1::TRAJECTORY_TRUE_TUM, v1::TRAJECTORY_ESTIMATED_TUM,
-          v1::METRICS_CSV, v1::NBVS_CSV,          v1::SUMMARY_JSON};
+  std::vector<v1::ArtifactKind> kinds;
+  for (const proto::ArtifactFile& file : proto::ArtifactFiles()) kinds.push_back(file.kind);
+  return kinds;
 }
 
 absl::StatusOr<ResultFolder> ReadResultFolder(const fs::path& dir) {

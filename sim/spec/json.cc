@@ -1,5 +1,6 @@
 #include "sim/spec/json.h"
 
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <iterator>
@@ -12,6 +13,7 @@
 #include "google/protobuf/descriptor.h"
 #include "google/protobuf/util/json_util.h"
 #include "nlohmann/json.hpp"
+#include "proto/json.h"
 #include "sim/spec/defaults.h"
 
 namespace uavrecon::spec {
@@ -67,19 +69,13 @@ void MergeOnto(const Descriptor* descriptor, const nlohmann::json& user, nlohman
   }
 }
 
-google::protobuf::util::JsonPrintOptions PrintOptions() {
-  google::protobuf::util::JsonPrintOptions options;
-  options.add_whitespace = true;
-  options.always_print_primitive_fields = true;
-  options.preserve_proto_field_names = true;
-  return options;
-}
-
 nlohmann::json DefaultsAsJson() {
-  std::string text;
-  // Printing a well-formed message cannot fail.
-  (void)google::protobuf::util::MessageToJsonString(DefaultMissionSpec(), &text, PrintOptions());
-  return nlohmann::json::parse(text);
+  absl::StatusOr<std::string> text = proto::MessageToJson(DefaultMissionSpec(), proto::JsonStyle::kDocument);
+  if (!text.ok()) {  // the defaults are the program's own: a bug, not an input error
+    std::cerr << "uavrecon: the default spec does not print: " << text.status() << "\n";
+    std::abort();
+  }
+  return nlohmann::json::parse(*text);
 }
 
 }  // namespace
@@ -141,10 +137,8 @@ absl::StatusOr<MissionSpec> LoadMissionSpecFile(const std::string& path) {
   return spec;
 }
 
-std::string MissionSpecToJson(const MissionSpec& spec) {
-  std::string text;
-  (void)google::protobuf::util::MessageToJsonString(spec, &text, PrintOptions());
-  return text;
+absl::StatusOr<std::string> MissionSpecToJson(const MissionSpec& spec) {
+  return proto::MessageToJson(spec, proto::JsonStyle::kDocument);
 }
 
 }  // namespace uavrecon::spec

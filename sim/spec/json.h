@@ -27,8 +27,9 @@ absl::StatusOr<uavrecon::v1::MissionSpec> MissionSpecFromJson(std::string_view j
 absl::StatusOr<uavrecon::v1::MissionSpec> LoadMissionSpecFile(const std::string& path);
 
 // Every field, including those at their zero value, with proto field names and enum names,
-// indented. MissionSpecFromJson(MissionSpecToJson(s)) equals s exactly. Thread-safe.
-std::string MissionSpecToJson(const uavrecon::v1::MissionSpec& spec);
+// indented (proto/json.h's document style). MissionSpecFromJson(*MissionSpecToJson(s)) equals s
+// exactly. INTERNAL when protobuf cannot print `spec`. Thread-safe.
+absl::StatusOr<std::string> MissionSpecToJson(const uavrecon::v1::MissionSpec& spec);
 
 }  // namespace uavrecon::spec
 

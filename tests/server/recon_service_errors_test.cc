@@ -250,7 +250,9 @@ TEST_F(ReconServiceErrorsTest, ImportMissionStoresResultsAndRefusesBadOnes) {
   *good.mutable_spec() = ShortSpec();
   auto* summary = good.add_artifacts();
   summary->set_kind(v1::SUMMARY_JSON);
-  summary->set_content(mission::SummaryJsonBytes(result.summary));
+  absl::StatusOr<std::string> summary_json = mission::SummaryJsonBytes(result.summary);
+  ASSERT_TRUE(summary_json.ok()) << summary_json.status();
+  summary->set_content(*summary_json);
   auto* cloud = good.add_artifacts();
   cloud->set_kind(v1::CLOUD_PLY);
   cloud->set_content(mission::PlyBytes(result.cloud));

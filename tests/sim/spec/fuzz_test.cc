@@ -49,7 +49,9 @@ std::string Mutate(const std::string& text, std::mt19937& rng) {
 }
 
 TEST(SpecFuzzTest, RandomMutationsNeverCrashAndAlwaysExplain) {
-  const std::string valid = MissionSpecToJson(DefaultMissionSpec());
+  absl::StatusOr<std::string> printed = MissionSpecToJson(DefaultMissionSpec());
+  ASSERT_TRUE(printed.ok()) << printed.status();
+  const std::string valid = *printed;
   std::mt19937 rng(20261214);
   int parsed = 0, invalid = 0, rejected = 0;
   for (int trial = 0; trial < 5000; ++trial) {

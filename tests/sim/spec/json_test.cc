@@ -66,7 +66,9 @@ void Randomize(Message* message, std::mt19937_64& rng) {
 
 TEST(MissionSpecJsonTest, DefaultRoundTripIsLossless) {
   const MissionSpec original = DefaultMissionSpec();
-  auto parsed = MissionSpecFromJson(MissionSpecToJson(original));
+  absl::StatusOr<std::string> printed = MissionSpecToJson(original);
+  ASSERT_TRUE(printed.ok()) << printed.status();
+  auto parsed = MissionSpecFromJson(*printed);
   ASSERT_TRUE(parsed.ok()) << parsed.status();
   std::string diff;
   MessageDifferencer differencer;
@@ -79,7 +81,9 @@ TEST(MissionSpecJsonTest, RandomSpecsRoundTripExactly) {
   for (int trial = 0; trial < 200; ++trial) {
     MissionSpec original;
     Randomize(&original, rng);
-    auto parsed = MissionSpecFromJson(MissionSpecToJson(original));
+    absl::StatusOr<std::string> printed = MissionSpecToJson(original);
+    ASSERT_TRUE(printed.ok()) << printed.status();
+    auto parsed = MissionSpecFromJson(*printed);
     ASSERT_TRUE(parsed.ok()) << parsed.status();
     // Bitwise equality of every double, not approximate.
     EXPECT_EQ(parsed->SerializeAsString(), original.SerializeAsString()) << "trial " << trial;

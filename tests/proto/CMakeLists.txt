@@ -1,0 +1,3 @@
+uavrecon_test(uavrecon_proto_test
+  SOURCES artifact_kinds_test.cc
+  DEPS uavrecon_proto)
