@@ -6,9 +6,20 @@
 
 namespace uavrecon::server {
 
-MissionWorkerPool::MissionWorkerPool(int workers, int queue_capacity, RunFunction run)
-    : queue_capacity_(static_cast<size_t>(std::max(queue_capacity, 0))), run_(std::move(run)) {
-  for (int i = 0; i < std::max(workers, 1); ++i) threads_.emplace_back([this] { WorkerLoop(); });
+absl::StatusOr<std::unique_ptr<MissionWorkerPool>> MissionWorkerPool::Create(int workers, int queue_capacity,
+                                                                            RunFunction run) {
+  if (workers < 1) return absl::InvalidArgumentError(absl::StrCat("workers must be >= 1, got ", workers));
+  if (queue_capacity < 0) {
+    return absl::InvalidArgumentError(absl::StrCat("queue_capacity must be >= 0, got ", queue_capacity));
+  }
+  if (!run) return absl::InvalidArgumentError("the worker pool needs a run function");
+  return std::unique_ptr<MissionWorkerPool>(
+      new MissionWorkerPool(workers, static_cast<size_t>(queue_capacity), std::move(run)));
+}
+
+MissionWorkerPool::MissionWorkerPool(int workers, size_t queue_capacity, RunFunction run)
+    : queue_capacity_(queue_capacity), run_(std::move(run)) {
+  for (int i = 0; i < workers; ++i) threads_.emplace_back([this] { WorkerLoop(); });
 }
 
 MissionWorkerPool::~MissionWorkerPool() { Shutdown(absl::ZeroDuration()); }

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "absl/status/status.h"
+#include "absl/status/statusor.h"
 #include "absl/time/time.h"
 #include "sim/mission/mission_result.h"
 
@@ -24,8 +25,11 @@ class MissionWorkerPool {
   // Runs one mission to its end; called on a worker thread. Must honour `cancel`.
   using RunFunction = std::function<void(const std::string& mission_id, const mission::CancelToken& cancel)>;
 
-  // Starts `workers` (>= 1) threads. `queue_capacity` bounds the missions waiting to start.
-  MissionWorkerPool(int workers, int queue_capacity, RunFunction run);
+  // Starts `workers` (>= 1) threads; `queue_capacity` (>= 0) bounds the missions waiting to
+  // start. INVALID_ARGUMENT naming the value for anything else, or for an empty `run`.
+  static absl::StatusOr<std::unique_ptr<MissionWorkerPool>> Create(int workers, int queue_capacity, RunFunction run);
+  MissionWorkerPool(const MissionWorkerPool&) = delete;
+  MissionWorkerPool& operator=(const MissionWorkerPool&) = delete;
   ~MissionWorkerPool();  // Shutdown(absl::ZeroDuration()) if not done
 
   // Queues a mission. RESOURCE_EXHAUSTED when the queue is full (unless `ignore_capacity`, for
@@ -45,6 +49,7 @@ class MissionWorkerPool {
   int queued();
 
  private:
+  MissionWorkerPool(int workers, size_t queue_capacity, RunFunction run);
   void WorkerLoop();
 
   const size_t queue_capacity_;

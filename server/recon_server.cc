@@ -5,23 +5,55 @@
 
 #include <cstdlib>
 
+#include <string>
+#include <vector>
+
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "server/host_port.h"
 #include "server/server_log.h"
 
 namespace uavrecon::server {
 
-absl::StatusOr<std::unique_ptr<ReconServer>> ReconServer::Start(const ServerOptions& options) {
-  if (options.workers < 1) return absl::InvalidArgumentError(absl::StrCat("workers must be >= 1, got ", options.workers));
+namespace {
+
+constexpr int64_t kMaxUploadBytesLimit = int64_t{1} << 30;  // gRPC's message size is an int
+
+}  // namespace
+
+absl::Status ValidateServerOptions(const ServerOptions& options) {
+  std::vector<std::string> problems;
+  if (options.workers < 1) problems.push_back(absl::StrCat("workers must be >= 1, got ", options.workers));
   if (options.mission_threads != 1 && options.mission_threads != 2) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("mission_threads must be 1 or 2, got ", options.mission_threads));
+    problems.push_back(absl::StrCat("mission_threads must be 1 or 2, got ", options.mission_threads));
   }
   if (options.queue_capacity < 0) {
-    return absl::InvalidArgumentError(absl::StrCat("queue_capacity must be >= 0, got ", options.queue_capacity));
+    problems.push_back(absl::StrCat("queue_capacity must be >= 0, got ", options.queue_capacity));
   }
+  if (absl::StatusOr<HostPort> address = ParseHostPort("grpc_address", options.grpc_address); !address.ok()) {
+    problems.push_back(std::string(address.status().message()));
+  }
+  if (options.data_dir.empty()) problems.push_back("data_dir must not be empty");
   if (!options.assets_dir.empty() && !std::filesystem::is_directory(options.assets_dir)) {
-    return absl::InvalidArgumentError(absl::StrCat("assets_dir '", options.assets_dir.string(), "' is not a folder"));
+    problems.push_back(absl::StrCat("assets_dir '", options.assets_dir.string(), "' is not a folder"));
   }
+  const ServiceLimits& limits = options.limits;
+  if (limits.max_page_size < 1) problems.push_back(absl::StrCat("limits.max_page_size must be >= 1, got ", limits.max_page_size));
+  if (limits.default_page_size < 1 || limits.default_page_size > limits.max_page_size) {
+    problems.push_back(absl::StrCat("limits.default_page_size must be in [1, max_page_size = ", limits.max_page_size,
+                                    "], got ", limits.default_page_size));
+  }
+  if (limits.max_upload_bytes < 0 || limits.max_upload_bytes > kMaxUploadBytesLimit) {
+    problems.push_back(absl::StrCat("limits.max_upload_bytes must be in [0, ", kMaxUploadBytesLimit, "], got ",
+                                    limits.max_upload_bytes));
+  }
+  if (limits.watch_queue_capacity < 1) problems.push_back("limits.watch_queue_capacity must be >= 1, got 0");
+  if (problems.empty()) return absl::OkStatus();
+  return absl::InvalidArgumentError(absl::StrJoin(problems, "\n"));
+}
+
+absl::StatusOr<std::unique_ptr<ReconServer>> ReconServer::Start(const ServerOptions& options) {
+  if (absl::Status valid = ValidateServerOptions(options); !valid.ok()) return valid;
   std::unique_ptr<ReconServer> server(new ReconServer());
   absl::StatusOr<std::unique_ptr<storage::MissionRepository>> repository = storage::MissionRepository::Open(options.data_dir);
   if (!repository.ok()) return repository.status();
@@ -37,9 +69,11 @@ absl::StatusOr<std::unique_ptr<ReconServer>> ReconServer::Start(const ServerOpti
   server->executor_ = std::make_unique<MissionExecutor>(server->repository_.get(), &server->hub_, server->assets_.get(),
                                                         &server->live_clouds_, options.mission_threads);
   MissionExecutor* executor = server->executor_.get();
-  server->pool_ = std::make_unique<MissionWorkerPool>(
+  absl::StatusOr<std::unique_ptr<MissionWorkerPool>> pool = MissionWorkerPool::Create(
       options.workers, options.queue_capacity,
       [executor](const std::string& id, const mission::CancelToken& cancel) { executor->Run(id, cancel); });
+  if (!pool.ok()) return pool.status();
+  server->pool_ = *std::move(pool);
   server->service_ = std::make_unique<MissionService>(server->repository_.get(), &server->hub_, server->pool_.get(),
                                                       executor, server->assets_.get(), &server->live_clouds_,
                                                       options.limits);

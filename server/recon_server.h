@@ -36,10 +36,17 @@ struct ServerOptions {
   std::string crash_point;
 };
 
+// Every problem of `options`, one per line, naming the option and its value: workers >= 1,
+// mission_threads 1 or 2, queue_capacity >= 0, grpc_address HOST:PORT, data_dir not empty,
+// assets_dir empty or a folder, and the service limits (1 <= default_page_size <=
+// max_page_size, max_upload_bytes in 0..1 GiB, watch_queue_capacity >= 1). OK when none.
+absl::Status ValidateServerOptions(const ServerOptions& options);
+
 class ReconServer {
  public:
   // Opens the store, re-queues missions a crash left PENDING or RUNNING (they re-run from the
-  // start: missions are deterministic), and starts serving. INVALID_ARGUMENT for bad options,
+  // start: missions are deterministic), and starts serving. INVALID_ARGUMENT for bad options
+  // (ValidateServerOptions),
   // UNAVAILABLE when the address cannot be bound, INTERNAL for a store it cannot open.
   static absl::StatusOr<std::unique_ptr<ReconServer>> Start(const ServerOptions& options);
   ~ReconServer();

@@ -7,9 +7,12 @@
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
+#include "proto/artifact_kinds.h"
 #include "server/http/json.h"
 #include "server/http/sse_stream.h"
+#include "server/host_port.h"
 #include "server/server_log.h"
 #include "sim/spec/json.h"
 
@@ -23,8 +26,10 @@ void Reply(httplib::Response& res, const absl::Status& status) {
 }
 
 void ReplyJson(httplib::Response& res, const google::protobuf::Message& message) {
+  absl::StatusOr<std::string> json = ToJson(message);
+  if (!json.ok()) return Reply(res, json.status());
   res.status = 200;
-  res.set_content(ToJson(message), "application/json");
+  res.set_content(*json, "application/json");
 }
 
 template <typename T>
@@ -42,13 +47,9 @@ void MethodNotAllowed(httplib::Response& res, const char* allowed) {
 std::string MissionNameOf(const httplib::Request& req) { return absl::StrCat("missions/", req.matches[1].str()); }
 
 absl::StatusOr<v1::ArtifactKind> ArtifactKindOfFile(const std::string& file_name) {
-  for (v1::ArtifactKind kind : {v1::CLOUD_PLY, v1::TRAJECTORY_TRUE_TUM, v1::TRAJECTORY_ESTIMATED_TUM, v1::METRICS_CSV,
-                                v1::NBVS_CSV, v1::SUMMARY_JSON}) {
-    if (storage::ArtifactFileName(kind) == file_name) return kind;
-  }
-  return absl::NotFoundError(absl::StrCat("no artifact named '", file_name.substr(0, 80),
-                                          "' (cloud.ply, trajectory_true.tum, trajectory_est.tum, metrics.csv, "
-                                          "nbvs.csv, summary.json)"));
+  if (std::optional<v1::ArtifactKind> kind = proto::ArtifactKindOfFileName(file_name)) return *kind;
+  return absl::NotFoundError(
+      absl::StrCat("no artifact named '", file_name.substr(0, 80), "' (", proto::ArtifactFileNameList(), ")"));
 }
 
 const char* ContentTypeOf(v1::ArtifactKind kind) {
@@ -73,17 +74,27 @@ void ReplyFile(httplib::Response& res, const absl::StatusOr<storage::ArtifactRec
 
 }  // namespace
 
+absl::Status ValidateHttpOptions(const HttpOptions& options) {
+  std::vector<std::string> problems;
+  if (absl::StatusOr<HostPort> address = ParseHostPort("http address", options.address); !address.ok()) {
+    problems.push_back(std::string(address.status().message()));
+  }
+  if (options.threads < 2) problems.push_back(absl::StrCat("http threads must be >= 2, got ", options.threads));
+  if (options.max_event_streams < 1 || options.max_event_streams >= options.threads) {
+    problems.push_back(absl::StrCat("http max_event_streams must be in [1, threads = ", options.threads,
+                                    ") so the API keeps threads, got ", options.max_event_streams));
+  }
+  if (!options.web_dir.empty() && !std::filesystem::is_directory(options.web_dir)) {
+    problems.push_back(absl::StrCat("web_dir '", options.web_dir.string(), "' is not a folder"));
+  }
+  if (problems.empty()) return absl::OkStatus();
+  return absl::InvalidArgumentError(absl::StrJoin(problems, "\n"));
+}
+
 absl::StatusOr<std::unique_ptr<HttpGateway>> HttpGateway::Start(MissionService* service, const HttpOptions& options) {
-  const size_t colon = options.address.rfind(':');
-  int port = -1;
-  if (colon == std::string::npos || !absl::SimpleAtoi(options.address.substr(colon + 1), &port) || port < 0 ||
-      port > 65535) {
-    return absl::InvalidArgumentError(absl::StrCat("http address '", options.address, "' must be HOST:PORT"));
-  }
-  if (options.threads < 2 || options.max_event_streams < 1 || options.max_event_streams >= options.threads) {
-    return absl::InvalidArgumentError(absl::StrCat("http threads (", options.threads, ") must exceed max event streams (",
-                                                   options.max_event_streams, ") so the API keeps threads"));
-  }
+  if (absl::Status valid = ValidateHttpOptions(options); !valid.ok()) return valid;
+  const HostPort address = *ParseHostPort("http address", options.address);
+  const int port = address.port;
   std::unique_ptr<HttpGateway> gateway(new HttpGateway());
   gateway->service_ = service;
   gateway->options_ = options;
@@ -91,7 +102,7 @@ absl::StatusOr<std::unique_ptr<HttpGateway>> HttpGateway::Start(MissionService* 
   const int threads = options.threads;
   gateway->server_->new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
   gateway->Routes();
-  const std::string host = options.address.substr(0, colon);
+  const std::string& host = address.host;
   if (port == 0) {
     gateway->port_ = gateway->server_->bind_to_any_port(host);
   } else {

@@ -43,10 +43,15 @@ struct HttpOptions {
   int max_event_streams = 12;  // must leave threads for the API
 };
 
+// Every problem of `options`, one per line: address HOST:PORT, threads >= 2,
+// 1 <= max_event_streams < threads (each open event stream holds a thread), web_dir empty or
+// a folder. OK when none.
+absl::Status ValidateHttpOptions(const HttpOptions& options);
+
 class HttpGateway {
  public:
-  // INVALID_ARGUMENT for a malformed address or max_event_streams >= threads, UNAVAILABLE
-  // when the address cannot be bound.
+  // INVALID_ARGUMENT for bad options (ValidateHttpOptions), UNAVAILABLE when the address
+  // cannot be bound.
   static absl::StatusOr<std::unique_ptr<HttpGateway>> Start(MissionService* service, const HttpOptions& options);
   ~HttpGateway();
 
