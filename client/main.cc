@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
   uavrecon::client::AddHealthCommand(app, &exit_code);
   uavrecon::client::AddImportCommand(app, &exit_code);
   uavrecon::client::AddSweepCommands(app, &exit_code);
+  uavrecon::client::AddGlobalRemoteOptions(app);  // after the subcommands: it forwards to them
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <iostream>
+#include <vector>
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
@@ -17,6 +18,51 @@ void AddRemoteOptions(CLI::App* command, RemoteOptions* options) {
   command->add_option("--timeout", options->timeout_s, "Deadline of each call in seconds")
       ->check(CLI::PositiveNumber)->capture_default_str();
   command->add_flag("--json", options->json, "Print JSON on stdout instead of a table");
+}
+
+namespace {
+
+// The subcommand that runs: the deepest one parsed below `app` (`sweep submit` -> submit).
+CLI::App* ChosenSubcommand(CLI::App& app) {
+  CLI::App* chosen = &app;
+  for (std::vector<CLI::App*> parsed = app.get_subcommands(); !parsed.empty(); parsed = chosen->get_subcommands()) {
+    chosen = parsed.front();
+  }
+  return chosen;
+}
+
+std::string CommandPath(const CLI::App& command) {
+  std::string path = command.get_name();
+  for (const CLI::App* parent = command.get_parent(); parent != nullptr; parent = parent->get_parent()) {
+    path = parent->get_parent() == nullptr ? absl::StrCat("uavrecon ", path) : absl::StrCat(parent->get_name(), " ", path);
+  }
+  return path;
+}
+
+// Runs when a global option was given (CLI11 runs the top-level command's option callbacks
+// before its subcommands' ones): hands `value` to the chosen subcommand's option of that name.
+void ForwardToSubcommand(CLI::App& app, const std::string& name, const std::string& value) {
+  CLI::App* command = ChosenSubcommand(app);
+  if (command == &app) return;  // no subcommand: CLI11 reports that one
+  CLI::Option* option = command->get_option_no_throw(name);
+  if (option == nullptr) throw CLI::ValidationError(name, absl::StrCat("is not an option of `", CommandPath(*command), "`"));
+  if (option->count() == 0) option->add_result(value);
+}
+
+}  // namespace
+
+void AddGlobalRemoteOptions(CLI::App& app) {
+  const std::string note = " (also after the subcommand; there it wins)";
+  app.add_option_function<std::string>(
+      "--server", [&app](const std::string& value) { ForwardToSubcommand(app, "--server", value); },
+      "Server address host:port for the remote commands (default: $UAVRECON_SERVER, else 127.0.0.1:50051)" + note);
+  app.add_option_function<std::string>(
+         "--timeout", [&app](const std::string& value) { ForwardToSubcommand(app, "--timeout", value); },
+         "Deadline of each call in seconds, for the remote commands" + note)
+      ->check(CLI::PositiveNumber);
+  app.add_flag_callback(
+      "--json", [&app] { ForwardToSubcommand(app, "--json", "true"); },
+      "Print JSON on stdout instead of a table, for the remote commands" + note);
 }
 
 std::string ServerAddress(const RemoteOptions& options) {

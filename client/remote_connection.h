@@ -1,6 +1,7 @@
 // What every remote command shares: the server address (--server, else $UAVRECON_SERVER,
 // else 127.0.0.1:50051), a channel, deadlines on unary calls, and one mapping from gRPC
 // status to message and exit code (exit_codes.h: 4 unreachable, 5 not found, 2 bad input).
+// --server, --timeout and --json may come before or after the subcommand.
 #ifndef UAVRECON_CLIENT_REMOTE_CONNECTION_H_
 #define UAVRECON_CLIENT_REMOTE_CONNECTION_H_
 
@@ -22,6 +23,14 @@ struct RemoteOptions {
 
 // Adds --server, --timeout and --json to a remote subcommand.
 void AddRemoteOptions(CLI::App* command, RemoteOptions* options);
+
+// Lets --server, --timeout and --json also come before the subcommand, as kubectl, docker
+// and gh take their global flags: `uavrecon --server HOST:PORT submit spec.json`. Adds them to
+// `app` (the top-level command); given there, each goes to the subcommand that runs as if given
+// after it, and given on both sides, the one after the subcommand wins. A subcommand that does
+// not take it (`uavrecon --server X run spec.json`) is a parse error naming both (exit 2).
+// Call once, after every subcommand has been added.
+void AddGlobalRemoteOptions(CLI::App& app);
 
 std::string ServerAddress(const RemoteOptions& options);
 std::unique_ptr<uavrecon::v1::ReconService::Stub> Connect(const RemoteOptions& options);

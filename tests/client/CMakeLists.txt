@@ -21,3 +21,7 @@ uavrecon_test(uavrecon_client_sweep_test
   SOURCES sweep_spec_test.cc sweep_report_test.cc
   DEPS uavrecon_client nlohmann_json::nlohmann_json)
 target_compile_definitions(uavrecon_client_sweep_test PRIVATE UAVRECON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+uavrecon_test(uavrecon_client_connection_test
+  SOURCES remote_connection_test.cc
+  DEPS uavrecon_client)
