@@ -6,8 +6,11 @@
 #include <fstream>
 #include <thread>
 
+#include "absl/strings/str_cat.h"
 #include "server/asset_policy.h"
+#include "server/host_port.h"
 #include "server/mission_worker_pool.h"
+#include "server/recon_server.h"
 #include "server/replay_buffer.h"
 #include "server/watch_queue.h"
 #include "tests/server/server_test_support.h"
@@ -101,14 +104,37 @@ TEST(WatchQueueTest, DropsDuplicatesAndCoalescesOnlyMetrics) {
 }
 
 TEST(WatchQueueTest, NeverDropsStateChangesEvenWhenFull) {
+  // Capacity 2, then ten events that are not metrics (state changes, NBV plans, log lines)
+  // with metrics samples between them: every non-metrics event stays, in order, and only
+  // samples are dropped to make room.
   WatchQueue queue(0, 2);
-  for (int i = 1; i <= 10; ++i) {
-    v1::MissionEvent log;
-    log.set_sequence(i);
-    log.mutable_log()->set_text("x");
-    queue.Push(log);
+  std::vector<int64_t> kept;
+  int64_t sequence = 0;
+  for (int i = 0; i < 10; ++i) {
+    v1::MissionEvent event;
+    event.set_sequence(++sequence);
+    if (i % 3 == 0) {
+      event.mutable_state_change()->set_state(v1::Mission::RUNNING);
+      event.mutable_state_change()->set_reason(absl::StrCat("phase ", i));
+    } else if (i % 3 == 1) {
+      event.mutable_nbv_plan()->set_round(i);
+    } else {
+      event.mutable_log()->set_text("x");
+    }
+    ASSERT_TRUE(queue.Push(event));
+    kept.push_back(sequence);
+    ASSERT_TRUE(queue.Push(Metrics(++sequence)));
   }
-  EXPECT_EQ(queue.size(), 10u);
+  EXPECT_EQ(queue.dropped_metrics(), 9);  // all samples but the newest
+  kept.push_back(sequence);
+  std::vector<int64_t> order;
+  int state_changes = 0;
+  while (auto e = queue.Pop()) {
+    order.push_back(e->sequence());
+    if (e->has_state_change()) ++state_changes;
+  }
+  EXPECT_EQ(order, kept);
+  EXPECT_EQ(state_changes, 4);
 }
 
 // Live events that arrive while the history is read (sequences 4 and 5, while the stored
@@ -130,11 +156,13 @@ TEST(MissionWorkerPoolTest, RunsInOrderCancelsQueuedAndBoundsTheQueue) {
   std::mutex mutex;
   std::vector<std::string> ran;
   std::atomic<bool> release{false};
-  MissionWorkerPool pool(1, 2, [&](const std::string& id, const mission::CancelToken& cancel) {
+  auto created = MissionWorkerPool::Create(1, 2, [&](const std::string& id, const mission::CancelToken& cancel) {
     while (!release.load() && !cancel.cancelled()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     std::lock_guard lock(mutex);
     ran.push_back(id);
   });
+  ASSERT_TRUE(created.ok()) << created.status();
+  MissionWorkerPool& pool = **created;
   ASSERT_TRUE(pool.Enqueue("a").ok());
   while (pool.running() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   ASSERT_TRUE(pool.Enqueue("b").ok());
@@ -153,14 +181,72 @@ TEST(MissionWorkerPoolTest, RunsInOrderCancelsQueuedAndBoundsTheQueue) {
 
 TEST(MissionWorkerPoolTest, ShutdownCancelsRunningAfterTheGracePeriod) {
   std::atomic<bool> was_cancelled{false};
-  MissionWorkerPool pool(2, 4, [&](const std::string&, const mission::CancelToken& cancel) {
+  auto created = MissionWorkerPool::Create(2, 4, [&](const std::string&, const mission::CancelToken& cancel) {
     while (!cancel.cancelled()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     was_cancelled = true;
   });
+  ASSERT_TRUE(created.ok()) << created.status();
+  MissionWorkerPool& pool = **created;
   ASSERT_TRUE(pool.Enqueue("forever").ok());
   while (pool.running() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   pool.Shutdown(absl::Milliseconds(50));
   EXPECT_TRUE(was_cancelled.load());
+}
+
+TEST(MissionWorkerPoolTest, CreateRefusesWhatItsContractExcludes) {
+  const MissionWorkerPool::RunFunction run = [](const std::string&, const mission::CancelToken&) {};
+  auto no_workers = MissionWorkerPool::Create(0, 4, run);
+  EXPECT_EQ(no_workers.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(no_workers.status().message()), HasSubstr("workers must be >= 1, got 0"));
+  auto negative_queue = MissionWorkerPool::Create(1, -1, run);
+  EXPECT_THAT(std::string(negative_queue.status().message()), HasSubstr("queue_capacity must be >= 0, got -1"));
+  EXPECT_EQ(MissionWorkerPool::Create(1, 0, nullptr).status().code(), absl::StatusCode::kInvalidArgument);
+  auto zero_capacity = MissionWorkerPool::Create(1, 0, run);
+  ASSERT_TRUE(zero_capacity.ok()) << zero_capacity.status();
+  EXPECT_EQ((*zero_capacity)->Enqueue("a").code(), absl::StatusCode::kResourceExhausted);
+}
+
+TEST(ServerOptionsTest, DefaultsAreValidAndEveryBadOptionIsNamed) {
+  EXPECT_TRUE(ValidateServerOptions(ServerOptions()).ok());
+  ServerOptions bad;
+  bad.workers = 0;
+  bad.mission_threads = 3;
+  bad.queue_capacity = -2;
+  bad.grpc_address = "localhost";
+  bad.data_dir.clear();
+  bad.assets_dir = "/nonexistent/uavrecon-assets";
+  bad.limits.max_page_size = 10;
+  bad.limits.default_page_size = 11;
+  bad.limits.max_upload_bytes = -1;
+  bad.limits.watch_queue_capacity = 0;
+  const absl::Status status = ValidateServerOptions(bad);
+  EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument);
+  const std::string message(status.message());
+  for (const char* expected :
+       {"workers must be >= 1, got 0", "mission_threads must be 1 or 2, got 3", "queue_capacity must be >= 0, got -2",
+        "grpc_address 'localhost' must be HOST:PORT", "data_dir must not be empty",
+        "assets_dir '/nonexistent/uavrecon-assets' is not a folder",
+        "limits.default_page_size must be in [1, max_page_size = 10], got 11",
+        "limits.max_upload_bytes must be in [0, 1073741824], got -1", "limits.watch_queue_capacity must be >= 1"}) {
+    EXPECT_THAT(message, HasSubstr(expected));
+  }
+  ServerOptions bad_port;
+  bad_port.grpc_address = "127.0.0.1:70000";
+  EXPECT_THAT(std::string(ValidateServerOptions(bad_port).message()), HasSubstr("port in 0..65535"));
+}
+
+TEST(HostPortTest, SplitsAtTheLastColon) {
+  absl::StatusOr<HostPort> v4 = ParseHostPort("f", "127.0.0.1:0");
+  ASSERT_TRUE(v4.ok()) << v4.status();
+  EXPECT_EQ(v4->host, "127.0.0.1");
+  EXPECT_EQ(v4->port, 0);
+  absl::StatusOr<HostPort> v6 = ParseHostPort("f", "[::1]:50051");
+  ASSERT_TRUE(v6.ok()) << v6.status();
+  EXPECT_EQ(v6->host, "[::1]");
+  EXPECT_EQ(v6->port, 50051);
+  for (const char* bad : {"", ":80", "host", "host:", "host:x", "host:-1", "host:65536"}) {
+    EXPECT_EQ(ParseHostPort("grpc_address", bad).status().code(), absl::StatusCode::kInvalidArgument) << bad;
+  }
 }
 
 }  // namespace

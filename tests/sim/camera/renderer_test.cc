@@ -34,15 +34,14 @@ struct Rig {
   std::unique_ptr<StereoRenderer> renderer;
 };
 
-Rig MakeRig(const uavrecon::v1::MissionSpec& spec) {
-  Rig rig;
+// ASSERTs that both can be made: call as ASSERT_NO_FATAL_FAILURE(MakeRig(spec, &rig)).
+void MakeRig(const uavrecon::v1::MissionSpec& spec, Rig* rig) {
   auto scene = world::Scene::Create(spec.scene(), spec.seed());
-  EXPECT_TRUE(scene.ok()) << scene.status();
-  rig.scene = std::move(*scene);
-  auto renderer = StereoRenderer::Create(spec.camera(), rig.scene.get(), spec.seed());
-  EXPECT_TRUE(renderer.ok()) << renderer.status();
-  rig.renderer = std::move(*renderer);
-  return rig;
+  ASSERT_TRUE(scene.ok()) << scene.status();
+  rig->scene = std::move(*scene);
+  auto renderer = StereoRenderer::Create(spec.camera(), rig->scene.get(), spec.seed());
+  ASSERT_TRUE(renderer.ok()) << renderer.status();
+  rig->renderer = std::move(*renderer);
 }
 
 TEST(RendererTest, IntrinsicsFollowTheFieldOfView) {
@@ -60,7 +59,8 @@ TEST(RendererTest, KnownSurfacePointProjectsWithinHalfAPixel) {
   spec.mutable_scene()->mutable_texture()->set_kind(uavrecon::v1::CHECKER);
   spec.mutable_scene()->mutable_texture()->set_tile_size_m(1.0);  // 12.5 cm squares
   spec.mutable_camera()->set_edge_samples_per_pixel(1);
-  const Rig rig = MakeRig(spec);
+  Rig rig;
+  ASSERT_NO_FATAL_FAILURE(MakeRig(spec, &rig));
   const Eigen::Isometry3d T_world_body = FacingAxis({3.5, 0.0, 2.0});
   StereoFrame frame;
   rig.renderer->RenderStereo(T_world_body, 0.0, 0, false, &frame);
@@ -91,7 +91,8 @@ TEST(RendererTest, KnownSurfacePointProjectsWithinHalfAPixel) {
 // analytic cylinder within 1 mm.
 TEST(RendererTest, DepthMatchesAnalyticCylinderWithinOneMillimetre) {
   const auto spec = spec::DefaultMissionSpec();
-  const Rig rig = MakeRig(spec);
+  Rig rig;
+  ASSERT_NO_FATAL_FAILURE(MakeRig(spec, &rig));
   const auto& k = rig.renderer->intrinsics();
   for (const Eigen::Vector3d& position : {Eigen::Vector3d(4, 0, 2), Eigen::Vector3d(-2.5, 2.5, 4.0)}) {
     const Eigen::Isometry3d T_world_camera = FacingAxis(position, 10.0) * rig.renderer->T_body_camera();
@@ -118,7 +119,8 @@ TEST(RendererTest, DepthMatchesAnalyticCylinderWithinOneMillimetre) {
 // Block matching between the rendered left and right images finds the disparity f*b/Z.
 TEST(RendererTest, StereoDisparityMatchesDepth) {
   const auto spec = spec::DefaultMissionSpec();
-  const Rig rig = MakeRig(spec);
+  Rig rig;
+  ASSERT_NO_FATAL_FAILURE(MakeRig(spec, &rig));
   StereoFrame frame;
   rig.renderer->RenderStereo(FacingAxis({4, 0, 2}), 0.0, 0, true, &frame);
   auto matcher = cv::StereoSGBM::create(0, 32, 7, 8 * 49, 32 * 49, 1, 0, 10, 0, 0, cv::StereoSGBM::MODE_HH);
@@ -144,7 +146,9 @@ TEST(RendererTest, StereoDisparityMatchesDepth) {
 TEST(RendererTest, SameSpecAndSeedGiveByteIdenticalImages) {
   auto spec = spec::DefaultMissionSpec();
   spec.mutable_camera()->set_noise_stddev_levels(2.0);
-  const Rig a = MakeRig(spec), b = MakeRig(spec);
+  Rig a, b;
+  ASSERT_NO_FATAL_FAILURE(MakeRig(spec, &a));
+  ASSERT_NO_FATAL_FAILURE(MakeRig(spec, &b));
   StereoFrame fa, fb, fc;
   a.renderer->RenderStereo(FacingAxis({4, 0, 2}, 10), 1.5, 15, false, &fa);
   b.renderer->RenderStereo(FacingAxis({4, 0, 2}, 10), 1.5, 15, false, &fb);
@@ -157,9 +161,11 @@ TEST(RendererTest, SameSpecAndSeedGiveByteIdenticalImages) {
 
 TEST(RendererTest, NoiseHasTheRequestedStandardDeviation) {
   auto spec = spec::DefaultMissionSpec();
-  const Rig clean = MakeRig(spec);
+  Rig clean;
+  ASSERT_NO_FATAL_FAILURE(MakeRig(spec, &clean));
   spec.mutable_camera()->set_noise_stddev_levels(3.0);
-  const Rig noisy = MakeRig(spec);
+  Rig noisy;
+  ASSERT_NO_FATAL_FAILURE(MakeRig(spec, &noisy));
   RenderedView a, b;
   const Eigen::Isometry3d T = FacingAxis({4, 0, 2}) * clean.renderer->T_body_camera();
   clean.renderer->RenderView(T, false, 0, &a);
@@ -180,7 +186,8 @@ TEST(RendererTest, EveryShapeAndAMeshFileRender) {
     auto spec = spec::DefaultMissionSpec();
     spec.mutable_scene()->mutable_object()->set_shape(shape);
     spec.mutable_scene()->mutable_object()->mutable_mesh()->set_path(obj.string());
-    const Rig rig = MakeRig(spec);
+    Rig rig;
+    ASSERT_NO_FATAL_FAILURE(MakeRig(spec, &rig));
     RenderedView view;
     rig.renderer->RenderView(FacingAxis({4, 0, 1.5}) * rig.renderer->T_body_camera(), false, 0, &view);
     const int object_pixels = cv::countNonZero(view.surface_class == static_cast<uint8_t>(SurfaceClass::kObject));

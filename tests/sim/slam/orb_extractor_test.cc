@@ -15,18 +15,21 @@
 namespace uavrecon::slam {
 namespace {
 
-cv::Mat RenderLeft() {
-  const testing::Rig rig = testing::MakeRig(spec::DefaultMissionSpec());
+// Call as ASSERT_NO_FATAL_FAILURE(RenderLeft(&image)).
+void RenderLeft(cv::Mat* image) {
+  testing::Rig rig;
+  ASSERT_NO_FATAL_FAILURE(testing::MakeRig(spec::DefaultMissionSpec(), &rig));
   const auto poses = testing::HelixBodyPoses({.frames = 1, .z_start_m = 1.5});
   camera::StereoFrame frame;
   rig.renderer->RenderStereo(poses[0], 0, 0, false, &frame);
-  return frame.left.clone();
+  *image = frame.left.clone();
 }
 
 OrbExtractorOptions Defaults() { return OrbExtractorOptions{}; }
 
 TEST(OrbExtractorTest, KeepsTheBudgetOnEveryLevelAndIsDeterministic) {
-  const cv::Mat image = RenderLeft();
+  cv::Mat image;
+  ASSERT_NO_FATAL_FAILURE(RenderLeft(&image));
   const OrbExtractor extractor(Defaults());
   const OrbFeatures a = extractor.Extract(image);
   const OrbFeatures b = extractor.Extract(image);
@@ -46,7 +49,8 @@ TEST(OrbExtractorTest, KeepsTheBudgetOnEveryLevelAndIsDeterministic) {
 // Even spread: level-0 keypoints cover most textured 40x40 cells, and no cell holds more than
 // a few percent of them.
 TEST(OrbExtractorTest, SpreadsKeypointsOverTheTexturedImage) {
-  const cv::Mat image = RenderLeft();
+  cv::Mat image;
+  ASSERT_NO_FATAL_FAILURE(RenderLeft(&image));
   const OrbFeatures f = OrbExtractor(Defaults()).Extract(image);
   const int cell = 40, cols = image.cols / cell, rows = image.rows / cell;
   std::vector<int> count(cols * rows, 0);
@@ -77,7 +81,8 @@ TEST(OrbExtractorTest, SpreadsKeypointsOverTheTexturedImage) {
 // Rotating the image by 90 degrees turns every keypoint's orientation by 90 degrees and keeps
 // its descriptor nearly unchanged (steered BRIEF).
 TEST(OrbExtractorTest, OrientationAndDescriptorFollowImageRotation) {
-  const cv::Mat image = RenderLeft();
+  cv::Mat image;
+  ASSERT_NO_FATAL_FAILURE(RenderLeft(&image));
   cv::Mat rotated;
   cv::rotate(image, rotated, cv::ROTATE_90_CLOCKWISE);
   const OrbExtractor extractor(Defaults());

@@ -12,7 +12,8 @@ namespace uavrecon::slam {
 namespace {
 
 TEST(StereoMatcherTest, DisparityMatchesTrueDepth) {
-  const testing::Rig rig = testing::MakeRig(spec::DefaultMissionSpec());
+  testing::Rig rig;
+  ASSERT_NO_FATAL_FAILURE(testing::MakeRig(spec::DefaultMissionSpec(), &rig));
   const auto poses = testing::HelixBodyPoses({.frames = 1, .z_start_m = 1.5});
   camera::StereoFrame frame;
   rig.renderer->RenderStereo(poses[0], 0, 0, true, &frame);

@@ -27,17 +27,21 @@ struct Shared {
 };
 
 // The double helix runs once per test binary (in memory) and serves several tests: its up leg
-// is the reference helix.
-const Shared& DoubleHelix() {
-  static const Shared* shared = [] {
-    auto* s = new Shared{MakeRig(spec::DefaultMissionSpec()), {}};
+// is the reference helix. Null when it could not be set up (the test that first asked failed,
+// saying why).
+const Shared* DoubleHelix() {
+  static const Shared* shared = []() -> const Shared* {
+    auto* s = new Shared;
+    MakeRig(spec::DefaultMissionSpec(), &s->rig);
+    if (::testing::Test::HasFatalFailure()) return nullptr;
     HelixOptions o;
     o.frames = kHelixFrames;
     o.double_helix = true;
-    s->run = RunSequence(s->rig, HelixBodyPoses(o), o.rate_hz, nullptr, kHelixFrames - 1);
+    RunSequence(s->rig, HelixBodyPoses(o), o.rate_hz, &s->run, nullptr, kHelixFrames - 1);
+    if (::testing::Test::HasFatalFailure()) return nullptr;
     return s;
   }();
-  return *shared;
+  return shared;
 }
 
 double PositionError_m(const RunResult& run, size_t i) {
@@ -50,7 +54,9 @@ double PositionError_m(const RunResult& run, size_t i) {
 // the default; docs/slam.md). 2 cm held for four of them, so it was a property of seed 1, not
 // of the SLAM: the bound is the worst of the six plus a third.
 TEST(StereoSlamTest, ReferenceHelixAteBelowFourCentimetres) {
-  const RunResult& run = DoubleHelix().run;
+  const Shared* shared = DoubleHelix();
+  ASSERT_NE(shared, nullptr);
+  const RunResult& run = shared->run;
   ASSERT_GE(run.frames.size(), static_cast<size_t>(kHelixFrames));
   int lost = 0;
   double sum = 0, worst = 0;
@@ -73,7 +79,8 @@ TEST(StereoSlamTest, ReferenceHelixAteBelowFourCentimetres) {
 
 // Over seeds 1-6: median 4.8-7.0 mm, p95 2.99-3.40 cm, beyond 10 cm 0.60-0.78%.
 TEST(StereoSlamTest, MapPointsLieOnTheTrueSurface) {
-  const Shared& shared = DoubleHelix();
+  ASSERT_NE(DoubleHelix(), nullptr);
+  const Shared& shared = *DoubleHelix();
   const auto& points = shared.run.snapshot_points;
   ASSERT_GT(points.size(), 2000u);
   std::vector<double> d;
@@ -114,7 +121,8 @@ SurfaceStats SurfaceDistances(const world::Scene& scene, const std::vector<Eigen
 // median 5.6-8.3 mm, p95 3.7-5.9 cm, beyond 10 cm 0.80-1.92%, 28-50 made beyond 4.4 m (a
 // p95 bound of 5 cm and a 2% share held for seed 1 only).
 TEST(StereoSlamTest, KeyframeTriangulationAddsAccuratePointsBeyondStereoDepth) {
-  const Shared& shared = DoubleHelix();
+  ASSERT_NE(DoubleHelix(), nullptr);
+  const Shared& shared = *DoubleHelix();
   const double close_depth_m =
       shared.rig.spec.slam().max_depth_baselines() * shared.rig.camera.baseline_m;
   std::vector<Eigen::Vector3d> triangulated, beyond;
@@ -141,14 +149,17 @@ TEST(StereoSlamTest, KeyframeTriangulationAddsAccuratePointsBeyondStereoDepth) {
 // The same 100 helix frames with and without keyframe triangulation: it adds points (some
 // beyond the stereo depth, which stereo alone never maps) and keeps the ATE within bound.
 TEST(StereoSlamTest, KeyframeTriangulationMattersOnTheHelix) {
-  const testing::Rig rig = MakeRig(spec::DefaultMissionSpec());
+  testing::Rig rig;
+  ASSERT_NO_FATAL_FAILURE(MakeRig(spec::DefaultMissionSpec(), &rig));
   HelixOptions o;
   o.frames = 100;
   const auto poses = HelixBodyPoses(o);
   StereoSlamOptions off;
   off.triangulate_with_keyframes = false;
-  const RunResult without = RunSequence(rig, poses, o.rate_hz, nullptr, -1, nullptr, off);
-  const RunResult with = RunSequence(rig, poses, o.rate_hz);
+  RunResult without;
+  ASSERT_NO_FATAL_FAILURE(RunSequence(rig, poses, o.rate_hz, &without, nullptr, -1, nullptr, off));
+  RunResult with;
+  ASSERT_NO_FATAL_FAILURE(RunSequence(rig, poses, o.rate_hz, &with));
   const double close_depth_m = rig.spec.slam().max_depth_baselines() * rig.camera.baseline_m;
   auto count = [&](const RunResult& run, int* triangulated, int* beyond) {
     *triangulated = *beyond = 0;
@@ -175,7 +186,9 @@ TEST(StereoSlamTest, KeyframeTriangulationMattersOnTheHelix) {
 }
 
 TEST(StereoSlamTest, DoubleHelixMapGrowsLittleOnTheWayDown) {
-  const RunResult& run = DoubleHelix().run;
+  const Shared* shared = DoubleHelix();
+  ASSERT_NE(shared, nullptr);
+  const RunResult& run = shared->run;
   ASSERT_EQ(run.frames.size(), static_cast<size_t>(2 * kHelixFrames));
   const int first = run.map_size_after_frame[0];
   const int up = run.map_size_after_frame[kHelixFrames - 1];
@@ -200,10 +213,12 @@ TEST(StereoSlamTest, DoubleHelixMapGrowsLittleOnTheWayDown) {
 TEST(StereoSlamTest, FeaturePoorGlassNeverReportsAWrongPoseAsOk) {
   auto spec = spec::DefaultMissionSpec();
   spec.mutable_scene()->mutable_texture()->set_kind(uavrecon::v1::GLASS);
-  const testing::Rig rig = MakeRig(spec);
+  testing::Rig rig;
+  ASSERT_NO_FATAL_FAILURE(MakeRig(spec, &rig));
   HelixOptions o;
   o.frames = 80;
-  const RunResult run = RunSequence(rig, HelixBodyPoses(o), o.rate_hz);
+  RunResult run;
+  ASSERT_NO_FATAL_FAILURE(RunSequence(rig, HelixBodyPoses(o), o.rate_hz, &run));
   int valid = 0, wrong = 0;
   double worst = 0;
   for (size_t i = 0; i < run.frames.size(); ++i) {
@@ -232,13 +247,15 @@ TEST(StereoSlamTest, FeaturePoorGlassOnAClimbAtLowResolutionNeverDriftsAMetreWhi
   spec.mutable_scene()->mutable_texture()->set_kind(uavrecon::v1::GLASS);
   spec.mutable_camera()->set_width_px(320);
   spec.mutable_camera()->set_height_px(240);
-  const testing::Rig rig = MakeRig(spec);
+  testing::Rig rig;
+  ASSERT_NO_FATAL_FAILURE(MakeRig(spec, &rig));
   HelixOptions o;
   o.radius_m = 3.9;
   o.frames = 160;
   o.z_start_m = 0.45;
   o.z_end_m = 1.95;
-  const RunResult run = RunSequence(rig, HelixBodyPoses(o), o.rate_hz);
+  RunResult run;
+  ASSERT_NO_FATAL_FAILURE(RunSequence(rig, HelixBodyPoses(o), o.rate_hz, &run));
   int valid = 0, wrong = 0, first_lost = -1;
   double worst = 0;
   for (size_t i = 0; i < run.frames.size(); ++i) {
@@ -259,11 +276,12 @@ TEST(StereoSlamTest, FeaturePoorGlassOnAClimbAtLowResolutionNeverDriftsAMetreWhi
 
 // Frames 60..79 (2 s) never reach the SLAM; it must recover within 10 frames (1 s).
 TEST(StereoSlamTest, RecoversWithinOneSecondAfterTwoSecondsOfDroppedFrames) {
-  const testing::Rig rig = MakeRig(spec::DefaultMissionSpec());
+  testing::Rig rig;
+  ASSERT_NO_FATAL_FAILURE(MakeRig(spec::DefaultMissionSpec(), &rig));
   HelixOptions o;
   o.frames = 120;
-  const RunResult run = RunSequence(rig, HelixBodyPoses(o), o.rate_hz,
-                                    [](int i) { return i >= 60 && i < 80; });
+  RunResult run;
+  ASSERT_NO_FATAL_FAILURE(RunSequence(rig, HelixBodyPoses(o), o.rate_hz, &run, [](int i) { return i >= 60 && i < 80; }));
   ASSERT_EQ(run.frames.size(), 100u);
   for (int i = 0; i < 60; ++i) ASSERT_TRUE(run.frames[i].pose_valid()) << i;
   int recovered_after = -1;
@@ -292,14 +310,16 @@ TEST(StereoSlamTest, RecoversWithinOneSecondAfterTwoSecondsOfDroppedFrames) {
 // pose must come from PnP RANSAC against keyframes (the reference keyframe first, then
 // global relocalisation).
 TEST(StereoSlamTest, RelocalisesAfterAGapWithAnUnexpectedMotion) {
-  const testing::Rig rig = MakeRig(spec::DefaultMissionSpec());
+  testing::Rig rig;
+  ASSERT_NO_FATAL_FAILURE(MakeRig(spec::DefaultMissionSpec(), &rig));
   HelixOptions o;
   o.frames = 60;
   std::vector<Eigen::Isometry3d> poses = HelixBodyPoses(o);
   const std::vector<Eigen::Isometry3d> helix = poses;
   poses.resize(120);
   for (int i = 60; i < 120; ++i) poses[i] = helix[std::max(0, 50 - (i - 80))];
-  const RunResult run = RunSequence(rig, poses, o.rate_hz, [](int i) { return i >= 60 && i < 80; });
+  RunResult run;
+  ASSERT_NO_FATAL_FAILURE(RunSequence(rig, poses, o.rate_hz, &run, [](int i) { return i >= 60 && i < 80; }));
   ASSERT_EQ(run.frames.size(), 100u);
   int first = -1, relocalized = 0;
   double worst = 0;
@@ -321,12 +341,15 @@ TEST(StereoSlamTest, RelocalisesAfterAGapWithAnUnexpectedMotion) {
 }
 
 TEST(StereoSlamTest, SameFramesGiveTheSameMapBitForBit) {
-  const testing::Rig rig = MakeRig(spec::DefaultMissionSpec());
+  testing::Rig rig;
+  ASSERT_NO_FATAL_FAILURE(MakeRig(spec::DefaultMissionSpec(), &rig));
   HelixOptions o;
   o.frames = 40;
   const auto poses = HelixBodyPoses(o);
-  const RunResult a = RunSequence(rig, poses, o.rate_hz);
-  const RunResult b = RunSequence(rig, poses, o.rate_hz);
+  RunResult a;
+  ASSERT_NO_FATAL_FAILURE(RunSequence(rig, poses, o.rate_hz, &a));
+  RunResult b;
+  ASSERT_NO_FATAL_FAILURE(RunSequence(rig, poses, o.rate_hz, &b));
   ASSERT_EQ(a.map_points.size(), b.map_points.size());
   ASSERT_GT(a.map_points.size(), 500u);
   for (size_t i = 0; i < a.map_points.size(); ++i) {
@@ -347,7 +370,8 @@ TEST(StereoSlamTest, SameFramesGiveTheSameMapBitForBit) {
 // Without texture there is nothing to initialise from; once tracking, a textureless frame is
 // LOST and carries no pose, and tracking comes back on the next good frame.
 TEST(StereoSlamTest, TexturelessFramesAreNotInitializedOrLostWithoutAPose) {
-  const testing::Rig rig = MakeRig(spec::DefaultMissionSpec());
+  testing::Rig rig;
+  ASSERT_NO_FATAL_FAILURE(MakeRig(spec::DefaultMissionSpec(), &rig));
   const auto poses = HelixBodyPoses(HelixOptions{});
   auto slam = StereoSlam::Create(rig.spec.slam(), rig.camera,
                                  poses[0] * rig.renderer->T_body_camera());
