@@ -5,7 +5,7 @@
 //              sampled, world/ground_truth.h)
 //   "sides z in [a, b) m" the rest, in `side_bands` equal height bands from the lowest to the
 //              highest side sample
-// and recall@tau (ARCHITECTURE.md) is computed per region. Regions without samples are left out.
+// and recall@tau (docs/architecture.md, "Metrics") is computed per region. Regions without samples are left out.
 #ifndef UAVRECON_SIM_EVAL_REGION_RECALL_H_
 #define UAVRECON_SIM_EVAL_REGION_RECALL_H_
 

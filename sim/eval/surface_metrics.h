@@ -1,4 +1,4 @@
-// Reconstruction quality against ground truth (ARCHITECTURE.md metric definitions):
+// Reconstruction quality against ground truth (docs/architecture.md, "Metrics"):
 //   recall@tau    share of ground-truth surface samples within tau of a reconstructed point
 //   precision@tau share of reconstructed points within tau of the true surface
 //   F-score       2PR / (P + R)

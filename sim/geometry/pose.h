@@ -1,4 +1,4 @@
-// Frames and poses shared by world, camera, vehicle and planner (ARCHITECTURE.md conventions):
+// Frames and poses shared by world, camera, vehicle and planner (docs/architecture.md, "Conventions"):
 // world z-up right-handed; body frame FLU (x forward, y left, z up); camera optical frame
 // z forward, x right, y down. `T_a_b` maps b coordinates into a.
 #ifndef UAVRECON_SIM_GEOMETRY_POSE_H_

@@ -1,5 +1,5 @@
 // The planner's view of the SLAM map: positions and observation counts, nothing else
-// (ARCHITECTURE.md: the planner never sees ground truth or the world).
+// (docs/architecture.md, "Dependency direction": the planner never sees ground truth or the world).
 #ifndef UAVRECON_SIM_PLANNER_MAP_POINT_H_
 #define UAVRECON_SIM_PLANNER_MAP_POINT_H_
 

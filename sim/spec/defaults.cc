@@ -168,7 +168,7 @@ void FillPlanner(uavrecon::v1::PlannerSpec* planner) {
 }
 
 void FillEval(uavrecon::v1::EvalSpec* eval) {
-  // ARCHITECTURE.md metric definitions: recall@0.10 m, precision@0.05 m, 400 samples/m^2.
+  // docs/architecture.md, "Metrics": recall@0.10 m, precision@0.05 m, 400 samples/m^2.
   eval->set_recall_threshold_m(0.10);
   eval->set_precision_threshold_m(0.05);
   eval->set_ground_truth_density_per_m2(400.0);

@@ -1,6 +1,6 @@
 // Pose controller of the fully-actuated hexarotor: tracks a full PoseSetpoint (position,
 // velocity, acceleration, yaw, yaw rate, pitch) on SE(3) from the TRUE rigid-body state (a real
-// flight controller has its own state estimation; ARCHITECTURE.md).
+// flight controller has its own state estimation; docs/architecture.md, "Dependency direction").
 //
 // Translation (world frame, m = mass, D = linear drag, g = gravity, z = world up):
 //   e_p = p - p_d,   e_v = v - v_d,   i_p = integral of e_p (anti-windup: it only integrates

@@ -1,4 +1,4 @@
-// Ground-truth surface samples for evaluation (ARCHITECTURE.md metrics): points drawn
+// Ground-truth surface samples for evaluation (docs/architecture.md, "Metrics"): points drawn
 // uniformly by area over the object's visible surface, with their normals.
 #ifndef UAVRECON_SIM_WORLD_GROUND_TRUTH_H_
 #define UAVRECON_SIM_WORLD_GROUND_TRUTH_H_
