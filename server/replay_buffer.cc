@@ -10,6 +10,16 @@ absl::StatusOr<std::vector<v1::MissionEvent>> ReplayBuffer::SubscribeThenReadHis
   return repository.ListEvents(mission_id, after_sequence_, 1 << 30);
 }
 
+void ReplayBuffer::Start(storage::MissionRepository& repository, EventHub& hub, const std::string& mission_id,
+                         EventSubscriber* subscriber, std::mutex& owner_mutex,
+                         absl::FunctionRef<void(const absl::Status& history)> then) {
+  absl::StatusOr<std::vector<v1::MissionEvent>> history =
+      SubscribeThenReadHistory(repository, hub, mission_id, subscriber);
+  std::lock_guard lock(owner_mutex);
+  if (history.ok()) FinishReplay(*history);
+  then(history.status());
+}
+
 void ReplayBuffer::FinishReplay(const std::vector<v1::MissionEvent>& history) {
   replaying_ = false;
   for (const v1::MissionEvent& event : history) queue_.Push(event);

@@ -9,9 +9,11 @@
 #define UAVRECON_SERVER_REPLAY_BUFFER_H_
 
 #include <cstdint>
+#include <mutex>
 #include <string>
 #include <vector>
 
+#include "absl/functional/function_ref.h"
 #include "absl/status/statusor.h"
 #include "server/event_hub.h"
 #include "server/watch_queue.h"
@@ -29,6 +31,14 @@ class ReplayBuffer {
   absl::StatusOr<std::vector<uavrecon::v1::MissionEvent>> SubscribeThenReadHistory(
       storage::MissionRepository& repository, EventHub& hub, const std::string& mission_id,
       EventSubscriber* subscriber) const;
+
+  // The whole set-up both watchers use: SubscribeThenReadHistory (call without `owner_mutex`
+  // held), then, under `owner_mutex`, FinishReplay of the history and `then(status)`: OK with
+  // the history queued, or the error that kept the history from being read (nothing queued;
+  // the subscription stays, and the owner unsubscribes as always).
+  void Start(storage::MissionRepository& repository, EventHub& hub, const std::string& mission_id,
+             EventSubscriber* subscriber, std::mutex& owner_mutex,
+             absl::FunctionRef<void(const absl::Status& history)> then);
 
   // The history has been read: it enters the queue, then the live events held back meanwhile.
   void FinishReplay(const std::vector<uavrecon::v1::MissionEvent>& history);

@@ -10,16 +10,14 @@ namespace v1 = ::uavrecon::v1;
 WatchReactor::WatchReactor(storage::MissionRepository* repository, EventHub* hub, std::string mission_id,
                            int64_t after_sequence, size_t queue_capacity)
     : hub_(hub), mission_id_(std::move(mission_id)), replay_(after_sequence, queue_capacity) {
-  absl::StatusOr<std::vector<v1::MissionEvent>> history =
-      replay_.SubscribeThenReadHistory(*repository, *hub_, mission_id_, this);
-  std::lock_guard lock(mutex_);
-  if (!history.ok()) {
-    finished_ = true;
-    Finish(grpc::Status(static_cast<grpc::StatusCode>(history.status().code()), std::string(history.status().message())));
-    return;
-  }
-  replay_.FinishReplay(*history);
-  SendNextLocked();
+  replay_.Start(*repository, *hub_, mission_id_, this, mutex_, [this](const absl::Status& history) {
+    if (!history.ok()) {
+      finished_ = true;
+      Finish(grpc::Status(static_cast<grpc::StatusCode>(history.code()), std::string(history.message())));
+      return;
+    }
+    SendNextLocked();
+  });
 }
 
 void WatchReactor::OnLiveEvent(const v1::MissionEvent& event) {

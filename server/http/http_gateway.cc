@@ -225,6 +225,11 @@ void HttpGateway::Routes() {
     }
     auto stream = std::make_shared<SseStream>(service->repository(), service->hub(), *id, after,
                                               service->limits().watch_queue_capacity);
+    if (!stream->error().ok()) {  // an error status, not an empty 200 stream
+      stream->Close();
+      event_streams_.fetch_sub(1);
+      return Reply(res, stream->error());
+    }
     res.set_header("Cache-Control", "no-cache");
     res.set_header("X-Accel-Buffering", "no");
     res.set_chunked_content_provider(

@@ -9,16 +9,13 @@ namespace v1 = ::uavrecon::v1;
 SseStream::SseStream(storage::MissionRepository* repository, EventHub* hub, std::string mission_id,
                      int64_t after_sequence, size_t queue_capacity)
     : hub_(hub), mission_id_(std::move(mission_id)), replay_(after_sequence, queue_capacity) {
-  absl::StatusOr<std::vector<v1::MissionEvent>> history =
-      replay_.SubscribeThenReadHistory(*repository, *hub_, mission_id_, this);
-  std::lock_guard lock(mutex_);
-  subscribed_ = true;
-  if (!history.ok()) {
-    error_ = std::string(history.status().message());
-    finished_ = true;
-    return;
-  }
-  replay_.FinishReplay(*history);
+  replay_.Start(*repository, *hub_, mission_id_, this, mutex_, [this](const absl::Status& history) {
+    subscribed_ = true;
+    if (!history.ok()) {
+      error_ = history;
+      finished_ = true;
+    }
+  });
 }
 
 SseStream::~SseStream() { Close(); }

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "server/event_hub.h"
+#include "absl/status/status.h"
 #include "server/replay_buffer.h"
 #include "storage/mission_repository.h"
 
@@ -31,7 +32,10 @@ class SseStream : public EventSubscriber {
   // after `idle` without events. Empty optional: the stream is over (completion sent, or the
   // history could not be read — then `error()` says why).
   std::optional<std::string> NextChunk(std::chrono::milliseconds idle);
-  const std::string& error() const { return error_; }
+  // Why the history could not be read (the store's status); OK otherwise. Set by the
+  // constructor only, so it may be read without locking once the stream exists: a gateway
+  // answers with it instead of starting an empty stream.
+  const absl::Status& error() const { return error_; }
 
   // Stops live delivery (idempotent).
   void Close();
@@ -44,7 +48,7 @@ class SseStream : public EventSubscriber {
   ReplayBuffer replay_;
   bool subscribed_ = false;
   bool finished_ = false;
-  std::string error_;
+  absl::Status error_;
 };
 
 }  // namespace uavrecon::server::http
