@@ -150,19 +150,21 @@ void MissionExecutor::Run(const std::string& mission_id, const mission::CancelTo
 }
 
 absl::Status MissionExecutor::EndWithoutRunning(const std::string& mission_id, v1::Mission::State state,
-                                                absl::string_view reason) {
+                                                absl::string_view reason, v1::TerminationReason termination) {
   absl::StatusOr<std::vector<v1::MissionEvent>> history = repository_->ListEvents(mission_id, 0, 1 << 30);
   if (!history.ok()) return history.status();
   v1::MissionEvent event;
   event.set_sequence(history->empty() ? 1 : history->back().sequence() + 1);
   v1::MissionSummary summary;
-  summary.set_termination_reason(v1::CANCELLED_BY_USER);
+  summary.set_termination_reason(termination);
   summary.set_message(std::string(reason));
+  const std::string error = state == v1::Mission::FAILED ? std::string(reason) : "";
   auto* completion = event.mutable_completion();
   completion->set_state(state);
   *completion->mutable_summary() = summary;
+  completion->set_error(error);
   const std::vector<v1::MissionEvent> final_events = {event};
-  absl::StatusOr<v1::Mission> finished = repository_->FinishMission(mission_id, state, "", &summary, {}, final_events);
+  absl::StatusOr<v1::Mission> finished = repository_->FinishMission(mission_id, state, error, &summary, {}, final_events);
   if (!finished.ok()) return finished.status();
   ServerLog(absl::StrCat("mission ", mission_id, " ", v1::Mission::State_Name(state), " before it started: ", reason));
   hub_->Publish(mission_id, event);

@@ -36,10 +36,13 @@ class MissionExecutor {
   // outcome, including failures to start, ends recorded in the repository.
   void Run(const std::string& mission_id, const mission::CancelToken& cancel);
 
-  // Ends a PENDING mission that never started (cancelled while queued, or shutdown) with a
-  // stored completion event, and publishes it.
+  // Ends a PENDING mission without running it (cancelled while queued; or, with FAILED and
+  // INTERNAL_ERROR, one that the server died running too often) with a stored completion
+  // event, and publishes it. `reason` goes into the summary's message, and into the mission's
+  // error when `state` is FAILED.
   absl::Status EndWithoutRunning(const std::string& mission_id, uavrecon::v1::Mission::State state,
-                                 absl::string_view reason);
+                                 absl::string_view reason,
+                                 uavrecon::v1::TerminationReason termination = uavrecon::v1::CANCELLED_BY_USER);
 
   // Missions cancelled from now on are recorded as stopped by the server's shutdown.
   void set_shutting_down() { shutting_down_.store(true); }

@@ -9,6 +9,7 @@
 #include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_replace.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/strip.h"
 #include "proto/artifact_kinds.h"
@@ -25,7 +26,15 @@ namespace fs = std::filesystem;
 namespace v1 = ::uavrecon::v1;
 namespace {
 
+// As Kubernetes bounds labels per object: enough for sweeps (a handful each), small enough
+// that a request cannot make every List answer heavy.
+constexpr int kMaxLabelsPerMission = 64;
+
 absl::Status ValidateLabels(const google::protobuf::Map<std::string, std::string>& labels) {
+  if (labels.size() > static_cast<size_t>(kMaxLabelsPerMission)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("mission.labels: at most ", kMaxLabelsPerMission, " labels, got ", labels.size()));
+  }
   for (const auto& [key, value] : labels) {
     bool key_ok = !key.empty() && key.size() <= 63 && absl::ascii_islower(key.front());
     for (char c : key) key_ok = key_ok && (absl::ascii_islower(c) || absl::ascii_isdigit(c) || c == '_' || c == '-');
@@ -40,6 +49,15 @@ absl::Status ValidateLabels(const google::protobuf::Map<std::string, std::string
     }
   }
   return absl::OkStatus();
+}
+
+// `status` with the server's own folders taken out of its message: a client named its file
+// "part.obj" (an upload) or "meshes/part.obj" (an asset), and learns nothing of where the
+// server keeps them.
+absl::Status WithoutServerPaths(const absl::Status& status, const fs::path& staging_dir, const fs::path& assets_dir) {
+  std::vector<std::pair<std::string, std::string>> replacements = {{staging_dir.string() + "/", ""}};
+  if (!assets_dir.empty()) replacements.push_back({assets_dir.string() + "/", ""});
+  return absl::Status(status.code(), absl::StrReplaceAll(status.message(), replacements));
 }
 
 absl::StatusOr<spec::MeshFacts> InspectMesh(const fs::path& path, const v1::MeshSpec& mesh) {
@@ -100,12 +118,13 @@ absl::StatusOr<v1::Mission> MissionService::Create(const v1::CreateMissionReques
   StagingFolder staging(repository_->data_dir() / "uploads");
   if (absl::Status s = staging.Write(*uploads); !s.ok()) return s;
   absl::StatusOr<v1::MissionSpec> resolved = assets_->Resolve(request.mission().spec(), staging.path());
-  if (!resolved.ok()) return resolved.status();
+  if (!resolved.ok()) return WithoutServerPaths(resolved.status(), staging.path(), assets_->assets_dir());
   spec::ValidationOptions options;
   options.check_files = true;
   options.inspect_mesh = InspectMesh;
   if (absl::Status s = spec::ValidateMissionSpec(*resolved, options); !s.ok()) {
-    return absl::InvalidArgumentError(absl::StrCat("mission.spec is not valid:\n", s.message()));
+    return WithoutServerPaths(absl::InvalidArgumentError(absl::StrCat("mission.spec is not valid:\n", s.message())),
+                              staging.path(), assets_->assets_dir());
   }
   if (pool_->QueueFull()) {
     return absl::ResourceExhaustedError("the run queue is full; try again when missions have finished");

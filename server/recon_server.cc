@@ -14,6 +14,7 @@
 #include "server/server_log.h"
 
 namespace uavrecon::server {
+namespace v1 = ::uavrecon::v1;
 
 namespace {
 
@@ -30,6 +31,7 @@ absl::Status ValidateServerOptions(const ServerOptions& options) {
   if (options.queue_capacity < 0) {
     problems.push_back(absl::StrCat("queue_capacity must be >= 0, got ", options.queue_capacity));
   }
+  if (options.max_attempts < 1) problems.push_back(absl::StrCat("max_attempts must be >= 1, got ", options.max_attempts));
   if (absl::StatusOr<HostPort> address = ParseHostPort("grpc_address", options.grpc_address); !address.ok()) {
     problems.push_back(std::string(address.status().message()));
   }
@@ -84,6 +86,9 @@ absl::StatusOr<std::unique_ptr<ReconServer>> ReconServer::Start(const ServerOpti
   grpc::ServerBuilder builder;
   builder.AddListeningPort(options.grpc_address, grpc::InsecureServerCredentials(), &server->port_);
   builder.RegisterService(server->grpc_service_.get());
+  // gRPC sets SO_REUSEPORT by default, so a second server on a taken port would start and
+  // split the traffic with the first; refuse the port instead.
+  builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
   // Uploads may be up to the limit plus the spec.
   builder.SetMaxReceiveMessageSize(static_cast<int>(options.limits.max_upload_bytes + (1 << 20)));
   server->grpc_server_ = builder.BuildAndStart();
@@ -94,25 +99,55 @@ absl::StatusOr<std::unique_ptr<ReconServer>> ReconServer::Start(const ServerOpti
 
   absl::StatusOr<std::vector<std::string>> unfinished = server->repository_->RecoverUnfinishedMissions();
   if (!unfinished.ok()) return unfinished.status();
+  int requeued = 0;
   for (const std::string& id : *unfinished) {
-    (void)server->pool_->Enqueue(id, /*ignore_capacity=*/true);
+    absl::StatusOr<bool> queued = server->Recover(id, options.max_attempts);
+    if (!queued.ok()) {
+      ServerLog(absl::StrCat("mission ", id, ": cannot recover: ", queued.status().message()));
+    } else if (*queued) {
+      ++requeued;
+    }
   }
   ServerLog(absl::StrCat("uavrecon-server listening on ", options.grpc_address.substr(0, options.grpc_address.rfind(':')),
                          ":", server->port_, ", data in ", server->repository_->data_dir().string(), ", ",
-                         options.workers, " workers, ", unfinished->size(), " unfinished missions queued again"));
+                         options.workers, " workers, ", requeued, " unfinished missions queued again"));
   return server;
+}
+
+absl::StatusOr<bool> ReconServer::Recover(const std::string& mission_id, int max_attempts) {
+  absl::StatusOr<v1::Mission> mission = repository_->GetMission(mission_id);
+  if (!mission.ok()) return mission.status();
+  // Every attempt of an unfinished mission is one the server died in: an attempt that ends
+  // (or a graceful shutdown) ends the mission.
+  if (mission->attempt_count() >= max_attempts) {
+    const std::string reason =
+        absl::StrCat("the server stopped during ", mission->attempt_count() == 1 ? "this mission's only attempt" : absl::StrCat("each of this mission's ", mission->attempt_count(), " attempts"),
+                     "; it is not run again (--max-attempts ", max_attempts, ")");
+    if (absl::Status s = executor_->EndWithoutRunning(mission_id, v1::Mission::FAILED, reason, v1::INTERNAL_ERROR);
+        !s.ok()) {
+      return s;
+    }
+    return false;
+  }
+  if (absl::Status s = pool_->Enqueue(mission_id, /*ignore_capacity=*/true); !s.ok()) return s;
+  return true;
 }
 
 void ReconServer::Shutdown(absl::Duration grace) {
   if (stopped_) return;
   stopped_ = true;
+  // Start can fail half way (a data folder that is a file, a port in use): then only the
+  // parts made so far exist, and the destructor comes here with the rest null.
+  if (pool_ == nullptr) return;
   ServerLog(absl::StrCat("shutting down: ", pool_->running(), " running missions get ", absl::FormatDuration(grace),
                          " to finish"));
-  service_->StopAccepting();
-  executor_->set_shutting_down();
+  if (service_ != nullptr) service_->StopAccepting();
+  if (executor_ != nullptr) executor_->set_shutting_down();
   pool_->Shutdown(grace);
-  grpc_server_->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
-  grpc_server_->Wait();
+  if (grpc_server_ != nullptr) {
+    grpc_server_->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
+    grpc_server_->Wait();
+  }
   ServerLog("stopped");
 }
 

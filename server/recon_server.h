@@ -28,6 +28,10 @@ struct ServerOptions {
   // Threads per mission (mission::RunOptions::threads): 1, or 2 to pipeline rendering and SLAM.
   int mission_threads = 1;
   int queue_capacity = 64;
+  // A mission still unfinished at start-up after this many attempts (each one a run during
+  // which the server died) is recorded FAILED instead of run again: a spec that crashes the
+  // server must not crash it on every restart.
+  int max_attempts = 2;
   // Folder whose files specs may name; empty: none (built-in shapes, textures and uploads only).
   std::filesystem::path assets_dir;
   ServiceLimits limits;
@@ -37,7 +41,7 @@ struct ServerOptions {
 };
 
 // Every problem of `options`, one per line, naming the option and its value: workers >= 1,
-// mission_threads 1 or 2, queue_capacity >= 0, grpc_address HOST:PORT, data_dir not empty,
+// mission_threads 1 or 2, queue_capacity >= 0, max_attempts >= 1, grpc_address HOST:PORT, data_dir not empty,
 // assets_dir empty or a folder, and the service limits (1 <= default_page_size <=
 // max_page_size, max_upload_bytes in 0..1 GiB, watch_queue_capacity >= 1). OK when none.
 absl::Status ValidateServerOptions(const ServerOptions& options);
@@ -63,6 +67,9 @@ class ReconServer {
 
  private:
   ReconServer() = default;
+  // An unfinished mission found at start-up: queued again (true), or recorded FAILED when it
+  // has had `max_attempts` attempts already (false).
+  absl::StatusOr<bool> Recover(const std::string& mission_id, int max_attempts);
 
   std::unique_ptr<storage::MissionRepository> repository_;
   std::unique_ptr<AssetPolicy> assets_;

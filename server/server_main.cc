@@ -1,7 +1,8 @@
 // uavrecon-server: hosts reconstruction missions in worker threads and serves ReconService.
 //
 //   uavrecon-server [--data-dir DIR] [--grpc-address HOST:PORT] [--http-address HOST:PORT]
-//                   [--web-dir DIR] [--workers N] [--mission-threads 1|2] [--queue-capacity N] [--assets-dir DIR]
+//                   [--web-dir DIR] [--workers N] [--mission-threads 1|2] [--queue-capacity N]
+//                   [--max-attempts N] [--assets-dir DIR]
 //                   [--grace-period-s S]
 //
 // SIGTERM / SIGINT: stop accepting missions, let running ones finish for the grace period,
@@ -47,6 +48,9 @@ int main(int argc, char** argv) {
   app.add_option("--http-address", http_options.address,
                  "host:port for REST JSON, event streams and the web viewer (port 0: any free port; empty: no HTTP)")
       ->capture_default_str();
+  app.add_option("--http-allowed-host", http_options.allowed_hosts,
+                 "A name clients reach the HTTP face by, besides the loopback names and the bound address "
+                 "(repeatable; '*' for any). Requests with another Host header are refused (DNS rebinding)");
   app.add_option("--web-dir", web_dir, "The viewer's static files, served at /")->capture_default_str();
   app.add_option("--mission-threads", options.mission_threads,
                  "Threads per mission: 1, or 2 to render the next frame while SLAM tracks this one")
@@ -54,6 +58,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--workers", options.workers, "Missions run at once (default: cores)")
       ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--max-attempts", options.max_attempts,
+                 "A mission the server died running this many times is recorded FAILED at the next start "
+                 "instead of run again")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--queue-capacity", options.queue_capacity, "Missions that may wait to start")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--assets-dir", assets_dir, "Folder whose files (meshes, textures) specs may name; default none");

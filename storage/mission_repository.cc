@@ -93,7 +93,14 @@ absl::Status MissionRepository::RemoveLeftovers() {
     std::error_code error;
     for (const fs::directory_entry& entry : fs::directory_iterator(data_dir_ / area, error)) {
       const std::string id = entry.path().filename().string();
-      if (!entry.is_directory() || !RowIdLocked(id).ok()) {
+      if (!entry.is_directory()) {
+        RemoveQuietly(entry.path());
+        continue;
+      }
+      // Only a folder the database does not know goes: a lookup that fails for another
+      // reason (a locked or damaged database) must not delete real results.
+      if (absl::StatusOr<int64_t> row = RowIdLocked(id); !row.ok()) {
+        if (row.status().code() != absl::StatusCode::kNotFound) return row.status();
         RemoveQuietly(entry.path());
         continue;
       }

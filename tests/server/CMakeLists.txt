@@ -4,6 +4,7 @@ uavrecon_warnings(uavrecon_server_test_support)
 
 uavrecon_test(uavrecon_server_test
   SOURCES server_units_test.cc recon_service_test.cc recon_service_errors_test.cc result_import_test.cc
+          recon_server_test.cc mission_service_test.cc event_hub_test.cc
   DEPS uavrecon_server_test_support uavrecon_storage uavrecon_sim_mission absl::strings)
 
 uavrecon_test(uavrecon_server_process_test

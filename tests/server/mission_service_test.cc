@@ -98,6 +98,11 @@ TEST_F(MissionServiceTest, CreateRefusesBadRequestsNamingTheFieldAndStoresNothin
   v1::CreateMissionRequest long_value = Request("a");
   (*long_value.mutable_mission()->mutable_labels())["sweep"] = std::string(257, 'x');
   EXPECT_THAT(code_and_message(long_value), HasSubstr("INVALID_ARGUMENT: mission.labels[sweep]"));
+  // Issue 22: 10,000 labels were accepted over gRPC.
+  v1::CreateMissionRequest many_labels = Request("a");
+  auto& labels = *many_labels.mutable_mission()->mutable_labels();
+  for (int i = 0; i < 10000; ++i) labels.insert({absl::StrCat("k", i), std::string(1, 'v')});
+  EXPECT_THAT(code_and_message(many_labels), HasSubstr("INVALID_ARGUMENT: mission.labels: at most 64 labels, got 10000"));
 
   v1::CreateMissionRequest bad_spec = Request("a");
   bad_spec.mutable_mission()->mutable_spec()->mutable_camera()->set_width_px(0);
@@ -118,6 +123,17 @@ TEST_F(MissionServiceTest, CreateRefusesBadRequestsNamingTheFieldAndStoresNothin
   mesh.mutable_mission()->mutable_spec()->mutable_scene()->mutable_object()->set_shape(v1::MESH);
   mesh.mutable_mission()->mutable_spec()->mutable_scene()->mutable_object()->mutable_mesh()->set_path("part.obj");
   EXPECT_THAT(code_and_message(mesh), HasSubstr("INVALID_ARGUMENT"));  // no such upload, no assets folder
+
+  // Issue 22: the error for a bad upload showed the server's absolute staging path.
+  v1::CreateMissionRequest broken_mesh = mesh;
+  v1::AssetUpload* broken = broken_mesh.add_assets();
+  broken->set_name("part.obj");
+  broken->set_content("not a mesh");
+  const std::string broken_message = code_and_message(broken_mesh);
+  EXPECT_THAT(broken_message, HasSubstr("INVALID_ARGUMENT"));
+  EXPECT_THAT(broken_message, HasSubstr("part.obj"));
+  EXPECT_THAT(broken_message, ::testing::Not(HasSubstr(".staging-")));
+  EXPECT_THAT(broken_message, ::testing::Not(HasSubstr(repository_->data_dir().string())));
 
   EXPECT_EQ(Stored(), 0);
   EXPECT_EQ(started_.load(), 0);
@@ -260,10 +276,19 @@ TEST_F(MissionServiceTest, ListPagesNewestFirstWithDefaultAndCappedPageSizes) {
   WaitForState("m1", v1::Mission::RUNNING);  // held by the one worker
   v1::ListMissionsRequest pending;
   pending.set_filter("state=PENDING");
-  pending.set_page_size(10);
-  absl::StatusOr<v1::ListMissionsResponse> queued = service_->List(pending);
-  ASSERT_TRUE(queued.ok()) << queued.status();
-  EXPECT_EQ(queued->missions_size(), 6);
+  pending.set_page_size(10);  // capped at 3: two pages hold the six waiting missions
+  int queued = 0;
+  do {
+    absl::StatusOr<v1::ListMissionsResponse> page = service_->List(pending);
+    ASSERT_TRUE(page.ok()) << page.status();
+    EXPECT_LE(page->missions_size(), 3);
+    for (const v1::Mission& m : page->missions()) {
+      EXPECT_EQ(m.state(), v1::Mission::PENDING) << m.name();
+      ++queued;
+    }
+    pending.set_page_token(page->next_page_token());
+  } while (!pending.page_token().empty());
+  EXPECT_EQ(queued, 6);
 }
 
 TEST_F(MissionServiceTest, WatchArtifactAndNameChecks) {
