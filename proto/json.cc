@@ -21,4 +21,31 @@ absl::StatusOr<std::string> MessageToJson(const google::protobuf::Message& messa
   return json;
 }
 
+absl::Status CheckJsonDepth(absl::string_view text, absl::string_view what, int max_depth) {
+  int depth = 0;
+  bool in_string = false;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\') {
+        ++i;  // the escaped character, whatever it is
+      } else if (c == '"') {
+        in_string = false;
+      }
+      continue;
+    }
+    if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > max_depth) {
+        return absl::InvalidArgumentError(absl::StrCat(what, " nests objects and arrays deeper than ", max_depth,
+                                                       " levels (at byte ", i, ")"));
+      }
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return absl::OkStatus();
+}
+
 }  // namespace uavrecon::proto

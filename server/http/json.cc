@@ -12,6 +12,7 @@ absl::StatusOr<std::string> ToJson(const google::protobuf::Message& message) {
 }
 
 absl::Status FromJson(const std::string& text, google::protobuf::Message* message) {
+  if (absl::Status depth = proto::CheckJsonDepth(text, "body"); !depth.ok()) return depth;
   google::protobuf::util::JsonParseOptions options;
   const auto status = google::protobuf::util::JsonStringToMessage(text, message, options);
   if (!status.ok()) return absl::InvalidArgumentError(absl::StrCat("body: ", status.message().as_string()));
@@ -37,8 +38,10 @@ int HttpStatusFor(absl::StatusCode code) {
 }
 
 std::string ErrorJson(const absl::Status& status) {
+  // A message may quote the client's bytes, which need not be UTF-8: replace what is not
+  // (U+FFFD) rather than let dump() throw and turn a 400 into a 500.
   return nlohmann::json{{"code", absl::StatusCodeToString(status.code())}, {"message", std::string(status.message())}}
-      .dump();
+      .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 }  // namespace uavrecon::server::http

@@ -253,6 +253,7 @@ absl::StatusOr<uavrecon::v1::MissionSummary> ReadSummaryJson(const fs::path& pat
 }
 
 absl::StatusOr<uavrecon::v1::MissionSummary> ParseSummaryJson(const std::string& text, const std::string& name) {
+  if (absl::Status depth = proto::CheckJsonDepth(text, name); !depth.ok()) return depth;
   uavrecon::v1::MissionSummary summary;
   const auto status = google::protobuf::util::JsonStringToMessage(text, &summary);
   if (!status.ok()) return absl::InvalidArgumentError(absl::StrCat(name, ": ", status.message().as_string()));

@@ -4,6 +4,8 @@
 #include <fstream>
 #include <iostream>
 #include <iterator>
+#include <optional>
+#include <set>
 #include <sstream>
 #include <vector>
 
@@ -69,6 +71,33 @@ void MergeOnto(const Descriptor* descriptor, const nlohmann::json& user, nlohman
   }
 }
 
+// Parses `text` with nlohmann's parser and refuses a key given twice in one object (the
+// parser would keep the last one silently, so a spec could say two things). Throws what
+// nlohmann::json::parse throws.
+nlohmann::json ParseWithoutDuplicateKeys(std::string_view text, std::string* duplicate_key) {
+  using Event = nlohmann::json::parse_event_t;
+  std::vector<std::optional<std::set<std::string>>> open;  // one per open object (set) or array (nullopt)
+  auto on_event = [&](int, Event event, nlohmann::json& parsed) {
+    switch (event) {
+      case Event::object_start: open.emplace_back(std::set<std::string>()); break;
+      case Event::array_start: open.emplace_back(std::nullopt); break;
+      case Event::object_end:
+      case Event::array_end:
+        if (!open.empty()) open.pop_back();
+        break;
+      case Event::key:
+        if (!open.empty() && open.back().has_value() && !open.back()->insert(parsed.get<std::string>()).second &&
+            duplicate_key->empty()) {
+          *duplicate_key = parsed.get<std::string>();
+        }
+        break;
+      case Event::value: break;
+    }
+    return true;
+  };
+  return nlohmann::json::parse(text, on_event);
+}
+
 nlohmann::json DefaultsAsJson() {
   absl::StatusOr<std::string> text = proto::MessageToJson(DefaultMissionSpec(), proto::JsonStyle::kDocument);
   if (!text.ok()) {  // the defaults are the program's own: a bug, not an input error
@@ -84,15 +113,21 @@ absl::StatusOr<MissionSpec> MissionSpecFromJson(std::string_view json_text) {
   if (json_text.find_first_not_of(" \t\r\n") == std::string_view::npos) {
     return absl::InvalidArgumentError("spec is empty: expected a JSON object");
   }
+  if (absl::Status depth = proto::CheckJsonDepth(absl::string_view(json_text.data(), json_text.size()), "spec"); !depth.ok()) return depth;
   nlohmann::json user;
+  std::string duplicate_key;
   try {
-    user = nlohmann::json::parse(json_text);
+    user = ParseWithoutDuplicateKeys(json_text, &duplicate_key);
   } catch (const nlohmann::json::parse_error& error) {
     return absl::InvalidArgumentError(
         absl::StrCat("spec is not valid JSON at byte ", error.byte, ": ", error.what()));
   } catch (const nlohmann::json::exception& error) {
     // For example a number too large for a double (1e400).
     return absl::InvalidArgumentError(absl::StrCat("spec holds an unreadable value: ", error.what()));
+  }
+  if (!duplicate_key.empty()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("spec has the key '", duplicate_key, "' twice in one object; give each field once"));
   }
   if (!user.is_object()) {
     return absl::InvalidArgumentError(

@@ -1,3 +1,3 @@
 uavrecon_test(uavrecon_proto_test
-  SOURCES artifact_kinds_test.cc
-  DEPS uavrecon_proto)
+  SOURCES artifact_kinds_test.cc json_test.cc
+  DEPS uavrecon_proto absl::strings)

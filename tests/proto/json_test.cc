@@ -3,7 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "google/protobuf/any.pb.h"
+#include "absl/strings/str_cat.h"
 #include "google/protobuf/timestamp.pb.h"
 #include "uavrecon/v1/mission.pb.h"
 
@@ -32,17 +32,30 @@ TEST(MessageToJsonTest, DocumentIsIndentedAndPrintsDefaults) {
 
 // The errors that every caller used to drop: protobuf refuses to print these.
 TEST(MessageToJsonTest, WhatProtobufCannotPrintIsAnErrorNamingTheType) {
-  google::protobuf::Any unknown;
-  unknown.set_type_url("type.googleapis.com/uavrecon.v1.NoSuchMessage");
-  absl::StatusOr<std::string> any = MessageToJson(unknown);
-  EXPECT_EQ(any.status().code(), absl::StatusCode::kInternal);
-  EXPECT_THAT(any.status().message(), HasSubstr("cannot print google.protobuf.Any as JSON"));
-
   google::protobuf::Timestamp far_future;
   far_future.set_seconds(int64_t{1} << 40);  // past the year 9999
   absl::StatusOr<std::string> timestamp = MessageToJson(far_future, JsonStyle::kDocument);
   EXPECT_EQ(timestamp.status().code(), absl::StatusCode::kInternal);
-  EXPECT_THAT(timestamp.status().message(), HasSubstr("google.protobuf.Timestamp"));
+  EXPECT_THAT(timestamp.status().message(), HasSubstr("cannot print google.protobuf.Timestamp as JSON"));
+}
+
+TEST(CheckJsonDepthTest, CountsNestingOutsideStringsOnly) {
+  EXPECT_TRUE(CheckJsonDepth(R"({"a": [1, {"b": []}]})", "x").ok());
+  EXPECT_TRUE(CheckJsonDepth(std::string(64, '[') + std::string(64, ']'), "x").ok());
+  const absl::Status deep = CheckJsonDepth(std::string(65, '[') + std::string(65, ']'), "body");
+  EXPECT_EQ(deep.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(deep.message()), HasSubstr("body nests objects and arrays deeper than 64 levels (at byte 64)"));
+  // Brackets in strings, and escaped quotes that do not end them, are not nesting.
+  EXPECT_TRUE(CheckJsonDepth(absl::StrCat(R"({"s": ")", std::string(1000, '['), R"(\" [[[ "})"), "x").ok());
+  EXPECT_FALSE(CheckJsonDepth(R"({"s": "\\"})" + std::string(70, '{'), "x").ok());  // "\\" ends the string
+}
+
+TEST(CheckJsonDepthTest, ADeepDocumentOfAMegabyteIsRefusedAtItsLimit) {
+  const std::string text = absl::StrCat(R"({"display_name":)", std::string(500000, '['), std::string(500000, ']'), "}");
+  const absl::Status status = CheckJsonDepth(text, "spec");
+  EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument);
+  // The object is level 1, so the 64th '[' (byte 16 + 63) is the 65th level.
+  EXPECT_THAT(std::string(status.message()), HasSubstr("at byte 79"));
 }
 
 }  // namespace

@@ -180,6 +180,35 @@ TEST(MissionSpecJsonTest, NonObjectTopLevelIsAnError) {
   }
 }
 
+// Issue 22: 100k levels of arrays in a field's value overflowed the stack (a recursive copy
+// of the parsed document) and crashed the server.
+TEST(MissionSpecJsonTest, DeepNestingIsRefusedNotACrash) {
+  const std::string deep = "{\"display_name\":" + std::string(100000, '[') + std::string(100000, ']') + "}";
+  auto parsed = MissionSpecFromJson(deep);
+  ASSERT_FALSE(parsed.ok());
+  EXPECT_EQ(parsed.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(parsed.status().message()), HasSubstr("deeper than 64 levels"));
+  // Ordinary nesting is far below the limit.
+  EXPECT_TRUE(MissionSpecFromJson(R"({"scene": {"object": {"cylinder": {"radius_m": 2}}}})").ok());
+}
+
+TEST(MissionSpecJsonTest, AKeyGivenTwiceIsAnErrorNotTheLastOneSilently) {
+  auto parsed = MissionSpecFromJson(R"({"seed": 1, "planner": {"strategy": "HELIX"}, "seed": 2})");
+  ASSERT_FALSE(parsed.ok());
+  EXPECT_THAT(std::string(parsed.status().message()), HasSubstr("the key 'seed' twice"));
+  auto nested = MissionSpecFromJson(R"({"planner": {"strategy": "HELIX", "strategy": "DENSITY_NBV"}})");
+  ASSERT_FALSE(nested.ok());
+  EXPECT_THAT(std::string(nested.status().message()), HasSubstr("'strategy' twice"));
+  // The same key in two different objects is fine.
+  EXPECT_TRUE(MissionSpecFromJson(R"({"camera": {"width_px": 320}, "slam": {}, "eval": {}})").ok());
+}
+
+TEST(MissionSpecJsonTest, InvalidUtf8IsAnInputError) {
+  auto parsed = MissionSpecFromJson("{\"display_name\": \"caf\xC3\x28\"}");
+  ASSERT_FALSE(parsed.ok());
+  EXPECT_EQ(parsed.status().code(), absl::StatusCode::kInvalidArgument);
+}
+
 TEST(MissionSpecJsonTest, MissingFileIsNotFound) {
   auto parsed = LoadMissionSpecFile("/nonexistent/uavrecon/spec.json");
   ASSERT_FALSE(parsed.ok());
