@@ -5,13 +5,17 @@
 #include <fstream>
 #include <sstream>
 
+#include "absl/strings/escaping.h"
+#include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "proto/artifact_kinds.h"
 #include "server/http/json.h"
+#include "server/http/request_guard.h"
 #include "server/http/sse_stream.h"
+#include "server/http/viewer_files.h"
 #include "server/host_port.h"
 #include "server/server_log.h"
 #include "sim/spec/json.h"
@@ -84,6 +88,9 @@ absl::Status ValidateHttpOptions(const HttpOptions& options) {
     problems.push_back(absl::StrCat("http max_event_streams must be in [1, threads = ", options.threads,
                                     ") so the API keeps threads, got ", options.max_event_streams));
   }
+  if (options.max_body_bytes < 1024) {
+    problems.push_back(absl::StrCat("http max_body_bytes must be >= 1024, got ", options.max_body_bytes));
+  }
   if (!options.web_dir.empty() && !std::filesystem::is_directory(options.web_dir)) {
     problems.push_back(absl::StrCat("web_dir '", options.web_dir.string(), "' is not a folder"));
   }
@@ -101,6 +108,7 @@ absl::StatusOr<std::unique_ptr<HttpGateway>> HttpGateway::Start(MissionService* 
   gateway->server_ = std::make_unique<httplib::Server>();
   const int threads = options.threads;
   gateway->server_->new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
+  gateway->server_->set_payload_max_length(static_cast<size_t>(options.max_body_bytes));
   gateway->Routes();
   const std::string& host = address.host;
   if (port == 0) {
@@ -126,10 +134,31 @@ void HttpGateway::Stop() {
 }
 
 void HttpGateway::Routes() {
+  Guards();
+  MissionRoutes();
+  ArtifactRoutes();
+  EventRoutes();
+  CompareRoutes();
+  ViewerRoutes();  // last: it answers every GET no other route took
+}
+
+void HttpGateway::Guards() {
   httplib::Server& svr = *server_;
-  MissionService* service = service_;
   svr.set_logger([](const httplib::Request& req, const httplib::Response& res) {
-    ServerLog(absl::StrCat("HTTP ", req.method, " ", req.path, " -> ", res.status));
+    // The path is the client's: escaped, so a %0a in a URL cannot forge a log line.
+    ServerLog(absl::StrCat("HTTP ", absl::CHexEscape(req.method), " ", absl::CHexEscape(req.path), " -> ", res.status));
+  });
+  RequestGuardOptions guard;
+  guard.bound_host = ParseHostPort("http address", options_.address)->host;
+  guard.allowed_hosts = options_.allowed_hosts;
+  svr.set_pre_routing_handler([guard](const httplib::Request& req, httplib::Response& res) {
+    std::optional<Refusal> refusal = CheckRequest(req.method, req.get_header_value("Host"),
+                                                  req.get_header_value("Origin"), req.get_header_value("Content-Type"),
+                                                  guard);
+    if (!refusal.has_value()) return httplib::Server::HandlerResponse::Unhandled;
+    Reply(res, absl::PermissionDeniedError(refusal->message));
+    res.status = refusal->http_status;
+    return httplib::Server::HandlerResponse::Handled;
   });
   svr.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
     if (res.status == 404 && absl::StartsWith(req.path, "/api/") && res.body.empty()) {
@@ -139,7 +168,11 @@ void HttpGateway::Routes() {
   svr.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr) {
     Reply(res, absl::InternalError("internal error"));
   });
+}
 
+void HttpGateway::MissionRoutes() {
+  httplib::Server& svr = *server_;
+  MissionService* service = service_;
   svr.Get("/healthz", [](const httplib::Request&, httplib::Response& res) { res.set_content("ok", "text/plain"); });
 
   svr.Get("/api/v1/missions", [service](const httplib::Request& req, httplib::Response& res) {
@@ -193,7 +226,11 @@ void HttpGateway::Routes() {
   svr.Get(R"(/api/v1/missions/([^/:]+):cancel)", [](const httplib::Request&, httplib::Response& res) {
     MethodNotAllowed(res, "POST");
   });
+}
 
+void HttpGateway::ArtifactRoutes() {
+  httplib::Server& svr = *server_;
+  MissionService* service = service_;
   svr.Get(R"(/api/v1/missions/([^/:]+)/cloud\.ply)", [service](const httplib::Request& req, httplib::Response& res) {
     ReplyFile(res, service->Artifact(MissionNameOf(req), v1::CLOUD_PLY));
   });
@@ -208,7 +245,11 @@ void HttpGateway::Routes() {
     if (!kind.ok()) return Reply(res, kind.status());
     ReplyFile(res, service->Artifact(MissionNameOf(req), *kind));
   });
+}
 
+void HttpGateway::EventRoutes() {
+  httplib::Server& svr = *server_;
+  MissionService* service = service_;
   svr.Get(R"(/api/v1/missions/([^/:]+)/events)", [this, service](const httplib::Request& req, httplib::Response& res) {
     int64_t after = 0;
     const std::string resume = req.has_header("Last-Event-ID") ? req.get_header_value("Last-Event-ID")
@@ -248,7 +289,11 @@ void HttpGateway::Routes() {
           event_streams_.fetch_sub(1);
         });
   });
+}
 
+void HttpGateway::CompareRoutes() {
+  httplib::Server& svr = *server_;
+  MissionService* service = service_;
   svr.Post("/api/v1/compare", [service](const httplib::Request& req, httplib::Response& res) {
     v1::CompareMissionsRequest request;
     request.set_name(req.get_param_value("name"));
@@ -263,8 +308,27 @@ void HttpGateway::Routes() {
     ReplyResult(res, service->Compare(request));
   });
   svr.Get("/api/v1/compare", [](const httplib::Request&, httplib::Response& res) { MethodNotAllowed(res, "POST"); });
+}
 
-  if (!options_.web_dir.empty()) svr.set_mount_point("/", options_.web_dir.string());
+void HttpGateway::ViewerRoutes() {
+  httplib::Server& svr = *server_;
+  // The viewer's files only (viewer_files.h), not whatever else the folder holds. Registered
+  // last: a path no route above took, or a GET of a file outside the allowlist, is a 404.
+  svr.Get(R"(/.*)", [web_dir = options_.web_dir](const httplib::Request& req, httplib::Response& res) {
+    if (absl::StartsWith(req.path, "/api/")) return Reply(res, absl::NotFoundError(absl::StrCat("no API resource at ", req.path)));
+    std::optional<ViewerFile> file = ResolveViewerFile(web_dir, req.path);
+    std::ifstream in;
+    if (file.has_value()) in.open(file->path, std::ios::binary);
+    if (!file.has_value() || !in) {
+      res.status = 404;
+      res.set_content("not found", "text/plain");
+      return;
+    }
+    std::ostringstream bytes;
+    bytes << in.rdbuf();
+    res.set_header("X-Content-Type-Options", "nosniff");
+    res.set_content(bytes.str(), file->content_type);
+  });
 }
 
 }  // namespace uavrecon::server::http

@@ -20,10 +20,12 @@
 #define UAVRECON_SERVER_HTTP_HTTP_GATEWAY_H_
 
 #include <atomic>
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "absl/status/statusor.h"
 #include "server/mission_service.h"
@@ -41,11 +43,16 @@ struct HttpOptions {
   std::filesystem::path web_dir;
   int threads = 16;
   int max_event_streams = 12;  // must leave threads for the API
+  // Bodies above this are refused with 413 before they are read (a spec is a few KB).
+  int64_t max_body_bytes = 4 << 20;
+  // Host names (no port) the Host header may carry besides the loopback names and the bound
+  // address; "*" for any (request_guard.h).
+  std::vector<std::string> allowed_hosts;
 };
 
 // Every problem of `options`, one per line: address HOST:PORT, threads >= 2,
-// 1 <= max_event_streams < threads (each open event stream holds a thread), web_dir empty or
-// a folder. OK when none.
+// 1 <= max_event_streams < threads (each open event stream holds a thread), max_body_bytes
+// >= 1024, web_dir empty or a folder. OK when none.
 absl::Status ValidateHttpOptions(const HttpOptions& options);
 
 class HttpGateway {
@@ -61,7 +68,13 @@ class HttpGateway {
 
  private:
   HttpGateway() = default;
-  void Routes();
+  void Routes();  // every route below, in the order they must be registered
+  void Guards();  // logging, the request guard, error and exception replies
+  void MissionRoutes();
+  void ArtifactRoutes();
+  void EventRoutes();
+  void CompareRoutes();
+  void ViewerRoutes();
 
   MissionService* service_ = nullptr;
   HttpOptions options_;

@@ -59,7 +59,7 @@ export async function startServer({ binary, webDir, logPath }) {
 export async function api(base, method, path, body) {
   const r = await fetch(`${base}${path}`, {
     method,
-    headers: body ? { 'Content-Type': 'application/json' } : {},
+    headers: method === 'GET' ? {} : { 'Content-Type': 'application/json' },
     body: body ? JSON.stringify(body) : undefined,
   });
   const text = await r.text();

@@ -54,8 +54,12 @@ export function createMission(spec, id = '') {
   });
 }
 
+// State-changing requests say Content-Type: application/json: the server refuses a POST
+// without it, which keeps other web pages from driving it (docs/service.md, "Security").
+const jsonPost = { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: '{}' };
+
 export function cancelMission(id) {
-  return json(`${base(id)}:cancel`, { method: 'POST' });
+  return json(`${base(id)}:cancel`, jsonPost);
 }
 
 export function deleteMission(id) {
@@ -67,7 +71,7 @@ export function compareMissions(id, referenceId) {
     name: `missions/${missionId(id)}`,
     reference_name: `missions/${missionId(referenceId)}`,
   });
-  return json(`/api/v1/compare?${q}`, { method: 'POST' });
+  return json(`/api/v1/compare?${q}`, jsonPost);
 }
 
 export const artifactUrl = (id, name) => `${base(id)}/artifacts/${name}`;

@@ -33,6 +33,15 @@ class HttpGatewayTest : public ::testing::Test {
     dir_ = testing::FreshDir("");
     fs::create_directories(dir_ / "web");
     std::ofstream(dir_ / "web" / "index.html") << "<html><body>uavrecon viewer</body></html>";
+    fs::create_directories(dir_ / "web" / "js");
+    std::ofstream(dir_ / "web" / "js" / "app.js") << "export const x = 1;";
+    std::ofstream(dir_ / "web" / "package.json") << "{}";
+    std::ofstream(dir_ / "web" / ".hidden.html") << "x";
+    std::ofstream(dir_ / "secret.html") << "x";
+    fs::create_directories(dir_ / "web" / "scripts");
+    std::ofstream(dir_ / "web" / "scripts" / "build.mjs") << "x";
+    fs::create_directories(dir_ / "web" / "node_modules" / "dep");
+    std::ofstream(dir_ / "web" / "node_modules" / "dep" / "index.js") << "x";
     ServerOptions options;
     options.data_dir = dir_ / "data";
     options.workers = 1;
@@ -99,6 +108,20 @@ TEST_F(HttpGatewayTest, HealthAndTheViewerFiles) {
   ASSERT_TRUE(index);
   EXPECT_EQ(index->status, 200);
   EXPECT_THAT(index->body, HasSubstr("uavrecon viewer"));
+  EXPECT_EQ(index->get_header_value("Content-Type"), "text/html; charset=utf-8");
+  auto script = client_->Get("/js/app.js");
+  ASSERT_TRUE(script);
+  EXPECT_EQ(script->status, 200);
+  EXPECT_EQ(script->get_header_value("Content-Type"), "text/javascript; charset=utf-8");
+  // Issue 22: the static server also served package.json and node_modules/, and "%00"
+  // truncated a name (index.html served as JavaScript). Only the viewer's files are served.
+  for (const char* path : {"/package.json", "/node_modules/dep/index.js", "/scripts/build.mjs", "/index.html%00.js",
+                           "/js/../package.json", "/%2e%2e/secret.html", "/.hidden.html", "/js/app.js%00"}) {
+    auto res = client_->Get(path);
+    ASSERT_TRUE(res) << path;
+    EXPECT_EQ(res->status, 404) << path << " -> " << res->body.substr(0, 80);
+  }
+  EXPECT_EQ(GetJson("/api/v1/unknown", 404)["code"], "NOT_FOUND");
 }
 
 TEST_F(HttpGatewayTest, CreateWatchFetchCompareAndDelete) {
@@ -136,7 +159,7 @@ TEST_F(HttpGatewayTest, CreateWatchFetchCompareAndDelete) {
   EXPECT_THAT(metrics->body, HasSubstr("sim_time_s,map_points"));
   EXPECT_EQ(GetJson("/api/v1/missions/web-one/artifacts/passwd", 404)["code"], "NOT_FOUND");
 
-  auto compare = client_->Post("/api/v1/compare?name=missions/web-one&reference_name=missions/web-one", "", "text/plain");
+  auto compare = client_->Post("/api/v1/compare?name=missions/web-one&reference_name=missions/web-one", "", "application/json");
   ASSERT_TRUE(compare);
   EXPECT_EQ(compare->status, 200) << compare->body;
   EXPECT_GT(json::parse(compare->body)["icp_fitness"].get<double>(), 0.999);
@@ -172,7 +195,7 @@ TEST_F(HttpGatewayTest, PagingCancelAndTheLiveCloud) {
   ASSERT_TRUE(busy);
   EXPECT_EQ(busy->status, 409);
   for (const char* id : {"long-one", "queued-0", "queued-1", "queued-2", "queued-3"}) {
-    auto res = client_->Post(absl::StrCat("/api/v1/missions/", id, ":cancel").c_str(), "", "text/plain");
+    auto res = client_->Post(absl::StrCat("/api/v1/missions/", id, ":cancel").c_str(), "", "application/json");
     ASSERT_TRUE(res);
     EXPECT_EQ(res->status, 200) << res->body;
   }
@@ -226,6 +249,51 @@ TEST_F(HttpGatewayTest, BadInputGetsJsonErrorsWithTheRightStatus) {
   EXPECT_EQ(health->status, 200);
 }
 
+// Issue 22, found from outside: a 200 KB body of nested arrays crashed the server (stack
+// overflow), and invalid UTF-8 in a string got 500 (the error reply itself could not be
+// printed). Both are the client's mistakes: 400, and the server still answers.
+TEST_F(HttpGatewayTest, HostileBodiesGet400AndTheServerSurvives) {
+  const std::string nested = "{\"display_name\":" + std::string(100000, '[') + std::string(100000, ']') + "}";
+  auto deep = client_->Post("/api/v1/missions", nested, "application/json");
+  ASSERT_TRUE(deep) << "the server did not answer";
+  EXPECT_EQ(deep->status, 400);
+  EXPECT_THAT(deep->body, HasSubstr("deeper than 64 levels"));
+  auto bad_utf8 = client_->Post("/api/v1/missions", "{\"display_name\": \"caf\xC3\x28\"}", "application/json");
+  ASSERT_TRUE(bad_utf8);
+  EXPECT_EQ(bad_utf8->status, 400);
+  EXPECT_EQ(json::parse(bad_utf8->body)["code"], "INVALID_ARGUMENT");
+  auto duplicate_key = client_->Post("/api/v1/missions", R"({"seed": 1, "seed": 2})", "application/json");
+  ASSERT_TRUE(duplicate_key);
+  EXPECT_EQ(duplicate_key->status, 400);
+  EXPECT_THAT(duplicate_key->body, HasSubstr("'seed' twice"));
+  // A body over the limit (4 MiB) is refused as a whole, not buffered and parsed.
+  auto huge = client_->Post("/api/v1/missions", std::string(5 << 20, ' '), "application/json");
+  ASSERT_TRUE(huge);
+  EXPECT_EQ(huge->status, 413);
+  auto health = client_->Get("/healthz");
+  ASSERT_TRUE(health);
+  EXPECT_EQ(health->status, 200);
+}
+
+// Issue 22: any web page could drive the server: a text/plain POST (sent cross-site without a
+// preflight) created a mission, and a DELETE under a rebound DNS name deleted one.
+TEST_F(HttpGatewayTest, WebPagesOfOtherSitesCannotChangeState) {
+  auto plain = client_->Post("/api/v1/missions?mission_id=from-a-form", kShortSpec, "text/plain");
+  ASSERT_TRUE(plain);
+  EXPECT_EQ(plain->status, 415);
+  EXPECT_EQ(GetJson("/api/v1/missions/from-a-form", 404)["code"], "NOT_FOUND");
+  Create("kept");
+  httplib::Headers rebound = {{"Host", "rebind.evil.example"}};
+  auto rebind = client_->Delete("/api/v1/missions/kept", rebound);
+  ASSERT_TRUE(rebind);
+  EXPECT_EQ(rebind->status, 403);
+  httplib::Headers other_site = {{"Origin", "http://evil.example"}};
+  auto cross = client_->Post("/api/v1/missions/kept:cancel", other_site, "{}", "application/json");
+  ASSERT_TRUE(cross);
+  EXPECT_EQ(cross->status, 403);
+  EXPECT_EQ(GetJson("/api/v1/missions/kept", 200)["name"], "missions/kept");
+}
+
 class HttpGatewayStreamCapTest : public HttpGatewayTest {
  protected:
   void SetUp() override { Start(1); }
@@ -248,7 +316,7 @@ TEST_F(HttpGatewayStreamCapTest, StreamsPastTheCapGet503AndTheApiStillAnswers) {
   EXPECT_EQ(second->status, 503);
   EXPECT_THAT(second->body, HasSubstr("too many open event streams"));
   EXPECT_EQ(GetJson("/api/v1/missions/held")["name"], "missions/held");
-  auto cancel = client_->Post("/api/v1/missions/held:cancel", "", "text/plain");
+  auto cancel = client_->Post("/api/v1/missions/held:cancel", "", "application/json");
   ASSERT_TRUE(cancel);
   holder.join();  // the held stream ends with the mission
 }
