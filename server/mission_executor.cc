@@ -113,6 +113,7 @@ void MissionExecutor::Run(const std::string& mission_id, const mission::CancelTo
   } else {
     mission::RunOptions run_options;
     run_options.threads = mission_threads_;
+    run_options.cost_limits = cost_limits_;
     absl::StatusOr<mission::MissionResult> result = mission::RunMission(*resolved, run_options, &observer, &cancel);
     if (!result.ok()) {
       error = absl::StrCat("cannot start: ", result.status().message());

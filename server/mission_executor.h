@@ -15,6 +15,7 @@
 #include "server/event_hub.h"
 #include "server/live_clouds.h"
 #include "sim/mission/mission_result.h"
+#include "sim/spec/cost.h"
 #include "storage/mission_repository.h"
 #include "uavrecon/v1/mission.pb.h"
 
@@ -25,12 +26,13 @@ class MissionExecutor {
   // `live_clouds` receives the running mission's map every metrics period. Each mission runs
   // with `mission_threads` threads (mission::RunOptions::threads: 1 or 2).
   MissionExecutor(storage::MissionRepository* repository, EventHub* hub, const AssetPolicy* assets,
-                  LiveClouds* live_clouds, int mission_threads = 1)
+                  LiveClouds* live_clouds, int mission_threads = 1, spec::CostLimits cost_limits = {})
       : repository_(repository),
         hub_(hub),
         assets_(assets),
         live_clouds_(live_clouds),
-        mission_threads_(mission_threads) {}
+        mission_threads_(mission_threads),
+        cost_limits_(cost_limits) {}
 
   // Runs the mission if it is PENDING (a mission cancelled while queued is skipped). Every
   // outcome, including failures to start, ends recorded in the repository.
@@ -53,6 +55,7 @@ class MissionExecutor {
   const AssetPolicy* assets_;
   LiveClouds* live_clouds_;
   int mission_threads_;
+  spec::CostLimits cost_limits_;  // the same the service admitted the mission with
   std::atomic<bool> shutting_down_{false};
 };
 

@@ -122,6 +122,7 @@ absl::StatusOr<v1::Mission> MissionService::Create(const v1::CreateMissionReques
   spec::ValidationOptions options;
   options.check_files = true;
   options.inspect_mesh = InspectMesh;
+  options.cost_limits = limits_.cost;
   if (absl::Status s = spec::ValidateMissionSpec(*resolved, options); !s.ok()) {
     return WithoutServerPaths(absl::InvalidArgumentError(absl::StrCat("mission.spec is not valid:\n", s.message())),
                               staging.path(), assets_->assets_dir());

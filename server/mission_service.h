@@ -16,6 +16,7 @@
 #include "server/live_clouds.h"
 #include "server/mission_executor.h"
 #include "server/mission_worker_pool.h"
+#include "sim/spec/cost.h"
 #include "storage/mission_repository.h"
 #include "uavrecon/v1/service.pb.h"
 
@@ -28,6 +29,8 @@ struct ServiceLimits {
   int64_t max_upload_bytes = 32 << 20;
   // Events waiting per watcher before metrics samples are coalesced.
   size_t watch_queue_capacity = 256;
+  // Specs estimated to cost more are refused at CreateMission (sim/spec/cost.h).
+  spec::CostLimits cost;
 };
 
 class MissionService {

@@ -3,6 +3,7 @@
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/health_check_service_interface.h>
 
+#include <cmath>
 #include <cstdlib>
 
 #include <string>
@@ -50,6 +51,12 @@ absl::Status ValidateServerOptions(const ServerOptions& options) {
                                     limits.max_upload_bytes));
   }
   if (limits.watch_queue_capacity < 1) problems.push_back("limits.watch_queue_capacity must be >= 1, got 0");
+  for (const auto& [name, value] : {std::pair<const char*, double>{"max_ground_truth_samples", limits.cost.max_ground_truth_samples},
+                                    {"max_camera_frames", limits.cost.max_camera_frames},
+                                    {"max_rays_per_frame", limits.cost.max_rays_per_frame},
+                                    {"max_physics_steps", limits.cost.max_physics_steps}}) {
+    if (!(value > 0) || !std::isfinite(value)) problems.push_back(absl::StrCat("limits.cost.", name, " must be > 0, got ", value));
+  }
   if (problems.empty()) return absl::OkStatus();
   return absl::InvalidArgumentError(absl::StrJoin(problems, "\n"));
 }
@@ -69,7 +76,8 @@ absl::StatusOr<std::unique_ptr<ReconServer>> ReconServer::Start(const ServerOpti
   }
   server->assets_ = std::make_unique<AssetPolicy>(options.assets_dir);
   server->executor_ = std::make_unique<MissionExecutor>(server->repository_.get(), &server->hub_, server->assets_.get(),
-                                                        &server->live_clouds_, options.mission_threads);
+                                                        &server->live_clouds_, options.mission_threads,
+                                                        options.limits.cost);
   MissionExecutor* executor = server->executor_.get();
   absl::StatusOr<std::unique_ptr<MissionWorkerPool>> pool = MissionWorkerPool::Create(
       options.workers, options.queue_capacity,

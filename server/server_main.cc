@@ -63,6 +63,18 @@ int main(int argc, char** argv) {
                  "instead of run again")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app.add_option("--max-ground-truth-samples", options.limits.cost.max_ground_truth_samples,
+                 "Refuse specs whose object area x eval.ground_truth_density_per_m2 exceeds this")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--max-camera-frames", options.limits.cost.max_camera_frames,
+                 "Refuse specs whose limits.max_sim_time_s x camera.frame_rate_hz exceeds this")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--max-rays-per-frame", options.limits.cost.max_rays_per_frame,
+                 "Refuse specs whose stereo frame casts more rays (2 x width x height x edge samples)")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--max-physics-steps", options.limits.cost.max_physics_steps,
+                 "Refuse specs whose limits.max_sim_time_s x vehicle.physics_rate_hz exceeds this")
+      ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--queue-capacity", options.queue_capacity, "Missions that may wait to start")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--assets-dir", assets_dir, "Folder whose files (meshes, textures) specs may name; default none");

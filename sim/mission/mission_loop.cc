@@ -80,19 +80,34 @@ void EventSink::State(double sim_time_s, v1::Mission::State state, v1::FlightPha
 
 absl::StatusOr<std::unique_ptr<MissionLoop>> MissionLoop::Create(const v1::MissionSpec& spec,
                                                                  const RunOptions& options,
-                                                                 MissionObserver* observer) {
+                                                                 MissionObserver* observer,
+                                                                 const CancelToken* cancel) {
   std::unique_ptr<MissionLoop> loop(new MissionLoop(spec, options, observer));
-  if (absl::Status built = loop->Build(); !built.ok()) return built;
+  if (absl::Status built = loop->Build(cancel); !built.ok()) return built;
   return loop;
 }
+
+namespace {
+
+// CANCELLED naming the set-up stage the cancellation was seen after, or OK.
+absl::Status CancelledAfter(const CancelToken* cancel, const char* stage) {
+  if (cancel == nullptr || !cancel->cancelled()) return absl::OkStatus();
+  return absl::CancelledError(absl::StrCat("cancelled during set-up, after ", stage));
+}
+
+}  // namespace
 
 MissionLoop::MissionLoop(const v1::MissionSpec& spec, const RunOptions& options, MissionObserver* observer)
     : spec_(spec), options_(options), observer_(observer), events_(observer) {}
 
-absl::Status MissionLoop::Build() {
+absl::Status MissionLoop::Build(const CancelToken* cancel) {
+  // The costly stages are the scene (mesh load, BVH) and the ground truth (sampling, kd-tree);
+  // a cancel is honoured between stages, whose cost admission bounds (sim/spec/cost.h).
+  if (absl::Status s = CancelledAfter(cancel, "nothing"); !s.ok()) return s;
   auto scene = world::Scene::Create(spec_.scene(), spec_.seed(), options_.base_dir);
   if (!scene.ok()) return scene.status();
   scene_ = std::move(*scene);
+  if (absl::Status s = CancelledAfter(cancel, "building the scene"); !s.ok()) return s;
   auto vehicle = vehicle::Hexarotor::Create(spec_.vehicle(), Obstacle(spec_, *scene_), spec_.seed());
   if (!vehicle.ok()) return vehicle.status();
   vehicle_ = std::move(*vehicle);
@@ -109,7 +124,9 @@ absl::Status MissionLoop::Build() {
                                         geometry::DegToRad(spec_.vehicle().start_pose().yaw_deg()));
   if (!planner.ok()) return planner.status();
   planner_ = std::move(*planner);
+  if (absl::Status s = CancelledAfter(cancel, "making the vehicle, camera, SLAM and planner"); !s.ok()) return s;
   metrics_ = MissionSurfaceMetrics(spec_, *scene_, MissionGroundTruth(spec_, *scene_).points_m);
+  if (absl::Status s = CancelledAfter(cancel, "sampling the ground truth"); !s.ok()) return s;
   if (!spec_.eval().reference_cloud_path().empty()) {
     auto reference = ReadPlyCloud(spec::ResolveSpecPath(options_.base_dir, spec_.eval().reference_cloud_path()));
     if (!reference.ok()) return reference.status();

@@ -56,10 +56,12 @@ class EventSink {
 class MissionLoop {
  public:
   // Builds every part of the mission from a valid spec (RunMission validates first). NOT_FOUND
-  // for a missing file, INVALID_ARGUMENT for what a part refuses. `observer` may be null.
+  // for a missing file, INVALID_ARGUMENT for what a part refuses, CANCELLED when `cancel`
+  // (may be null) was seen set between two set-up stages. `observer` may be null.
   static absl::StatusOr<std::unique_ptr<MissionLoop>> Create(const uavrecon::v1::MissionSpec& spec,
                                                              const RunOptions& options,
-                                                             MissionObserver* observer);
+                                                             MissionObserver* observer,
+                                                             const CancelToken* cancel);
   MissionLoop(const MissionLoop&) = delete;
   MissionLoop& operator=(const MissionLoop&) = delete;
 
@@ -68,7 +70,7 @@ class MissionLoop {
 
  private:
   MissionLoop(const uavrecon::v1::MissionSpec& spec, const RunOptions& options, MissionObserver* observer);
-  absl::Status Build();
+  absl::Status Build(const CancelToken* cancel);
 
   bool OnCameraFrame(const CancelToken* cancel);
   bool OnPlannerTick();

@@ -12,11 +12,20 @@ absl::StatusOr<MissionResult> RunMission(const uavrecon::v1::MissionSpec& spec, 
   spec::ValidationOptions validation;
   validation.base_dir = options.base_dir;
   validation.inspect_mesh = world::InspectMeshFile;
+  validation.cost_limits = options.cost_limits;
   if (absl::Status valid = spec::ValidateMissionSpec(spec, validation); !valid.ok()) return valid;
   if (options.threads != 1 && options.threads != 2) {
     return absl::InvalidArgumentError(absl::StrCat("threads must be 1 or 2, got ", options.threads));
   }
-  auto loop = internal::MissionLoop::Create(spec, options, observer);
+  auto loop = internal::MissionLoop::Create(spec, options, observer, cancel);
+  if (loop.status().code() == absl::StatusCode::kCancelled) {
+    MissionResult cancelled;  // nothing flown: an empty result that says why
+    cancelled.state = uavrecon::v1::Mission::CANCELLED;
+    cancelled.error = std::string(loop.status().message());
+    cancelled.summary.set_termination_reason(uavrecon::v1::CANCELLED_BY_USER);
+    cancelled.summary.set_message(cancelled.error);
+    return cancelled;
+  }
   if (!loop.ok()) return loop.status();
   return (*loop)->Run(cancel);
 }

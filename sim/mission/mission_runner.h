@@ -24,6 +24,7 @@
 #include "absl/status/statusor.h"
 #include "sim/camera/renderer.h"
 #include "sim/mission/mission_result.h"
+#include "sim/spec/cost.h"
 #include "sim/vehicle/hexarotor.h"
 #include "uavrecon/v1/mission.pb.h"
 
@@ -46,11 +47,15 @@ struct RunOptions {
   // a SLAM_LOST failure is acted on when the next frame is rendered, so the vehicle has flown
   // one camera period more (path length, energy). Other values are INVALID_ARGUMENT.
   int threads = 1;
+  // Specs estimated to cost more are refused with INVALID_ARGUMENT (sim/spec/cost.h).
+  spec::CostLimits cost_limits;
 };
 
 // Runs the mission to its end. Returns INVALID_ARGUMENT (every problem of the spec) or
 // NOT_FOUND (a file) when it cannot start; otherwise the result, whose `state` says how it
-// ended. `observer` and `cancel` may be null.
+// ended. `observer` and `cancel` may be null. A cancel is seen between set-up stages (scene,
+// ground truth) and at every camera frame; cancelled during set-up, the result is CANCELLED
+// with nothing flown and `error` naming the stage.
 absl::StatusOr<MissionResult> RunMission(const uavrecon::v1::MissionSpec& spec,
                                          const RunOptions& options, MissionObserver* observer,
                                          const CancelToken* cancel);

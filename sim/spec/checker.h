@@ -10,6 +10,7 @@
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "sim/spec/cost.h"
 #include "sim/spec/validate.h"
 
 namespace uavrecon::spec::internal {
@@ -96,6 +97,11 @@ void CheckVehicle(Checker& check, const uavrecon::v1::VehicleSpec& vehicle);
 void CheckCamera(Checker& check, const uavrecon::v1::CameraSpec& camera);
 void CheckSlam(Checker& check, const uavrecon::v1::SlamSpec& slam);
 void CheckPlanner(Checker& check, const uavrecon::v1::PlannerSpec& planner);
+
+// Admission by cost (cost.cc): the estimate of `spec` against `limits`, naming the field to
+// change. `surface_area_m2` < 0 (unknown) skips the ground-truth check.
+void CheckCost(Checker& check, const uavrecon::v1::MissionSpec& spec, double surface_area_m2,
+               const CostLimits& limits);
 
 }  // namespace uavrecon::spec::internal
 

@@ -69,11 +69,18 @@ void CheckTexture(Checker& check, const ValidationOptions& options, const std::s
   check.AboveUpTo(path + ".tile_size_m", texture.tile_size_m(), 0.0, 100.0);
 }
 
-// Checks the scene; returns the object's footprint radius, or a negative value when unknown.
-double CheckScene(Checker& check, const ValidationOptions& options,
-                  const uavrecon::v1::SceneSpec& scene) {
+// What the scene check learnt of the object; negative values are unknown.
+struct ObjectFacts {
+  double footprint_m = -1.0;
+  double surface_area_m2 = -1.0;
+};
+
+// Checks the scene; returns the object's footprint radius and surface area where known.
+ObjectFacts CheckScene(Checker& check, const ValidationOptions& options,
+                       const uavrecon::v1::SceneSpec& scene) {
   const auto& object = scene.object();
   double footprint_m = -1.0;
+  double area_m2 = AnalyticSurfaceArea_m2(object);  // a mesh's comes from its file
   const bool shape_ok =
       check.EnumSet("scene.object.shape", object.shape(), uavrecon::v1::ObjectShape_IsValid,
                     [](int v) { return uavrecon::v1::ObjectShape_Name(v); });
@@ -122,6 +129,7 @@ double CheckScene(Checker& check, const ValidationOptions& options,
                       absl::StrCat("cannot be loaded: ", facts.status().message()));
           } else {
             footprint_m = facts->footprint_radius_m;
+            area_m2 = facts->surface_area_m2;
           }
         }
         break;
@@ -141,7 +149,10 @@ double CheckScene(Checker& check, const ValidationOptions& options,
   check.AboveUpTo("scene.light.elevation_deg", light.elevation_deg(), 0.0, 90.0);
   check.InRange("scene.light.ambient", light.ambient(), 0.0, 1.0);
   check.InRange("scene.light.sky_brightness", light.sky_brightness(), 0.0, 1.0);
-  return footprint_m;
+  ObjectFacts facts;
+  facts.footprint_m = footprint_m;
+  facts.surface_area_m2 = footprint_m < 0 ? -1.0 : area_m2;
+  return facts;
 }
 
 // Cross-section rules: the camera period is a whole number of physics steps; the polar
@@ -234,15 +245,17 @@ std::vector<SpecProblem> FindSpecProblems(const MissionSpec& spec,
     check.Add("display_name",
               absl::StrCat("must be at most 256 bytes, got ", spec.display_name().size()));
   }
-  const double footprint_m = CheckScene(check, options, spec.scene());
+  const ObjectFacts object = CheckScene(check, options, spec.scene());
   CheckVehicle(check, spec.vehicle());
   CheckCamera(check, spec.camera());
   CheckCameraRate(check, spec.camera(), spec.vehicle().physics_rate_hz());
   CheckSlam(check, spec.slam());
   CheckPlanner(check, spec.planner());
-  CheckEnclosure(check, spec.planner(), footprint_m, spec.vehicle());
+  CheckEnclosure(check, spec.planner(), object.footprint_m, spec.vehicle());
   CheckEval(check, options, spec.eval());
   CheckLimits(check, spec.limits());
+  // Costs are products of fields: only worth estimating once every field is in range.
+  if (problems.empty()) internal::CheckCost(check, spec, object.surface_area_m2, options.cost_limits);
   return problems;
 }
 

@@ -14,6 +14,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "sim/spec/cost.h"
 #include "uavrecon/v1/mission.pb.h"
 
 namespace uavrecon::spec {
@@ -27,6 +28,7 @@ struct SpecProblem {
 struct MeshFacts {
   double footprint_radius_m = 0.0;  // largest horizontal distance of a vertex from the z axis
   double top_z_m = 0.0;             // highest vertex
+  double surface_area_m2 = 0.0;     // of all triangles, scaled (admission by cost, cost.h)
 };
 
 // Loads and measures a mesh file; returns INVALID_ARGUMENT/NOT_FOUND when it cannot.
@@ -41,6 +43,8 @@ struct ValidationOptions {
   // When set, mesh files are also parsed and measured, and the enclosure check uses the
   // measured footprint. The world library provides one (sim/world).
   MeshInspector inspect_mesh;
+  // Specs whose estimated cost exceeds these are refused (cost.h); a server sets its own.
+  CostLimits cost_limits;
 };
 
 // Returns every problem of `spec`; empty when it is valid. Never crashes. Thread-safe.

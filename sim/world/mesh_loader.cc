@@ -108,6 +108,7 @@ absl::StatusOr<spec::MeshFacts> InspectMeshFile(const std::filesystem::path& pat
     facts.footprint_radius_m = std::max(facts.footprint_radius_m, std::hypot<double>(v.x(), v.y()));
     facts.top_z_m = std::max(facts.top_z_m, static_cast<double>(v.z()));
   }
+  facts.surface_area_m2 = mesh->SurfaceArea_m2();
   return facts;
 }
 

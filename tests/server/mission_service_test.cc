@@ -112,6 +112,19 @@ TEST_F(MissionServiceTest, CreateRefusesBadRequestsNamingTheFieldAndStoresNothin
   EXPECT_THAT(spec_problems, HasSubstr("camera.width_px"));
   EXPECT_THAT(spec_problems, HasSubstr("planner.voxel_resolution_m"));
 
+  // Issue 22: a valid spec that asked for 1.6e10 ground-truth samples crash-looped the server.
+  v1::CreateMissionRequest costly = Request("a");
+  auto* cylinder = costly.mutable_mission()->mutable_spec()->mutable_scene()->mutable_object()->mutable_cylinder();
+  costly.mutable_mission()->mutable_spec()->mutable_scene()->mutable_object()->set_shape(v1::CYLINDER);
+  cylinder->set_radius_m(100);
+  cylinder->set_height_m(200);
+  costly.mutable_mission()->mutable_spec()->mutable_planner()->set_polar_radius_m(110);
+  costly.mutable_mission()->mutable_spec()->mutable_vehicle()->mutable_start_pose()->mutable_position_m()->set_x(110);
+  costly.mutable_mission()->mutable_spec()->mutable_vehicle()->mutable_start_pose()->mutable_position_m()->set_y(0);
+  costly.mutable_mission()->mutable_spec()->mutable_eval()->set_ground_truth_density_per_m2(1e5);
+  EXPECT_THAT(code_and_message(costly),
+              HasSubstr("eval.ground_truth_density_per_m2 of 100000 per m^2 over the object's"));
+
   v1::CreateMissionRequest too_big = Request("a");
   v1::AssetUpload* upload = too_big.add_assets();
   upload->set_name("mesh.obj");

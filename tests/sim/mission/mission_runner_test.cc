@@ -195,6 +195,28 @@ TEST(MissionRunnerStopTest, CancellationStopsWithinACameraPeriod) {
   EXPECT_FALSE(result->cloud.empty());  // what was built is kept
 }
 
+// Issue 22: cancel took 40 s with a dense ground truth, which was sampled before the first
+// camera frame looked at the token. Set-up now looks between its stages.
+TEST(MissionRunnerStopTest, CancellationIsSeenDuringSetUp) {
+  class RecordingObserver : public MissionObserver {
+   public:
+    void OnEvent(const v1::MissionEvent& event) override { events.push_back(event); }
+    std::vector<v1::MissionEvent> events;
+  };
+  v1::MissionSpec dense = ShortMission();
+  dense.mutable_eval()->set_ground_truth_density_per_m2(100000);  // 2e6 samples: seconds to sample
+  CancelToken token;
+  token.Cancel();
+  RecordingObserver observer;
+  auto result = RunMission(dense, {}, &observer, &token);
+  ASSERT_TRUE(result.ok()) << result.status();
+  EXPECT_EQ(result->state, v1::Mission::CANCELLED);
+  EXPECT_EQ(result->summary.termination_reason(), v1::CANCELLED_BY_USER);
+  EXPECT_THAT(result->error, ::testing::HasSubstr("cancelled during set-up"));
+  EXPECT_TRUE(result->true_trajectory.empty());
+  EXPECT_TRUE(observer.events.empty());  // it never started flying
+}
+
 TEST(MissionRunnerStopTest, WindIntoTheObjectEndsInACollision) {
   v1::MissionSpec spec = ShortMission();
   // A weak vehicle with a large drag area in a 25 m/s wind blowing towards the object.
