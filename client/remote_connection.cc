@@ -8,6 +8,7 @@
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "proto/digest.h"
 #include "client/exit_codes.h"
 
 namespace uavrecon::client {
@@ -99,19 +100,29 @@ grpc::Status DownloadArtifactBytes(uavrecon::v1::ReconService::Stub& stub, const
   auto reader = stub.DownloadArtifact(&context, request);
   bytes->clear();
   int64_t total = -1;
+  std::string announced_sha256;
   uavrecon::v1::FileChunk chunk;
   while (reader->Read(&chunk)) {
     if (total < 0) {
       total = chunk.total_size_bytes();
-      if (sha256 != nullptr) *sha256 = chunk.sha256();
+      announced_sha256 = chunk.sha256();
       bytes->reserve(static_cast<size_t>(std::max<int64_t>(total, 0)));
     }
     *bytes += chunk.data();
   }
   grpc::Status status = reader->Finish();
-  if (status.ok() && static_cast<int64_t>(bytes->size()) != total) {
+  if (!status.ok()) return status;
+  if (static_cast<int64_t>(bytes->size()) != total) {
     return grpc::Status(grpc::StatusCode::DATA_LOSS, absl::StrCat("received ", bytes->size(), " of ", total, " bytes"));
   }
+  // The server sends the digest it stored with the file: bytes that changed on its disk or
+  // on the way do not match it.
+  if (const std::string received = proto::Sha256Hex(*bytes); received != announced_sha256) {
+    return grpc::Status(grpc::StatusCode::DATA_LOSS,
+                        absl::StrCat("the received bytes have SHA-256 ", received, ", the server stored ",
+                                     announced_sha256.empty() ? "none" : announced_sha256));
+  }
+  if (sha256 != nullptr) *sha256 = announced_sha256;
   return status;
 }
 

@@ -41,7 +41,8 @@ std::unique_ptr<grpc::ClientContext> UnaryContext(const RemoteOptions& options);
 std::string MissionName(const std::string& id_or_name);
 
 // Downloads a stored artifact of mission `name` whole into `bytes` (and its SHA-256 into
-// `sha256` when not null), with a 10-minute deadline. A short transfer is DATA_LOSS.
+// `sha256` when not null), with a 10-minute deadline. DATA_LOSS for a short transfer or for
+// bytes whose SHA-256 is not the one the server stored with the file.
 grpc::Status DownloadArtifactBytes(uavrecon::v1::ReconService::Stub& stub, const std::string& name,
                                    uavrecon::v1::ArtifactKind kind, std::string* bytes, std::string* sha256 = nullptr);
 

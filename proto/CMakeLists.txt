@@ -26,8 +26,9 @@ endforeach()
 # The generated code, plus the few hand-written helpers that belong to the contract and that
 # every library using it needs (included by path: "proto/artifact_kinds.h"). Only the helpers
 # get our warnings; generated code is compiled without -Werror.
-set(helper_sources artifact_kinds.cc json.cc)
+set(helper_sources artifact_kinds.cc json.cc digest.cc)
 add_library(uavrecon_proto STATIC ${generated_sources} ${helper_sources})
 target_include_directories(uavrecon_proto PUBLIC ${gen_dir} ${PROJECT_SOURCE_DIR})
-target_link_libraries(uavrecon_proto PUBLIC protobuf::libprotobuf gRPC::grpc++ absl::strings)
+find_package(OpenSSL REQUIRED)
+target_link_libraries(uavrecon_proto PUBLIC protobuf::libprotobuf gRPC::grpc++ absl::strings PRIVATE OpenSSL::Crypto)
 set_source_files_properties(${helper_sources} PROPERTIES COMPILE_OPTIONS "-Wall;-Wextra;-Wpedantic;-Werror")

@@ -1,63 +1,22 @@
 #include "storage/artifact_files.h"
 
 #include <fcntl.h>
-#include <openssl/evp.h>
 #include <unistd.h>
 
-#include <array>
 #include <cerrno>
 #include <cstring>
-#include <fstream>
-#include <memory>
 
 #include "absl/strings/str_cat.h"
-#include "absl/strings/escaping.h"
 
 namespace uavrecon::storage {
 namespace fs = std::filesystem;
 namespace {
-
-struct DigestContextDeleter {
-  void operator()(EVP_MD_CTX* context) const { EVP_MD_CTX_free(context); }
-};
-using DigestContext = std::unique_ptr<EVP_MD_CTX, DigestContextDeleter>;
-
-DigestContext NewSha256() {
-  DigestContext context(EVP_MD_CTX_new());
-  EVP_DigestInit_ex(context.get(), EVP_sha256(), nullptr);
-  return context;
-}
-
-std::string FinishHex(EVP_MD_CTX* context) {
-  std::array<unsigned char, EVP_MAX_MD_SIZE> digest{};
-  unsigned int length = 0;
-  EVP_DigestFinal_ex(context, digest.data(), &length);
-  return absl::BytesToHexString(absl::string_view(reinterpret_cast<const char*>(digest.data()), length));
-}
 
 absl::Status OsError(absl::string_view what, const fs::path& path) {
   return absl::InternalError(absl::StrCat("cannot ", what, " ", path.string(), ": ", std::strerror(errno)));
 }
 
 }  // namespace
-
-std::string Sha256Hex(absl::string_view bytes) {
-  DigestContext context = NewSha256();
-  EVP_DigestUpdate(context.get(), bytes.data(), bytes.size());
-  return FinishHex(context.get());
-}
-
-absl::StatusOr<std::string> Sha256OfFile(const fs::path& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) return absl::NotFoundError(absl::StrCat("cannot open ", path.string()));
-  DigestContext context = NewSha256();
-  std::array<char, 1 << 16> buffer{};
-  while (file) {
-    file.read(buffer.data(), buffer.size());
-    EVP_DigestUpdate(context.get(), buffer.data(), static_cast<size_t>(file.gcount()));
-  }
-  return FinishHex(context.get());
-}
 
 absl::Status SyncDirectory(const fs::path& dir) {
   const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);

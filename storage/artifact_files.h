@@ -9,14 +9,13 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "proto/digest.h"
 
 namespace uavrecon::storage {
 
-// Lower-case hex SHA-256 of `bytes`.
-std::string Sha256Hex(absl::string_view bytes);
-
-// Lower-case hex SHA-256 of a file's content; NOT_FOUND when it cannot be opened.
-absl::StatusOr<std::string> Sha256OfFile(const std::filesystem::path& path);
+// The artifact digests (proto/digest.h: shared with the client, which checks downloads).
+using proto::Sha256Hex;
+using proto::Sha256OfFile;
 
 // Writes `bytes` to `path` so that after a crash the file is either absent, the old content,
 // or the whole new content: `path.tmp` is written and fsynced, renamed over `path`, and the

@@ -146,6 +146,20 @@ TEST_F(RemoteCommandsTest, SubmitWatchGetListFetchCompareDelete) {
   EXPECT_EQ(magic, "ply");
   EXPECT_EQ(Cli("fetch cli-one --artifact metrics -o " + (*dir_ / "m.csv").string()).exit_code, 0);
   EXPECT_EQ(Cli("fetch cli-one --artifact colours -o x").exit_code, 2);
+  // Issue 22: the CLI printed the server's SHA-256 but never checked the bytes against it.
+  // A stored file changed on the server's disk (same size) is now refused, not written.
+  {
+    const fs::path stored = *dir_ / "data" / "artifacts" / "cli-one" / "metrics.csv";
+    std::fstream file(stored, std::ios::in | std::ios::out | std::ios::binary);
+    ASSERT_TRUE(file) << stored;
+    file.seekp(0);
+    file.put('#');
+  }
+  const fs::path changed = *dir_ / "changed.csv";
+  Result corrupted = Cli("fetch cli-one --artifact metrics -o " + changed.string());
+  EXPECT_EQ(corrupted.exit_code, 1);
+  EXPECT_THAT(corrupted.err, HasSubstr("SHA-256"));
+  EXPECT_FALSE(fs::exists(changed));
 
   Result compare = Cli("compare cli-one cli-two");
   ASSERT_EQ(compare.exit_code, 0) << compare.err;
