@@ -23,6 +23,13 @@ endif()
 # this keeps other -march builds' scalar code rounding the same way (docs/determinism.md).
 add_compile_options(-ffp-contract=off)
 option(UAVRECON_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# `make fuzz`: a clang build of the fuzz targets with libFuzzer, AddressSanitizer and UBSan;
+# every library is instrumented so the fuzzer sees coverage inside it (fuzz/CMakeLists.txt).
+option(UAVRECON_LIBFUZZER "Build fuzz/ as libFuzzer targets (clang)" OFF)
+if(UAVRECON_LIBFUZZER)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(cmake/UavreconTargets.cmake)
 
@@ -59,6 +66,7 @@ uavrecon_add_module(sim/mission)
 uavrecon_add_module(storage)
 uavrecon_add_module(server)
 uavrecon_add_module(client)
+add_subdirectory(fuzz)
 
 if(UAVRECON_BUILD_TESTS)
   enable_testing()

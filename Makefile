@@ -4,7 +4,7 @@ JOBS ?= 2
 CMAKE_FLAGS ?=
 CLI := $(BUILD_DIR)/client/uavrecon
 
-.PHONY: all deps configure build web test demo bench format clean container-test slurm-test
+.PHONY: all deps configure build web test demo bench format clean container-test slurm-test fuzz
 
 all: build
 
@@ -70,3 +70,20 @@ format:
 
 clean:
 	rm -rf $(BUILD_DIR)
+
+# Coverage-guided fuzzing of what clients send (fuzz/): a clang build with libFuzzer, ASan and
+# UBSan in $(FUZZ_BUILD_DIR), each target run for FUZZ_SECONDS on a copy of its seed corpus.
+# `make test` runs the same targets briefly and deterministically without libFuzzer.
+FUZZ_BUILD_DIR ?= build-fuzz
+FUZZ_SECONDS ?= 120
+FUZZERS := spec_json_fuzzer http_input_fuzzer result_import_fuzzer
+fuzz: deps
+	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DUAVRECON_LIBFUZZER=ON -DUAVRECON_BUILD_TESTS=OFF -DUAVRECON_BUILD_BENCH=OFF $(CMAKE_FLAGS)
+	cmake --build $(FUZZ_BUILD_DIR) -j $(JOBS) --target $(FUZZERS)
+	@set -e; for f in $(FUZZERS); do \
+	  mkdir -p $(FUZZ_BUILD_DIR)/corpus/$$f && cp -n fuzz/corpus/$$f/* $(FUZZ_BUILD_DIR)/corpus/$$f/; \
+	  echo "== $$f for $(FUZZ_SECONDS) s"; \
+	  $(FUZZ_BUILD_DIR)/fuzz/$$f -max_total_time=$(FUZZ_SECONDS) -max_len=1048576 -timeout=10 \
+	    -artifact_prefix=$(FUZZ_BUILD_DIR)/ $(FUZZ_BUILD_DIR)/corpus/$$f; \
+	done

@@ -3,7 +3,12 @@
 # warnings as errors for our own code (generated code is compiled without -Werror).
 
 function(uavrecon_warnings target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Werror)
+  # The fuzz build uses clang, whose warnings differ from g++'s: reported, not fatal there.
+  if(UAVRECON_LIBFUZZER)
+    target_compile_options(${target} PRIVATE -Wall -Wextra)
+  else()
+    target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Werror)
+  endif()
 endfunction()
 
 # uavrecon_library(NAME SOURCES a.cc b.cc DEPS public_deps... PRIVATE_DEPS private_deps...)

@@ -36,6 +36,8 @@ dev_packages=(
   chromium
   # the Kubernetes manifest test (tests/deploy) reads YAML with Debian's python3
   python3-yaml
+  # `make fuzz`: clang with libFuzzer and the sanitizer runtimes
+  clang libclang-rt-14-dev
 )
 
 # The shared libraries uavrecon-server and uavrecon load (their DT_NEEDED entries, each mapped
