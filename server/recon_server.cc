@@ -5,7 +5,6 @@
 
 #include <cmath>
 #include <cstdlib>
-
 #include <string>
 #include <vector>
 
@@ -51,11 +50,15 @@ absl::Status ValidateServerOptions(const ServerOptions& options) {
                                     limits.max_upload_bytes));
   }
   if (limits.watch_queue_capacity < 1) problems.push_back("limits.watch_queue_capacity must be >= 1, got 0");
-  for (const auto& [name, value] : {std::pair<const char*, double>{"max_ground_truth_samples", limits.cost.max_ground_truth_samples},
-                                    {"max_camera_frames", limits.cost.max_camera_frames},
-                                    {"max_rays_per_frame", limits.cost.max_rays_per_frame},
-                                    {"max_physics_steps", limits.cost.max_physics_steps}}) {
-    if (!(value > 0) || !std::isfinite(value)) problems.push_back(absl::StrCat("limits.cost.", name, " must be > 0, got ", value));
+  const std::pair<const char*, double> cost_limits[] = {
+      {"max_ground_truth_samples", limits.cost.max_ground_truth_samples},
+      {"max_camera_frames", limits.cost.max_camera_frames},
+      {"max_rays_per_frame", limits.cost.max_rays_per_frame},
+      {"max_physics_steps", limits.cost.max_physics_steps}};
+  for (const auto& [name, value] : cost_limits) {
+    if (!(value > 0) || !std::isfinite(value)) {
+      problems.push_back(absl::StrCat("limits.cost.", name, " must be a finite number > 0, got ", value));
+    }
   }
   if (problems.empty()) return absl::OkStatus();
   return absl::InvalidArgumentError(absl::StrJoin(problems, "\n"));
@@ -128,9 +131,11 @@ absl::StatusOr<bool> ReconServer::Recover(const std::string& mission_id, int max
   // Every attempt of an unfinished mission is one the server died in: an attempt that ends
   // (or a graceful shutdown) ends the mission.
   if (mission->attempt_count() >= max_attempts) {
+    const std::string attempts = mission->attempt_count() == 1
+                                     ? "this mission's only attempt"
+                                     : absl::StrCat("each of this mission's ", mission->attempt_count(), " attempts");
     const std::string reason =
-        absl::StrCat("the server stopped during ", mission->attempt_count() == 1 ? "this mission's only attempt" : absl::StrCat("each of this mission's ", mission->attempt_count(), " attempts"),
-                     "; it is not run again (--max-attempts ", max_attempts, ")");
+        absl::StrCat("the server stopped during ", attempts, "; it is not run again (--max-attempts ", max_attempts, ")");
     if (absl::Status s = executor_->EndWithoutRunning(mission_id, v1::Mission::FAILED, reason, v1::INTERNAL_ERROR);
         !s.ok()) {
       return s;

@@ -212,6 +212,7 @@ TEST(ServerOptionsTest, DefaultsAreValidAndEveryBadOptionIsNamed) {
   bad.workers = 0;
   bad.mission_threads = 3;
   bad.queue_capacity = -2;
+  bad.max_attempts = 0;
   bad.grpc_address = "localhost";
   bad.data_dir.clear();
   bad.assets_dir = "/nonexistent/uavrecon-assets";
@@ -219,15 +220,17 @@ TEST(ServerOptionsTest, DefaultsAreValidAndEveryBadOptionIsNamed) {
   bad.limits.default_page_size = 11;
   bad.limits.max_upload_bytes = -1;
   bad.limits.watch_queue_capacity = 0;
+  bad.limits.cost.max_camera_frames = 0;
   const absl::Status status = ValidateServerOptions(bad);
   EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument);
   const std::string message(status.message());
   for (const char* expected :
-       {"workers must be >= 1, got 0", "mission_threads must be 1 or 2, got 3", "queue_capacity must be >= 0, got -2",
+       {"workers must be >= 1, got 0", "mission_threads must be 1 or 2, got 3", "queue_capacity must be >= 0, got -2", "max_attempts must be >= 1, got 0",
         "grpc_address 'localhost' must be HOST:PORT", "data_dir must not be empty",
         "assets_dir '/nonexistent/uavrecon-assets' is not a folder",
         "limits.default_page_size must be in [1, max_page_size = 10], got 11",
-        "limits.max_upload_bytes must be in [0, 1073741824], got -1", "limits.watch_queue_capacity must be >= 1"}) {
+        "limits.max_upload_bytes must be in [0, 1073741824], got -1", "limits.watch_queue_capacity must be >= 1",
+        "limits.cost.max_camera_frames must be a finite number > 0, got 0"}) {
     EXPECT_THAT(message, HasSubstr(expected));
   }
   ServerOptions bad_port;
