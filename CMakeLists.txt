@@ -26,6 +26,13 @@ option(UAVRECON_BUILD_BENCH "Build the Google Benchmark programs" ON)
 # `make fuzz`: a clang build of the fuzz targets with libFuzzer, AddressSanitizer and UBSan;
 # every library is instrumented so the fuzzer sees coverage inside it (fuzz/CMakeLists.txt).
 option(UAVRECON_LIBFUZZER "Build fuzz/ as libFuzzer targets (clang)" OFF)
+# `make test-sanitize`: everything built with these sanitizers (for example
+# "address,undefined"); undefined behaviour stops the program so that a test fails on it.
+set(UAVRECON_SANITIZE "" CACHE STRING "-fsanitize= list for every target (empty: none)")
+if(UAVRECON_SANITIZE)
+  add_compile_options(-fsanitize=${UAVRECON_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${UAVRECON_SANITIZE})
+endif()
 if(UAVRECON_LIBFUZZER)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)

@@ -4,7 +4,7 @@ JOBS ?= 2
 CMAKE_FLAGS ?=
 CLI := $(BUILD_DIR)/client/uavrecon
 
-.PHONY: all deps configure build web test demo bench format clean container-test slurm-test fuzz
+.PHONY: all deps configure build web test demo bench format clean container-test slurm-test fuzz test-sanitize
 
 all: build
 
@@ -86,4 +86,19 @@ fuzz: deps
 	  echo "== $$f for $(FUZZ_SECONDS) s"; \
 	  $(FUZZ_BUILD_DIR)/fuzz/$$f -max_total_time=$(FUZZ_SECONDS) -max_len=1048576 -timeout=10 \
 	    -artifact_prefix=$(FUZZ_BUILD_DIR)/ $(FUZZ_BUILD_DIR)/corpus/$$f; \
+	done
+
+# The service, storage and parser tests, and the fuzz replays, under AddressSanitizer and
+# UBSan in $(SANITIZE_BUILD_DIR) (a build of its own: every library is instrumented). Slow to
+# build (the server tests link the whole simulator), so not part of `make test`.
+SANITIZE_BUILD_DIR ?= build-sanitize
+SANITIZE_TARGETS := uavrecon_storage_test uavrecon_proto_test uavrecon_sim_spec_test uavrecon_server_test \
+  uavrecon_server_http_test $(FUZZERS)
+test-sanitize: deps
+	cmake -S . -B $(SANITIZE_BUILD_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DUAVRECON_SANITIZE=address,undefined \
+	  -DUAVRECON_BUILD_TESTS=ON -DUAVRECON_BUILD_BENCH=OFF $(CMAKE_FLAGS)
+	cmake --build $(SANITIZE_BUILD_DIR) -j $(JOBS) --target $(SANITIZE_TARGETS)
+	@set -e; for t in $(SANITIZE_TARGETS); do \
+	  bin=$$(find $(SANITIZE_BUILD_DIR) -name $$t -type f -executable | head -1); echo "== $$bin"; \
+	  case $$t in *_fuzzer) $$bin -runs=20000 fuzz/corpus/$$t ;; *) $$bin --gtest_brief=1 ;; esac; \
 	done

@@ -76,7 +76,8 @@ void MergeOnto(const Descriptor* descriptor, const nlohmann::json& user, nlohman
 // nlohmann::json::parse throws.
 nlohmann::json ParseWithoutDuplicateKeys(std::string_view text, std::string* duplicate_key) {
   using Event = nlohmann::json::parse_event_t;
-  std::vector<std::optional<std::set<std::string>>> open;  // one per open object (set) or array (nullopt)
+  // One entry per open object (its keys so far) or array (nullopt).
+  std::vector<std::optional<std::set<std::string>>> open;
   auto on_event = [&](int, Event event, nlohmann::json& parsed) {
     switch (event) {
       case Event::object_start: open.emplace_back(std::set<std::string>()); break;
@@ -113,7 +114,8 @@ absl::StatusOr<MissionSpec> MissionSpecFromJson(std::string_view json_text) {
   if (json_text.find_first_not_of(" \t\r\n") == std::string_view::npos) {
     return absl::InvalidArgumentError("spec is empty: expected a JSON object");
   }
-  if (absl::Status depth = proto::CheckJsonDepth(absl::string_view(json_text.data(), json_text.size()), "spec"); !depth.ok()) return depth;
+  const absl::string_view text(json_text.data(), json_text.size());
+  if (absl::Status depth = proto::CheckJsonDepth(text, "spec"); !depth.ok()) return depth;
   nlohmann::json user;
   std::string duplicate_key;
   try {
@@ -127,7 +129,7 @@ absl::StatusOr<MissionSpec> MissionSpecFromJson(std::string_view json_text) {
   }
   if (!duplicate_key.empty()) {
     return absl::InvalidArgumentError(
-        absl::StrCat("spec has the key '", duplicate_key, "' twice in one object; give each field once"));
+        absl::StrCat("spec has the key '", duplicate_key.substr(0, 80), "' twice in one object; give each field once"));
   }
   if (!user.is_object()) {
     return absl::InvalidArgumentError(
