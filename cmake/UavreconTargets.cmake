@@ -3,8 +3,10 @@
 # warnings as errors for our own code (generated code is compiled without -Werror).
 
 function(uavrecon_warnings target)
-  # The fuzz build uses clang, whose warnings differ from g++'s: reported, not fatal there.
-  if(UAVRECON_LIBFUZZER)
+  # The fuzz build (clang) and the sanitizer builds warn where the ordinary build does not
+  # (clang's own warnings; GCC's maybe-uninitialized false positives under ASan inside
+  # libstdc++): reported there, not fatal.
+  if(UAVRECON_LIBFUZZER OR UAVRECON_SANITIZE)
     target_compile_options(${target} PRIVATE -Wall -Wextra)
   else()
     target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Werror)
