@@ -73,7 +73,6 @@ uavrecon_add_module(sim/mission)
 uavrecon_add_module(storage)
 uavrecon_add_module(server)
 uavrecon_add_module(client)
-add_subdirectory(fuzz)
 
 if(UAVRECON_BUILD_TESTS)
   enable_testing()
@@ -81,6 +80,8 @@ if(UAVRECON_BUILD_TESTS)
   include(GoogleTest)
   add_subdirectory(tests)
 endif()
+# After enable_testing(): the fuzz replays register as tests of the suite.
+add_subdirectory(fuzz)
 
 if(UAVRECON_BUILD_BENCH)
   find_package(benchmark CONFIG REQUIRED)
