@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include "CLI/CLI.hpp"
@@ -63,18 +64,17 @@ int main(int argc, char** argv) {
                  "instead of run again")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  app.add_option("--max-ground-truth-samples", options.limits.cost.max_ground_truth_samples,
-                 "Refuse specs whose object area x eval.ground_truth_density_per_m2 exceeds this")
-      ->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--max-camera-frames", options.limits.cost.max_camera_frames,
-                 "Refuse specs whose limits.max_sim_time_s x camera.frame_rate_hz exceeds this")
-      ->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--max-rays-per-frame", options.limits.cost.max_rays_per_frame,
-                 "Refuse specs whose stereo frame casts more rays (2 x width x height x edge samples)")
-      ->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--max-physics-steps", options.limits.cost.max_physics_steps,
-                 "Refuse specs whose limits.max_sim_time_s x vehicle.physics_rate_hz exceeds this")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+  uavrecon::spec::CostLimits& cost = options.limits.cost;
+  const std::tuple<const char*, double*, const char*> cost_flags[] = {
+      {"--max-ground-truth-samples", &cost.max_ground_truth_samples, "object area x eval.ground_truth_density_per_m2"},
+      {"--max-camera-frames", &cost.max_camera_frames, "limits.max_sim_time_s x camera.frame_rate_hz"},
+      {"--max-rays-per-frame", &cost.max_rays_per_frame, "rays of one stereo frame (2 x width x height x edge samples)"},
+      {"--max-physics-steps", &cost.max_physics_steps, "limits.max_sim_time_s x vehicle.physics_rate_hz"}};
+  for (const auto& [flag, limit, what] : cost_flags) {
+    app.add_option(flag, *limit, std::string("Refuse specs whose ") + what + " exceeds this (sim/spec/cost.h)")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+  }
   app.add_option("--queue-capacity", options.queue_capacity, "Missions that may wait to start")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--assets-dir", assets_dir, "Folder whose files (meshes, textures) specs may name; default none");

@@ -12,6 +12,7 @@
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "proto/artifact_kinds.h"
+#include "proto/json.h"
 #include "server/http/json.h"
 #include "server/http/request_guard.h"
 #include "server/http/sse_stream.h"
@@ -30,7 +31,7 @@ void Reply(httplib::Response& res, const absl::Status& status) {
 }
 
 void ReplyJson(httplib::Response& res, const google::protobuf::Message& message) {
-  absl::StatusOr<std::string> json = ToJson(message);
+  absl::StatusOr<std::string> json = proto::MessageToJson(message);
   if (!json.ok()) return Reply(res, json.status());
   res.status = 200;
   res.set_content(*json, "application/json");

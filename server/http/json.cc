@@ -1,23 +1,8 @@
 #include "server/http/json.h"
 
-#include "absl/strings/str_cat.h"
-#include "google/protobuf/util/json_util.h"
 #include "nlohmann/json.hpp"
-#include "proto/json.h"
 
 namespace uavrecon::server::http {
-
-absl::StatusOr<std::string> ToJson(const google::protobuf::Message& message) {
-  return proto::MessageToJson(message, proto::JsonStyle::kCompact);
-}
-
-absl::Status FromJson(const std::string& text, google::protobuf::Message* message) {
-  if (absl::Status depth = proto::CheckJsonDepth(text, "body"); !depth.ok()) return depth;
-  google::protobuf::util::JsonParseOptions options;
-  const auto status = google::protobuf::util::JsonStringToMessage(text, message, options);
-  if (!status.ok()) return absl::InvalidArgumentError(absl::StrCat("body: ", status.message().as_string()));
-  return absl::OkStatus();
-}
 
 int HttpStatusFor(absl::StatusCode code) {
   switch (code) {

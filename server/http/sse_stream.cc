@@ -1,6 +1,7 @@
 #include "server/http/sse_stream.h"
 
 #include "absl/strings/str_cat.h"
+#include "proto/json.h"
 #include "server/http/json.h"
 
 namespace uavrecon::server::http {
@@ -53,7 +54,7 @@ std::optional<std::string> SseStream::NextChunk(std::chrono::milliseconds idle) 
   while (std::optional<v1::MissionEvent> event = queue.Pop()) {
     // An event protobuf cannot print goes out as an error event of the same id, so the
     // client sees the gap named instead of a silently missing sequence number.
-    absl::StatusOr<std::string> json = ToJson(*event);
+    absl::StatusOr<std::string> json = proto::MessageToJson(*event);
     absl::StrAppend(&chunk, "id: ", event->sequence(), json.ok() ? "" : "\nevent: error",
                     "\ndata: ", json.ok() ? *json : ErrorJson(json.status()), "\n\n");
     if (event->has_completion()) completed = true;

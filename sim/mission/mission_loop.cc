@@ -103,7 +103,7 @@ MissionLoop::MissionLoop(const v1::MissionSpec& spec, const RunOptions& options,
 absl::Status MissionLoop::Build(const CancelToken* cancel) {
   // The costly stages are the scene (mesh load, BVH) and the ground truth (sampling, kd-tree);
   // a cancel is honoured between stages, whose cost admission bounds (sim/spec/cost.h).
-  if (absl::Status s = CancelledAfter(cancel, "nothing"); !s.ok()) return s;
+  if (absl::Status s = CancelledAfter(cancel, "none of its stages"); !s.ok()) return s;
   auto scene = world::Scene::Create(spec_.scene(), spec_.seed(), options_.base_dir);
   if (!scene.ok()) return scene.status();
   scene_ = std::move(*scene);

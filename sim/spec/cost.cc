@@ -1,6 +1,5 @@
 #include "sim/spec/cost.h"
 
-#include <algorithm>
 #include <cmath>
 
 #include "sim/spec/checker.h"
@@ -36,7 +35,7 @@ MissionCost EstimateMissionCost(const uavrecon::v1::MissionSpec& spec, double su
   const double sim_time_s = spec.limits().max_sim_time_s();
   cost.camera_frames = sim_time_s * spec.camera().frame_rate_hz();
   cost.rays_per_frame = 2.0 * spec.camera().width_px() * spec.camera().height_px() *
-                        std::max(1, spec.camera().edge_samples_per_pixel());
+                        spec.camera().edge_samples_per_pixel();
   cost.physics_steps = sim_time_s * spec.vehicle().physics_rate_hz();
   return cost;
 }

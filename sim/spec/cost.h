@@ -10,16 +10,17 @@
 namespace uavrecon::spec {
 
 struct CostLimits {
-  // Ground-truth samples held with their kd-tree: about 60 bytes each, so 5e6 is ~300 MB
-  // (the reference cylinder at 400 per m^2 takes 6e3).
+  // Ground-truth samples with their kd-tree. Measured (`uavrecon run`, 0.5 s of the default
+  // spec): 3.1e6 samples raised the peak memory by 93 MB (~30 bytes each) and the set-up by
+  // 5.5 s, so 5e6 is ~150 MB and ~9 s. The reference cylinder at 400 per m^2 takes 1.3e4.
   double max_ground_truth_samples = 5e6;
   // Camera frames over the sim-time limit: the trajectories keep one pose each (2e6 frames
   // is 9 h at 60 Hz).
   double max_camera_frames = 2e6;
   // Rays cast for one stereo frame at most (two images, width x height x edge samples; the
-  // reference camera casts 5.5e6).
+  // reference camera's bound is 2.5e6).
   double max_rays_per_frame = 6e7;
-  // Physics steps over the sim-time limit (the reference mission takes 3e5).
+  // Physics steps over the sim-time limit (the reference spec allows 9e5).
   double max_physics_steps = 2e9;
 };
 

@@ -177,32 +177,28 @@ void CheckPlanner(Checker& check, const uavrecon::v1::PlannerSpec& planner) {
 
 namespace uavrecon::spec {
 
+namespace {
+
+// One section's rules as a status: the problems `check_section` finds, one per line.
+template <typename Section>
+absl::Status ValidateSection(void (*check_section)(internal::Checker&, const Section&), const Section& section) {
+  std::vector<SpecProblem> problems;
+  internal::Checker check(&problems);
+  check_section(check, section);
+  return internal::ProblemsToStatus(problems);
+}
+
+}  // namespace
+
 absl::Status ValidateVehicleSpec(const uavrecon::v1::VehicleSpec& vehicle) {
-  std::vector<SpecProblem> problems;
-  internal::Checker check(&problems);
-  internal::CheckVehicle(check, vehicle);
-  return internal::ProblemsToStatus(problems);
+  return ValidateSection(internal::CheckVehicle, vehicle);
 }
-
 absl::Status ValidateCameraSpec(const uavrecon::v1::CameraSpec& camera) {
-  std::vector<SpecProblem> problems;
-  internal::Checker check(&problems);
-  internal::CheckCamera(check, camera);
-  return internal::ProblemsToStatus(problems);
+  return ValidateSection(internal::CheckCamera, camera);
 }
-
-absl::Status ValidateSlamSpec(const uavrecon::v1::SlamSpec& slam) {
-  std::vector<SpecProblem> problems;
-  internal::Checker check(&problems);
-  internal::CheckSlam(check, slam);
-  return internal::ProblemsToStatus(problems);
-}
-
+absl::Status ValidateSlamSpec(const uavrecon::v1::SlamSpec& slam) { return ValidateSection(internal::CheckSlam, slam); }
 absl::Status ValidatePlannerSpec(const uavrecon::v1::PlannerSpec& planner) {
-  std::vector<SpecProblem> problems;
-  internal::Checker check(&problems);
-  internal::CheckPlanner(check, planner);
-  return internal::ProblemsToStatus(problems);
+  return ValidateSection(internal::CheckPlanner, planner);
 }
 
 }  // namespace uavrecon::spec
