@@ -59,6 +59,7 @@ find_package(Bullet REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(PCL 1.13 REQUIRED COMPONENTS common octree kdtree search filters features registration)
 
+add_subdirectory(base)
 add_subdirectory(proto)
 add_subdirectory(sim/spec)
 add_subdirectory(sim/geometry)

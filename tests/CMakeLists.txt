@@ -3,6 +3,7 @@
 add_library(uavrecon_test_main STATIC test_main.cc)
 target_link_libraries(uavrecon_test_main PUBLIC GTest::gtest PRIVATE uavrecon_sim_numerics)
 uavrecon_warnings(uavrecon_test_main)
+add_subdirectory(base)
 add_subdirectory(proto)
 add_subdirectory(sim/spec)
 add_subdirectory(sim/geometry)

@@ -1,15 +1,15 @@
 #include "sim/eval/trajectory_metrics.h"
 
-#include <cassert>
+#include <Eigen/Geometry>
 #include <cmath>
 
-#include <Eigen/Geometry>
+#include "base/check.h"
 
 namespace uavrecon::eval {
 
 AteResult AbsoluteTrajectoryError(std::span<const Eigen::Vector3d> estimated,
                                   std::span<const Eigen::Vector3d> truth) {
-  assert(estimated.size() == truth.size());
+  UAVRECON_CHECK(estimated.size() == truth.size());
   AteResult result;
   const size_t n = std::min(estimated.size(), truth.size());
   result.pairs = static_cast<int64_t>(n);

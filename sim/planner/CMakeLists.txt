@@ -13,6 +13,6 @@ uavrecon_library(uavrecon_sim_planner
     planner.cc
   DEPS uavrecon_sim_spec uavrecon_sim_geometry uavrecon_proto absl::status absl::statusor
        absl::strings Eigen3::Eigen
-  PRIVATE_DEPS ${PCL_LIBRARIES})
+  PRIVATE_DEPS uavrecon_base ${PCL_LIBRARIES})
 target_include_directories(uavrecon_sim_planner SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(uavrecon_sim_planner PRIVATE ${PCL_DEFINITIONS})

@@ -1,10 +1,10 @@
 #include "sim/planner/polar_trajectory.h"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
 #include <numbers>
 
+#include "base/check.h"
 #include "sim/geometry/angles.h"
 
 namespace uavrecon::planner {
@@ -28,7 +28,7 @@ CylinderPath::CylinderPath(double radius_m, BlendedPolyline<3> path,
 
 CylinderPath CylinderPath::StopFrom(double radius_m, const geometry::PoseSetpoint& from,
                                     const MotionLimits& limits) {
-  assert(radius_m > 0);
+  UAVRECON_CHECK(radius_m > 0);
   const double blend_s = limits.blend_time_s;
   const Eigen::Vector2d p = from.position_m.head<2>();
   const double theta = std::atan2(p.y(), p.x());
@@ -46,7 +46,7 @@ CylinderPath CylinderPath::StopFrom(double radius_m, const geometry::PoseSetpoin
 
 CylinderPath CylinderPath::Through(double radius_m, const std::vector<CylinderWaypoint>& waypoints,
                                    const MotionLimits& limits) {
-  assert(radius_m > 0 && !waypoints.empty());
+  UAVRECON_CHECK(radius_m > 0 && !waypoints.empty());
   const double blend_s = limits.blend_time_s;
   std::vector<Eigen::Vector3d> points;
   std::vector<double> durations_s;
@@ -84,7 +84,7 @@ CylinderPath CylinderPath::Through(double radius_m, const std::vector<CylinderWa
 
 CylinderPath CylinderPath::Helix(double radius_m, double theta0_rad, double z0_m, double rotations,
                                  double height_m, double pitch_rad, const MotionLimits& limits) {
-  assert(radius_m > 0 && rotations > 0);
+  UAVRECON_CHECK(radius_m > 0 && rotations > 0);
   const double turn_rad = 2.0 * std::numbers::pi * rotations;
   // Thesis 3.1: "all the three equations are triggered simultaneously"; the rotation at
   // omega sets the time and the climb follows from it.
@@ -119,7 +119,7 @@ geometry::PoseSetpoint CylinderPath::Evaluate(double t_s) const {
 }
 
 LinePath LinePath::Through(const std::vector<LineWaypoint>& waypoints, const MotionLimits& limits) {
-  assert(!waypoints.empty());
+  UAVRECON_CHECK(!waypoints.empty());
   using Vector5 = BlendedPolyline<5>::Vector;
   std::vector<Vector5> points;
   std::vector<double> durations_s;

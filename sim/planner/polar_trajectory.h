@@ -20,6 +20,7 @@
 #include <variant>
 #include <vector>
 
+#include "base/check.h"
 #include "sim/geometry/setpoint.h"
 
 namespace uavrecon::planner {
@@ -47,7 +48,7 @@ class BlendedPolyline {
   };
 
   // Requires: waypoints non-empty, leg_durations_s.size() == waypoints.size() - 1, every
-  // duration >= blend_time_s > 0 (asserted).
+  // duration >= blend_time_s > 0 (UAVRECON_CHECK, in every build).
   BlendedPolyline(std::vector<Vector> waypoints, std::vector<double> leg_durations_s,
                   double blend_time_s);
 
@@ -178,10 +179,13 @@ template <int N>
 BlendedPolyline<N>::BlendedPolyline(std::vector<Vector> waypoints,
                                     std::vector<double> leg_durations_s, double blend_time_s)
     : waypoints_(std::move(waypoints)), blend_time_s_(blend_time_s) {
+  UAVRECON_CHECK(!waypoints_.empty() && leg_durations_s.size() == waypoints_.size() - 1 &&
+                 blend_time_s_ > 0);
   knot_times_s_.reserve(waypoints_.size());
   knot_times_s_.push_back(0.5 * blend_time_s_);
   for (size_t leg = 0; leg + 1 < waypoints_.size(); ++leg) {
     const double duration_s = leg_durations_s[leg];
+    UAVRECON_CHECK(duration_s >= blend_time_s_);
     leg_velocities_.push_back((waypoints_[leg + 1] - waypoints_[leg]) / duration_s);
     knot_times_s_.push_back(knot_times_s_.back() + duration_s);
   }

@@ -5,8 +5,9 @@
 #include <pcl/point_types.h>
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
+
+#include "base/check.h"
 
 namespace uavrecon::planner {
 
@@ -37,7 +38,7 @@ VoxelKey VoxelKeyOf(const Eigen::Vector3f& p, double resolution_m) {
 
 VoxelSupport::VoxelSupport(const std::vector<Eigen::Vector3f>& cloud_m, double resolution_m)
     : resolution_m_(resolution_m) {
-  assert(resolution_m > 0);
+  UAVRECON_CHECK(resolution_m > 0);
   for (const Eigen::Vector3f& p : cloud_m) ++points_per_voxel_[VoxelKeyOf(p, resolution_m)];
   // Queries are nearly always for occupied voxels (a point's, a low-density voxel's).
   for (const auto& [key, count] : points_per_voxel_) points_around_.emplace(key, SumAround(key));
@@ -74,7 +75,7 @@ DensityOctree::DensityOctree(std::vector<Eigen::Vector3f> cloud_m, double resolu
     : cloud_m_(std::move(cloud_m)),
       resolution_m_(resolution_m),
       impl_(std::make_unique<Impl>(resolution_m)) {
-  assert(resolution_m > 0);
+  UAVRECON_CHECK(resolution_m > 0);
   if (cloud_m_.empty()) return;
   impl_->cloud->reserve(cloud_m_.size());
   Eigen::Vector3f lo = cloud_m_.front();

@@ -5,5 +5,5 @@ uavrecon_library(uavrecon_sim_vehicle
   SOURCES allocation.cc bullet_obstacle.cc controller.cc hexarotor.cc obstacle.cc wind.cc
   DEPS uavrecon_sim_spec uavrecon_sim_geometry uavrecon_proto Eigen3::Eigen absl::status
        absl::statusor absl::strings
-  PRIVATE_DEPS ${BULLET_LIBRARIES})
+  PRIVATE_DEPS uavrecon_base ${BULLET_LIBRARIES})
 target_include_directories(uavrecon_sim_vehicle SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})

@@ -4,11 +4,11 @@
 
 #include <Eigen/SVD>
 #include <algorithm>
-#include <cassert>
 #include <cmath>
 #include <numbers>
 
 #include "absl/strings/str_format.h"
+#include "base/check.h"
 #include "sim/geometry/angles.h"
 #include "sim/geometry/pose.h"
 #include "sim/spec/defaults.h"
@@ -178,9 +178,9 @@ RigidBodyState Hexarotor::ReadBody() const {
 }
 
 void Hexarotor::Step(const geometry::PoseSetpoint& requested) {
-  assert(requested.position_m.allFinite() && requested.velocity_m_s.allFinite() &&
-         requested.acceleration_m_s2.allFinite() && std::isfinite(requested.yaw_rad) &&
-         std::isfinite(requested.yaw_rate_rad_s) && std::isfinite(requested.pitch_rad));
+  UAVRECON_CHECK(requested.position_m.allFinite() && requested.velocity_m_s.allFinite() &&
+                 requested.acceleration_m_s2.allFinite() && std::isfinite(requested.yaw_rad) &&
+                 std::isfinite(requested.yaw_rate_rad_s) && std::isfinite(requested.pitch_rad));
   geometry::PoseSetpoint setpoint = requested;
   setpoint.pitch_rad = std::clamp(requested.pitch_rad, pitch_range_.min_rad, pitch_range_.max_rad);
   pitch_limited_ = setpoint.pitch_rad != requested.pitch_rad;

@@ -115,7 +115,7 @@ class Hexarotor {
   // and advances the physics by exactly one step of step_s(). A setpoint pitch outside
   // hover_pitch_range() is clamped into it (VehicleState::pitch_limited): beyond it the rotors
   // cannot hold the weight at that attitude, whatever the controller does. Requires every
-  // setpoint value to be finite (asserted).
+  // setpoint value to be finite (UAVRECON_CHECK, in every build).
   void Step(const geometry::PoseSetpoint& setpoint);
 
   VehicleState state() const;

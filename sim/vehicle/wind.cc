@@ -1,8 +1,9 @@
 #include "sim/vehicle/wind.h"
 
-#include <cassert>
 #include <cmath>
 #include <numbers>
+
+#include "base/check.h"
 
 namespace uavrecon::vehicle {
 
@@ -12,8 +13,8 @@ GustWind::GustWind(const Eigen::Vector3d& constant_velocity_m_s, double gust_std
       gust_stddev_m_s_(gust_stddev_m_s),
       gust_time_constant_s_(gust_time_constant_s),
       engine_(seed) {
-  assert(gust_stddev_m_s >= 0.0);
-  assert(gust_stddev_m_s == 0.0 || gust_time_constant_s > 0.0);
+  UAVRECON_CHECK(gust_stddev_m_s >= 0.0);
+  UAVRECON_CHECK(gust_stddev_m_s == 0.0 || gust_time_constant_s > 0.0);
   if (gust_stddev_m_s_ > 0.0) {
     for (int axis = 0; axis < 3; ++axis) gust_m_s_(axis) = gust_stddev_m_s_ * StandardNormal();
   }

@@ -1,7 +1,6 @@
 #include "sim/world/texture.h"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
 
 #if defined(__SSE4_1__)
@@ -9,6 +8,7 @@
 #endif
 
 #include "absl/strings/str_cat.h"
+#include "base/check.h"
 #include "opencv2/imgcodecs.hpp"
 #include "opencv2/imgproc.hpp"
 #include "sim/world/procedural_textures.h"
@@ -91,8 +91,8 @@ void Texture::SampleAtLod4(const float* u_m, const float* v_m, const float* lod,
 
 Texture::Texture(std::vector<float> texels, int width, int height, double tile_width_m)
     : tile_width_m_(tile_width_m), texels_per_m_(static_cast<float>(width / tile_width_m)) {
-  assert(IsPowerOfTwo(width) && IsPowerOfTwo(height));
-  assert(texels.size() == static_cast<size_t>(width) * height);
+  UAVRECON_CHECK(IsPowerOfTwo(width) && IsPowerOfTwo(height));
+  UAVRECON_CHECK(texels.size() == static_cast<size_t>(width) * height);
   levels_.push_back({width, height, texels_per_m_, std::move(texels)});
   // Box-filter each level from the previous one until a 1x1 level.
   while (levels_.back().width > 1 || levels_.back().height > 1) {
