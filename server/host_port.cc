@@ -1,5 +1,8 @@
 #include "server/host_port.h"
 
+#include <arpa/inet.h>
+
+#include "absl/strings/ascii.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 
@@ -15,6 +18,22 @@ absl::StatusOr<HostPort> ParseHostPort(absl::string_view field, absl::string_vie
   }
   parsed.host = std::string(address.substr(0, colon));
   return parsed;
+}
+
+bool IsLoopbackHost(absl::string_view host) {
+  const std::string name = absl::AsciiStrToLower(host);
+  if (name == "localhost" || name == "[::1]" || name == "::1") return true;
+  in_addr v4{};
+  return inet_pton(AF_INET, name.c_str(), &v4) == 1 && (ntohl(v4.s_addr) >> 24) == 127;
+}
+
+std::string ExposureProblem(absl::string_view field, const HostPort& address, bool has_tokens,
+                            bool insecure) {
+  if (IsLoopbackHost(address.host) || has_tokens || insecure) return "";
+  return absl::StrCat(
+      field, " '", address.host, ":", address.port,
+      "' is reachable from other machines: give --auth-tokens FILE (and --tls-cert/--tls-key), "
+      "or --insecure to serve it without authentication");
 }
 
 }  // namespace uavrecon::server

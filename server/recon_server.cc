@@ -20,6 +20,16 @@ namespace {
 
 constexpr int64_t kMaxUploadBytesLimit = int64_t{1} << 30;  // gRPC's message size is an int
 
+// TLS with the certificate and key of `tls` when enabled, else plaintext.
+absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> CredentialsFor(const auth::TlsFiles& tls) {
+  if (!tls.enabled()) return grpc::InsecureServerCredentials();
+  absl::StatusOr<auth::TlsPem> pem = auth::ReadTlsPem(tls);
+  if (!pem.ok()) return pem.status();
+  grpc::SslServerCredentialsOptions ssl;
+  ssl.pem_key_cert_pairs.push_back({pem->private_key, pem->certificate_chain});
+  return grpc::SslServerCredentials(ssl);
+}
+
 }  // namespace
 
 absl::Status ValidateServerOptions(const ServerOptions& options) {
@@ -34,7 +44,13 @@ absl::Status ValidateServerOptions(const ServerOptions& options) {
   if (options.max_attempts < 1) problems.push_back(absl::StrCat("max_attempts must be >= 1, got ", options.max_attempts));
   if (absl::StatusOr<HostPort> address = ParseHostPort("grpc_address", options.grpc_address); !address.ok()) {
     problems.push_back(std::string(address.status().message()));
+  } else if (std::string exposed = ExposureProblem("grpc_address", *address,
+                                                   options.tokens != nullptr, options.insecure);
+             !exposed.empty()) {
+    problems.push_back(exposed);
   }
+  if (absl::Status tls = auth::ValidateTlsFiles(options.tls); !tls.ok())
+    problems.push_back(std::string(tls.message()));
   if (options.data_dir.empty()) problems.push_back("data_dir must not be empty");
   if (!options.assets_dir.empty() && !std::filesystem::is_directory(options.assets_dir)) {
     problems.push_back(absl::StrCat("assets_dir '", options.assets_dir.string(), "' is not a folder"));
@@ -66,6 +82,8 @@ absl::Status ValidateServerOptions(const ServerOptions& options) {
 
 absl::StatusOr<std::unique_ptr<ReconServer>> ReconServer::Start(const ServerOptions& options) {
   if (absl::Status valid = ValidateServerOptions(options); !valid.ok()) return valid;
+  absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> credentials = CredentialsFor(options.tls);
+  if (!credentials.ok()) return credentials.status();
   std::unique_ptr<ReconServer> server(new ReconServer());
   absl::StatusOr<std::unique_ptr<storage::MissionRepository>> repository = storage::MissionRepository::Open(options.data_dir);
   if (!repository.ok()) return repository.status();
@@ -87,15 +105,16 @@ absl::StatusOr<std::unique_ptr<ReconServer>> ReconServer::Start(const ServerOpti
       [executor](const std::string& id, const mission::CancelToken& cancel) { executor->Run(id, cancel); });
   if (!pool.ok()) return pool.status();
   server->pool_ = *std::move(pool);
-  server->service_ = std::make_unique<MissionService>(server->repository_.get(), &server->hub_, server->pool_.get(),
-                                                      executor, server->assets_.get(), &server->live_clouds_,
-                                                      options.limits);
-  server->grpc_service_ = std::make_unique<ReconServiceImpl>(server->service_.get());
+  server->service_ = std::make_unique<MissionService>(
+      server->repository_.get(), &server->hub_, server->pool_.get(), executor,
+      server->assets_.get(), &server->live_clouds_, options.limits);
+  server->grpc_service_ =
+      std::make_unique<ReconServiceImpl>(server->service_.get(), options.tokens);
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
-  builder.AddListeningPort(options.grpc_address, grpc::InsecureServerCredentials(), &server->port_);
+  builder.AddListeningPort(options.grpc_address, *credentials, &server->port_);
   builder.RegisterService(server->grpc_service_.get());
   // gRPC sets SO_REUSEPORT by default, so a second server on a taken port would start and
   // split the traffic with the first; refuse the port instead.
@@ -119,9 +138,14 @@ absl::StatusOr<std::unique_ptr<ReconServer>> ReconServer::Start(const ServerOpti
       ++requeued;
     }
   }
-  ServerLog(absl::StrCat("uavrecon-server listening on ", options.grpc_address.substr(0, options.grpc_address.rfind(':')),
-                         ":", server->port_, ", data in ", server->repository_->data_dir().string(), ", ",
-                         options.workers, " workers, ", requeued, " unfinished missions queued again"));
+  ServerLog(absl::StrCat(
+      "uavrecon-server listening on ",
+      options.grpc_address.substr(0, options.grpc_address.rfind(':')), ":", server->port_,
+      ", data in ", server->repository_->data_dir().string(), ", ", options.workers, " workers, ",
+      requeued, " unfinished missions queued again, ", options.tls.enabled() ? "TLS" : "plaintext",
+      ", ",
+      options.tokens == nullptr ? "no authentication"
+                                : absl::StrCat(options.tokens->size(), " bearer tokens")));
   return server;
 }
 

@@ -12,6 +12,8 @@
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
 #include "server/asset_policy.h"
+#include "server/auth/tls_files.h"
+#include "server/auth/token_table.h"
 #include "server/event_hub.h"
 #include "server/mission_executor.h"
 #include "server/mission_worker_pool.h"
@@ -35,14 +37,21 @@ struct ServerOptions {
   // Folder whose files specs may name; empty: none (built-in shapes, textures and uploads only).
   std::filesystem::path assets_dir;
   ServiceLimits limits;
+  // Bearer tokens every call must carry (auth/token_table.h); null: none needed, which is
+  // refused for a grpc_address other machines can reach unless `insecure`.
+  std::shared_ptr<const auth::TokenTable> tokens;
+  bool insecure = false;
+  // TLS for gRPC; not enabled(): plaintext.
+  auth::TlsFiles tls;
   // Test-only: the process exits at once (as if killed) when storage passes this crash point
   // (see MissionRepository::set_crash_point_hook). Empty: never.
   std::string crash_point;
 };
 
 // Every problem of `options`, one per line, naming the option and its value: workers >= 1,
-// mission_threads 1 or 2, queue_capacity >= 0, max_attempts >= 1, grpc_address HOST:PORT, data_dir not empty,
-// assets_dir empty or a folder, and the service limits (1 <= default_page_size <=
+// mission_threads 1 or 2, queue_capacity >= 0, max_attempts >= 1, grpc_address HOST:PORT, data_dir
+// not empty, assets_dir empty or a folder, tokens unless the address is loopback or `insecure`, TLS
+// files that load (auth::ValidateTlsFiles), and the service limits (1 <= default_page_size <=
 // max_page_size, max_upload_bytes in 0..1 GiB, watch_queue_capacity >= 1). OK when none.
 absl::Status ValidateServerOptions(const ServerOptions& options);
 

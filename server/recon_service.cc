@@ -36,72 +36,104 @@ absl::Status Take(absl::StatusOr<T> result, T* response) {
 
 }  // namespace
 
+absl::Status ReconServiceImpl::Authorize(const grpc::CallbackServerContext* context,
+                                         auth::Access needed) const {
+  if (tokens_ == nullptr) return absl::OkStatus();
+  const auto& metadata = context->client_metadata();
+  const auto found = metadata.find("authorization");
+  const absl::string_view credential =
+      found == metadata.end() ? absl::string_view()
+                              : absl::string_view(found->second.data(), found->second.size());
+  return tokens_->Authorize(credential, needed);
+}
+
 grpc::ServerUnaryReactor* ReconServiceImpl::CreateMission(grpc::CallbackServerContext* context,
                                                           const v1::CreateMissionRequest* request,
                                                           v1::Mission* response) {
-  const absl::Status status = Take(service_->Create(*request), response);
-  return FinishUnary(context, "CreateMission", status.ok() ? response->name() : request->mission_id(), status);
+  absl::Status status = Authorize(context, auth::Access::kFull);
+  if (status.ok()) status = Take(service_->Create(*request), response);
+  return FinishUnary(context, "CreateMission",
+                     status.ok() ? response->name() : request->mission_id(), status);
 }
 
 grpc::ServerUnaryReactor* ReconServiceImpl::GetMission(grpc::CallbackServerContext* context,
-                                                       const v1::GetMissionRequest* request, v1::Mission* response) {
-  return FinishUnary(context, "GetMission", request->name(), Take(service_->Get(request->name()), response));
+                                                       const v1::GetMissionRequest* request,
+                                                       v1::Mission* response) {
+  absl::Status status = Authorize(context, auth::Access::kRead);
+  if (status.ok()) status = Take(service_->Get(request->name()), response);
+  return FinishUnary(context, "GetMission", request->name(), status);
 }
 
 grpc::ServerUnaryReactor* ReconServiceImpl::ListMissions(grpc::CallbackServerContext* context,
                                                          const v1::ListMissionsRequest* request,
                                                          v1::ListMissionsResponse* response) {
-  return FinishUnary(context, "ListMissions", request->filter(), Take(service_->List(*request), response));
+  absl::Status status = Authorize(context, auth::Access::kRead);
+  if (status.ok()) status = Take(service_->List(*request), response);
+  return FinishUnary(context, "ListMissions", request->filter(), status);
 }
 
 grpc::ServerUnaryReactor* ReconServiceImpl::CancelMission(grpc::CallbackServerContext* context,
                                                           const v1::CancelMissionRequest* request,
                                                           v1::Mission* response) {
-  return FinishUnary(context, "CancelMission", request->name(), Take(service_->Cancel(request->name()), response));
+  absl::Status status = Authorize(context, auth::Access::kFull);
+  if (status.ok()) status = Take(service_->Cancel(request->name()), response);
+  return FinishUnary(context, "CancelMission", request->name(), status);
 }
 
 grpc::ServerUnaryReactor* ReconServiceImpl::DeleteMission(grpc::CallbackServerContext* context,
                                                           const v1::DeleteMissionRequest* request,
                                                           v1::DeleteMissionResponse*) {
-  return FinishUnary(context, "DeleteMission", request->name(), service_->Delete(request->name()));
+  absl::Status status = Authorize(context, auth::Access::kFull);
+  if (status.ok()) status = service_->Delete(request->name());
+  return FinishUnary(context, "DeleteMission", request->name(), status);
 }
 
-grpc::ServerWriteReactor<v1::MissionEvent>* ReconServiceImpl::WatchMission(grpc::CallbackServerContext*,
-                                                                         const v1::WatchMissionRequest* request) {
-  absl::StatusOr<std::string> id = service_->CheckWatch(request->name(), request->after_sequence());
+grpc::ServerWriteReactor<v1::MissionEvent>* ReconServiceImpl::WatchMission(
+    grpc::CallbackServerContext* context, const v1::WatchMissionRequest* request) {
+  const absl::Status allowed = Authorize(context, auth::Access::kRead);
+  absl::StatusOr<std::string> id =
+      allowed.ok() ? service_->CheckWatch(request->name(), request->after_sequence()) : allowed;
   LogRequest("WatchMission", request->name(), id.status());
   if (!id.ok()) return new RefusedStream<v1::MissionEvent>(ToGrpc(id.status()));
   return new WatchReactor(service_->repository(), service_->hub(), *id, request->after_sequence(),
                           service_->limits().watch_queue_capacity);
 }
 
-grpc::ServerWriteReactor<v1::FileChunk>* ReconServiceImpl::Download(const std::string& name, v1::ArtifactKind kind) {
-  absl::StatusOr<storage::ArtifactRecord> artifact = service_->Artifact(name, kind);
+grpc::ServerWriteReactor<v1::FileChunk>* ReconServiceImpl::Download(
+    const grpc::CallbackServerContext* context, const std::string& name, v1::ArtifactKind kind) {
+  const absl::Status allowed = Authorize(context, auth::Access::kRead);
+  absl::StatusOr<storage::ArtifactRecord> artifact =
+      allowed.ok() ? service_->Artifact(name, kind) : allowed;
   LogRequest(absl::StrCat("Download ", v1::ArtifactKind_Name(kind)), name, artifact.status());
   if (!artifact.ok()) return new RefusedStream<v1::FileChunk>(ToGrpc(artifact.status()));
   return new FileReactor(*artifact);
 }
 
-grpc::ServerWriteReactor<v1::FileChunk>* ReconServiceImpl::DownloadCloud(grpc::CallbackServerContext*,
-                                                                        const v1::DownloadCloudRequest* request) {
-  return Download(request->name(), v1::CLOUD_PLY);
+grpc::ServerWriteReactor<v1::FileChunk>* ReconServiceImpl::DownloadCloud(
+    grpc::CallbackServerContext* context, const v1::DownloadCloudRequest* request) {
+  return Download(context, request->name(), v1::CLOUD_PLY);
 }
 
-grpc::ServerWriteReactor<v1::FileChunk>* ReconServiceImpl::DownloadArtifact(grpc::CallbackServerContext*,
-                                                                           const v1::DownloadArtifactRequest* request) {
-  return Download(request->name(), request->kind());
+grpc::ServerWriteReactor<v1::FileChunk>* ReconServiceImpl::DownloadArtifact(
+    grpc::CallbackServerContext* context, const v1::DownloadArtifactRequest* request) {
+  return Download(context, request->name(), request->kind());
 }
 
-grpc::ServerUnaryReactor* ReconServiceImpl::CompareMissions(grpc::CallbackServerContext* context,
-                                                            const v1::CompareMissionsRequest* request,
-                                                            v1::CompareMissionsResponse* response) {
-  return FinishUnary(context, "CompareMissions", absl::StrCat(request->name(), " vs ", request->reference_name()),
-                     Take(service_->Compare(*request), response));
+grpc::ServerUnaryReactor* ReconServiceImpl::CompareMissions(
+    grpc::CallbackServerContext* context, const v1::CompareMissionsRequest* request,
+    v1::CompareMissionsResponse* response) {
+  absl::Status status = Authorize(context, auth::Access::kRead);
+  if (status.ok()) status = Take(service_->Compare(*request), response);
+  return FinishUnary(context, "CompareMissions",
+                     absl::StrCat(request->name(), " vs ", request->reference_name()), status);
 }
 
 grpc::ServerUnaryReactor* ReconServiceImpl::ImportMission(grpc::CallbackServerContext* context,
-                                                          const v1::ImportMissionRequest* request, v1::Mission* response) {
-  return FinishUnary(context, "ImportMission", request->mission_id(), Take(service_->Import(*request), response));
+                                                          const v1::ImportMissionRequest* request,
+                                                          v1::Mission* response) {
+  absl::Status status = Authorize(context, auth::Access::kFull);
+  if (status.ok()) status = Take(service_->Import(*request), response);
+  return FinishUnary(context, "ImportMission", request->mission_id(), status);
 }
 
 }  // namespace uavrecon::server

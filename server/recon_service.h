@@ -1,9 +1,13 @@
 // The gRPC face of the service (proto/uavrecon/v1/service.proto, callback API): each method
+// checks the caller's bearer token (metadata `authorization`, when the server has tokens),
 // logs one line and delegates to MissionService; streams use the reactors of
-// stream_reactors.h.
+// stream_reactors.h. Create, Cancel, Delete and Import need a `full` token, the rest `read`.
 #ifndef UAVRECON_SERVER_RECON_SERVICE_H_
 #define UAVRECON_SERVER_RECON_SERVICE_H_
 
+#include <memory>
+
+#include "server/auth/token_table.h"
 #include "server/mission_service.h"
 #include "uavrecon/v1/service.grpc.pb.h"
 
@@ -11,7 +15,9 @@ namespace uavrecon::server {
 
 class ReconServiceImpl final : public uavrecon::v1::ReconService::CallbackService {
  public:
-  explicit ReconServiceImpl(MissionService* service) : service_(service) {}
+  // `tokens` null: every call is allowed.
+  ReconServiceImpl(MissionService* service, std::shared_ptr<const auth::TokenTable> tokens)
+      : service_(service), tokens_(std::move(tokens)) {}
 
   grpc::ServerUnaryReactor* CreateMission(grpc::CallbackServerContext* context,
                                           const uavrecon::v1::CreateMissionRequest* request,
@@ -43,9 +49,15 @@ class ReconServiceImpl final : public uavrecon::v1::ReconService::CallbackServic
                                           uavrecon::v1::Mission* response) override;
 
  private:
-  grpc::ServerWriteReactor<uavrecon::v1::FileChunk>* Download(const std::string& name, uavrecon::v1::ArtifactKind kind);
+  grpc::ServerWriteReactor<uavrecon::v1::FileChunk>* Download(
+      const grpc::CallbackServerContext* context, const std::string& name,
+      uavrecon::v1::ArtifactKind kind);
+
+  // OK when the call's token grants `needed` (or the server has no tokens).
+  absl::Status Authorize(const grpc::CallbackServerContext* context, auth::Access needed) const;
 
   MissionService* service_;
+  std::shared_ptr<const auth::TokenTable> tokens_;
 };
 
 }  // namespace uavrecon::server

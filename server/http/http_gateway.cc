@@ -13,6 +13,8 @@
 #include "absl/strings/str_split.h"
 #include "proto/artifact_kinds.h"
 #include "proto/json.h"
+#include "server/host_port.h"
+#include "server/http/guarded_server.h"
 #include "server/http/json.h"
 #include "server/http/request_guard.h"
 #include "server/http/sse_stream.h"
@@ -83,6 +85,33 @@ absl::Status ValidateHttpOptions(const HttpOptions& options) {
   std::vector<std::string> problems;
   if (absl::StatusOr<HostPort> address = ParseHostPort("http address", options.address); !address.ok()) {
     problems.push_back(std::string(address.status().message()));
+  } else if (std::string exposed = ExposureProblem("http address", *address,
+                                                   options.tokens != nullptr, options.insecure);
+             !exposed.empty()) {
+    problems.push_back(exposed);
+  }
+  if (absl::Status tls = auth::ValidateTlsFiles(options.tls); !tls.ok())
+    problems.push_back(std::string(tls.message()));
+  const ConnectionLimits& connections = options.connections;
+  if (connections.max_connections_per_client < 1 ||
+      connections.max_connections_per_client >= options.threads) {
+    problems.push_back(absl::StrCat(
+        "http max_connections_per_client must be in [1, threads = ", options.threads,
+        ") so one client cannot hold every thread, got ", connections.max_connections_per_client));
+  }
+  const std::pair<const char*, std::chrono::milliseconds> timeouts[] = {
+      {"request_read_deadline", connections.request_read_deadline},
+      {"idle_timeout", connections.idle_timeout},
+      {"write_timeout", connections.write_timeout}};
+  for (const auto& [name, timeout] : timeouts) {
+    if (timeout < std::chrono::milliseconds(100)) {
+      problems.push_back(
+          absl::StrCat("http ", name, " must be >= 100 ms, got ", timeout.count(), " ms"));
+    }
+  }
+  if (connections.max_requests_per_connection < 1) {
+    problems.push_back(absl::StrCat("http max_requests_per_connection must be >= 1, got ",
+                                    connections.max_requests_per_connection));
   }
   if (options.threads < 2) problems.push_back(absl::StrCat("http threads must be >= 2, got ", options.threads));
   if (options.max_event_streams < 1 || options.max_event_streams >= options.threads) {
@@ -106,7 +135,13 @@ absl::StatusOr<std::unique_ptr<HttpGateway>> HttpGateway::Start(MissionService* 
   std::unique_ptr<HttpGateway> gateway(new HttpGateway());
   gateway->service_ = service;
   gateway->options_ = options;
-  gateway->server_ = std::make_unique<httplib::Server>();
+  std::shared_ptr<SSL_CTX> tls;
+  if (options.tls.enabled()) {
+    absl::StatusOr<std::shared_ptr<SSL_CTX>> context = auth::MakeServerSslContext(options.tls);
+    if (!context.ok()) return context.status();
+    tls = *std::move(context);
+  }
+  gateway->server_ = std::make_unique<GuardedServer>(options.connections, std::move(tls));
   const int threads = options.threads;
   gateway->server_->new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
   gateway->server_->set_payload_max_length(static_cast<size_t>(options.max_body_bytes));
@@ -121,8 +156,9 @@ absl::StatusOr<std::unique_ptr<HttpGateway>> HttpGateway::Start(MissionService* 
   httplib::Server* server = gateway->server_.get();
   gateway->thread_ = std::thread([server] { server->listen_after_bind(); });
   while (!server->is_running()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  ServerLog(absl::StrCat("http listening on ", host, ":", gateway->port_,
-                         options.web_dir.empty() ? "" : absl::StrCat(", viewer from ", options.web_dir.string())));
+  ServerLog(absl::StrCat(
+      options.tls.enabled() ? "https" : "http", " listening on ", host, ":", gateway->port_,
+      options.web_dir.empty() ? "" : absl::StrCat(", viewer from ", options.web_dir.string())));
   return gateway;
 }
 
@@ -152,13 +188,28 @@ void HttpGateway::Guards() {
   RequestGuardOptions guard;
   guard.bound_host = ParseHostPort("http address", options_.address)->host;
   guard.allowed_hosts = options_.allowed_hosts;
-  svr.set_pre_routing_handler([guard](const httplib::Request& req, httplib::Response& res) {
-    std::optional<Refusal> refusal = CheckRequest(req.method, req.get_header_value("Host"),
-                                                  req.get_header_value("Origin"), req.get_header_value("Content-Type"),
-                                                  guard);
-    if (!refusal.has_value()) return httplib::Server::HandlerResponse::Unhandled;
-    Reply(res, absl::PermissionDeniedError(refusal->message));
-    res.status = refusal->http_status;
+  svr.set_pre_routing_handler([guard, tokens = options_.tokens](const httplib::Request& req,
+                                                                httplib::Response& res) {
+    std::optional<Refusal> refusal =
+        CheckRequest(req.method, req.get_header_value("Host"), req.get_header_value("Origin"),
+                     req.get_header_value("Content-Type"), guard);
+    if (refusal.has_value()) {
+      Reply(res, absl::PermissionDeniedError(refusal->message));
+      res.status = refusal->http_status;
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    const std::optional<auth::Access> needed = AccessNeeded(req.method, req.path);
+    if (tokens == nullptr || !needed.has_value())
+      return httplib::Server::HandlerResponse::Unhandled;
+    const absl::Status allowed =
+        tokens->Authorize(CredentialOf(req.method, req.path, req.get_header_value("Authorization"),
+                                       req.get_param_value("access_token")),
+                          *needed);
+    if (allowed.ok()) return httplib::Server::HandlerResponse::Unhandled;
+    if (allowed.code() == absl::StatusCode::kUnauthenticated) {
+      res.set_header("WWW-Authenticate", R"(Bearer realm="uavrecon")");
+    }
+    Reply(res, allowed);
     return httplib::Server::HandlerResponse::Handled;
   });
   svr.set_error_handler([](const httplib::Request& req, httplib::Response& res) {

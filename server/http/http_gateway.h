@@ -13,9 +13,9 @@
 //   GET    /api/v1/missions/{id}/artifacts/{file name}  cloud.ply, trajectory_true.tum, ...
 //   GET    /api/v1/missions/{id}/events                 SSE; resumes from Last-Event-ID or ?after=
 //   POST   /api/v1/compare?name=missions/A&reference_name=missions/B[&max_correspondence_m=]
-// Errors: JSON {"code", "message"} with 400/404/405/409/429/500/503. Requests run on a bounded
-// pool; at most `max_event_streams` SSE streams at once (503 past the cap), so streams never
-// take every thread from the API.
+// Errors: JSON {"code", "message"} with 400/401/403/404/405/409/413/415/429/500/503. Requests run
+// on a bounded pool; at most `max_event_streams` SSE streams at once (503 past the cap), so streams
+// never take every thread from the API.
 #ifndef UAVRECON_SERVER_HTTP_HTTP_GATEWAY_H_
 #define UAVRECON_SERVER_HTTP_HTTP_GATEWAY_H_
 
@@ -28,6 +28,9 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "server/auth/tls_files.h"
+#include "server/auth/token_table.h"
+#include "server/http/connection_table.h"
 #include "server/mission_service.h"
 
 namespace httplib {
@@ -48,11 +51,22 @@ struct HttpOptions {
   // Host names (no port) the Host header may carry besides the loopback names and the bound
   // address; "*" for any (request_guard.h).
   std::vector<std::string> allowed_hosts;
+  // Slow and idle clients (guarded_server.h).
+  ConnectionLimits connections;
+  // Bearer tokens every API request must carry (request_guard.h says which need `full`);
+  // null: none, which is refused for an address other machines can reach unless `insecure`.
+  std::shared_ptr<const auth::TokenTable> tokens;
+  bool insecure = false;
+  // HTTPS when enabled(): the same certificate and key as gRPC.
+  auth::TlsFiles tls;
 };
 
 // Every problem of `options`, one per line: address HOST:PORT, threads >= 2,
 // 1 <= max_event_streams < threads (each open event stream holds a thread), max_body_bytes
-// >= 1024, web_dir empty or a folder. OK when none.
+// >= 1024, web_dir empty or a folder, 1 <= connections.max_connections_per_client < threads
+// (one client never holds every thread), connection timeouts >= 100 ms,
+// max_requests_per_connection >= 1, tokens unless the address is loopback or `insecure`,
+// TLS files that load. OK when none.
 absl::Status ValidateHttpOptions(const HttpOptions& options);
 
 class HttpGateway {

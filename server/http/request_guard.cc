@@ -63,4 +63,21 @@ std::optional<Refusal> CheckRequest(absl::string_view method, absl::string_view 
   return std::nullopt;
 }
 
+std::optional<auth::Access> AccessNeeded(absl::string_view method, absl::string_view path) {
+  const bool reads = method == "GET" || method == "HEAD";
+  if (reads && !absl::StartsWith(path, "/api/")) return std::nullopt;  // /healthz, the viewer
+  if (reads || (method == "POST" && path == "/api/v1/compare")) return auth::Access::kRead;
+  return auth::Access::kFull;
+}
+
+std::string CredentialOf(absl::string_view method, absl::string_view path,
+                         absl::string_view authorization_header,
+                         absl::string_view access_token_param) {
+  if (!authorization_header.empty() || access_token_param.empty())
+    return std::string(authorization_header);
+  if (method != "GET" || !absl::StartsWith(path, "/api/") || !absl::EndsWith(path, "/events"))
+    return "";
+  return absl::StrCat("Bearer ", access_token_param);
+}
+
 }  // namespace uavrecon::server::http

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "absl/strings/string_view.h"
+#include "server/auth/token_table.h"
 
 namespace uavrecon::server::http {
 
@@ -35,6 +36,19 @@ struct Refusal {
 std::optional<Refusal> CheckRequest(absl::string_view method, absl::string_view host_header,
                                     absl::string_view origin_header, absl::string_view content_type,
                                     const RequestGuardOptions& options);
+
+// What a request needs when the server has tokens: nullopt for the public ones (GET or HEAD
+// of /healthz and of the viewer's files, which hold no data, so that the viewer can load and
+// ask for a token); kRead for every other GET or HEAD and for POST /api/v1/compare (it only
+// reads); kFull for every other request.
+std::optional<auth::Access> AccessNeeded(absl::string_view method, absl::string_view path);
+
+// The bearer credential of a request, as "Bearer TOKEN" for auth::TokenTable::Authorize: the
+// Authorization header; for a GET of an event stream without one, the `access_token` query
+// parameter (RFC 6750 section 2.3: a browser's EventSource cannot set headers).
+std::string CredentialOf(absl::string_view method, absl::string_view path,
+                         absl::string_view authorization_header,
+                         absl::string_view access_token_param);
 
 }  // namespace uavrecon::server::http
 

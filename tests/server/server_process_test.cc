@@ -87,6 +87,37 @@ class ServerProcess {
   std::unique_ptr<v1::ReconService::Stub> stub_;
 };
 
+// Runs uavrecon-server with `arguments` until it exits (at most 60 s) and returns its exit
+// status; its stderr goes to `log`.
+int RunToExit(const std::vector<std::string>& arguments, const fs::path& log) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::freopen(log.c_str(), "w", stderr);
+    std::vector<char*> argv = {const_cast<char*>(UAVRECON_SERVER_PATH)};
+    for (const std::string& argument : arguments)
+      argv.push_back(const_cast<char*>(argument.c_str()));
+    argv.push_back(nullptr);
+    ::execv(UAVRECON_SERVER_PATH, argv.data());
+    std::_Exit(127);
+  }
+  for (int i = 0; i < 6000; ++i) {
+    int status = 0;
+    if (::waitpid(pid, &status, WNOHANG) == pid)
+      return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ::kill(pid, SIGKILL);
+  ::waitpid(pid, nullptr, 0);
+  return -1;
+}
+
+std::string TextOf(const fs::path& path) {
+  std::ifstream file(path);
+  std::stringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
 // Waits until the mission is RUNNING and has stored at least `samples` metrics samples.
 void WaitForProgress(v1::ReconService::Stub& stub, const std::string& name, int samples) {
   grpc::ClientContext context;
@@ -188,6 +219,30 @@ TEST(ServerProcessTest, CrashWhileWritingResultsLeavesAConsistentStore) {
     ASSERT_FALSE(events.empty());
     EXPECT_TRUE(events.back().has_completion());
   }
+}
+
+TEST(ServerProcessTest, AnExposedAddressWithoutTokensIsRefusedAtStartUp) {
+  const fs::path dir = testing::FreshDir("");
+  const fs::path log = dir / "server.log";
+  EXPECT_EQ(RunToExit({"--data-dir", (dir / "data").string(), "--grpc-address", "0.0.0.0:0",
+                       "--http-address", ""},
+                      log),
+            2);
+  EXPECT_THAT(TextOf(log),
+              ::testing::HasSubstr("grpc_address '0.0.0.0:0' is reachable from other machines"));
+  EXPECT_EQ(RunToExit({"--data-dir", (dir / "data").string(), "--grpc-address", "127.0.0.1:0",
+                       "--http-address", "0.0.0.0:0"},
+                      log),
+            2);
+  EXPECT_THAT(TextOf(log),
+              ::testing::HasSubstr("http address '0.0.0.0:0' is reachable from other machines"));
+  std::ofstream(dir / "tokens.txt") << "# one bad line\nshort full\n";
+  EXPECT_EQ(RunToExit({"--data-dir", (dir / "data").string(), "--auth-tokens",
+                       (dir / "tokens.txt").string()},
+                      log),
+            2);
+  EXPECT_THAT(TextOf(log),
+              ::testing::HasSubstr("tokens.txt:2: a token must have 16 to 512 characters"));
 }
 
 }  // namespace

@@ -52,6 +52,7 @@ class HttpGatewayTest : public ::testing::Test {
     http.web_dir = dir_ / "web";
     http.threads = max_event_streams + 4;
     http.max_event_streams = max_event_streams;
+    http.connections.max_connections_per_client = http.threads - 1;
     auto gateway = HttpGateway::Start(&running_.server->service(), http);
     ASSERT_TRUE(gateway.ok()) << gateway.status();
     gateway_ = std::move(*gateway);

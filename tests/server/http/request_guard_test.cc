@@ -55,5 +55,29 @@ TEST(RequestGuardTest, StateChangesFromAnotherOriginAreRefused) {
   EXPECT_EQ(StatusOf(CheckRequest("GET", host, "http://evil.example", "", Loopback())), 0);
 }
 
+TEST(RequestGuardTest, HealthAndTheViewerArePublicReadsNeedReadAndChangesNeedFull) {
+  EXPECT_EQ(AccessNeeded("GET", "/healthz"), std::nullopt);
+  EXPECT_EQ(AccessNeeded("GET", "/index.html"), std::nullopt);
+  EXPECT_EQ(AccessNeeded("HEAD", "/js/api.js"), std::nullopt);
+  EXPECT_EQ(AccessNeeded("GET", "/api/v1/missions"), auth::Access::kRead);
+  EXPECT_EQ(AccessNeeded("GET", "/api/v1/missions/a/events"), auth::Access::kRead);
+  EXPECT_EQ(AccessNeeded("POST", "/api/v1/compare"), auth::Access::kRead);
+  EXPECT_EQ(AccessNeeded("POST", "/api/v1/missions"), auth::Access::kFull);
+  EXPECT_EQ(AccessNeeded("POST", "/api/v1/missions/a:cancel"), auth::Access::kFull);
+  EXPECT_EQ(AccessNeeded("DELETE", "/api/v1/missions/a"), auth::Access::kFull);
+  EXPECT_EQ(AccessNeeded("POST", "/index.html"), auth::Access::kFull)
+      << "anything else is a change";
+  EXPECT_EQ(AccessNeeded("PUT", "/api/v1/missions/a"), auth::Access::kFull);
+}
+
+TEST(RequestGuardTest, OnlyEventStreamsTakeTheTokenFromTheQuery) {
+  EXPECT_EQ(CredentialOf("GET", "/api/v1/missions", "Bearer abc", ""), "Bearer abc");
+  EXPECT_EQ(CredentialOf("GET", "/api/v1/missions/a/events", "", "abc"), "Bearer abc");
+  EXPECT_EQ(CredentialOf("GET", "/api/v1/missions/a/events", "Bearer header", "query"),
+            "Bearer header");
+  EXPECT_EQ(CredentialOf("GET", "/api/v1/missions", "", "abc"), "");
+  EXPECT_EQ(CredentialOf("DELETE", "/api/v1/missions/a/events", "", "abc"), "");
+}
+
 }  // namespace
 }  // namespace uavrecon::server::http
