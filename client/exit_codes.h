@@ -11,6 +11,9 @@ inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitMissionFailed = 3;
 inline constexpr int kExitServerUnreachable = 4;
 inline constexpr int kExitNotFound = 5;
+// UNAUTHENTICATED (no token, or one the server does not know) or PERMISSION_DENIED (a read
+// token asked for a change).
+inline constexpr int kExitNotAuthorized = 6;
 
 }  // namespace uavrecon::client
 

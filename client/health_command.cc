@@ -61,7 +61,7 @@ void AddHealthCommand(CLI::App& app, int* exit_code) {
   command->add_option("--service", options->service, "Service name to ask about (default: the whole server)");
   command->callback([options, exit_code] {
     const std::string address = ServerAddress(options->remote);
-    grpc::GenericStub stub(grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
+    grpc::GenericStub stub(OpenChannel(options->remote));
     grpc::Slice slice(HealthCheckRequestBytes(options->service));
     grpc::ByteBuffer request(&slice, 1);
     grpc::ByteBuffer response;

@@ -1,9 +1,13 @@
 #include "client/remote_connection.h"
 
-#include <chrono>
+#include <grpcpp/support/client_interceptor.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 #include <vector>
 
 #include "absl/strings/match.h"
@@ -19,6 +23,19 @@ void AddRemoteOptions(CLI::App* command, RemoteOptions* options) {
   command->add_option("--timeout", options->timeout_s, "Deadline of each call in seconds")
       ->check(CLI::PositiveNumber)->capture_default_str();
   command->add_flag("--json", options->json, "Print JSON on stdout instead of a table");
+  command
+      ->add_option(
+          "--token", options->token,
+          "Bearer token for a server started with --auth-tokens (default: $UAVRECON_TOKEN, which "
+          "keeps it out of the process list)")
+      ->envname("UAVRECON_TOKEN");
+  command
+      ->add_option("--tls-ca", options->tls_ca,
+                   "PEM file of the CA that signed the server's certificate: connect with TLS "
+                   "(default: $UAVRECON_TLS_CA)")
+      ->envname("UAVRECON_TLS_CA")
+      ->check(CLI::ExistingFile);
+  command->add_flag("--tls", options->tls, "Connect with TLS, trusting the system's CAs");
 }
 
 namespace {
@@ -64,6 +81,15 @@ void AddGlobalRemoteOptions(CLI::App& app) {
   app.add_flag_callback(
       "--json", [&app] { ForwardToSubcommand(app, "--json", "true"); },
       "Print JSON on stdout instead of a table, for the remote commands" + note);
+  app.add_option_function<std::string>(
+      "--token", [&app](const std::string& value) { ForwardToSubcommand(app, "--token", value); },
+      "Bearer token for the remote commands (default: $UAVRECON_TOKEN)" + note);
+  app.add_option_function<std::string>(
+      "--tls-ca", [&app](const std::string& value) { ForwardToSubcommand(app, "--tls-ca", value); },
+      "PEM file of the CA of the server's certificate: TLS, for the remote commands" + note);
+  app.add_flag_callback(
+      "--tls", [&app] { ForwardToSubcommand(app, "--tls", "true"); },
+      "TLS with the system's CAs, for the remote commands" + note);
 }
 
 std::string ServerAddress(const RemoteOptions& options) {
@@ -72,11 +98,64 @@ std::string ServerAddress(const RemoteOptions& options) {
   return "127.0.0.1:50051";
 }
 
-std::unique_ptr<uavrecon::v1::ReconService::Stub> Connect(const RemoteOptions& options) {
+namespace {
+
+// Adds `authorization: Bearer TOKEN` to the metadata of every call of a channel.
+class BearerTokenInterceptor final : public grpc::experimental::Interceptor {
+ public:
+  explicit BearerTokenInterceptor(std::string credential) : credential_(std::move(credential)) {}
+  void Intercept(grpc::experimental::InterceptorBatchMethods* methods) override {
+    if (methods->QueryInterceptionHookPoint(
+            grpc::experimental::InterceptionHookPoints::PRE_SEND_INITIAL_METADATA)) {
+      methods->GetSendInitialMetadata()->insert({"authorization", credential_});
+    }
+    methods->Proceed();
+  }
+
+ private:
+  const std::string credential_;
+};
+
+class BearerTokenInterceptorFactory final
+    : public grpc::experimental::ClientInterceptorFactoryInterface {
+ public:
+  explicit BearerTokenInterceptorFactory(const std::string& token)
+      : credential_(absl::StrCat("Bearer ", token)) {}
+  grpc::experimental::Interceptor* CreateClientInterceptor(
+      grpc::experimental::ClientRpcInfo*) override {
+    return new BearerTokenInterceptor(credential_);
+  }
+
+ private:
+  const std::string credential_;
+};
+
+std::shared_ptr<grpc::ChannelCredentials> TransportCredentials(const RemoteOptions& options) {
+  if (!options.tls && options.tls_ca.empty()) return grpc::InsecureChannelCredentials();
+  grpc::SslCredentialsOptions ssl;
+  if (!options.tls_ca.empty()) {
+    std::ifstream in(options.tls_ca, std::ios::binary);  // checked to exist when parsed
+    std::ostringstream pem;
+    pem << in.rdbuf();
+    ssl.pem_root_certs = pem.str();
+  }
+  return grpc::SslCredentials(ssl);
+}
+
+}  // namespace
+
+std::shared_ptr<grpc::Channel> OpenChannel(const RemoteOptions& options) {
   grpc::ChannelArguments arguments;
   arguments.SetMaxReceiveMessageSize(64 << 20);
-  return uavrecon::v1::ReconService::NewStub(
-      grpc::CreateCustomChannel(ServerAddress(options), grpc::InsecureChannelCredentials(), arguments));
+  std::vector<std::unique_ptr<grpc::experimental::ClientInterceptorFactoryInterface>> interceptors;
+  if (!options.token.empty())
+    interceptors.push_back(std::make_unique<BearerTokenInterceptorFactory>(options.token));
+  return grpc::experimental::CreateCustomChannelWithInterceptors(
+      ServerAddress(options), TransportCredentials(options), arguments, std::move(interceptors));
+}
+
+std::unique_ptr<uavrecon::v1::ReconService::Stub> Connect(const RemoteOptions& options) {
+  return uavrecon::v1::ReconService::NewStub(OpenChannel(options));
 }
 
 std::unique_ptr<grpc::ClientContext> UnaryContext(const RemoteOptions& options) {
@@ -137,6 +216,13 @@ int ReportRpcError(const RemoteOptions& options, const std::string& what, const 
     case grpc::StatusCode::NOT_FOUND:
       std::cerr << "\n";
       return kExitNotFound;
+    case grpc::StatusCode::UNAUTHENTICATED:
+      std::cerr
+          << " (give a token of the server's --auth-tokens file with --token or UAVRECON_TOKEN)\n";
+      return kExitNotAuthorized;
+    case grpc::StatusCode::PERMISSION_DENIED:
+      std::cerr << "\n";
+      return kExitNotAuthorized;
     case grpc::StatusCode::INVALID_ARGUMENT:
     case grpc::StatusCode::ALREADY_EXISTS:
     case grpc::StatusCode::FAILED_PRECONDITION:

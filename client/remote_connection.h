@@ -1,7 +1,9 @@
 // What every remote command shares: the server address (--server, else $UAVRECON_SERVER,
-// else 127.0.0.1:50051), a channel, deadlines on unary calls, and one mapping from gRPC
-// status to message and exit code (exit_codes.h: 4 unreachable, 5 not found, 2 bad input).
-// --server, --timeout and --json may come before or after the subcommand.
+// else 127.0.0.1:50051), the bearer token (--token, else $UAVRECON_TOKEN), TLS (--tls-ca
+// FILE, else $UAVRECON_TLS_CA, or --tls for the system's CAs), a channel, deadlines on unary
+// calls, and one mapping from gRPC status to message and exit code (exit_codes.h:
+// 4 unreachable, 5 not found, 2 bad input, 6 not authorized). --server, --token, --tls-ca,
+// --tls, --timeout and --json may come before or after the subcommand.
 #ifndef UAVRECON_CLIENT_REMOTE_CONNECTION_H_
 #define UAVRECON_CLIENT_REMOTE_CONNECTION_H_
 
@@ -16,12 +18,16 @@
 namespace uavrecon::client {
 
 struct RemoteOptions {
-  std::string server;        // empty: $UAVRECON_SERVER or the default
-  double timeout_s = 30.0;   // deadline of each unary call
-  bool json = false;         // machine output on stdout
+  std::string server;       // empty: $UAVRECON_SERVER or the default
+  std::string token;        // sent as `authorization: Bearer TOKEN`; empty: none
+  std::string tls_ca;       // PEM file of the CAs to trust; set: TLS
+  bool tls = false;         // TLS with the system's CAs (implied by tls_ca)
+  double timeout_s = 30.0;  // deadline of each unary call
+  bool json = false;        // machine output on stdout
 };
 
-// Adds --server, --timeout and --json to a remote subcommand.
+// Adds --server, --token ($UAVRECON_TOKEN), --tls-ca ($UAVRECON_TLS_CA), --tls, --timeout and
+// --json to a remote subcommand.
 void AddRemoteOptions(CLI::App* command, RemoteOptions* options);
 
 // Lets --server, --timeout and --json also come before the subcommand, as kubectl, docker
@@ -33,6 +39,9 @@ void AddRemoteOptions(CLI::App* command, RemoteOptions* options);
 void AddGlobalRemoteOptions(CLI::App& app);
 
 std::string ServerAddress(const RemoteOptions& options);
+// A channel to ServerAddress(options): TLS when options.tls or tls_ca, with the token (if any)
+// on every call.
+std::shared_ptr<grpc::Channel> OpenChannel(const RemoteOptions& options);
 std::unique_ptr<uavrecon::v1::ReconService::Stub> Connect(const RemoteOptions& options);
 // A context with the unary deadline.
 std::unique_ptr<grpc::ClientContext> UnaryContext(const RemoteOptions& options);

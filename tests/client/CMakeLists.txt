@@ -10,7 +10,8 @@ uavrecon_test(uavrecon_client_remote_test
   DEPS nlohmann_json::nlohmann_json
   WHOLE_BINARY)
 target_compile_definitions(uavrecon_client_remote_test PRIVATE
-  UAVRECON_CLI_PATH="$<TARGET_FILE:uavrecon>" UAVRECON_SERVER_PATH="$<TARGET_FILE:uavrecon-server>")
+  UAVRECON_CLI_PATH="$<TARGET_FILE:uavrecon>" UAVRECON_SERVER_PATH="$<TARGET_FILE:uavrecon-server>"
+  UAVRECON_TLS_TESTDATA="${PROJECT_SOURCE_DIR}/tests/server/auth/testdata")
 add_dependencies(uavrecon_client_remote_test uavrecon uavrecon-server)
 
 uavrecon_test(uavrecon_client_experiment_test

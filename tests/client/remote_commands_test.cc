@@ -13,6 +13,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -30,29 +31,62 @@ struct Result {
 
 const std::string kCli = UAVRECON_CLI_PATH;
 
+// Starts uavrecon-server on 127.0.0.1 (ports it picks) with its data and log in `dir` and
+// `extra` arguments; returns its gRPC address, "" when it did not start.
+std::string StartServerProcess(const fs::path& dir, const std::vector<std::string>& extra,
+                               pid_t* pid) {
+  *pid = ::fork();
+  if (*pid == 0) {
+    std::freopen((dir / "server.log").c_str(), "w", stderr);
+    std::vector<std::string> arguments = {
+        UAVRECON_SERVER_PATH, "--data-dir",  (dir / "data").string(),
+        "--grpc-address",     "127.0.0.1:0", "--http-address",
+        "127.0.0.1:0"};
+    arguments.insert(arguments.end(), extra.begin(), extra.end());
+    std::vector<char*> argv;
+    for (std::string& argument : arguments) argv.push_back(argument.data());
+    argv.push_back(nullptr);
+    ::execv(UAVRECON_SERVER_PATH, argv.data());
+    std::_Exit(127);
+  }
+  const std::regex listening(R"(uavrecon-server listening on (127\.0\.0\.1:\d+))");
+  for (int i = 0; i < 600; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    std::ifstream log(dir / "server.log");
+    std::stringstream text;
+    text << log.rdbuf();
+    std::smatch match;
+    const std::string all = text.str();
+    if (std::regex_search(all, match, listening)) return match[1];
+  }
+  return "";
+}
+
+// Runs a shell command; stdout captured, stderr through the file `err` read back.
+Result RunShell(const std::string& command, const fs::path& err) {
+  Result result;
+  FILE* pipe = popen((command + " 2> " + err.string()).c_str(), "r");
+  if (pipe == nullptr) return result;
+  std::array<char, 4096> buffer;
+  size_t n;
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+    result.out.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream file(err);
+  std::stringstream text;
+  text << file.rdbuf();
+  result.err = text.str();
+  return result;
+}
+
 class RemoteCommandsTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new fs::path(fs::path(::testing::TempDir()) / "remote_cli");
     fs::remove_all(*dir_);
     fs::create_directories(*dir_);
-    server_pid_ = ::fork();
-    if (server_pid_ == 0) {
-      std::freopen((*dir_ / "server.log").c_str(), "w", stderr);
-      ::execl(UAVRECON_SERVER_PATH, UAVRECON_SERVER_PATH, "--data-dir", (*dir_ / "data").c_str(), "--grpc-address",
-              "127.0.0.1:0", "--http-address", "127.0.0.1:0", "--workers", "2", static_cast<char*>(nullptr));
-      std::_Exit(127);
-    }
-    const std::regex listening(R"(uavrecon-server listening on (127\.0\.0\.1:\d+))");
-    for (int i = 0; i < 600 && address_.empty(); ++i) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-      std::ifstream log(*dir_ / "server.log");
-      std::stringstream text;
-      text << log.rdbuf();
-      std::smatch match;
-      const std::string all = text.str();
-      if (std::regex_search(all, match, listening)) address_ = match[1];
-    }
+    address_ = StartServerProcess(*dir_, {"--workers", "2"}, &server_pid_);
     // A short spec: 320x240, the helix for 4 sim seconds.
     Run(kCli + " spec default > " + (*dir_ / "default.json").string());
     nlohmann::json spec = nlohmann::json::parse(std::ifstream(*dir_ / "default.json"));
@@ -69,23 +103,7 @@ class RemoteCommandsTest : public ::testing::Test {
   }
   void SetUp() override { ASSERT_FALSE(address_.empty()) << "server did not start: see " << (*dir_ / "server.log"); }
 
-  // Runs a shell command; stdout captured, stderr in a file read back.
-  static Result Run(const std::string& command) {
-    Result result;
-    const fs::path err = *dir_ / "stderr.txt";
-    FILE* pipe = popen((command + " 2> " + err.string()).c_str(), "r");
-    if (pipe == nullptr) return result;
-    std::array<char, 4096> buffer;
-    size_t n;
-    while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) result.out.append(buffer.data(), n);
-    const int status = pclose(pipe);
-    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    std::ifstream file(err);
-    std::stringstream text;
-    text << file.rdbuf();
-    result.err = text.str();
-    return result;
-  }
+  static Result Run(const std::string& command) { return RunShell(command, *dir_ / "stderr.txt"); }
   static Result Cli(const std::string& arguments) {
     return Run("UAVRECON_SERVER=" + address_ + " " + kCli + " " + arguments);
   }
@@ -307,6 +325,70 @@ TEST_F(RemoteCommandsTest, EvaluateRescoresAResultFolderAsTheMissionDidWithRegio
   Result missing = Run(kCli + " evaluate " + (*dir_ / "no-results").string());
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_THAT(missing.err, HasSubstr("spec.json"));
+}
+
+// A server with bearer tokens and TLS (issue 22): the CLI sends the token from --token or
+// UAVRECON_TOKEN and trusts the server's certificate with --tls-ca.
+class RemoteAuthTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(fs::path(::testing::TempDir()) / "remote_cli_auth");
+    fs::remove_all(*dir_);
+    fs::create_directories(*dir_);
+    std::ofstream(*dir_ / "tokens.txt")
+        << "read-token-0123456789 read\nfull-token-0123456789 full\n";
+    address_ = StartServerProcess(
+        *dir_,
+        {"--workers", "1", "--auth-tokens", (*dir_ / "tokens.txt").string(), "--tls-cert",
+         kTlsData + "/server_cert.pem", "--tls-key", kTlsData + "/server_key.pem"},
+        &server_pid_);
+    // The certificate names localhost and 127.0.0.1.
+  }
+  static void TearDownTestSuite() {
+    ::kill(server_pid_, SIGTERM);
+    ::waitpid(server_pid_, nullptr, 0);
+    delete dir_;
+  }
+  void SetUp() override {
+    ASSERT_FALSE(address_.empty()) << "server did not start: see " << (*dir_ / "server.log");
+  }
+  static Result Cli(const std::string& arguments) {
+    return RunShell(
+        kCli + " --server " + address_ + " --tls-ca " + kTlsData + "/server_cert.pem " + arguments,
+        *dir_ / "stderr.txt");
+  }
+
+  static inline const std::string kTlsData = UAVRECON_TLS_TESTDATA;
+  static inline fs::path* dir_ = nullptr;
+  static inline pid_t server_pid_ = -1;
+  static inline std::string address_;
+};
+
+TEST_F(RemoteAuthTest, NoTokenIsRefusedWithItsOwnExitCode) {
+  Result list = Cli("list");
+  EXPECT_EQ(list.exit_code, 6);
+  EXPECT_THAT(list.err, HasSubstr("UAVRECON_TOKEN"));
+  EXPECT_EQ(Cli("--token unknown-token-0123456789 list").exit_code, 6);
+}
+
+TEST_F(RemoteAuthTest, ATokenFromTheEnvironmentOrTheFlagIsSent) {
+  Result listed = RunShell("UAVRECON_TOKEN=read-token-0123456789 " + kCli + " list --server " +
+                               address_ + " --tls-ca " + kTlsData + "/server_cert.pem",
+                           *dir_ / "stderr.txt");
+  EXPECT_EQ(listed.exit_code, 0) << listed.err;
+  Result refused = Cli("--token read-token-0123456789 delete some-mission");
+  EXPECT_EQ(refused.exit_code, 6);
+  EXPECT_THAT(refused.err, HasSubstr("'full' token"));
+  EXPECT_EQ(Cli("delete some-mission --token full-token-0123456789").exit_code, 5)
+      << "authorised: not found";
+  EXPECT_EQ(Cli("health").exit_code, 0) << "the health service needs no token";
+}
+
+TEST_F(RemoteAuthTest, PlaintextToATlsServerIsUnreachable) {
+  Result plain =
+      RunShell(kCli + " list --timeout 5 --server " + address_ + " --token full-token-0123456789",
+               *dir_ / "stderr.txt");
+  EXPECT_EQ(plain.exit_code, 4);
 }
 
 }  // namespace
