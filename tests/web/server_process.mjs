@@ -20,11 +20,12 @@ export function freePort() {
 
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
-export async function startServer({ binary, webDir, logPath }) {
+// extraArgs: more uavrecon-server flags (say --auth-tokens FILE).
+export async function startServer({ binary, webDir, logPath, extraArgs = [] }) {
   const dataDir = mkdtempSync(join(tmpdir(), 'uavrecon-web-test-'));
   const port = await freePort();
   const args = ['--http-address', `127.0.0.1:${port}`, '--grpc-address', '127.0.0.1:0',
-    '--data-dir', dataDir, '--web-dir', webDir, '--workers', '2', '--grace-period-s', '1'];
+    '--data-dir', dataDir, '--web-dir', webDir, '--workers', '2', '--grace-period-s', '1', ...extraArgs];
   const child = spawn(binary, args, { stdio: ['ignore', 'pipe', 'pipe'] });
   const log = createWriteStream(logPath);
   child.stdout.pipe(log);
@@ -56,10 +57,13 @@ export async function startServer({ binary, webDir, logPath }) {
   };
 }
 
-export async function api(base, method, path, body) {
+// token: a bearer token for a server with --auth-tokens ('' for none).
+export async function api(base, method, path, body, token = '') {
+  const headers = method === 'GET' ? {} : { 'Content-Type': 'application/json' };
+  if (token) headers.Authorization = `Bearer ${token}`;
   const r = await fetch(`${base}${path}`, {
     method,
-    headers: method === 'GET' ? {} : { 'Content-Type': 'application/json' },
+    headers,
     body: body ? JSON.stringify(body) : undefined,
   });
   const text = await r.text();
@@ -67,11 +71,11 @@ export async function api(base, method, path, body) {
   return text ? JSON.parse(text) : {};
 }
 
-export async function waitForState(base, id, states, timeoutMs) {
+export async function waitForState(base, id, states, timeoutMs, token = '') {
   const deadline = Date.now() + timeoutMs;
   let mission;
   for (;;) {
-    mission = await api(base, 'GET', `/api/v1/missions/${id}`);
+    mission = await api(base, 'GET', `/api/v1/missions/${id}`, undefined, token);
     if (states.includes(mission.state)) return mission;
     if (Date.now() > deadline) {
       throw new Error(`mission ${id} still ${mission.state} after ${timeoutMs / 1000} s (wanted ${states})`);

@@ -3,7 +3,7 @@
 // UAVRECON_WEB_DIR and UAVRECON_WEB_ARTIFACTS (screenshots and the server log go there).
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { existsSync, mkdirSync } from 'node:fs';
+import { existsSync, mkdirSync, writeFileSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { createRequire } from 'node:module';
@@ -193,6 +193,37 @@ test('submitting the form creates a mission', async () => {
   await shot(page, 'form');
   await page.close();
   try { await api(server.base, 'POST', '/api/v1/missions/from-form:cancel'); } catch (_) { /* already ended */ }
+});
+
+test('with --auth-tokens the viewer asks for a token, then lists, follows and downloads', async () => {
+  const tokens = join(artifacts, 'tokens.txt');
+  writeFileSync(tokens, 'viewer-read-token-0123 read\nviewer-full-token-0123 full\n');
+  const guarded = await startServer({
+    binary, webDir, logPath: join(artifacts, 'server-auth.log'), extraArgs: ['--auth-tokens', tokens],
+  });
+  try {
+    await api(guarded.base, 'POST', '/api/v1/missions?mission_id=guarded', SHORT, 'viewer-full-token-0123');
+    await waitForState(guarded.base, 'guarded', ['SUCCEEDED'], 300000, 'viewer-read-token-0123');
+    const page = await newPage();
+    await page.goto(`${guarded.base}/index.html`);
+    await page.locator('#sign-in #token').waitFor({ state: 'visible' });
+    await page.locator('#token').fill('viewer-read-token-0123');
+    await page.locator('#sign-in button[type=submit]').click();
+    await page.locator('#missions tbody tr', { hasText: 'guarded' }).waitFor();
+    await page.goto(`${guarded.base}/mission.html?id=guarded`);
+    await page.waitForFunction(() => document.body.dataset.loaded === 'final', null, { timeout: 60000 });
+    const [download] = await Promise.all([
+      page.waitForEvent('download'),
+      page.locator('#downloads a', { hasText: 'summary.json' }).click(),
+    ]);
+    assert.equal(download.suggestedFilename(), 'guarded-summary.json');
+    await shot(page, 'mission-with-token');
+    await page.locator('#sign-out').click();
+    await page.locator('#sign-in #token').waitFor({ state: 'visible' });
+    await page.close();
+  } finally {
+    await guarded.stop();
+  }
 });
 
 test('no script errors on any page', () => {

@@ -1,5 +1,27 @@
 // The server's REST API (same origin). Every call throws an ApiError carrying the server's
 // JSON {code, message} when the answer is not 2xx, so pages can show it as it came.
+//
+// A server started with --auth-tokens wants `Authorization: Bearer TOKEN` on every API call:
+// the token the user gave (ui.js, the sign-in field) is kept in sessionStorage (this tab only,
+// gone when it closes) and sent on every fetch; event streams carry it as ?access_token=,
+// since EventSource cannot set headers. A 401 fires a `uavrecon:unauthorized` window event.
+
+const TOKEN_KEY = 'uavrecon.token';
+
+export function token() {
+  try { return sessionStorage.getItem(TOKEN_KEY) || ''; } catch (_) { return ''; }
+}
+
+export function setToken(value) {
+  if (value) sessionStorage.setItem(TOKEN_KEY, value);
+  else sessionStorage.removeItem(TOKEN_KEY);
+}
+
+function withAuth(options = {}) {
+  const bearer = token();
+  if (!bearer) return options;
+  return { ...options, headers: { ...(options.headers || {}), Authorization: `Bearer ${bearer}` } };
+}
 
 export class ApiError extends Error {
   constructor(status, code, message) {
@@ -11,6 +33,7 @@ export class ApiError extends Error {
 
 async function check(response) {
   if (response.ok) return response;
+  if (response.status === 401) window.dispatchEvent(new CustomEvent('uavrecon:unauthorized'));
   const text = await response.text();
   let code = `HTTP_${response.status}`;
   let message = text || response.statusText;
@@ -23,7 +46,7 @@ async function check(response) {
 }
 
 async function json(path, options = {}) {
-  const response = await check(await fetch(path, options));
+  const response = await check(await fetch(path, withAuth(options)));
   return response.json();
 }
 
@@ -77,15 +100,16 @@ export function compareMissions(id, referenceId) {
 export const artifactUrl = (id, name) => `${base(id)}/artifacts/${name}`;
 export const cloudUrl = (id) => `${base(id)}/cloud.ply`;
 export const liveCloudUrl = (id) => `${base(id)}/live_cloud.ply`;
-export const eventsUrl = (id) => `${base(id)}/events`;
+export const eventsUrl = (id) => (token()
+  ? `${base(id)}/events?access_token=${encodeURIComponent(token())}` : `${base(id)}/events`);
 
 export async function fetchBinary(url) {
-  const response = await check(await fetch(url, { cache: 'no-store' }));
+  const response = await check(await fetch(url, withAuth({ cache: 'no-store' })));
   return response.arrayBuffer();
 }
 
 export async function fetchText(url) {
-  const response = await check(await fetch(url, { cache: 'no-store' }));
+  const response = await check(await fetch(url, withAuth({ cache: 'no-store' })));
   return response.text();
 }
 

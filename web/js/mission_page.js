@@ -3,7 +3,7 @@
 // shows an ended one from its stored artifacts.
 import {
   getMission, cancelMission, deleteMission, missionId, artifactUrl, cloudUrl, liveCloudUrl,
-  fetchBinary, fetchText, ENDED_STATES,
+  fetchBinary, fetchText, ENDED_STATES, token,
 } from './api.js';
 import { h, showError, num, fixed, percent, stateBadge } from './ui.js';
 import { parsePly } from './ply.js';
@@ -102,8 +102,28 @@ function showDownloads(m) {
   ];
   const ended = ENDED_STATES.has(m.state);
   $('downloads').replaceChildren(...files.map(([name, url]) => ended
-    ? h('a', { class: 'button', href: url, download: `${mid}-${name}` }, name)
+    ? downloadLink(url, `${mid}-${name}`, name)
     : h('span', { class: 'button disabled', title: 'available when the mission has ended' }, name)));
+}
+
+// A plain link, or with a token (which a link cannot send) a fetch saved through a blob URL.
+function downloadLink(url, fileName, text) {
+  if (!token()) return h('a', { class: 'button', href: url, download: fileName }, text);
+  return h('a', {
+    class: 'button',
+    href: '#',
+    onclick: async (event) => {
+      event.preventDefault();
+      try {
+        const blob = new Blob([await fetchBinary(url)]);
+        const link = h('a', { href: URL.createObjectURL(blob), download: fileName });
+        link.click();
+        setTimeout(() => URL.revokeObjectURL(link.href), 60000);
+      } catch (error) {
+        showError(error);
+      }
+    },
+  }, text);
 }
 
 function log(text, severity = 'INFO') {

@@ -1,4 +1,5 @@
-// Small DOM helpers shared by the pages.
+// Small DOM helpers shared by the pages, and the sign-in field for servers with tokens.
+import { token, setToken } from './api.js';
 
 /** h('a', {href: '#', class: 'x'}, 'text', child) -> element. */
 export function h(tag, attrs = {}, ...children) {
@@ -44,4 +45,33 @@ export function stateBadge(state) {
 
 export function missionLink(id, text = id) {
   return h('a', { href: `mission.html?id=${encodeURIComponent(id)}` }, text);
+}
+
+/**
+ * The sign-in field in the page's header: shown when the server answered 401 (or a token is
+ * kept, to sign out). Signing in keeps the token for this tab and reloads the page.
+ */
+function installSignIn() {
+  const header = document.querySelector('header');
+  if (!header || document.getElementById('sign-in')) return;
+  const input = h('input', { id: 'token', type: 'password', placeholder: 'bearer token', autocomplete: 'off', size: 24 });
+  const form = h('form', { id: 'sign-in', class: 'sign-in', hidden: !token() },
+    token() ? h('button', { type: 'button', id: 'sign-out', onclick: () => { setToken(''); location.reload(); } }, 'Sign out')
+      : [h('label', {}, 'Token ', input), h('button', { type: 'submit' }, 'Sign in')]);
+  form.addEventListener('submit', (event) => {
+    event.preventDefault();
+    setToken(input.value.trim());
+    location.reload();
+  });
+  header.append(form);
+  window.addEventListener('uavrecon:unauthorized', () => {
+    if (token()) setToken('');  // refused: forget it and ask again
+    form.replaceChildren(h('label', {}, 'Token ', input), h('button', { type: 'submit' }, 'Sign in'));
+    form.hidden = false;
+  });
+}
+
+if (typeof document !== 'undefined') {
+  if (document.readyState === 'loading') document.addEventListener('DOMContentLoaded', installSignIn);
+  else installSignIn();
 }
