@@ -7,9 +7,12 @@
 #     TLS-intercepting proxy, see the npm step; `docker build -f deploy/Dockerfile -t uavrecon .`
 #     where a Docker engine runs)
 #   - runs uavrecon-server as the non-root user `uavrecon` (uid and gid 10001), data in the VOLUME
-#     /var/lib/uavrecon, gRPC on 0.0.0.0:50051 and HTTP + viewer on 0.0.0.0:8080;
-#     arguments after the image name replace CMD (the two addresses), so give them again
-#     when adding others: ... uavrecon --grpc-address 0.0.0.0:50051 --http-address 0.0.0.0:8080 --workers 4
+#     /var/lib/uavrecon, gRPC on 0.0.0.0:50051 and HTTP + viewer on 0.0.0.0:8080, bearer tokens
+#     from /run/secrets/uavrecon-tokens (mount it: a server reachable from other machines
+#     refuses to start without tokens; deploy/make-auth-tokens.sh writes one);
+#     arguments after the image name replace CMD (the addresses and the tokens), so give them
+#     again when adding others: ... uavrecon --grpc-address 0.0.0.0:50051 --http-address 0.0.0.0:8080
+#     --auth-tokens /run/secrets/uavrecon-tokens --workers 4 (and --tls-cert/--tls-key for TLS)
 #   - healthy when `uavrecon health --server 127.0.0.1:50051` exits 0 (grpc.health.v1 SERVING)
 #   - stopping: the server drains running missions for --grace-period-s (30 s), so stop with a
 #     longer timeout (podman stop -t 40) or they are killed and re-run on the next start.
@@ -69,4 +72,4 @@ EXPOSE 50051 8080
 HEALTHCHECK --interval=30s --timeout=10s --start-period=20s --retries=3 \
   CMD ["uavrecon", "health", "--server", "127.0.0.1:50051"]
 ENTRYPOINT ["uavrecon-server", "--data-dir", "/var/lib/uavrecon", "--web-dir", "/usr/local/share/uavrecon/web"]
-CMD ["--grpc-address", "0.0.0.0:50051", "--http-address", "0.0.0.0:8080"]
+CMD ["--grpc-address", "0.0.0.0:50051", "--http-address", "0.0.0.0:8080", "--auth-tokens", "/run/secrets/uavrecon-tokens"]

@@ -1,6 +1,10 @@
-# uavrecon-server from deploy/Dockerfile, its data in a named volume, gRPC and HTTP published.
+# uavrecon-server from deploy/Dockerfile, its data in a named volume, gRPC and HTTP published,
+# bearer tokens from the secret file deploy/uavrecon-tokens.txt (make it first; git ignores it):
+#   deploy/make-auth-tokens.sh > deploy/uavrecon-tokens.txt
 #   podman compose -f deploy/compose.yaml up -d     (or: docker compose -f deploy/compose.yaml up -d)
-#   build/client/uavrecon health --server 127.0.0.1:50051; viewer at http://127.0.0.1:8080/
+#   export UAVRECON_TOKEN=<the full token>; build/client/uavrecon list --server 127.0.0.1:50051
+#   viewer at http://127.0.0.1:8080/ (it asks for a token)
+# TLS: add the certificate and key as two more secrets and --tls-cert/--tls-key to the command.
 # Details: docs/deploy.md, section Container.
 services:
   uavrecon:
@@ -8,9 +12,12 @@ services:
       context: ..
       dockerfile: deploy/Dockerfile
     image: localhost/uavrecon:latest
-    # The image's default: --grpc-address 0.0.0.0:50051 --http-address 0.0.0.0:8080.
-    # To change server flags, give the whole command, e.g.:
-    # command: ["--grpc-address", "0.0.0.0:50051", "--http-address", "0.0.0.0:8080", "--workers", "4"]
+    # The image's default: --grpc-address 0.0.0.0:50051 --http-address 0.0.0.0:8080
+    # --auth-tokens /run/secrets/uavrecon-tokens. To change server flags, give the whole command:
+    # command: ["--grpc-address", "0.0.0.0:50051", "--http-address", "0.0.0.0:8080",
+    #           "--auth-tokens", "/run/secrets/uavrecon-tokens", "--workers", "4"]
+    secrets:
+      - uavrecon-tokens
     ports:
       - "50051:50051"   # gRPC (uavrecon CLI, grpcurl)
       - "8080:8080"     # HTTP: REST, Server-Sent Events, the web viewer
@@ -28,3 +35,7 @@ services:
 
 volumes:
   uavrecon-data:
+
+secrets:
+  uavrecon-tokens:
+    file: ./uavrecon-tokens.txt

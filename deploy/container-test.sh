@@ -14,11 +14,11 @@
 #      localhost/uavrecon:test) with runc and host networking, and prints the build time and
 #      the image size;
 #   4. starts it (host network, the server on two free loopback ports, a fresh named volume for
-#      the data), waits until the host CLI's `uavrecon health` passes, and checks: the image's
+#      the data, a new tokens file mounted at /run/secrets/uavrecon-tokens), waits until the host CLI's `uavrecon health` passes, and checks: the image's
 #      HEALTHCHECK names `uavrecon health` and `podman healthcheck run` passes; the server runs as
 #      a non-root user; a short HELIX mission (320x240, 15 s sim) submitted with --watch by the
 #      host CLI ends SUCCEEDED; `uavrecon fetch` gives a non-empty PLY; HTTP /healthz, the
-#      viewer at / and its vendored three.js answer 200;
+#      viewer at / and its vendored three.js answer 200, the API 401 without a token;
 #   5. removes the container and the volume on every exit path and prints PASS or FAIL
 #      (exit 0 or 1; 2 for bad usage; 130 when interrupted). Details: docs/deploy.md.
 set -euo pipefail
@@ -183,13 +183,18 @@ http_port=$(free_port)
 while [ "$http_port" = "$grpc_port" ]; do http_port=$(free_port); done
 server="127.0.0.1:$grpc_port"
 "${podman[@]}" volume create "$volume" >/dev/null
+# Auth on, as the image's default command has it: a tokens file mounted as the secret.
+"$repo/deploy/make-auth-tokens.sh" >"$work/tokens.txt"
+chmod 644 "$work/tokens.txt"
+export UAVRECON_TOKEN="$(awk '$2 == "full" {print $1; exit}' "$work/tokens.txt")"
 log "starting $name: gRPC $server, HTTP 127.0.0.1:$http_port, data in volume $volume"
 # Host networking (what works here), so the server binds loopback ports picked above and the
 # health command follows them; the image's own HEALTHCHECK names the default port.
 container_started=1
 "${podman[@]}" run -d --name "$name" --network=host -v "$volume:/var/lib/uavrecon" \
-  --health-cmd "uavrecon health --server $server" \
-  "$image" --grpc-address "$server" --http-address "127.0.0.1:$http_port" --workers 1 >/dev/null \
+  -v "$work/tokens.txt:/run/secrets/uavrecon-tokens:ro" --health-cmd "uavrecon health --server $server" \
+  "$image" --grpc-address "$server" --http-address "127.0.0.1:$http_port" --workers 1 \
+  --auth-tokens /run/secrets/uavrecon-tokens >/dev/null \
   || fail "podman run failed"
 
 healthy=0
@@ -248,5 +253,9 @@ curl -s --max-time 10 "http://127.0.0.1:$http_port/" | grep -q '<html' || fail "
 status=$(http_status "http://127.0.0.1:$http_port/vendor/three/three.module.js")
 [ "$status" = 200 ] || fail "GET /vendor/three/three.module.js (vendored three.js) answered $status"
 log "HTTP: /healthz, / and the vendored three.js answer 200"
+status=$(http_status "http://127.0.0.1:$http_port/api/v1/missions")
+[ "$status" = 401 ] || fail "GET /api/v1/missions without a token answered $status, want 401"
+UAVRECON_TOKEN= "$cli" list --server "$server" >/dev/null 2>&1 && fail "uavrecon list without a token succeeded"
+log "auth: the API answers 401 and the CLI is refused without a token"
 
 log "image build ${build_seconds} s, image size $((size_bytes / 1000000)) MB"

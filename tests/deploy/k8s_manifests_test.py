@@ -6,7 +6,8 @@ renderer of the kustomize subset the manifests use (resources, namespace, labels
 configMapGenerator without name hashes, strategic-merge patches); anything outside that subset
 is refused, not guessed. When kubectl is installed, `kubectl kustomize` must render the same
 objects. Then it checks what a cluster would only tell at run time: one Recreate server with
-gRPC probes on its gRPC port, mounts and claims that exist, Service ports that reach container
+probes that reach it (gRPC health, or HTTPS /healthz when TLS is on), tokens and
+TLS files on Secret mounts, mounts and claims that exist, Service ports that reach container
 ports, flags and ports that agree, an Indexed sweep Job whose completions equal
 `uavrecon sweep count` of the sweep file it ships, limits, non-root, explicit pull policies.
 
@@ -41,6 +42,8 @@ OVERLAY = os.environ.get("UAVRECON_K8S_OVERLAY", DEFAULT_OVERLAY)
 CLI = os.environ.get("UAVRECON_CLI", os.path.join(REPO, "build", "client", "uavrecon"))
 SERVER = os.environ.get("UAVRECON_SERVER_BIN",
                         os.path.join(REPO, "build", "server", "uavrecon-server"))
+
+TLS_TESTDATA = os.path.join(REPO, "tests", "server", "auth", "testdata")
 
 CLUSTER_SCOPED = {"Namespace", "PersistentVolume", "StorageClass", "ClusterRole",
                   "ClusterRoleBinding", "CustomResourceDefinition", "PriorityClass"}
@@ -425,27 +428,74 @@ def check_server(objects):
         elif "ReadWriteOnce" not in pvc["spec"].get("accessModes", []) and \
                 "ReadWriteOncePod" not in pvc["spec"].get("accessModes", []):
             problems.append(f"data PVC {claim} is not ReadWriteOnce (SQLite WAL must stay on one host)")
-    for probe in ("livenessProbe", "readinessProbe"):
+    tls = _flag(objects, c, "--tls-cert") is not None
+    for probe in ("startupProbe", "livenessProbe", "readinessProbe"):
         p = c.get(probe)
         if not p:
-            problems.append(f"server has no {probe}")
+            if probe != "startupProbe":
+                problems.append(f"server has no {probe}")
             continue
-        if "grpc" not in p or any(k in p for k in ("httpGet", "tcpSocket", "exec")):
-            problems.append(f"server {probe} is not a grpc probe: {sorted(p)}")
-            continue
+        problems += _probe_problems(probe, p, ports, tls)
+    problems += _secret_file_problems(objects, dep, c)
+    grace = _flag(objects, c, "--grace-period-s")
+    kill_after = spec["template"]["spec"].get("terminationGracePeriodSeconds", 30)
+    if grace is not None and float(grace) >= kill_after:
+        problems.append(f"--grace-period-s {grace} is not below terminationGracePeriodSeconds "
+                        f"{kill_after}: the kubelet would kill missions before they are recorded")
+    return problems
+
+
+def _probe_problems(probe, p, ports, tls):
+    """A server probe: grpc.health.v1 on the gRPC port, or with TLS (which the kubelet's gRPC
+    probe cannot speak) GET /healthz over HTTPS on the HTTP port with a loopback Host."""
+    kinds = sorted(k for k in ("grpc", "httpGet", "tcpSocket", "exec") if k in p)
+    want = "httpGet" if tls else "grpc"
+    if kinds != [want]:
+        return [f"server {probe} is {kinds}, want a {want} probe" + (" (TLS is on)" if tls else "")]
+    if not tls:
+        problems = []
         if p["grpc"].get("port") != ports["grpc"]:
             problems.append(f"server {probe} grpc port {p['grpc'].get('port')} is not the "
                             f"container's grpc port {ports['grpc']}")
         if p["grpc"].get("service", "") != "":
             problems.append(f"server {probe} asks service {p['grpc']['service']!r}; "
                             "the server answers the empty name")
-    if c.get("startupProbe") and c["startupProbe"].get("grpc", {}).get("port") != ports["grpc"]:
-        problems.append("server startupProbe is not a grpc probe on the grpc port")
-    grace = _flag(objects, c, "--grace-period-s")
-    kill_after = spec["template"]["spec"].get("terminationGracePeriodSeconds", 30)
-    if grace is not None and float(grace) >= kill_after:
-        problems.append(f"--grace-period-s {grace} is not below terminationGracePeriodSeconds "
-                        f"{kill_after}: the kubelet would kill missions before they are recorded")
+        return problems
+    get = p["httpGet"]
+    problems = []
+    if get.get("port") not in (ports["http"], "http"):
+        problems.append(f"server {probe} httpGet port {get.get('port')} is not the container's "
+                        f"http port {ports['http']}")
+    if get.get("path") != "/healthz":
+        problems.append(f"server {probe} path {get.get('path')}: only /healthz needs no token")
+    if get.get("scheme") != "HTTPS":
+        problems.append(f"server {probe} scheme {get.get('scheme', 'HTTP')}: the server speaks HTTPS")
+    hosts = [h["value"] for h in get.get("httpHeaders", []) if h["name"].lower() == "host"]
+    if hosts != ["localhost"]:
+        problems.append(f"server {probe} sends Host {hosts or 'the pod IP'}, not localhost "
+                        "(--http-allowed-host may refuse other names)")
+    return problems
+
+
+def _secret_file_problems(objects, dep, c):
+    """--auth-tokens (required: the server binds 0.0.0.0) and the TLS files must be files of
+    mounted Secret volumes."""
+    problems = []
+    if _flag(objects, c, "--auth-tokens") is None:
+        problems.append("server has no --auth-tokens: it refuses to bind 0.0.0.0 without tokens")
+    volumes = {v["name"]: v for v in dep["spec"]["template"]["spec"].get("volumes", [])}
+    secret_dirs = {m["mountPath"]: volumes.get(m["name"], {}).get("secret", {})
+                   for m in c.get("volumeMounts", []) if "secret" in volumes.get(m["name"], {})}
+    for flag in ("--auth-tokens", "--tls-cert", "--tls-key"):
+        path = _flag(objects, c, flag)
+        if path is None:
+            continue
+        directory, name = os.path.split(path)
+        secret = secret_dirs.get(directory)
+        if secret is None:
+            problems.append(f"{flag} {path} is not on a Secret mount")
+        elif "items" in secret and name not in [i["path"] for i in secret["items"]]:
+            problems.append(f"{flag} {path}: Secret {secret.get('secretName')} mounts no {name}")
     return problems
 
 
@@ -563,11 +613,15 @@ def check_import_job(objects):
         problems.append(f"import Job server {server} is not the Service's gRPC port")
     if job["spec"].get("suspend") is not True:
         problems.append("import Job must be created suspended (resumed once the sweep has ended)")
+    token = [e for e in c.get("env", []) if e["name"] == "UAVRECON_TOKEN"]
+    if not token or "secretKeyRef" not in token[0].get("valueFrom", {}):
+        problems.append("import Job sends no UAVRECON_TOKEN from a Secret (the server has --auth-tokens)")
     _, run = _sweep_job(objects)
     if run is not None:
         run_mounts = {m["mountPath"] for m in run.get("volumeMounts", [])}
+        volumes = {v["name"]: v for v in job["spec"]["template"]["spec"].get("volumes", [])}
         for m in c.get("volumeMounts", []):
-            if m["mountPath"] not in run_mounts:
+            if "persistentVolumeClaim" in volumes.get(m["name"], {}) and m["mountPath"] not in run_mounts:
                 problems.append(f"import Job mounts {m['mountPath']}, which the sweep Job does not write")
     return problems
 
@@ -630,7 +684,8 @@ class ManifestTest(unittest.TestCase):
 
     # The built server starts with the Deployment's arguments, $(VAR)s expanded from the
     # ConfigMap (a renamed flag or a bad value fails here); only what cannot exist here is
-    # replaced: the folders, and 0.0.0.0:port by 127.0.0.1:0.
+    # replaced: the folders, the Secrets' files (a tokens file, the test certificate), and
+    # 0.0.0.0:port by 127.0.0.1:0.
     def test_server_accepts_the_deployment_arguments(self):
         if not os.access(SERVER, os.X_OK):
             self.skipTest(f"no server at {SERVER}")
@@ -647,6 +702,13 @@ class ManifestTest(unittest.TestCase):
                     value = os.path.join(tmp, "data")
                 elif flag == "--web-dir":
                     value = os.path.join(REPO, "web")
+                elif flag == "--auth-tokens":
+                    value = os.path.join(tmp, "tokens")
+                    with open(value, "w") as f:
+                        f.write("k8s-test-token-0123456789 full\n")
+                elif flag in ("--tls-cert", "--tls-key"):
+                    value = os.path.join(TLS_TESTDATA, "server_cert.pem" if flag == "--tls-cert"
+                                         else "server_key.pem")
                 argv.append(f"{flag}={value}" if _ else flag)
             with open(os.path.join(tmp, "server.log"), "w+") as log:
                 proc = subprocess.Popen(argv, stdout=log, stderr=subprocess.STDOUT)
@@ -720,10 +782,21 @@ class ManifestTest(unittest.TestCase):
 MUTATIONS = [
     ("base/server-deployment.yaml", "replicas: 1", "replicas: 2", "replicas 2"),
     ("base/server-deployment.yaml", "type: Recreate", "type: RollingUpdate", "must be Recreate"),
-    ("base/server-deployment.yaml", "livenessProbe:\n            grpc:\n              port: 50051",
-     "livenessProbe:\n            grpc:\n              port: 50052", "livenessProbe grpc port 50052"),
-    ("base/server-deployment.yaml", "readinessProbe:\n            grpc:\n              port: 50051",
-     "readinessProbe:\n            tcpSocket:\n              port: 50051", "not a grpc probe"),
+    ("base/server-deployment.yaml", "livenessProbe:\n            httpGet:\n              path: /healthz\n              port: 8080",
+     "livenessProbe:\n            httpGet:\n              path: /healthz\n              port: 8081", "httpGet port 8081"),
+    ("base/server-deployment.yaml", "readinessProbe:\n            httpGet:",
+     "readinessProbe:\n            tcpSocket:", "want a httpGet probe (TLS is on)"),
+    ("base/server-deployment.yaml", "scheme: HTTPS", "scheme: HTTP", "scheme HTTP"),
+    ("base/server-deployment.yaml", "                  value: localhost", "                  value: uavrecon",
+     "not localhost"),
+    ("base/server-deployment.yaml", "            - --auth-tokens=/etc/uavrecon/auth/tokens\n", "",
+     "no --auth-tokens"),
+    ("base/server-deployment.yaml", "              mountPath: /etc/uavrecon/auth\n",
+     "              mountPath: /etc/uavrecon/auth-x\n", "is not on a Secret mount"),
+    ("base/server-deployment.yaml", "                path: tokens", "                path: token",
+     "mounts no tokens"),
+    ("base/sweep-import-job.yaml", "            - name: UAVRECON_TOKEN\n", "            - name: UAVRECON_TOKEN_X\n",
+     "sends no UAVRECON_TOKEN"),
     ("base/server-deployment.yaml", "containerPort: 50051", "containerPort: 50061", "grpc port 50061"),
     ("base/server-deployment.yaml", "              mountPath: /var/lib/uavrecon",
      "              mountPath: /var/lib/uavrecon-x", "not on a PersistentVolumeClaim"),

@@ -1,6 +1,7 @@
 # Flags of uavrecon-server, read by the Deployment as environment variables and passed as
 # arguments. The server binds 0.0.0.0 in the pod (its default, 127.0.0.1, would be unreachable
-# from the Service); the ports must stay those of the container's ports and probes.
+# from the Service), which it allows only with --auth-tokens (the Deployment gives them); the
+# ports must stay those of the container's ports and probes.
 apiVersion: v1
 kind: ConfigMap
 metadata:

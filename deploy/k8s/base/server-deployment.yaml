@@ -46,6 +46,11 @@ spec:
             - --workers=$(WORKERS)
             - --queue-capacity=$(QUEUE_CAPACITY)
             - --grace-period-s=$(GRACE_PERIOD_S)
+            # Auth on, TLS on (docs/deploy.md, Kubernetes, makes the two Secrets): tokens from
+            # Secret uavrecon-auth, certificate and key from the kubernetes.io/tls Secret uavrecon-tls.
+            - --auth-tokens=/etc/uavrecon/auth/tokens
+            - --tls-cert=/etc/uavrecon/tls/tls.crt
+            - --tls-key=/etc/uavrecon/tls/tls.key
           envFrom:
             - configMapRef:
                 name: uavrecon-server-config
@@ -56,20 +61,37 @@ spec:
             - name: http
               containerPort: 8080
               protocol: TCP
-          # grpc.health.v1 on the gRPC port (the empty service name is the whole server).
+          # GET /healthz over HTTPS (it needs no token): the kubelet's gRPC probe cannot speak TLS,
+          # and its HTTPS probe does not verify the certificate. Host: localhost, a name the
+          # server answers to whatever --http-allowed-host says.
           startupProbe:
-            grpc:
-              port: 50051
+            httpGet:
+              path: /healthz
+              port: 8080
+              scheme: HTTPS
+              httpHeaders:
+                - name: Host
+                  value: localhost
             periodSeconds: 2
             failureThreshold: 60
           readinessProbe:
-            grpc:
-              port: 50051
+            httpGet:
+              path: /healthz
+              port: 8080
+              scheme: HTTPS
+              httpHeaders:
+                - name: Host
+                  value: localhost
             periodSeconds: 5
             failureThreshold: 2
           livenessProbe:
-            grpc:
-              port: 50051
+            httpGet:
+              path: /healthz
+              port: 8080
+              scheme: HTTPS
+              httpHeaders:
+                - name: Host
+                  value: localhost
             periodSeconds: 10
             timeoutSeconds: 5
             failureThreshold: 3
@@ -90,6 +112,12 @@ spec:
               mountPath: /var/lib/uavrecon
             - name: tmp
               mountPath: /tmp
+            - name: auth
+              mountPath: /etc/uavrecon/auth
+              readOnly: true
+            - name: tls
+              mountPath: /etc/uavrecon/tls
+              readOnly: true
       volumes:
         - name: data
           persistentVolumeClaim:
@@ -97,3 +125,15 @@ spec:
         - name: tmp
           emptyDir:
             sizeLimit: 1Gi
+        # Readable by the server's group (fsGroup) only.
+        - name: auth
+          secret:
+            secretName: uavrecon-auth
+            defaultMode: 0440
+            items:
+              - key: tokens
+                path: tokens
+        - name: tls
+          secret:
+            secretName: uavrecon-tls
+            defaultMode: 0440

@@ -56,6 +56,15 @@ spec:
           env:
             - name: UAVRECON_SERVER
               value: uavrecon:50051
+            # A `full` token of the server's tokens file (import changes state), and the CA
+            # of its certificate, which must name the Service `uavrecon`.
+            - name: UAVRECON_TOKEN
+              valueFrom:
+                secretKeyRef:
+                  name: uavrecon-auth
+                  key: import-token
+            - name: UAVRECON_TLS_CA
+              value: /etc/uavrecon/tls/ca.crt
             - name: SWEEP_ID
               valueFrom:
                 configMapKeyRef:
@@ -80,6 +89,9 @@ spec:
             - name: results
               mountPath: /results
               readOnly: true
+            - name: tls
+              mountPath: /etc/uavrecon/tls
+              readOnly: true
       volumes:
         - name: sweep
           configMap:
@@ -87,3 +99,9 @@ spec:
         - name: results
           persistentVolumeClaim:
             claimName: uavrecon-results
+        - name: tls
+          secret:
+            secretName: uavrecon-tls
+            items:
+              - key: ca.crt
+                path: ca.crt
