@@ -18,7 +18,9 @@ pcl::PointCloud<pcl::PointXYZ>::Ptr ToPcl(std::span<const Eigen::Vector3f> point
 }
 
 double OverlapOfPcl(const pcl::PointCloud<pcl::PointXYZ>::Ptr& source,
-                    const pcl::PointCloud<pcl::PointXYZ>::Ptr& reference, double max_correspondence_m) {
+                    const pcl::PointCloud<pcl::PointXYZ>::Ptr& reference, double max_correspondence_m,
+                    const std::function<bool()>& cancelled = nullptr) {
+  constexpr size_t kPointsPerPoll = 4096;
   if (source->empty() || reference->empty()) return 0.0;
   pcl::KdTreeFLANN<pcl::PointXYZ> tree;
   tree.setInputCloud(source);
@@ -26,7 +28,9 @@ double OverlapOfPcl(const pcl::PointCloud<pcl::PointXYZ>::Ptr& source,
   std::vector<float> squared_distance(1);
   const float threshold_sq = static_cast<float>(max_correspondence_m * max_correspondence_m);
   int64_t matched = 0;
-  for (const auto& p : reference->points) {
+  for (size_t i = 0; i < reference->size(); ++i) {
+    if (cancelled && i % kPointsPerPoll == 0 && cancelled()) break;
+    const pcl::PointXYZ& p = reference->points[i];
     if (tree.nearestKSearch(p, 1, index, squared_distance) > 0 && squared_distance[0] <= threshold_sq) ++matched;
   }
   return static_cast<double>(matched) / reference->size();
@@ -35,8 +39,8 @@ double OverlapOfPcl(const pcl::PointCloud<pcl::PointXYZ>::Ptr& source,
 }  // namespace
 
 double OverlapFraction(std::span<const Eigen::Vector3f> source, std::span<const Eigen::Vector3f> reference,
-                       double max_correspondence_m) {
-  return OverlapOfPcl(ToPcl(source), ToPcl(reference), max_correspondence_m);
+                       double max_correspondence_m, const std::function<bool()>& cancelled) {
+  return OverlapOfPcl(ToPcl(source), ToPcl(reference), max_correspondence_m, cancelled);
 }
 
 absl::StatusOr<IcpComparison> CompareClouds(std::span<const Eigen::Vector3f> source,

@@ -5,6 +5,7 @@
 #ifndef UAVRECON_SIM_EVAL_ICP_FITNESS_H_
 #define UAVRECON_SIM_EVAL_ICP_FITNESS_H_
 
+#include <functional>
 #include <span>
 
 #include <Eigen/Geometry>
@@ -29,8 +30,11 @@ absl::StatusOr<IcpComparison> CompareClouds(std::span<const Eigen::Vector3f> sou
                                             double max_correspondence_m);
 
 // The thesis's fitness without alignment: reference points with a source point within d_max.
+// `cancelled`, when given, is polled every 4096 reference points (a few million ground-truth
+// samples take seconds); once it returns true the search stops and the result means nothing.
 double OverlapFraction(std::span<const Eigen::Vector3f> source,
-                       std::span<const Eigen::Vector3f> reference, double max_correspondence_m);
+                       std::span<const Eigen::Vector3f> reference, double max_correspondence_m,
+                       const std::function<bool()>& cancelled = nullptr);
 
 }  // namespace uavrecon::eval
 

@@ -14,7 +14,8 @@ SurfaceMetrics::SurfaceMetrics(std::vector<Eigen::Vector3f> ground_truth_samples
 
 SurfaceMetrics::~SurfaceMetrics() = default;
 
-SurfaceScores SurfaceMetrics::Evaluate(std::span<const Eigen::Vector3f> cloud) const {
+SurfaceScores SurfaceMetrics::Evaluate(std::span<const Eigen::Vector3f> cloud,
+                                       const std::function<bool()>& cancelled) const {
   SurfaceScores scores;
   scores.points = static_cast<int64_t>(cloud.size());
   if (cloud.empty()) return scores;
@@ -27,7 +28,7 @@ SurfaceScores SurfaceMetrics::Evaluate(std::span<const Eigen::Vector3f> cloud) c
 
   // Recall is the overlap of the ground truth with the cloud: the thesis's fitness measure
   // (icp_fitness.h) with the samples as reference and no alignment.
-  scores.recall = OverlapFraction(cloud, samples_, recall_threshold_m_);
+  scores.recall = OverlapFraction(cloud, samples_, recall_threshold_m_, cancelled);
   const double sum = scores.recall + scores.precision;
   scores.f_score = sum > 0 ? 2 * scores.recall * scores.precision / sum : 0.0;
   return scores;

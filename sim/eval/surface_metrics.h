@@ -33,7 +33,9 @@ class SurfaceMetrics {
                  double recall_threshold_m, double precision_threshold_m);
   ~SurfaceMetrics();
 
-  SurfaceScores Evaluate(std::span<const Eigen::Vector3f> cloud) const;
+  // `cancelled` as for OverlapFraction: once it returns true the scores mean nothing.
+  SurfaceScores Evaluate(std::span<const Eigen::Vector3f> cloud,
+                         const std::function<bool()>& cancelled = nullptr) const;
 
   size_t ground_truth_size() const { return samples_.size(); }
 

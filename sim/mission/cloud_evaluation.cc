@@ -2,9 +2,12 @@
 
 namespace uavrecon::mission {
 
-world::SurfaceSamples MissionGroundTruth(const uavrecon::v1::MissionSpec& spec, const world::Scene& scene) {
+world::SurfaceSamples MissionGroundTruth(const uavrecon::v1::MissionSpec& spec, const world::Scene& scene,
+                                         const CancelToken* cancel) {
+  std::function<bool()> cancelled;
+  if (cancel != nullptr) cancelled = [cancel] { return cancel->cancelled(); };
   // A seed of its own, so the samples do not repeat the scene's texture or noise streams.
-  return scene.SampleSurface(spec.eval().ground_truth_density_per_m2(), spec.seed() ^ 0x5a5a5a5aull);
+  return scene.SampleSurface(spec.eval().ground_truth_density_per_m2(), spec.seed() ^ 0x5a5a5a5aull, cancelled);
 }
 
 std::unique_ptr<eval::SurfaceMetrics> MissionSurfaceMetrics(const uavrecon::v1::MissionSpec& spec,

@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include "sim/eval/surface_metrics.h"
+#include "sim/mission/mission_result.h"
 #include "sim/world/ground_truth.h"
 #include "sim/world/scene.h"
 #include "uavrecon/v1/mission.pb.h"
@@ -38,8 +39,10 @@ void CropForEvaluation(const Points& points, const uavrecon::v1::PlannerSpec& pl
 }
 
 // The ground-truth samples (with normals) a mission of `spec` is scored against; `scene` is
-// built from spec.scene(). Deterministic for a spec.
-world::SurfaceSamples MissionGroundTruth(const uavrecon::v1::MissionSpec& spec, const world::Scene& scene);
+// built from spec.scene(). Deterministic for a spec. A `cancel` that fires while sampling
+// stops it early (incomplete samples: the caller checks the token and discards them).
+world::SurfaceSamples MissionGroundTruth(const uavrecon::v1::MissionSpec& spec, const world::Scene& scene,
+                                         const CancelToken* cancel = nullptr);
 
 // The metrics a mission of `spec` reports, over `samples` (MissionGroundTruth's points) with
 // the exact distance to `scene`'s surface and the spec's thresholds. `scene` must outlive it.

@@ -101,8 +101,9 @@ MissionLoop::MissionLoop(const v1::MissionSpec& spec, const RunOptions& options,
     : spec_(spec), options_(options), observer_(observer), events_(observer) {}
 
 absl::Status MissionLoop::Build(const CancelToken* cancel) {
-  // The costly stages are the scene (mesh load, BVH) and the ground truth (sampling, kd-tree);
-  // a cancel is honoured between stages, whose cost admission bounds (sim/spec/cost.h).
+  // The costly stages are the scene (mesh load, BVH) and the ground truth (sampling); a cancel
+  // is honoured between stages, whose cost admission bounds (sim/spec/cost.h), and while the
+  // ground truth is sampled (seconds at the sample limit).
   if (absl::Status s = CancelledAfter(cancel, "none of its stages"); !s.ok()) return s;
   auto scene = world::Scene::Create(spec_.scene(), spec_.seed(), options_.base_dir);
   if (!scene.ok()) return scene.status();
@@ -125,7 +126,7 @@ absl::Status MissionLoop::Build(const CancelToken* cancel) {
   if (!planner.ok()) return planner.status();
   planner_ = std::move(*planner);
   if (absl::Status s = CancelledAfter(cancel, "making the vehicle, camera, SLAM and planner"); !s.ok()) return s;
-  metrics_ = MissionSurfaceMetrics(spec_, *scene_, MissionGroundTruth(spec_, *scene_).points_m);
+  metrics_ = MissionSurfaceMetrics(spec_, *scene_, MissionGroundTruth(spec_, *scene_, cancel).points_m);
   if (absl::Status s = CancelledAfter(cancel, "sampling the ground truth"); !s.ok()) return s;
   if (!spec_.eval().reference_cloud_path().empty()) {
     auto reference = ReadPlyCloud(spec::ResolveSpecPath(options_.base_dir, spec_.eval().reference_cloud_path()));
@@ -152,7 +153,7 @@ MissionResult MissionLoop::Run(const CancelToken* cancel) {
     t_s_ = step * dt_s_;
     if (step % steps_per_frame_ == 0 && !OnCameraFrame(cancel)) break;
     if (step % steps_per_plan_ == 0 && step > 0 && !OnPlannerTick()) break;
-    if (step % steps_per_metrics_ == 0 && step > 0 && !OnMetricsTick()) break;
+    if (step % steps_per_metrics_ == 0 && step > 0 && !OnMetricsTick(cancel)) break;
     if (!OnLimits(step)) break;
     if (!OnPhysicsStep()) break;
   }
@@ -192,11 +193,19 @@ bool MissionLoop::OnPlannerTick() {
   return false;
 }
 
-bool MissionLoop::OnMetricsTick() {
+bool MissionLoop::OnMetricsTick(const CancelToken* cancel) {
   if (!Settle()) return false;
   const Clock::time_point start = Clock::now();
   CropForEvaluation(planner_map_, spec_.planner(), &eval_cloud_);
-  const eval::SurfaceScores scores = metrics_->Evaluate(eval_cloud_);
+  // A dense ground truth takes seconds to score against: a cancel may not wait for it.
+  std::function<bool()> cancelled;
+  if (cancel != nullptr) cancelled = [cancel] { return cancel->cancelled(); };
+  const eval::SurfaceScores scores = metrics_->Evaluate(eval_cloud_, cancelled);
+  if (cancel != nullptr && cancel->cancelled()) {  // the scores are incomplete: not reported
+    result_.stage_times.eval_s += SecondsSince(start);
+    End(v1::Mission::CANCELLED, v1::CANCELLED_BY_USER, "cancelled");
+    return false;
+  }
   v1::MetricsSample sample = Sample(scores);
   result_.stage_times.eval_s += SecondsSince(start);
   sample.set_wall_time_s(WallSeconds());
@@ -297,12 +306,22 @@ void MissionLoop::End(v1::Mission::State state, v1::TerminationReason reason, st
 
 double MissionLoop::WallSeconds() const { return SecondsSince(wall_start_); }
 
+eval::SurfaceScores MissionLoop::LastScores() const {
+  eval::SurfaceScores scores;
+  scores.points = static_cast<int64_t>(eval_cloud_.size());
+  if (result_.metrics.empty()) return scores;
+  scores.recall = result_.metrics.back().recall();
+  scores.precision = result_.metrics.back().precision();
+  scores.f_score = result_.metrics.back().f_score();
+  return scores;
+}
+
 MissionResult MissionLoop::Summarise() {
   for (const auto& point : slam_->MapPoints()) {
     result_.cloud.push_back({point.position_world_m.cast<float>(), point.observing_keyframes});
   }
   CropForEvaluation(result_.cloud, spec_.planner(), &eval_cloud_);
-  const eval::SurfaceScores scores = metrics_->Evaluate(eval_cloud_);
+  const eval::SurfaceScores scores = final_state_ == v1::Mission::CANCELLED ? LastScores() : metrics_->Evaluate(eval_cloud_);
   const eval::AteResult ate = eval::AbsoluteTrajectoryError(ate_estimated_, ate_true_);
   const vehicle::VehicleState state = vehicle_->state();
   v1::MissionSummary& summary = result_.summary;

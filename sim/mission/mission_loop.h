@@ -74,7 +74,7 @@ class MissionLoop {
 
   bool OnCameraFrame(const CancelToken* cancel);
   bool OnPlannerTick();
-  bool OnMetricsTick();
+  bool OnMetricsTick(const CancelToken* cancel);
   bool OnLimits(int64_t step);
   bool OnPhysicsStep();
 
@@ -83,6 +83,10 @@ class MissionLoop {
   bool ApplyFrame(const TrackedFrame& frame);
   // Waits for the frame in flight and applies it; false when that ended the mission.
   bool Settle();
+  // The scores of the last metrics sample (zero before the first): a cancelled mission's
+  // summary, which is not scored again (against a dense ground truth that takes seconds, and a
+  // cancel must not wait for it).
+  eval::SurfaceScores LastScores() const;
   void End(uavrecon::v1::Mission::State state, uavrecon::v1::TerminationReason reason, std::string error);
   double WallSeconds() const;
   uavrecon::v1::MetricsSample Sample(const eval::SurfaceScores& scores);

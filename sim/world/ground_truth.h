@@ -4,6 +4,7 @@
 #define UAVRECON_SIM_WORLD_GROUND_TRUTH_H_
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -21,7 +22,11 @@ struct SurfaceSamples {
 // samples plus one more with probability equal to the fraction, placed uniformly inside it.
 // Triangles lying on the ground and facing down (the face the object rests on) are skipped.
 // Deterministic for a mesh and seed. Thread-safe.
-SurfaceSamples SampleMeshSurface(const TriangleMesh& mesh, double density_per_m2, uint64_t seed);
+// `cancelled`, when given, is polled before each triangle and every 4096 samples (sampling at
+// the server's sample limit takes seconds); once it returns true, sampling stops and returns
+// what it has drawn, which the caller is to discard.
+SurfaceSamples SampleMeshSurface(const TriangleMesh& mesh, double density_per_m2, uint64_t seed,
+                                 const std::function<bool()>& cancelled = nullptr);
 
 }  // namespace uavrecon::world
 

@@ -210,8 +210,9 @@ double Scene::DistanceToSurface_m(const Eigen::Vector3d& point_m) const {
   return state.best_distance;
 }
 
-SurfaceSamples Scene::SampleSurface(double density_per_m2, uint64_t seed) const {
-  return SampleMeshSurface(mesh_, density_per_m2, seed);
+SurfaceSamples Scene::SampleSurface(double density_per_m2, uint64_t seed,
+                                    const std::function<bool()>& cancelled) const {
+  return SampleMeshSurface(mesh_, density_per_m2, seed, cancelled);
 }
 
 }  // namespace uavrecon::world

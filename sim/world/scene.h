@@ -8,6 +8,7 @@
 #define UAVRECON_SIM_WORLD_SCENE_H_
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -69,7 +70,8 @@ class Scene {
   double DistanceToSurface_m(const Eigen::Vector3d& point_m) const;
 
   // Uniform area samples of the visible surface (see ground_truth.h).
-  SurfaceSamples SampleSurface(double density_per_m2, uint64_t seed) const;
+  SurfaceSamples SampleSurface(double density_per_m2, uint64_t seed,
+                               const std::function<bool()>& cancelled = nullptr) const;
 
   // The committed Embree scene holding the object as geometry 0 (for ray casting). Hits are
   // decided by sim/world/portable_triangles.h, the same on every x86-64 CPU; with

@@ -71,6 +71,23 @@ TEST_F(SurfaceMetricsTest, GaussianNoisePrecisionMatchesTheNormalDistribution) {
   EXPECT_NEAR(Metrics().Evaluate(cloud).precision, 0.9876, 0.006);
 }
 
+// Issue 22: scoring against a few million samples takes seconds, so a mission's cancel is
+// polled during it; an unfired check changes nothing.
+TEST_F(SurfaceMetricsTest, ACancelCheckStopsScoringAndAnUnfiredOneChangesNothing) {
+  const auto cloud = world::SampleMeshSurface(world::CylinderMesh(cylinder_, 1.0), 300.0, 2).points_m;
+  const SurfaceScores full = Metrics().Evaluate(cloud);
+  size_t polls = 0;
+  const SurfaceScores unfired = Metrics().Evaluate(cloud, [&polls] {
+    ++polls;
+    return false;
+  });
+  EXPECT_EQ(unfired.recall, full.recall);
+  EXPECT_EQ(unfired.precision, full.precision);
+  EXPECT_EQ(polls, (samples_.size() + 4095) / 4096) << "every 4096 ground-truth samples";
+  const SurfaceScores stopped = Metrics().Evaluate(cloud, [] { return true; });
+  EXPECT_LT(stopped.recall, 0.01 * full.recall) << "stopped before the first sample";
+}
+
 TEST_F(SurfaceMetricsTest, EmptyCloudScoresZero) {
   const SurfaceScores s = Metrics().Evaluate({});
   EXPECT_EQ(s.points, 0);

@@ -68,5 +68,29 @@ TEST(GroundTruthTest, DeterministicForASeed) {
   for (size_t i = 0; i < a.points_m.size(); ++i) ASSERT_EQ(a.points_m[i], b.points_m[i]);
 }
 
+// Issue 22: sampling at the server's sample limit takes seconds, so it polls the cancel
+// check as it goes; an unfired check changes nothing.
+TEST(GroundTruthTest, ACancelCheckStopsSamplingAndAnUnfiredOneChangesNothing) {
+  // One wall triangle of 0.5 m^2 at 1e5 samples per m^2: 50,000 samples in one triangle.
+  TriangleMesh mesh;
+  mesh.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 0, 1}};
+  mesh.normals.assign(3, Eigen::Vector3f(0, -1, 0));
+  mesh.uvs_m.assign(3, Eigen::Vector2f::Zero());
+  mesh.triangles = {{0, 1, 2}};
+  const SurfaceSamples full = SampleMeshSurface(mesh, 1e5, 5);
+  ASSERT_NEAR(full.points_m.size(), 50000.0, 1.0);
+  int polls = 0;
+  const SurfaceSamples unfired = SampleMeshSurface(mesh, 1e5, 5, [&polls] {
+    ++polls;
+    return false;
+  });
+  EXPECT_EQ(unfired.points_m, full.points_m);
+  EXPECT_EQ(polls, 1 + 50000 / 4096) << "before the triangle and every 4096 samples in it";
+  int left = 2;
+  const SurfaceSamples stopped = SampleMeshSurface(mesh, 1e5, 5, [&left] { return --left < 0; });
+  ASSERT_EQ(stopped.points_m.size(), 8191u) << "stopped at the third poll, the second inside the triangle";
+  for (size_t i = 0; i < stopped.points_m.size(); ++i) ASSERT_EQ(stopped.points_m[i], full.points_m[i]);
+}
+
 }  // namespace
 }  // namespace uavrecon::world
