@@ -4,7 +4,7 @@ JOBS ?= 2
 CMAKE_FLAGS ?=
 CLI := $(BUILD_DIR)/client/uavrecon
 
-.PHONY: all deps configure build web test demo bench format clean container-test slurm-test fuzz test-sanitize
+.PHONY: all deps configure build web test demo bench format clean container-test slurm-test fuzz test-sanitize test-tsan
 
 all: build
 
@@ -101,4 +101,21 @@ test-sanitize: deps
 	@set -e; for t in $(SANITIZE_TARGETS); do \
 	  bin=$$(find $(SANITIZE_BUILD_DIR) -name $$t -type f -executable | head -1); echo "== $$bin"; \
 	  case $$t in *_fuzzer) $$bin -runs=20000 fuzz/corpus/$$t ;; *) $$bin --gtest_brief=1 ;; esac; \
+	done
+	$(MAKE) test-tsan
+
+# The server's threaded tests (worker pool, watch fan-out, event streams, the HTTP face's
+# connection loop, missions with two threads) under ThreadSanitizer, in a build of its own.
+# tests/tsan.supp silences reports inside Debian's uninstrumented absl, gRPC and protobuf.
+TSAN_BUILD_DIR ?= build-tsan
+TSAN_TARGETS := uavrecon_server_test uavrecon_server_http_test uavrecon_sim_mission_test
+test-tsan: deps
+	cmake -S . -B $(TSAN_BUILD_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DUAVRECON_SANITIZE=thread \
+	  -DUAVRECON_BUILD_TESTS=ON -DUAVRECON_BUILD_BENCH=OFF $(CMAKE_FLAGS)
+	cmake --build $(TSAN_BUILD_DIR) -j $(JOBS) --target $(TSAN_TARGETS)
+	@set -e; for t in $(TSAN_TARGETS); do \
+	  bin=$$(find $(TSAN_BUILD_DIR) -name $$t -type f -executable | head -1); echo "== $$bin"; \
+	  case $$t in uavrecon_sim_mission_test) filter=MissionRunnerPipelineTest.* ;; *) filter=* ;; esac; \
+	  TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$(CURDIR)/tests/tsan.supp" \
+	    $$bin --gtest_brief=1 --gtest_filter="$$filter"; \
 	done
