@@ -3,6 +3,7 @@
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <netinet/in.h>
+#include <openssl/err.h>
 #include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -47,7 +48,11 @@ ConnectionStream::ConnectionStream(int fd, SSL_CTX* tls, std::chrono::millisecon
 
 ConnectionStream::~ConnectionStream() {
   if (ssl_ != nullptr) {
-    SSL_shutdown(ssl_);  // one try, never waits: the close_notify is a courtesy
+    // One try, never waits: the close_notify is a courtesy. Only after a handshake, and the
+    // error queue is emptied after it (OpenSSL's queue is per thread and SSL_get_error reads
+    // it, so what is left would confuse the thread's next connection).
+    if (SSL_is_init_finished(ssl_)) SSL_shutdown(ssl_);
+    ERR_clear_error();
     SSL_free(ssl_);
   }
   ::shutdown(fd_, SHUT_RDWR);
@@ -72,6 +77,7 @@ bool ConnectionStream::Wait(short events, Clock::time_point until) const {
 template <typename Call>
 int ConnectionStream::RetrySsl(Call call, Clock::time_point until) {
   while (true) {
+    ERR_clear_error();  // SSL_get_error is reliable only with an empty queue before the call
     const int result = call();
     if (result > 0) return result;
     const int error = SSL_get_error(ssl_, result);

@@ -1,5 +1,7 @@
 #include "server/http/guarded_server.h"
 
+#include <csignal>
+
 #include "absl/strings/str_cat.h"
 #include "server/http/connection_stream.h"
 #include "server/server_log.h"
@@ -21,6 +23,9 @@ std::string TooManyConnectionsReply(int cap) {
 
 GuardedServer::GuardedServer(const ConnectionLimits& limits, std::shared_ptr<SSL_CTX> tls)
     : limits_(limits), tls_(std::move(tls)), connections_(limits.max_connections_per_client) {
+  // OpenSSL writes with write(2), which raises SIGPIPE on a socket the client closed; plain
+  // sends pass MSG_NOSIGNAL. (cpp-httplib's constructor ignores it too; this does not rely on it.)
+  std::signal(SIGPIPE, SIG_IGN);
   set_keep_alive_max_count(static_cast<size_t>(limits.max_requests_per_connection));
 }
 

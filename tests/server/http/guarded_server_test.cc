@@ -179,15 +179,19 @@ TEST_F(GuardedServerTest, KeptAliveConnectionsServeSeveralRequests) {
 
 TEST_F(GuardedServerTest, HttpsServesTheApiAndPlaintextGetsNothing) {
   Start(ConnectionLimits{}, {kTlsData / "server_cert.pem", kTlsData / "server_key.pem"});
-  httplib::SSLClient tls("localhost", gateway_->port());
-  tls.set_ca_cert_path((kTlsData / "server_cert.pem").c_str());
-  tls.enable_server_certificate_verification(true);
-  auto res = tls.Get("/api/v1/missions");
-  ASSERT_TRUE(res) << httplib::to_string(res.error());
-  EXPECT_EQ(res->status, 200) << res->body;
   httplib::Client plain("127.0.0.1", gateway_->port());
   plain.set_read_timeout(20, 0);
   EXPECT_FALSE(plain.Get("/healthz")) << "a plaintext request to the HTTPS port is not served";
+  // After failed handshakes, the next ones still work (OpenSSL's error queue is per thread).
+  for (int i = 0; i < 3; ++i) {
+    httplib::SSLClient tls("localhost", gateway_->port());
+    tls.set_ca_cert_path((kTlsData / "server_cert.pem").c_str());
+    tls.enable_server_certificate_verification(true);
+    auto res = tls.Get("/api/v1/missions");
+    ASSERT_TRUE(res) << httplib::to_string(res.error());
+    EXPECT_EQ(res->status, 200) << res->body;
+    EXPECT_FALSE(plain.Get("/healthz"));
+  }
 }
 
 }  // namespace
