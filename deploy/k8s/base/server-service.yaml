@@ -1,5 +1,6 @@
 # `uavrecon` in the namespace: gRPC for the CLI (uavrecon --server uavrecon:50051) and the
-# import Job, HTTP for the REST API and the web viewer.
+# import Job, HTTP for the REST API and the web viewer; both over TLS (the server's
+# --tls-cert), so no appProtocol says h2c or plain http.
 apiVersion: v1
 kind: Service
 metadata:
@@ -17,9 +18,8 @@ spec:
       port: 50051
       targetPort: grpc
       protocol: TCP
-      appProtocol: kubernetes.io/h2c
     - name: http
       port: 8080
       targetPort: http
       protocol: TCP
-      appProtocol: http
+      appProtocol: https
