@@ -66,6 +66,7 @@ function installSignIn() {
   header.append(form);
   window.addEventListener('uavrecon:unauthorized', () => {
     if (token()) setToken('');  // refused: forget it and ask again
+    if (!form.hidden && form.contains(input)) return;  // already asking (pages poll): keep what is typed
     form.replaceChildren(h('label', {}, 'Token ', input), h('button', { type: 'submit' }, 'Sign in'));
     form.hidden = false;
   });
