@@ -93,14 +93,15 @@ fuzz: deps
 # build (the server tests link the whole simulator), so not part of `make test`.
 SANITIZE_BUILD_DIR ?= build-sanitize
 SANITIZE_TARGETS := uavrecon_storage_test uavrecon_proto_test uavrecon_sim_spec_test uavrecon_server_test \
-  uavrecon_server_http_test $(FUZZERS)
+  uavrecon_server_http_test uavrecon_server_auth_test uavrecon_base_test $(FUZZERS)
 test-sanitize: deps
 	cmake -S . -B $(SANITIZE_BUILD_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DUAVRECON_SANITIZE=address,undefined \
 	  -DUAVRECON_BUILD_TESTS=ON -DUAVRECON_BUILD_BENCH=OFF $(CMAKE_FLAGS)
 	cmake --build $(SANITIZE_BUILD_DIR) -j $(JOBS) --target $(SANITIZE_TARGETS)
 	@set -e; for t in $(SANITIZE_TARGETS); do \
 	  bin=$$(find $(SANITIZE_BUILD_DIR) -name $$t -type f -executable | head -1); echo "== $$bin"; \
-	  case $$t in *_fuzzer) $$bin -runs=20000 fuzz/corpus/$$t ;; *) $$bin --gtest_brief=1 ;; esac; \
+	  case $$t in *_fuzzer) $$bin -runs=20000 fuzz/corpus/$$t ;; \
+	    *) LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp $$bin --gtest_brief=1 ;; esac; \
 	done
 	$(MAKE) test-tsan
 
