@@ -166,15 +166,31 @@ TEST_F(GuardedServerTest, AConnectionThatSendsNothingIsClosed) {
   EXPECT_EQ(::recv(fd, &byte, 1, 0), 0) << "closed without a reply";
 }
 
+// Our loop, not cpp-httplib's, serves keep-alive: several requests on one socket get one
+// reply each (an HTTP client library would hide a broken loop by reconnecting).
 TEST_F(GuardedServerTest, KeptAliveConnectionsServeSeveralRequests) {
   Start(ConnectionLimits{});
-  httplib::Client client("127.0.0.1", gateway_->port());
-  client.set_keep_alive(true);
-  for (int i = 0; i < 5; ++i) {
-    auto res = client.Get("/healthz");
-    ASSERT_TRUE(res);
-    EXPECT_EQ(res->status, 200);
+  const int fd = Open("127.0.0.1");
+  const std::string request = "GET /healthz HTTP/1.1\r\nHost: localhost\r\n\r\n";
+  Send(fd, request + request + request);
+  std::string replies;
+  const auto count_replies = [&replies] {
+    size_t count = 0;
+    for (size_t at = replies.find("HTTP/1.1 200 OK"); at != std::string::npos;
+         at = replies.find("HTTP/1.1 200 OK", at + 1)) {
+      ++count;
+    }
+    return count;
+  };
+  char buffer[4096];
+  pollfd descriptor{fd, POLLIN, 0};
+  while (count_replies() < 3 && ::poll(&descriptor, 1, 60'000) > 0) {
+    const ssize_t n = ::recv(fd, buffer, sizeof(buffer), 0);
+    if (n <= 0) break;
+    replies.append(buffer, static_cast<size_t>(n));
   }
+  EXPECT_EQ(count_replies(), 3u) << replies;
+  EXPECT_FALSE(HasData(fd)) << "the connection stays open, idle, after the three replies";
 }
 
 TEST_F(GuardedServerTest, HttpsServesTheApiAndPlaintextGetsNothing) {
