@@ -68,6 +68,30 @@ bool HasData(int fd) {
   return ::poll(&descriptor, 1, 0) > 0;
 }
 
+// The length of the complete "200 OK" replies (head and Content-Length body) at the start of
+// `received`, and their count; a reply whose body has not all arrived yet is not counted.
+struct ReplyScan {
+  size_t count = 0;
+  size_t bytes = 0;
+};
+ReplyScan ScanReplies(const std::string& received) {
+  ReplyScan scan;
+  while (absl::StartsWith(received.substr(scan.bytes), "HTTP/1.1 200 OK")) {
+    const size_t head_end = received.find("\r\n\r\n", scan.bytes);
+    if (head_end == std::string::npos) break;
+    const size_t length_at = received.find("Content-Length: ", scan.bytes);
+    if (length_at == std::string::npos || length_at > head_end) break;
+    const size_t body_bytes = std::stoul(received.substr(length_at + 16));
+    const size_t end = head_end + 4 + body_bytes;
+    if (end > received.size()) break;
+    scan.bytes = end;
+    ++scan.count;
+  }
+  return scan;
+}
+size_t CompleteReplies(const std::string& received) { return ScanReplies(received).count; }
+size_t ReplyBytes(const std::string& received) { return ScanReplies(received).bytes; }
+
 class GuardedServerTest : public ::testing::Test {
  protected:
   void Start(ConnectionLimits limits, auth::TlsFiles tls = {}) {
@@ -174,22 +198,15 @@ TEST_F(GuardedServerTest, KeptAliveConnectionsServeSeveralRequests) {
   const std::string request = "GET /healthz HTTP/1.1\r\nHost: localhost\r\n\r\n";
   Send(fd, request + request + request);
   std::string replies;
-  const auto count_replies = [&replies] {
-    size_t count = 0;
-    for (size_t at = replies.find("HTTP/1.1 200 OK"); at != std::string::npos;
-         at = replies.find("HTTP/1.1 200 OK", at + 1)) {
-      ++count;
-    }
-    return count;
-  };
   char buffer[4096];
   pollfd descriptor{fd, POLLIN, 0};
-  while (count_replies() < 3 && ::poll(&descriptor, 1, 60'000) > 0) {
+  while (CompleteReplies(replies) < 3 && ::poll(&descriptor, 1, 60'000) > 0) {
     const ssize_t n = ::recv(fd, buffer, sizeof(buffer), 0);
     if (n <= 0) break;
     replies.append(buffer, static_cast<size_t>(n));
   }
-  EXPECT_EQ(count_replies(), 3u) << replies;
+  EXPECT_EQ(CompleteReplies(replies), 3u) << replies;
+  EXPECT_EQ(replies.size(), ReplyBytes(replies)) << "nothing after the third reply";
   EXPECT_FALSE(HasData(fd)) << "the connection stays open, idle, after the three replies";
 }
 
