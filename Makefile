@@ -42,16 +42,19 @@ demo: build
 	@echo "  $(BUILD_DIR)/server/uavrecon-server --data-dir $(DEMO_DIR)/server-data --import $(DEMO_DIR)/density-nbv --import $(DEMO_DIR)/helix"
 	@echo "  then open http://127.0.0.1:8080/mission.html?id=density-nbv and http://127.0.0.1:8080/compare.html?a=density-nbv&b=helix"
 
-# Every benchmark program, one core each, medians over repeats; then the mission's two-thread
-# pipeline on two cores (mission_bench's argument is the thread count).
+# Every benchmark program, one core each, medians over repeats; then the reference mission
+# (bench/mission_bench.cc: its first 150 sim s, ~2.5 min each at today's speed) three times on
+# one core with one thread and three times on two cores with two.
 bench: build
-	@set -e; for b in $$(find $(BUILD_DIR)/bench -maxdepth 1 -type f -executable -name '*_bench' | sort); do \
-	  echo "== $$b"; taskset -c 0 $$b --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
-	    --benchmark_filter='-BM_ReferenceMission40s/2'; \
+	@set -e; for b in $$(find $(BUILD_DIR)/bench -maxdepth 1 -type f -executable -name '*_bench' ! -name mission_bench | sort); do \
+	  echo "== $$b"; taskset -c 0 $$b --benchmark_repetitions=5 --benchmark_report_aggregates_only=true; \
 	done
+	@echo "== $(BUILD_DIR)/bench/mission_bench, one thread on core 0"
+	@taskset -c 0 $(BUILD_DIR)/bench/mission_bench --benchmark_repetitions=3 \
+	  --benchmark_report_aggregates_only=true --benchmark_filter='BM_ReferenceMission/threads:1/'
 	@echo "== $(BUILD_DIR)/bench/mission_bench, two threads on two cores"
-	@taskset -c 0,1 $(BUILD_DIR)/bench/mission_bench --benchmark_repetitions=5 \
-	  --benchmark_report_aggregates_only=true --benchmark_filter='BM_ReferenceMission40s/2'
+	@taskset -c 0,1 $(BUILD_DIR)/bench/mission_bench --benchmark_repetitions=3 \
+	  --benchmark_report_aggregates_only=true --benchmark_filter='BM_ReferenceMission/threads:2/'
 
 # The container image (deploy/Dockerfile) built with podman and used from the outside by this
 # tree's CLI: deploy/container-test.sh. Slow (the image build compiles everything on 2 cores),

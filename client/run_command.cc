@@ -80,13 +80,13 @@ int RunMissionIntoFolder(const v1::MissionSpec& spec, const std::filesystem::pat
         v1::Mission::State_Name(result->state), s.message(), s.sim_time_s(), s.wall_time_s(), s.real_time_factor(),
         s.map_points(), 100 * s.recall(), 100 * s.precision(), s.f_score(), s.ate_rmse_m(), s.path_length_m(),
         s.nbv_count(), out_dir.string());
-    const mission::StageTimes& t = result->stage_times;
-    auto pct = [&](double x) { return t.total_s > 0 ? 100 * x / t.total_s : 0.0; };
+    const v1::StageTimes& t = s.stage_ms_per_frame();
     std::cerr << absl::StrFormat(
-        "wall time: render %.0f%%, ORB %.0f%%, stereo %.0f%%, tracking %.0f%%, mapping+BA %.0f%%, planner %.0f%%, "
-        "eval %.0f%%, physics %.0f%%; peak memory %.0f MiB\n",
-        pct(t.render_s), pct(t.orb_s), pct(t.stereo_s), pct(t.tracking_s), pct(t.local_mapping_s), pct(t.planner_s),
-        pct(t.eval_s), pct(t.physics_s), static_cast<double>(s.peak_resident_bytes()) / (1 << 20));
+        "ms per frame (%d frames): render %.1f, ORB %.1f, stereo %.1f, tracking %.1f, mapping+BA %.1f "
+        "(BA %.1f), planner %.1f, eval %.1f, physics %.1f; loop %.1f; peak memory %.0f MiB\n",
+        t.camera_frames(), t.render_ms(), t.orb_ms(), t.stereo_ms(), t.tracking_ms(), t.local_mapping_ms(),
+        t.bundle_adjustment_ms(), t.planner_ms(), t.eval_ms(), t.physics_ms(), t.total_ms(),
+        static_cast<double>(s.peak_resident_bytes()) / (1 << 20));
   }
   return result->state == v1::Mission::SUCCEEDED ? kExitOk : kExitMissionFailed;
 }

@@ -37,6 +37,24 @@ void ToProto(const Eigen::Isometry3d& T, v1::Pose* pose) {
   pose->mutable_orientation()->set_w(q.w());
 }
 
+// The stage totals over `frames` camera frames, in milliseconds per frame.
+v1::StageTimes PerFrame(const StageTimes& totals, int64_t frames) {
+  v1::StageTimes per_frame;
+  per_frame.set_camera_frames(frames);
+  const double ms = frames > 0 ? 1e3 / static_cast<double>(frames) : 0.0;
+  per_frame.set_render_ms(totals.render_s * ms);
+  per_frame.set_orb_ms(totals.orb_s * ms);
+  per_frame.set_stereo_ms(totals.stereo_s * ms);
+  per_frame.set_tracking_ms(totals.tracking_s * ms);
+  per_frame.set_local_mapping_ms(totals.local_mapping_s * ms);
+  per_frame.set_bundle_adjustment_ms(totals.bundle_adjustment_s * ms);
+  per_frame.set_planner_ms(totals.planner_s * ms);
+  per_frame.set_eval_ms(totals.eval_s * ms);
+  per_frame.set_physics_ms(totals.physics_s * ms);
+  per_frame.set_total_ms(totals.total_s * ms);
+  return per_frame;
+}
+
 int64_t PeakResidentBytes() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
@@ -364,6 +382,7 @@ MissionResult MissionLoop::Summarise() {
     if (icp.ok()) summary.set_icp_fitness(icp->fitness);
   }
   summary.set_peak_resident_bytes(PeakResidentBytes());
+  *summary.mutable_stage_ms_per_frame() = PerFrame(result_.stage_times, frame_index_);
   *summary.mutable_numerics() = numerics::DescribeProcessNumerics();
   summary.mutable_numerics()->set_ray_kernels(scene_->ray_kernels());
   summary.set_message(error_.empty() ? absl::StrCat("ended: ", v1::TerminationReason_Name(reason_)) : error_);

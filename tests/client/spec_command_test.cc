@@ -9,6 +9,7 @@
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "nlohmann/json.hpp"
 
 namespace {
 
@@ -113,6 +114,34 @@ TEST(ExportCommandTest, WritesAnEurocSequenceOfTheFramesFlown) {
   std::string text((std::istreambuf_iterator<char>(yaml)), std::istreambuf_iterator<char>());
   EXPECT_THAT(text, HasSubstr("resolution: [160, 120]"));
   EXPECT_THAT(text, HasSubstr("camera_model: pinhole"));
+}
+
+// Issue 20: `run --json` prints the summary with where the wall time went, per camera frame.
+TEST(RunCommandTest, JsonSummaryCarriesMillisecondsPerFrameOfEachStage) {
+  const std::string out = ::testing::TempDir() + "/run_json_out";
+  const Result result = RunShell("echo '{\"camera\": {\"width_px\": 160, \"height_px\": 120}, "
+                                 "\"limits\": {\"max_sim_time_s\": 2}}' | " +
+                                 kCli + " run --spec - --planner helix --threads 1 --json --out " + out +
+                                 " 2>/dev/null");
+  ASSERT_EQ(result.exit_code, 0) << result.out;
+  const nlohmann::json summary = nlohmann::json::parse(result.out);
+  ASSERT_TRUE(summary.contains("stage_ms_per_frame")) << result.out;
+  const nlohmann::json& ms = summary["stage_ms_per_frame"];
+  EXPECT_EQ(ms.value("camera_frames", ""), "21");  // 0.0 .. 2.0 s at 10 Hz; int64 is a string
+  double stages = 0;
+  for (const char* stage : {"render_ms", "orb_ms", "tracking_ms", "physics_ms"}) {
+    EXPECT_GT(ms.value(stage, 0.0), 0.0) << stage;
+  }
+  for (const char* stage : {"render_ms", "orb_ms", "stereo_ms", "tracking_ms", "local_mapping_ms", "planner_ms",
+                            "eval_ms", "physics_ms"}) {
+    stages += ms.value(stage, 0.0);
+  }
+  // One thread: the stages are parts of the loop.
+  EXPECT_LE(stages, ms.value("total_ms", 0.0));
+  EXPECT_LE(ms.value("bundle_adjustment_ms", 0.0), ms.value("local_mapping_ms", 0.0));
+  std::ifstream file(out + "/summary.json");
+  const nlohmann::json written = nlohmann::json::parse(file);
+  EXPECT_EQ(written["stage_ms_per_frame"].value("camera_frames", ""), "21");
 }
 
 }  // namespace
