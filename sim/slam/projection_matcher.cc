@@ -2,7 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <set>
+
+#include "absl/container/flat_hash_set.h"
 
 namespace uavrecon::slam {
 
@@ -16,7 +17,8 @@ bool ProjectToImage(const Eigen::Vector3d& p_camera, const StereoCameraModel& ca
 
 int SearchFromLastFrame(const Frame& last, const Map& map, const StereoCameraModel& camera,
                         const PyramidScales& scales, double radius_factor, Frame* current) {
-  std::set<int64_t> already;
+  absl::flat_hash_set<int64_t> already;  // membership only
+  already.reserve(current->map_point_ids.size());
   for (int64_t id : current->map_point_ids) {
     if (id >= 0) already.insert(id);
   }
@@ -56,7 +58,8 @@ int SearchFromLastFrame(const Frame& last, const Map& map, const StereoCameraMod
 int SearchLocalPoints(const std::vector<int64_t>& point_ids, const StereoCameraModel& camera,
                       const PyramidScales& scales, double radius_factor, bool count_visible,
                       Map* map, Frame* frame) {
-  std::set<int64_t> already;
+  absl::flat_hash_set<int64_t> already;  // membership only
+  already.reserve(frame->map_point_ids.size());
   for (int64_t id : frame->map_point_ids) {
     if (id >= 0) already.insert(id);
   }

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <map>
 
+#include "absl/container/flat_hash_map.h"
+#include "absl/container/flat_hash_set.h"
 #include "sim/slam/pose_optimizer.h"
 #include "sim/slam/projection_matcher.h"
 #include "sim/slam/relocalizer.h"
@@ -262,16 +264,20 @@ bool Tracker::TrackWithMotionModel(Frame* frame, int steps) {
 // ORB-SLAM V-D: local keyframes are those sharing points with the frame plus their best
 // covisible neighbours; their points are searched by projection and the pose re-optimised.
 void Tracker::UpdateLocalMap(const Frame& frame) {
-  std::map<int64_t, int> counts;
+  // Hash containers for the per-frame bookkeeping (issue 20: std::set and std::map inserts
+  // were 8% of a mission); every loop below still runs in keyframe-id or first-seen order.
+  absl::flat_hash_map<int64_t, int> count_of;
   for (int i = 0; i < frame.size(); ++i) {
     const int64_t pid = frame.map_point_ids[i];
     if (pid < 0) continue;
     auto it = map_.points().find(pid);
     if (it == map_.points().end()) continue;
-    for (const auto& [kf_id, index] : it->second.observations) ++counts[kf_id];
+    for (const auto& [kf_id, index] : it->second.observations) ++count_of[kf_id];
   }
+  std::vector<std::pair<int64_t, int>> counts(count_of.begin(), count_of.end());
+  std::sort(counts.begin(), counts.end());  // by keyframe id
   local_keyframes_.clear();
-  std::set<int64_t> in_local;
+  absl::flat_hash_set<int64_t> in_local;
   int best = 0;
   for (const auto& [kf_id, count] : counts) {
     if (count > best) {
@@ -318,10 +324,12 @@ void Tracker::UpdateLocalMap(const Frame& frame) {
     in_local.insert(nearby[k].second);
   }
   local_points_.clear();
-  std::set<int64_t> seen;
+  absl::flat_hash_set<int64_t> seen;
+  seen.reserve(4 * frame.size());
   for (int64_t kf_id : local_keyframes_) {
     for (int64_t pid : map_.keyframes().at(kf_id).frame.map_point_ids) {
-      if (pid >= 0 && map_.points().count(pid) && seen.insert(pid).second) {
+      if (pid >= 0 && !seen.contains(pid) && map_.points().count(pid)) {
+        seen.insert(pid);
         local_points_.push_back(pid);
       }
     }
