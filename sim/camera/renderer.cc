@@ -6,8 +6,10 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 
 #include "absl/strings/str_cat.h"
+#include "sim/camera/round_object.h"
 #include "sim/camera/shading.h"
 #include "sim/spec/validate.h"
 
@@ -101,14 +103,19 @@ void SampleTextured(const world::Texture& texture, internal::TexturedHit* hits, 
 }  // namespace
 
 absl::StatusOr<std::unique_ptr<StereoRenderer>> StereoRenderer::Create(
-    const uavrecon::v1::CameraSpec& spec, const world::Scene* scene, uint64_t seed) {
+    const uavrecon::v1::CameraSpec& spec, const world::Scene* scene, uint64_t seed,
+    bool cast_round_objects_as_meshes) {
   if (scene == nullptr) return absl::InvalidArgumentError("renderer needs a scene");
   // The spec's rules for the camera section (sim/spec/section_rules.cc).
   if (absl::Status rules = spec::ValidateCameraSpec(spec); !rules.ok()) return rules;
-  return std::unique_ptr<StereoRenderer>(new StereoRenderer(spec, scene, seed));
+  return std::unique_ptr<StereoRenderer>(
+      new StereoRenderer(spec, scene, seed, cast_round_objects_as_meshes));
 }
 
 struct StereoRenderer::Shading {
+  // Set for the cylinder and the dome unless the mesh is asked for: their rays are cast
+  // analytically instead of through Embree (round_object.h).
+  std::optional<internal::RoundObject> round;
   internal::ObjectBound object_bound;
   std::vector<internal::TriangleShading> triangle_shading;
   internal::ShadeParams shade;
@@ -117,7 +124,7 @@ struct StereoRenderer::Shading {
 StereoRenderer::~StereoRenderer() = default;
 
 StereoRenderer::StereoRenderer(const uavrecon::v1::CameraSpec& spec, const world::Scene* scene,
-                               uint64_t seed)
+                               uint64_t seed, bool cast_round_objects_as_meshes)
     : spec_(spec),
       scene_(scene),
       seed_(seed),
@@ -125,6 +132,7 @@ StereoRenderer::StereoRenderer(const uavrecon::v1::CameraSpec& spec, const world
       T_body_camera_(CameraMountFromSpec(spec)),
       shading_(std::make_unique<Shading>()) {
   shading_->triangle_shading = internal::BuildTriangleShading(scene->object_mesh());
+  if (!cast_round_objects_as_meshes) shading_->round = internal::RoundObjectOf(scene->spec());
   internal::ObjectBound& bound = shading_->object_bound;
   internal::ShadeParams& shade = shading_->shade;
   object_bounds_ = scene->object_bounds();
@@ -206,11 +214,13 @@ void StereoRenderer::RenderView(const Eigen::Isometry3d& T_world_camera, bool wi
   std::vector<internal::TexturedHit> object_hits(width + 4), ground_hits(width + 4);
   std::vector<int> object_x(width + 4), ground_x(width + 4);
   internal::RowRays row(width);
+  const internal::RoundObject* round = shading_->round ? &*shading_->round : nullptr;
+  std::vector<internal::ObjectSurface> round_surface(round != nullptr ? width : 0);
   Packet packet;
   for (int ty = 0; ty < height; ty += kTile) {
     const int rows = std::min(kTile, height - ty);
     const bool rows_may_see_object = ty + kTile > rect_y0 && ty < rect_y1;
-    for (int tx = tile_x0; rows_may_see_object && tx < rect_x1; tx += kTile) {
+    for (int tx = tile_x0; !round && rows_may_see_object && tx < rect_x1; tx += kTile) {
       float* dir_x = packet.rays.ray.dir_x;
       float* dir_y = packet.rays.ray.dir_y;
       float* dir_z = packet.rays.ray.dir_z;
@@ -245,6 +255,13 @@ void StereoRenderer::RenderView(const Eigen::Isometry3d& T_world_camera, bool wi
       float base[3];
       rays.Direction(0.0f, b[y], &base[0], &base[1], &base[2]);
       internal::TraceRowToGround(shading_->shade, rays.origin, base, rays.column[0], a.data(), width, &row);
+      if (round != nullptr && y >= rect_y0 && y < rect_y1) {
+        for (int x = rect_x0; x < rect_x1; ++x) {
+          const internal::RoundHit hit = internal::IntersectRoundObject(*round, rays.origin, row.dx[x], row.dy[x], row.dz[x]);
+          row_t[x] = hit.t;
+          if (hit.t < kInf) round_surface[x] = hit.surface;
+        }
+      }
       int object_count = 0, ground_count = 0;
       for (int x = 0; x < width; ++x) {
         const float ground_t = row.ground_t[x];
@@ -255,8 +272,11 @@ void StereoRenderer::RenderView(const Eigen::Isometry3d& T_world_camera, bool wi
           surface = SampleClass::kObject;
           depth = t;
           object_hits[object_count] =
-              internal::PrepareObject(shading_->shade, row.dx[x], row.dy[x], row.dz[x], row.inverse_norm[x], t,
-                                      row_prim[x], row_u[x], row_v[x]);
+              round != nullptr
+                  ? internal::PrepareSurface(shading_->shade, row.dx[x], row.dy[x], row.dz[x], row.inverse_norm[x], t,
+                                             round_surface[x])
+                  : internal::PrepareObject(shading_->shade, row.dx[x], row.dy[x], row.dz[x], row.inverse_norm[x], t,
+                                            row_prim[x], row_u[x], row_v[x]);
           object_x[object_count++] = x;
         } else if (ground_t < kInf) {
           surface = SampleClass::kGround;
@@ -369,18 +389,26 @@ void StereoRenderer::AntiAliasEdges(const Eigen::Isometry3d& T_world_camera, int
       packet.rays.ray.dir_z[i] = dz;
       packet.valid[i] = i < n ? -1 : 0;
     }
-    internal::CullRays(shading_->object_bound, rays.origin, packet.rays.ray.dir_x, packet.rays.ray.dir_y,
-                       packet.rays.ray.dir_z, kPacket, packet.valid);
-    packet.Trace(scene_->embree_scene(), &context, rays.origin);
+    const internal::RoundObject* round = shading_->round ? &*shading_->round : nullptr;
+    if (round == nullptr) {
+      internal::CullRays(shading_->object_bound, rays.origin, packet.rays.ray.dir_x, packet.rays.ray.dir_y,
+                         packet.rays.ray.dir_z, kPacket, packet.valid);
+      packet.Trace(scene_->embree_scene(), &context, rays.origin);
+    }
     for (int i = 0; i < n; ++i) {
-      const bool hit = packet.Hit(i);
-      SampleClass surface;
+      const float dx = packet.rays.ray.dir_x[i], dy = packet.rays.ray.dir_y[i], dz = packet.rays.ray.dir_z[i];
+      internal::RoundHit hit;
+      if (round != nullptr) {
+        hit = internal::IntersectRoundObject(*round, rays.origin, dx, dy, dz);
+      } else if (packet.Hit(i)) {
+        hit.t = packet.rays.ray.tfar[i];
+        hit.surface = internal::TriangleSurface(shading_->shade, packet.rays.hit.primID[i], packet.rays.hit.u[i],
+                                                packet.rays.hit.v[i]);
+      }
+      SampleClass sample_class;
       float depth;
-      sums[(start + i) / per_pixel] += internal::ShadeSample(
-          shading_->shade, rays.origin, packet.rays.ray.dir_x[i], packet.rays.ray.dir_y[i],
-          packet.rays.ray.dir_z[i], hit ? packet.rays.ray.tfar[i] : kInf,
-          hit ? packet.rays.hit.primID[i] : 0, hit ? packet.rays.hit.u[i] : 0.0f,
-          hit ? packet.rays.hit.v[i] : 0.0f, &surface, &depth);
+      sums[(start + i) / per_pixel] +=
+          internal::ShadeSample(shading_->shade, rays.origin, dx, dy, dz, hit.t, hit.surface, &sample_class, &depth);
     }
   }
   for (size_t e = 0; e < edges.size(); ++e) {

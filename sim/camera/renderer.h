@@ -1,6 +1,8 @@
 // Ray-cast rendering of the scene into rectified stereo images (Embree 3).
 //
-// Shading is Lambertian with one directional light plus ambient; textures are sampled with
+// The cylinder and the dome are cast analytically (sim/camera/round_object.h: the true round
+// surface, which their 720-segment meshes approximate within 9.5 um); the cuboid and meshes
+// through Embree. Shading is Lambertian with one directional light plus ambient; textures are sampled with
 // trilinear mip-mapping sized to each pixel's footprint on the surface. Rays are traced in
 // coherent 4x4 packets (rtcIntersect16) and only where they can reach the object: tiles outside
 // its projected bounds and rays that miss its box and its bounding z-axis cylinder skip Embree,
@@ -48,8 +50,11 @@ class StereoRenderer {
   // `scene` must outlive the renderer. INVALID_ARGUMENT for a camera section that breaks the
   // spec's rules (spec::ValidateCameraSpec, the same FindSpecProblems applies). `seed` drives
   // the image noise.
+  // `cast_round_objects_as_meshes` sends the cylinder's and the dome's rays through Embree and
+  // their meshes too (for tests and benchmarks that compare the two; slower).
   static absl::StatusOr<std::unique_ptr<StereoRenderer>> Create(
-      const uavrecon::v1::CameraSpec& spec, const world::Scene* scene, uint64_t seed);
+      const uavrecon::v1::CameraSpec& spec, const world::Scene* scene, uint64_t seed,
+      bool cast_round_objects_as_meshes = false);
   ~StereoRenderer();
 
   const geometry::StereoCameraModel& intrinsics() const { return intrinsics_; }
@@ -67,7 +72,8 @@ class StereoRenderer {
                     bool with_depth, StereoFrame* frame) const;
 
  private:
-  StereoRenderer(const uavrecon::v1::CameraSpec& spec, const world::Scene* scene, uint64_t seed);
+  StereoRenderer(const uavrecon::v1::CameraSpec& spec, const world::Scene* scene, uint64_t seed,
+                 bool cast_round_objects_as_meshes);
 
   // Pixel rectangle [x0, x1) x [y0, y1) that can contain the object for this camera pose;
   // the whole image when a bound corner lies behind the camera.

@@ -81,21 +81,39 @@ struct TexturedHit {
   float u_m, v_m, lod, light;
 };
 
-// An object hit at distance t on triangle `prim` with barycentrics (u, v); `inverse_norm` =
-// 1 / |direction|.
-inline TexturedHit PrepareObject(const ShadeParams& p, float dx, float dy, float dz,
-                                 float inverse_norm, float t, uint32_t prim, float u, float v) {
+// What an object hit contributes to shading: the normal (not necessarily unit) and the
+// surface coordinates in metres. From a triangle's interpolation (TriangleSurface) or from an
+// analytic shape (round_object.h).
+struct ObjectSurface {
+  float normal[3];
+  float u_m, v_m;
+};
+
+// The surface of triangle `prim` at Embree's barycentrics (u, v).
+inline ObjectSurface TriangleSurface(const ShadeParams& p, uint32_t prim, float u, float v) {
   const TriangleShading& r = p.triangles[prim];
-  const float nx = r.n0[0] + u * r.dn1[0] + v * r.dn2[0];
-  const float ny = r.n0[1] + u * r.dn1[1] + v * r.dn2[1];
-  const float nz = r.n0[2] + u * r.dn1[2] + v * r.dn2[2];
+  return {{r.n0[0] + u * r.dn1[0] + v * r.dn2[0], r.n0[1] + u * r.dn1[1] + v * r.dn2[1],
+           r.n0[2] + u * r.dn1[2] + v * r.dn2[2]},
+          r.uv0[0] + u * r.duv1[0] + v * r.duv2[0],
+          r.uv0[1] + u * r.duv1[1] + v * r.duv2[1]};
+}
+
+// An object hit at distance t with `surface`; `inverse_norm` = 1 / |direction|.
+inline TexturedHit PrepareSurface(const ShadeParams& p, float dx, float dy, float dz,
+                                  float inverse_norm, float t, const ObjectSurface& surface) {
+  const float nx = surface.normal[0], ny = surface.normal[1], nz = surface.normal[2];
   const float inverse_n = 1.0f / std::sqrt(nx * nx + ny * ny + nz * nz);
   const float cos_incidence = std::abs(nx * dx + ny * dy + nz * dz) * (inverse_n * inverse_norm);
   const float diffuse =
       std::max(0.0f, (nx * p.light[0] + ny * p.light[1] + nz * p.light[2]) * inverse_n);
-  return {r.uv0[0] + u * r.duv1[0] + v * r.duv2[0], r.uv0[1] + u * r.duv1[1] + v * r.duv2[1],
-          FootprintLog2(t, cos_incidence) + p.object_lod_offset,
+  return {surface.u_m, surface.v_m, FootprintLog2(t, cos_incidence) + p.object_lod_offset,
           p.ambient + (1.0f - p.ambient) * diffuse};
+}
+
+// An object hit at distance t on triangle `prim` with barycentrics (u, v).
+inline TexturedHit PrepareObject(const ShadeParams& p, float dx, float dy, float dz,
+                                 float inverse_norm, float t, uint32_t prim, float u, float v) {
+  return PrepareSurface(p, dx, dy, dz, inverse_norm, t, TriangleSurface(p, prim, u, v));
 }
 
 // A ground hit at distance t (finite) from origin o. False (and *plain set to the radiance)
@@ -113,21 +131,22 @@ inline bool PrepareGround(const ShadeParams& p, float ox, float oy, float dx, fl
 
 enum class SampleClass : uint8_t { kSky = 0, kGround = 1, kObject = 2 };  // = SurfaceClass
 
-// Radiance seen along one ray from `o` with direction d, given Embree's object hit (object_t =
-// +inf for none). Sets the class and the z-depth (+inf for sky).
+// Radiance seen along one ray from `o` with direction d, given the object hit (object_t =
+// +inf for none; `surface` is read only when object_t is finite). Sets the class and the
+// z-depth (+inf for sky).
 inline float ShadeSample(const ShadeParams& p, const float o[3], float dx, float dy, float dz,
-                         float object_t, uint32_t prim, float u, float v, SampleClass* surface,
+                         float object_t, const ObjectSurface& surface, SampleClass* sample_class,
                          float* depth) {
   const float ground_t = GroundDistance(p, o[2], dz);
   if (object_t < ground_t) {
-    *surface = SampleClass::kObject;
+    *sample_class = SampleClass::kObject;
     *depth = object_t;
     const float inverse_norm = 1.0f / std::sqrt(dx * dx + dy * dy + dz * dz);
-    const TexturedHit hit = PrepareObject(p, dx, dy, dz, inverse_norm, object_t, prim, u, v);
+    const TexturedHit hit = PrepareSurface(p, dx, dy, dz, inverse_norm, object_t, surface);
     return p.object_texture->SampleAtLod(hit.u_m, hit.v_m, hit.lod) * hit.light;
   }
   if (ground_t < kInf) {
-    *surface = SampleClass::kGround;
+    *sample_class = SampleClass::kGround;
     *depth = ground_t;
     const float inverse_norm = 1.0f / std::sqrt(dx * dx + dy * dy + dz * dz);
     TexturedHit hit;
@@ -135,7 +154,7 @@ inline float ShadeSample(const ShadeParams& p, const float o[3], float dx, float
     if (!PrepareGround(p, o[0], o[1], dx, dy, dz, inverse_norm, ground_t, &hit, &plain)) return plain;
     return p.ground_texture->SampleAtLod(hit.u_m, hit.v_m, hit.lod) * hit.light;
   }
-  *surface = SampleClass::kSky;
+  *sample_class = SampleClass::kSky;
   *depth = kInf;
   return p.sky;
 }

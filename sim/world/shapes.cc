@@ -73,11 +73,6 @@ void AddQuad(TriangleMesh& mesh, const Eigen::Vector3d& origin, const Eigen::Vec
   mesh.triangles.push_back({a, c, d});
 }
 
-// The radius whose circumference is the nearest whole number of tiles to that of `radius_m`.
-double SeamlessRadius(double radius_m, double tile_size_m) {
-  const double tiles = std::max(1.0, std::round(2 * kPi * radius_m / tile_size_m));
-  return tiles * tile_size_m / (2 * kPi);
-}
 
 // Distance from p to the disk of radius r at height z (normal along z).
 double DiskDistance(double rho, double dz, double r) {
@@ -98,6 +93,11 @@ double RectangleDistance(double x, double y, double normal_offset, double a, dou
 }
 
 }  // namespace
+
+double SeamlessRadius(double radius_m, double tile_size_m) {
+  const double tiles = std::max(1.0, std::round(2 * kPi * radius_m / tile_size_m));
+  return tiles * tile_size_m / (2 * kPi);
+}
 
 double TriangleMesh::TriangleArea_m2(size_t index) const {
   const auto& t = triangles[index];

@@ -20,6 +20,9 @@ inline constexpr int kRoundSegments = 720;
 
 // Round shapes stretch u slightly (less than half a tile over the circumference) so the wall
 // holds a whole number of `tile_size_m` tiles and the texture has no seam.
+// The radius whose circumference is the nearest whole number of `tile_size_m` tiles to that of
+// `radius_m`: the u of a round wall is this radius times the angle about z.
+double SeamlessRadius(double radius_m, double tile_size_m);
 TriangleMesh CylinderMesh(const uavrecon::v1::CylinderSpec& cylinder, double tile_size_m);
 TriangleMesh CuboidMesh(const uavrecon::v1::CuboidSpec& cuboid);
 TriangleMesh DomeMesh(const uavrecon::v1::DomeSpec& dome, double tile_size_m);

@@ -1,0 +1,121 @@
+#include "sim/camera/round_object.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "sim/world/shapes.h"
+
+namespace uavrecon::camera::internal {
+namespace {
+
+constexpr double kNone = std::numeric_limits<double>::infinity();
+
+enum class Part { kNone, kWall, kDisk, kHemisphere };
+
+// Roots of a t^2 + 2 half_b t + c = 0 (a > 0), ascending; false when there are none.
+bool QuadraticRoots(double a, double half_b, double c, double* t0, double* t1) {
+  const double discriminant = half_b * half_b - a * c;
+  if (!(discriminant >= 0)) return false;
+  const double root = std::sqrt(discriminant);
+  *t0 = (-half_b - root) / a;
+  *t1 = (-half_b + root) / a;
+  return true;
+}
+
+// Angle about z in [0, 2 pi), the mesh's seam at 0 (its last column is at 2 pi).
+double AngleAboutZ(double x, double y) {
+  const double angle = std::atan2(y, x);
+  return angle < 0 ? angle + 2 * std::numbers::pi : angle;
+}
+
+}  // namespace
+
+std::optional<RoundObject> RoundObjectOf(const uavrecon::v1::SceneSpec& spec) {
+  const auto& object = spec.object();
+  const double tile_m = spec.texture().tile_size_m();
+  RoundObject round;
+  switch (object.shape()) {
+    case uavrecon::v1::CYLINDER:
+      round.radius_m = object.cylinder().radius_m();
+      round.wall_height_m = object.cylinder().height_m();
+      round.hemisphere_top = false;
+      break;
+    case uavrecon::v1::DOME:
+      round.radius_m = object.dome().radius_m();
+      round.wall_height_m = object.dome().wall_height_m();
+      round.hemisphere_top = true;
+      break;
+    default:
+      return std::nullopt;
+  }
+  round.u_radius_m = world::SeamlessRadius(round.radius_m, tile_m);
+  return round;
+}
+
+RoundHit IntersectRoundObject(const RoundObject& object, const float origin[3], float dx_f,
+                              float dy_f, float dz_f) {
+  const double ox = origin[0], oy = origin[1], oz = origin[2];
+  const double dx = dx_f, dy = dy_f, dz = dz_f;
+  const double r = object.radius_m, h = object.wall_height_m;
+  double best = kNone;
+  Part part = Part::kNone;
+  auto consider = [&](double t, Part candidate) {
+    if (t >= 0 && t < best) {
+      best = t;
+      part = candidate;
+    }
+  };
+  // The wall: |(o + t d)_xy| = r with 0 <= z <= h (both roots: its inside shows through an
+  // open top only in theory, but the rule costs nothing).
+  const double a_xy = dx * dx + dy * dy;
+  double t0 = 0, t1 = 0;
+  if (h > 0 && a_xy > 0 && QuadraticRoots(a_xy, ox * dx + oy * dy, ox * ox + oy * oy - r * r, &t0, &t1)) {
+    for (const double t : {t0, t1}) {
+      const double z = oz + t * dz;
+      if (z >= 0 && z <= h) consider(t, Part::kWall);
+    }
+  }
+  if (object.hemisphere_top) {
+    const double cz = oz - h;
+    if (QuadraticRoots(a_xy + dz * dz, ox * dx + oy * dy + cz * dz, ox * ox + oy * oy + cz * cz - r * r, &t0,
+                       &t1)) {
+      for (const double t : {t0, t1}) {
+        if (oz + t * dz >= h) consider(t, Part::kHemisphere);
+      }
+    }
+  } else if (dz != 0) {
+    const double t = (h - oz) / dz;
+    const double x = ox + t * dx, y = oy + t * dy;
+    if (x * x + y * y <= r * r) consider(t, Part::kDisk);
+  }
+
+  RoundHit hit;
+  if (part == Part::kNone) return hit;
+  hit.t = static_cast<float>(best);
+  const double x = ox + best * dx, y = oy + best * dy, z = oz + best * dz;
+  ObjectSurface& s = hit.surface;
+  switch (part) {
+    case Part::kWall:
+      s = {{static_cast<float>(x / r), static_cast<float>(y / r), 0.0f},
+           static_cast<float>(object.u_radius_m * AngleAboutZ(x, y)),
+           static_cast<float>(z)};
+      break;
+    case Part::kDisk:
+      s = {{0.0f, 0.0f, 1.0f}, static_cast<float>(x), static_cast<float>(y)};
+      break;
+    case Part::kHemisphere: {
+      const double elevation = std::asin(std::clamp((z - h) / r, -1.0, 1.0));
+      s = {{static_cast<float>(x / r), static_cast<float>(y / r), static_cast<float>((z - h) / r)},
+           static_cast<float>(object.u_radius_m * AngleAboutZ(x, y)),
+           static_cast<float>(h + r * elevation)};
+      break;
+    }
+    case Part::kNone:
+      break;
+  }
+  return hit;
+}
+
+}  // namespace uavrecon::camera::internal

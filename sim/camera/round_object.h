@@ -1,0 +1,52 @@
+// Exact ray casting of the spec's round objects, the cylinder and the dome (internal to
+// sim/camera; issue 20). Their meshes have 720 segments about the axis (world/shapes.h), so
+// Embree's BVH holds tens of thousands of thin pieces and every candidate is tested in
+// double (world/portable_triangles.h): that was 57% of the render time of the reference
+// mission. One quadratic per ray replaces it for these shapes; the cuboid (10 triangles) and
+// meshes keep Embree.
+//
+// The surface cast here is the true cylinder or hemisphere, which the mesh approximates from
+// inside within r (1 - cos(pi / 720)), 9.5 um at r = 1 m: below what a pixel resolves at any
+// distance the spec allows. The shading inputs are those the mesh interpolates: the smooth
+// radial normal, u = SeamlessRadius * angle about z, v = height on the wall, rim height plus
+// arc length on the hemisphere, (x, y) on the flat top.
+//
+// Arithmetic is IEEE double with sqrt, atan2 and asin (glibc's SSE2 variants in the portable
+// mode, docs/determinism.md), so a ray gives the same bits on every x86-64 CPU.
+#ifndef UAVRECON_SIM_CAMERA_ROUND_OBJECT_H_
+#define UAVRECON_SIM_CAMERA_ROUND_OBJECT_H_
+
+#include <optional>
+
+#include "sim/camera/shading.h"
+#include "uavrecon/v1/mission.pb.h"
+
+namespace uavrecon::camera::internal {
+
+// A surface of revolution about world z standing on z = 0: a wall of `radius_m` from z = 0 to
+// `wall_height_m`, closed at the top by a flat disk (cylinder) or a hemisphere of the same
+// radius centred on the wall's top (dome). The bottom is open (it rests on the ground).
+struct RoundObject {
+  double radius_m = 0;
+  double wall_height_m = 0;
+  bool hemisphere_top = false;
+  double u_radius_m = 0;  // u = u_radius_m * angle about z in [0, 2 pi)
+};
+
+// The round object of `spec` (CYLINDER or DOME, as validated by sim/spec); nullopt for the
+// other shapes.
+std::optional<RoundObject> RoundObjectOf(const uavrecon::v1::SceneSpec& spec);
+
+// The nearest intersection with t >= 0 of the ray o + t d (d unnormalised; t is in units of
+// d, so with the renderer's optical z = 1 it is the z-depth). t = +inf when the ray misses;
+// then `surface` is unset.
+struct RoundHit {
+  float t = kInf;
+  ObjectSurface surface{};
+};
+RoundHit IntersectRoundObject(const RoundObject& object, const float origin[3], float dx, float dy,
+                              float dz);
+
+}  // namespace uavrecon::camera::internal
+
+#endif  // UAVRECON_SIM_CAMERA_ROUND_OBJECT_H_

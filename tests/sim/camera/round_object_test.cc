@@ -1,0 +1,166 @@
+// The analytic cylinder and dome (sim/camera/round_object.h): single rays against known
+// answers, and whole images against the same scene cast through Embree and the 720-segment
+// mesh, which they replace in the renderer (issue 20).
+#include "sim/camera/round_object.h"
+
+#include <cmath>
+#include <numbers>
+
+#include <opencv2/core.hpp>
+
+#include "gtest/gtest.h"
+#include "sim/camera/renderer.h"
+#include "sim/geometry/angles.h"
+#include "sim/geometry/pose.h"
+#include "sim/spec/defaults.h"
+#include "sim/world/scene.h"
+#include "sim/world/shapes.h"
+
+namespace uavrecon::camera::internal {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+RoundObject Cylinder(double radius_m, double height_m) {
+  auto spec = spec::DefaultMissionSpec().scene();
+  spec.mutable_object()->set_shape(uavrecon::v1::CYLINDER);
+  spec.mutable_object()->mutable_cylinder()->set_radius_m(radius_m);
+  spec.mutable_object()->mutable_cylinder()->set_height_m(height_m);
+  return *RoundObjectOf(spec);
+}
+
+RoundObject Dome(double radius_m, double wall_height_m) {
+  auto spec = spec::DefaultMissionSpec().scene();
+  spec.mutable_object()->set_shape(uavrecon::v1::DOME);
+  spec.mutable_object()->mutable_dome()->set_radius_m(radius_m);
+  spec.mutable_object()->mutable_dome()->set_wall_height_m(wall_height_m);
+  return *RoundObjectOf(spec);
+}
+
+TEST(RoundObjectTest, OnlyTheCylinderAndTheDomeAreRound) {
+  auto spec = spec::DefaultMissionSpec().scene();
+  EXPECT_TRUE(RoundObjectOf(spec).has_value());  // the default is the cylinder
+  spec.mutable_object()->set_shape(uavrecon::v1::CUBOID);
+  EXPECT_FALSE(RoundObjectOf(spec).has_value());
+  spec.mutable_object()->set_shape(uavrecon::v1::MESH);
+  EXPECT_FALSE(RoundObjectOf(spec).has_value());
+}
+
+TEST(RoundObjectTest, ARayAtTheWallHitsItWithTheMeshesSurfaceCoordinates) {
+  const RoundObject cylinder = Cylinder(1.0, 4.5);
+  const float origin[3] = {0.0f, 5.0f, 2.0f};
+  const RoundHit hit = IntersectRoundObject(cylinder, origin, 0.0f, -1.0f, 0.0f);
+  EXPECT_FLOAT_EQ(hit.t, 4.0f);
+  EXPECT_NEAR(hit.surface.normal[0], 0.0, 1e-7);
+  EXPECT_FLOAT_EQ(hit.surface.normal[1], 1.0f);
+  EXPECT_FLOAT_EQ(hit.surface.normal[2], 0.0f);
+  // A quarter turn about z: u = SeamlessRadius * pi / 2, v = height.
+  EXPECT_NEAR(hit.surface.u_m, world::SeamlessRadius(1.0, 1.0) * kPi / 2, 1e-6);
+  EXPECT_FLOAT_EQ(hit.surface.v_m, 2.0f);
+}
+
+TEST(RoundObjectTest, JustBelowTheSeamUIsAWholeTurn) {
+  const RoundObject cylinder = Cylinder(1.0, 4.5);
+  const float origin[3] = {5.0f, -1e-3f, 1.0f};
+  const RoundHit hit = IntersectRoundObject(cylinder, origin, -1.0f, 0.0f, 0.0f);
+  ASSERT_LT(hit.t, kInf);
+  EXPECT_NEAR(hit.surface.u_m, cylinder.u_radius_m * 2 * kPi, 2e-3);
+}
+
+TEST(RoundObjectTest, TheCylinderTopIsAFlatDiskWithPlanarCoordinates) {
+  const RoundObject cylinder = Cylinder(1.0, 4.5);
+  const float origin[3] = {0.3f, -0.2f, 10.0f};
+  const RoundHit hit = IntersectRoundObject(cylinder, origin, 0.0f, 0.0f, -1.0f);
+  EXPECT_FLOAT_EQ(hit.t, 5.5f);
+  EXPECT_FLOAT_EQ(hit.surface.normal[2], 1.0f);
+  EXPECT_FLOAT_EQ(hit.surface.u_m, 0.3f);
+  EXPECT_FLOAT_EQ(hit.surface.v_m, -0.2f);
+}
+
+TEST(RoundObjectTest, TheDomeTopIsAHemisphereWithArcLengthV) {
+  const RoundObject dome = Dome(1.0, 3.5);
+  const float origin[3] = {0.0f, 0.0f, 10.0f};
+  const RoundHit pole = IntersectRoundObject(dome, origin, 0.0f, 0.0f, -1.0f);
+  EXPECT_FLOAT_EQ(pole.t, 5.5f);  // 10 - (3.5 + 1)
+  EXPECT_FLOAT_EQ(pole.surface.normal[2], 1.0f);
+  EXPECT_NEAR(pole.surface.v_m, 3.5 + kPi / 2, 1e-6);
+  // At 45 degrees of elevation, seen horizontally from +x.
+  const float side[3] = {5.0f, 0.0f, static_cast<float>(3.5 + std::sqrt(0.5))};
+  const RoundHit hit = IntersectRoundObject(dome, side, -1.0f, 0.0f, 0.0f);
+  EXPECT_NEAR(hit.t, 5.0 - std::sqrt(0.5), 1e-6);
+  EXPECT_NEAR(hit.surface.v_m, 3.5 + kPi / 4, 1e-6);
+  EXPECT_NEAR(hit.surface.normal[0], std::sqrt(0.5), 1e-6);
+}
+
+TEST(RoundObjectTest, RaysThatPassMissAndTheWallEndsAtItsHeight) {
+  const RoundObject cylinder = Cylinder(1.0, 4.5);
+  const float beside[3] = {5.0f, 1.01f, 2.0f};
+  EXPECT_EQ(IntersectRoundObject(cylinder, beside, -1.0f, 0.0f, 0.0f).t, kInf);
+  const float above[3] = {5.0f, 0.0f, 4.6f};
+  EXPECT_EQ(IntersectRoundObject(cylinder, above, -1.0f, 0.0f, 0.0f).t, kInf);
+  const float behind[3] = {5.0f, 0.0f, 2.0f};
+  EXPECT_EQ(IntersectRoundObject(cylinder, behind, 1.0f, 0.0f, 0.0f).t, kInf);  // t < 0 only
+}
+
+// Whole images: the analytic surface against Embree and the mesh, from near and far, level and
+// from above. The mesh lies inside the true surface by <= 9.5 um and interpolates u along
+// chords, so the two differ only at silhouette pixels and by rounding of the texture lookup.
+class RoundAgainstMeshTest : public ::testing::TestWithParam<uavrecon::v1::ObjectShape> {};
+
+TEST_P(RoundAgainstMeshTest, ImagesMatchTheMeshRendering) {
+  auto spec = spec::DefaultMissionSpec();
+  spec.mutable_scene()->mutable_object()->set_shape(GetParam());
+  auto scene = world::Scene::Create(spec.scene(), spec.seed());
+  ASSERT_TRUE(scene.ok()) << scene.status();
+  auto analytic = StereoRenderer::Create(spec.camera(), scene->get(), spec.seed());
+  auto mesh = StereoRenderer::Create(spec.camera(), scene->get(), spec.seed(), true);
+  ASSERT_TRUE(analytic.ok() && mesh.ok());
+  for (const Eigen::Vector3d& position :
+       {Eigen::Vector3d(2.2, 0.3, 1.5), Eigen::Vector3d(-3.0, 3.0, 4.0), Eigen::Vector3d(0.5, -8.0, 7.0)}) {
+    Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
+    T_world_body.translation() = position;
+    T_world_body.linear() = geometry::BodyRotationFromYawPitch(geometry::YawFacingAxis(position),
+                                                               geometry::DegToRad(position.z() > 3 ? 25.0 : 0.0));
+    const Eigen::Isometry3d T_world_camera = T_world_body * (*analytic)->T_body_camera();
+    RenderedView a, m;
+    (*analytic)->RenderView(T_world_camera, true, 0, &a);
+    (*mesh)->RenderView(T_world_camera, true, 0, &m);
+    const int pixels = a.image.rows * a.image.cols;
+    const int object_pixels = cv::countNonZero(m.surface_class == static_cast<uint8_t>(SurfaceClass::kObject));
+    EXPECT_GT(object_pixels, 10000);
+    const int other_class = cv::countNonZero(a.surface_class != m.surface_class);
+    cv::Mat difference;
+    cv::absdiff(a.image, m.image, difference);
+    const int off_by_more_than_two = cv::countNonZero(difference > 2);
+    // Depth: the mesh lies 9.5 um inside, which along a ray at incidence angle a is 9.5 um /
+    // cos(a): millimetres where rays graze the wall at the silhouette, micrometres elsewhere.
+    int shared = 0, deeper_than_0p1_mm = 0;
+    double worst_depth_m = 0;
+    for (int y = 0; y < a.image.rows; ++y) {
+      for (int x = 0; x < a.image.cols; ++x) {
+        if (a.surface_class.at<uint8_t>(y, x) != static_cast<uint8_t>(SurfaceClass::kObject) ||
+            m.surface_class.at<uint8_t>(y, x) != static_cast<uint8_t>(SurfaceClass::kObject)) {
+          continue;
+        }
+        const double difference_m = std::abs(a.depth_m.at<float>(y, x) - m.depth_m.at<float>(y, x));
+        worst_depth_m = std::max(worst_depth_m, difference_m);
+        deeper_than_0p1_mm += difference_m > 1e-4;
+        ++shared;
+      }
+    }
+    // Silhouette pixels only: the outline is ~2,000 of the 307,200.
+    EXPECT_LT(other_class, pixels / 1000) << position.transpose();
+    EXPECT_LT(off_by_more_than_two, object_pixels / 200) << position.transpose();
+    EXPECT_LT(cv::mean(difference)[0], 0.2) << position.transpose();
+    // Past 0.1 mm needs cos(a) < 0.095, a > 84.5 deg: ~0.5% of a wall's width in the image.
+    EXPECT_LT(deeper_than_0p1_mm, shared / 100) << position.transpose();
+    EXPECT_LT(worst_depth_m, 5e-3) << position.transpose();
+    RecordProperty("worst_depth_difference_m", std::to_string(worst_depth_m));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(CylinderAndDome, RoundAgainstMeshTest,
+                         ::testing::Values(uavrecon::v1::CYLINDER, uavrecon::v1::DOME));
+
+}  // namespace
+}  // namespace uavrecon::camera::internal
