@@ -213,14 +213,18 @@ OrbFeatures OrbExtractor::Extract(const cv::Mat& image) const {
       // Steered BRIEF on the smoothed level, with the pattern rotated in advance per degree.
       const int bin = static_cast<int>(std::lround(angle_deg)) % 360;
       const std::array<int8_t, 4>* rotated = &rotated_patterns_[bin * 256];
+      // Branch-free: the comparisons are coin flips, and a branch per bit mispredicted half
+      // the time (80% of this function's time before).
       Descriptor desc{0, 0, 0, 0};
       const uint8_t* bc = blurred.ptr<uint8_t>(cy) + cx;
       const int bstep = static_cast<int>(blurred.step1());
-      for (int bit = 0; bit < 256; ++bit) {
-        const auto& p = rotated[bit];
-        if (bc[p[1] * bstep + p[0]] < bc[p[3] * bstep + p[2]]) {
-          desc[bit >> 6] |= (uint64_t{1} << (bit & 63));
+      for (int word = 0; word < 4; ++word) {
+        uint64_t bits = 0;
+        for (int bit = 0; bit < 64; ++bit) {
+          const auto& p = rotated[word * 64 + bit];
+          bits |= static_cast<uint64_t>(bc[p[1] * bstep + p[0]] < bc[p[3] * bstep + p[2]]) << bit;
         }
+        desc[word] = bits;
       }
       cv::KeyPoint out_kp = k;
       // cv::resize aligns pixel areas: level pixel x covers level-0 [x s, (x + 1) s).
