@@ -1,6 +1,7 @@
 #include "sim/camera/round_object.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -24,13 +25,42 @@ bool QuadraticRoots(double a, double half_b, double c, double* t0, double* t1) {
   return true;
 }
 
-// Angle about z in [0, 2 pi), the mesh's seam at 0 (its last column is at 2 pi).
-double AngleAboutZ(double x, double y) {
-  const double angle = std::atan2(y, x);
-  return angle < 0 ? angle + 2 * std::numbers::pi : angle;
-}
+// 1 / (2k + 1), k = 0..12, folded at compile time (IEEE division, as at run time).
+constexpr std::array<double, 13> kOddReciprocals = [] {
+  std::array<double, 13> reciprocals{};
+  for (int k = 0; k < 13; ++k) reciprocals[k] = 1.0 / (2 * k + 1);
+  return reciprocals;
+}();
 
 }  // namespace
+
+double AngleAboutZ(double x, double y) {
+  constexpr double kPi = std::numbers::pi;
+  const double ax = std::abs(x), ay = std::abs(y);
+  const double hi = std::max(ax, ay), lo = std::min(ax, ay);
+  if (!(hi > 0)) return 0;
+  // atan of a = lo / hi in [0, 1]; above tan(pi / 8), atan(a) = pi / 4 + atan((a - 1) / (a + 1))
+  // brings the argument into [-tan(pi / 8), tan(pi / 8)].
+  double a = lo / hi, angle = 0;
+  if (a > 0.41421356237309503) {
+    a = (a - 1) / (a + 1);
+    angle = kPi / 4;
+  }
+  // Taylor series to a^25, sum over k of (-1)^k a^(2k+1) / (2k+1): the first term left out
+  // is below 0.4143^27 / 27 < 2e-12. Estrin's scheme in z = a^2 (pairs, then pairs of pairs)
+  // keeps the chain of dependent multiply-adds at 5 instead of Horner's 13.
+  const double z = a * a, z2 = z * z, z4 = z2 * z2, z8 = z4 * z4;
+  const std::array<double, 13>& c = kOddReciprocals;
+  const double p01 = c[0] - c[1] * z, p23 = c[2] - c[3] * z, p45 = c[4] - c[5] * z;
+  const double p67 = c[6] - c[7] * z, p89 = c[8] - c[9] * z, p1011 = c[10] - c[11] * z;
+  const double q0 = p01 + p23 * z2, q1 = p45 + p67 * z2, q2 = p89 + p1011 * z2;
+  const double series = (q0 + q1 * z4) + (q2 + c[12] * z4) * z8;
+  angle += a * series;
+  if (ay > ax) angle = kPi / 2 - angle;
+  if (x < 0) angle = kPi - angle;
+  if (y < 0) angle = 2 * kPi - angle;
+  return angle >= 2 * kPi ? 0.0 : angle;
+}
 
 std::optional<RoundObject> RoundObjectOf(const uavrecon::v1::SceneSpec& spec) {
   const auto& object = spec.object();

@@ -11,8 +11,8 @@
 // radial normal, u = SeamlessRadius * angle about z, v = height on the wall, rim height plus
 // arc length on the hemisphere, (x, y) on the flat top.
 //
-// Arithmetic is IEEE double with sqrt, atan2 and asin (glibc's SSE2 variants in the portable
-// mode, docs/determinism.md), so a ray gives the same bits on every x86-64 CPU.
+// Arithmetic is IEEE double with sqrt, our own AngleAboutZ and asin (glibc's non-FMA variant
+// in the portable mode, docs/determinism.md), so a ray gives the same bits on every x86-64 CPU.
 #ifndef UAVRECON_SIM_CAMERA_ROUND_OBJECT_H_
 #define UAVRECON_SIM_CAMERA_ROUND_OBJECT_H_
 
@@ -36,6 +36,11 @@ struct RoundObject {
 // The round object of `spec` (CYLINDER or DOME, as validated by sim/spec); nullopt for the
 // other shapes.
 std::optional<RoundObject> RoundObjectOf(const uavrecon::v1::SceneSpec& spec);
+
+// atan2(y, x) mapped to [0, 2 pi), within 1e-11 rad, from +, -, *, / only: the same bits on
+// every CPU and compiler flags without FMA contraction, and several times cheaper than
+// glibc's atan2, which was 7% of a mission's time when the wall's u used it. (0, 0) gives 0.
+double AngleAboutZ(double x, double y);
 
 // The nearest intersection with t >= 0 of the ray o + t d (d unnormalised; t is in units of
 // d, so with the renderer's optical z = 1 it is the z-depth). t = +inf when the ray misses;

@@ -37,6 +37,27 @@ RoundObject Dome(double radius_m, double wall_height_m) {
   return *RoundObjectOf(spec);
 }
 
+TEST(RoundObjectTest, AngleAboutZAgreesWithAtan2EverywhereAndKeepsTheSeamAtZero) {
+  double worst = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const double angle = 2 * kPi * i / 200000 + 1e-7 * (i % 7);
+    const double radius = 0.01 + 0.5 * (i % 13);
+    const double x = radius * std::cos(angle), y = radius * std::sin(angle);
+    double expected = std::atan2(y, x);
+    if (expected < 0) expected += 2 * kPi;
+    double error = std::abs(AngleAboutZ(x, y) - expected);
+    error = std::min(error, 2 * kPi - error);  // 0 and 2 pi are the same direction
+    worst = std::max(worst, error);
+  }
+  EXPECT_LT(worst, 1e-11);
+  EXPECT_EQ(AngleAboutZ(1, 0), 0.0);
+  EXPECT_EQ(AngleAboutZ(1, -0.0), 0.0);
+  EXPECT_EQ(AngleAboutZ(0, 0), 0.0);
+  EXPECT_NEAR(AngleAboutZ(0, 1), kPi / 2, 1e-15);
+  EXPECT_NEAR(AngleAboutZ(-1, 0), kPi, 1e-15);
+  EXPECT_NEAR(AngleAboutZ(1, -1e-9), 2 * kPi - 1e-9, 1e-15);
+}
+
 TEST(RoundObjectTest, OnlyTheCylinderAndTheDomeAreRound) {
   auto spec = spec::DefaultMissionSpec().scene();
   EXPECT_TRUE(RoundObjectOf(spec).has_value());  // the default is the cylinder
