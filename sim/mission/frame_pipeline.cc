@@ -38,7 +38,7 @@ FramePipeline::~FramePipeline() {
 }
 
 bool FramePipeline::Process(const vehicle::VehicleState& state, double t_s, int64_t index,
-                            const ApplyTracking& apply) {
+                            const ApplyTracking& apply, const SlamIdle& idle) {
   const Eigen::Isometry3d T_world_body = state.T_world_body();
   camera::StereoFrame& frame = frames_[buffer_];
   const Clock::time_point render_start = Clock::now();
@@ -47,10 +47,14 @@ bool FramePipeline::Process(const vehicle::VehicleState& state, double t_s, int6
   const Eigen::Isometry3d T_world_camera_true = T_world_body * renderer_->T_body_camera();
 
   if (threads_ == 1) {
+    if (!Settle(apply)) return false;
+    if (idle) idle();
     if (sink_) sink_(frame, state, T_world_camera_true);
-    const slam::FrameResult result = slam_->Track(frame.left, frame.right, t_s);
-    AddSlamTimes(result, times_);
-    return apply({result, T_world_camera_true, index});
+    std::promise<slam::FrameResult> tracked;
+    tracked.set_value(slam_->Track(frame.left, frame.right, t_s));
+    in_flight_ = InFlight{tracked.get_future(), T_world_camera_true, index};
+    buffer_ = 1 - buffer_;
+    return true;
   }
 
   // The right image's features on the helper (after the previous frame's tracking there), the
@@ -66,6 +70,7 @@ bool FramePipeline::Process(const vehicle::VehicleState& state, double t_s, int6
   auto [features, right_s] = right_features.get();
   times_->orb_s += right_s;
   if (!Settle(apply)) return false;
+  if (idle) idle();
   if (sink_) sink_(frame, state, T_world_camera_true);
   in_flight_ = InFlight{helper_->Submit([this, l = std::move(left_features), r = std::move(features), t_s]() mutable {
                           return slam_->TrackFeatures(std::move(l), std::move(r), t_s);

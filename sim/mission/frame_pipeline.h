@@ -1,12 +1,16 @@
 // Camera frames from the renderer to SLAM, on one thread or as a two-stage pipeline. Internal
 // to sim/mission (mission_loop.h).
 //
-// threads = 1: each frame is rendered and tracked on the calling thread.
+// Either way, frame k's result is handed back (applied) when frame k+1 has been rendered, just
+// before frame k+1 goes to SLAM, or by Settle: the autonomy stack acts on SLAM one camera
+// period late, as a real one would while the next image is processed.
+// threads = 1: each frame is rendered and tracked on the calling thread; its result waits.
 // threads = 2: frame k+1 is rendered, and its left image's features extracted, on the calling
 // thread while one long-lived helper thread finishes tracking and mapping frame k and then
-// extracts frame k+1's right-image features. Frame k's result is handed back when frame k+1
-// has been rendered (or by Settle). SLAM sees the same calls in the same order either way, so
-// the results are the same bytes (docs/mission.md, "The pipeline").
+// extracts frame k+1's right-image features.
+// SLAM sees the same calls in the same order and results are applied at the same points either
+// way, so the results are the same bytes (docs/mission.md, "The pipeline"); nothing but the
+// endings of a mission waits for the helper.
 #ifndef UAVRECON_SIM_MISSION_FRAME_PIPELINE_H_
 #define UAVRECON_SIM_MISSION_FRAME_PIPELINE_H_
 
@@ -37,6 +41,10 @@ struct TrackedFrame {
 // Called with each frame's result, in frame order; returns false when the mission must end
 // at that frame (SLAM without a pose for too long).
 using ApplyTracking = std::function<bool(const TrackedFrame& frame)>;
+// Called once per frame on the calling thread while SLAM is idle, after the previous frame was
+// applied and before this one reaches SLAM: the one moment the map may be read safely (with
+// two threads the helper tracks in the background otherwise). May be empty.
+using SlamIdle = std::function<void()>;
 
 class FramePipeline {
  public:
@@ -47,14 +55,15 @@ class FramePipeline {
   // Waits for the frame in flight, if any (its result is dropped).
   ~FramePipeline();
 
-  // Renders frame `index` at sim time `t_s` from the vehicle's true state, passes it to the
-  // sink and to SLAM, and calls `apply` for the frame whose tracking completed: this one with
-  // one thread; the previous one with two (before this frame reaches the sink or SLAM). Returns
-  // false, leaving this frame untracked, as soon as `apply` does.
-  bool Process(const vehicle::VehicleState& state, double t_s, int64_t index, const ApplyTracking& apply);
+  // Renders frame `index` at sim time `t_s` from the vehicle's true state, calls `apply` for
+  // the previous frame (if any), then `idle`, then passes this frame to the sink and to SLAM,
+  // leaving its result in flight. Returns false, leaving this frame untracked, as soon as
+  // `apply` does.
+  bool Process(const vehicle::VehicleState& state, double t_s, int64_t index, const ApplyTracking& apply,
+               const SlamIdle& idle);
 
   // Waits for the frame in flight, if any, and applies it; returns what `apply` returned (true
-  // when nothing was in flight).
+  // when nothing was in flight). SLAM is idle afterwards.
   bool Settle(const ApplyTracking& apply);
 
  private:

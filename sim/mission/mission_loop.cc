@@ -169,32 +169,42 @@ MissionResult MissionLoop::Run(const CancelToken* cancel) {
   events_.State(0, v1::Mission::RUNNING, phase_, "mission started");
   for (int64_t step = 0;; ++step) {
     t_s_ = step * dt_s_;
-    if (step % steps_per_frame_ == 0 && !OnCameraFrame(cancel)) break;
+    if (step % steps_per_frame_ == 0 && !OnCameraFrame(step, cancel)) break;
     if (step % steps_per_plan_ == 0 && step > 0 && !OnPlannerTick()) break;
     if (step % steps_per_metrics_ == 0 && step > 0 && !OnMetricsTick(cancel)) break;
     if (!OnLimits(step)) break;
     if (!OnPhysicsStep()) break;
   }
-  // Every ending settled the frame in flight first: SLAM's state is final.
+  // The frame still in flight when the mission ended (at a planner or metrics tick) is tracked
+  // and applied; it cannot change how the mission ended. SLAM's state is final after this.
+  Settle();
   return Summarise();
 }
 
-bool MissionLoop::OnCameraFrame(const CancelToken* cancel) {
+bool MissionLoop::OnCameraFrame(int64_t step, const CancelToken* cancel) {
   if (cancel != nullptr && cancel->cancelled()) {
     if (!Settle()) return false;
     End(v1::Mission::CANCELLED, v1::CANCELLED_BY_USER, "cancelled");
     return false;
   }
-  return pipeline_->Process(vehicle_->state(), t_s_, frame_index_++, apply_frame_);
+  // A planner tick before the next frame reads the map as it is now, after the previous frame:
+  // taken while SLAM is idle, so the tick need not wait for this frame's tracking.
+  const bool plan_before_next_frame = (step + steps_per_frame_ - 1) / steps_per_plan_ > (step - 1) / steps_per_plan_;
+  const SlamIdle copy_map = [this, plan_before_next_frame] {
+    if (!plan_before_next_frame) return;
+    const Clock::time_point start = Clock::now();
+    map_for_planner_.clear();
+    for (const auto& point : slam_->MapPoints()) {
+      map_for_planner_.push_back({point.position_world_m.cast<float>(), point.observing_keyframes});
+    }
+    result_.stage_times.planner_s += SecondsSince(start);
+  };
+  return pipeline_->Process(vehicle_->state(), t_s_, frame_index_++, apply_frame_, copy_map);
 }
 
 bool MissionLoop::OnPlannerTick() {
-  if (!Settle()) return false;
   const Clock::time_point start = Clock::now();
-  planner_map_.clear();
-  for (const auto& point : slam_->MapPoints()) {
-    planner_map_.push_back({point.position_world_m.cast<float>(), point.observing_keyframes});
-  }
+  planner_map_ = map_for_planner_;
   planner_->Update({t_s_, planner_map_, estimated_body_position_m_});
   result_.stage_times.planner_s += SecondsSince(start);
   if (auto plan = planner_->TakeNewPlan()) {
@@ -212,7 +222,6 @@ bool MissionLoop::OnPlannerTick() {
 }
 
 bool MissionLoop::OnMetricsTick(const CancelToken* cancel) {
-  if (!Settle()) return false;
   const Clock::time_point start = Clock::now();
   CropForEvaluation(planner_map_, spec_.planner(), &eval_cloud_);
   // A dense ground truth takes seconds to score against: a cancel may not wait for it.
@@ -304,7 +313,7 @@ bool MissionLoop::ApplyFrame(const TrackedFrame& frame) {
   }
   if (frame.index == 0) return true;  // not initialised yet: no limit runs
   without_pose_s_ += 1.0 / spec_.camera().frame_rate_hz();
-  if (without_pose_s_ <= spec_.limits().max_slam_lost_s()) return true;
+  if (without_pose_s_ <= spec_.limits().max_slam_lost_s() || ended_) return true;
   End(v1::Mission::FAILED, v1::SLAM_LOST,
       absl::StrFormat("SLAM had no pose for %.1f s (state %s) at t = %.1f s: the %s texture gives too few "
                       "features to track",
@@ -317,6 +326,7 @@ bool MissionLoop::ApplyFrame(const TrackedFrame& frame) {
 bool MissionLoop::Settle() { return pipeline_->Settle(apply_frame_); }
 
 void MissionLoop::End(v1::Mission::State state, v1::TerminationReason reason, std::string error) {
+  ended_ = true;
   final_state_ = state;
   reason_ = reason;
   error_ = std::move(error);

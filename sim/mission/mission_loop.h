@@ -9,9 +9,10 @@
 //     every step                OnLimits        sim- and wall-time limits
 //     every step                OnPhysicsStep   setpoint -> controller -> Bullet; collisions
 //
-// Each On... returns false when the mission has ended (End recorded how). Everything that
-// reads SLAM's state waits for the frame in flight first (FramePipeline::Settle), so one and
-// two threads give the same bytes.
+// Each On... returns false when the mission has ended (End recorded how). SLAM's results are
+// applied one frame late in both thread modes (FramePipeline), and the planner reads a copy of
+// the map taken while SLAM is idle, so one and two threads give the same bytes and only the
+// endings wait for the frame in flight.
 #ifndef UAVRECON_SIM_MISSION_MISSION_LOOP_H_
 #define UAVRECON_SIM_MISSION_MISSION_LOOP_H_
 
@@ -72,7 +73,7 @@ class MissionLoop {
   MissionLoop(const uavrecon::v1::MissionSpec& spec, const RunOptions& options, MissionObserver* observer);
   absl::Status Build(const CancelToken* cancel);
 
-  bool OnCameraFrame(const CancelToken* cancel);
+  bool OnCameraFrame(int64_t step, const CancelToken* cancel);
   bool OnPlannerTick();
   bool OnMetricsTick(const CancelToken* cancel);
   bool OnLimits(int64_t step);
@@ -124,11 +125,13 @@ class MissionLoop {
   Eigen::Isometry3d T_camera_body_ = Eigen::Isometry3d::Identity();
   double without_pose_s_ = 0;
   std::vector<Eigen::Vector3d> ate_estimated_, ate_true_;
-  std::vector<planner::MapPoint> planner_map_;
+  std::vector<planner::MapPoint> planner_map_;      // the last planner tick's map
+  std::vector<planner::MapPoint> map_for_planner_;  // copied for the next tick (OnCameraFrame)
   std::vector<Eigen::Vector3f> eval_cloud_;
   std::vector<CloudPoint> snapshot_;
 
   // How it ended.
+  bool ended_ = false;  // End was called: a later SLAM loss does not change the ending
   uavrecon::v1::Mission::State final_state_ = uavrecon::v1::Mission::SUCCEEDED;
   uavrecon::v1::TerminationReason reason_ = uavrecon::v1::TERMINATION_REASON_UNSPECIFIED;
   std::string error_;

@@ -271,11 +271,14 @@ TEST(MissionRunnerPipelineTest, CancellationCollisionAndSlamLostEndAsWithOneThre
     ASSERT_TRUE(one.ok() && pipelined.ok());
     ASSERT_EQ(one->summary.termination_reason(), v1::SLAM_LOST);
     EXPECT_EQ(pipelined->summary.termination_reason(), v1::SLAM_LOST);
-    // The same frame fails; only the flight runs on for one camera period before it is acted on.
+    // The same frame fails and is acted on at the same point (the next frame, in both modes):
+    // the flight too is the same.
     EXPECT_EQ(pipelined->summary.sim_time_s(), one->summary.sim_time_s());
     EXPECT_EQ(pipelined->error, one->error);
     EXPECT_EQ(TumBytes(pipelined->estimated_trajectory), TumBytes(one->estimated_trajectory));
-    EXPECT_EQ(pipelined->true_trajectory.size(), one->true_trajectory.size());
+    EXPECT_EQ(TumBytes(pipelined->true_trajectory), TumBytes(one->true_trajectory));
+    EXPECT_EQ(pipelined->summary.path_length_m(), one->summary.path_length_m());
+    EXPECT_EQ(pipelined->summary.energy_j(), one->summary.energy_j());
   }
 }
 
