@@ -73,8 +73,11 @@ LocalBundleAdjustmentStats LocalBundleAdjust(int64_t keyframe_id, const StereoCa
     T0s[id] = keyframes.at(id).frame.T_camera_world;
   }
 
+  // One robust loss per residual kind, shared by all residual blocks (it has no state): saves
+  // an allocation per observation. Declared before the problem, which must not outlive them.
+  ceres::HuberLoss stereo_loss(std::sqrt(kChi2Stereo)), mono_loss(std::sqrt(kChi2Mono));
   ceres::Problem::Options problem_options;
-  problem_options.loss_function_ownership = ceres::TAKE_OWNERSHIP;
+  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
   for (int64_t pid : local_points) {
     const Eigen::Vector3d& p = points.at(pid).position_world;
@@ -92,13 +95,13 @@ LocalBundleAdjustmentStats LocalBundleAdjust(int64_t keyframe_id, const StereoCa
             new ceres::AutoDiffCostFunction<ReprojectionError<true>, 3, 6, 3>(
                 new ReprojectionError<true>(camera, k.pt.x, k.pt.y, kf.frame.u_right[index],
                                             inv_sigma, T0s.at(kf_id))),
-            new ceres::HuberLoss(std::sqrt(kChi2Stereo)), delta, point);
+            &stereo_loss, delta, point);
       } else {
         problem.AddResidualBlock(
             new ceres::AutoDiffCostFunction<ReprojectionError<false>, 2, 6, 3>(
                 new ReprojectionError<false>(camera, k.pt.x, k.pt.y, -1, inv_sigma,
                                              T0s.at(kf_id))),
-            new ceres::HuberLoss(std::sqrt(kChi2Mono)), delta, point);
+            &mono_loss, delta, point);
       }
       ++stats.observations;
     }
