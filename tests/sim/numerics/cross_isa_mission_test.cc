@@ -32,8 +32,11 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-// The short mission of tests/sim/mission/mission_runner_test.cc.
+// The short mission of tests/sim/mission/mission_runner_test.cc, on the cuboid: the cylinder
+// and the dome are cast analytically (sim/camera/round_object.h), so only a shape that goes
+// through Embree shows that Embree's kernels do not change the images.
 constexpr char kShortMission[] = R"({
+  "scene": {"object": {"shape": "CUBOID"}},
   "camera": {"width_px": 320, "height_px": 240},
   "planner": {"helix_height_m": 1.5, "initial_helix_rotations": 0.5,
               "termination": {"max_mission_time_s": 45}},
