@@ -324,14 +324,14 @@ void Tracker::UpdateLocalMap(const Frame& frame) {
     in_local.insert(nearby[k].second);
   }
   local_points_.clear();
-  absl::flat_hash_set<int64_t> seen;
-  seen.reserve(4 * frame.size());
+  const int64_t update = ++local_map_updates_;
+  listed_in_update_.resize(static_cast<size_t>(map_.next_point_id()), 0);
   for (int64_t kf_id : local_keyframes_) {
     for (int64_t pid : map_.keyframes().at(kf_id).frame.map_point_ids) {
-      if (pid >= 0 && !seen.contains(pid) && map_.points().count(pid)) {
-        seen.insert(pid);
-        local_points_.push_back(pid);
-      }
+      if (pid < 0 || listed_in_update_[pid] == update) continue;
+      if (!map_.points().count(pid)) continue;
+      listed_in_update_[pid] = update;
+      local_points_.push_back(pid);
     }
   }
 }

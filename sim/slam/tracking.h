@@ -87,6 +87,11 @@ class Tracker {
   int64_t last_relocalization_frame_id_ = -1000;
   std::vector<int64_t> local_keyframes_;
   std::vector<int64_t> local_points_;
+  // Per map point id: the UpdateLocalMap call that last listed it (ORB-SLAM2's
+  // mnTrackReferenceForFrame), so the ~80k ids of the local keyframes are deduplicated with an
+  // array read each instead of a set lookup.
+  std::vector<int64_t> listed_in_update_;
+  int64_t local_map_updates_ = 0;
   std::vector<int64_t> nearby_keyframes_;  // local keyframes found by proximity only
 };
 
