@@ -1,5 +1,6 @@
 #include "client/experiment_command.h"
 
+#include <algorithm>
 #include <atomic>
 #include <fstream>
 #include <filesystem>
@@ -31,7 +32,9 @@ struct ExperimentArgs {
   std::string out_dir;
   std::string spec_path;  // empty: the default spec
   int seeds = 5;
-  int jobs = 2;
+  // One mission per core: two single-thread missions side by side make more sim seconds per
+  // wall second than one two-thread mission (docs/mission.md, Speed).
+  int jobs = static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 64u));
   double max_sim_time_s = -1;
   bool report_only = false;
 };
@@ -204,7 +207,7 @@ void AddExperimentCommand(CLI::App& app, int* exit_code) {
   thesis->add_option("--out", args->out_dir, "Output folder")->required();
   thesis->add_option("--spec", args->spec_path, "Base spec (default: the default spec, thesis Table 5.3)");
   thesis->add_option("--seeds", args->seeds, "Seeds 1..N")->check(CLI::Range(1, 100))->capture_default_str();
-  thesis->add_option("--jobs", args->jobs, "Missions at once (one core each)")->check(CLI::Range(1, 64))
+  thesis->add_option("--jobs", args->jobs, "Missions at once (one core each; default: the cores)")->check(CLI::Range(1, 64))
       ->capture_default_str();
   thesis->add_option("--max-sim-time-s", args->max_sim_time_s, "Override limits.max_sim_time_s");
   thesis->add_flag("--report-only", args->report_only,
