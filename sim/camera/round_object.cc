@@ -97,8 +97,8 @@ RoundHit IntersectRoundObject(const RoundObject& object, const float origin[3], 
       part = candidate;
     }
   };
-  // The wall: |(o + t d)_xy| = r with 0 <= z <= h (both roots: its inside shows through an
-  // open top only in theory, but the rule costs nothing).
+  // The wall: |(o + t d)_xy| = r with 0 <= z <= h. Both roots: the inside could only show
+  // through the open bottom, which rests on the ground, but testing it costs nothing.
   const double a_xy = dx * dx + dy * dy;
   double t0 = 0, t1 = 0;
   if (h > 0 && a_xy > 0 && QuadraticRoots(a_xy, ox * dx + oy * dy, ox * ox + oy * oy - r * r, &t0, &t1)) {
