@@ -371,6 +371,7 @@ void StereoRenderer::AntiAliasEdges(const Eigen::Isometry3d& T_world_camera, int
   const float cx = static_cast<float>(k.cx_px), cy = static_cast<float>(k.cy_px);
   const float step = 1.0f / samples_per_axis;
   std::vector<float> sums(edges.size(), 0.0f);
+  const internal::RoundObject* round = shading_->round ? &*shading_->round : nullptr;
   Packet packet;
   for (size_t start = 0; start < total; start += kPacket) {
     const int n = static_cast<int>(std::min<size_t>(kPacket, total - start));
@@ -389,7 +390,6 @@ void StereoRenderer::AntiAliasEdges(const Eigen::Isometry3d& T_world_camera, int
       packet.rays.ray.dir_z[i] = dz;
       packet.valid[i] = i < n ? -1 : 0;
     }
-    const internal::RoundObject* round = shading_->round ? &*shading_->round : nullptr;
     if (round == nullptr) {
       internal::CullRays(shading_->object_bound, rays.origin, packet.rays.ray.dir_x, packet.rays.ray.dir_y,
                          packet.rays.ray.dir_z, kPacket, packet.valid);
