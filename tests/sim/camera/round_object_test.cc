@@ -21,21 +21,18 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-RoundObject Cylinder(double radius_m, double height_m) {
+// The round object of the default scene with `shape` and the given radius and wall height.
+RoundObject Round(uavrecon::v1::ObjectShape shape, double radius_m, double wall_height_m) {
   auto spec = spec::DefaultMissionSpec().scene();
-  spec.mutable_object()->set_shape(uavrecon::v1::CYLINDER);
+  spec.mutable_object()->set_shape(shape);
   spec.mutable_object()->mutable_cylinder()->set_radius_m(radius_m);
-  spec.mutable_object()->mutable_cylinder()->set_height_m(height_m);
-  return *RoundObjectOf(spec);
-}
-
-RoundObject Dome(double radius_m, double wall_height_m) {
-  auto spec = spec::DefaultMissionSpec().scene();
-  spec.mutable_object()->set_shape(uavrecon::v1::DOME);
+  spec.mutable_object()->mutable_cylinder()->set_height_m(wall_height_m);
   spec.mutable_object()->mutable_dome()->set_radius_m(radius_m);
   spec.mutable_object()->mutable_dome()->set_wall_height_m(wall_height_m);
   return *RoundObjectOf(spec);
 }
+RoundObject Cylinder(double radius_m, double height_m) { return Round(uavrecon::v1::CYLINDER, radius_m, height_m); }
+RoundObject Dome(double radius_m, double wall_height_m) { return Round(uavrecon::v1::DOME, radius_m, wall_height_m); }
 
 TEST(RoundObjectTest, AngleAboutZAgreesWithAtan2EverywhereAndKeepsTheSeamAtZero) {
   double worst = 0;
