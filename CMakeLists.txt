@@ -56,7 +56,6 @@ find_package(embree 3 CONFIG REQUIRED)
 find_package(assimp CONFIG REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d calib3d)
 find_package(Bullet REQUIRED)
-find_package(Ceres REQUIRED)
 find_package(PCL 1.13 REQUIRED COMPONENTS common octree kdtree search filters features registration)
 
 add_subdirectory(base)

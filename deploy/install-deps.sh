@@ -21,7 +21,7 @@ build_packages=(
   # simulation: rendering, physics, meshes
   libembree-dev libbullet-dev libassimp-dev
   # perception and geometry
-  libopencv-dev libceres-dev libpcl-dev
+  libopencv-dev libpcl-dev
   # service: storage, HTTP, CLI, JSON
   libsqlite3-dev libcpp-httplib-dev libcli11-dev nlohmann-json3-dev
   # web viewer (three.js from npm)
@@ -50,8 +50,6 @@ runtime_packages=(
   libembree3-3 libbullet3.24 libassimp5
   libopencv-core406 libopencv-imgproc406 libopencv-imgcodecs406 libopencv-features2d406
   libopencv-calib3d406
-  # Ceres's link interface: glog, SuiteSparse, ATLAS (libf77blas.so.3 is ATLAS's own)
-  libgoogle-glog0v6 libcholmod3 libcxsparse3 libatlas3-base
   libpcl-common1.13 libpcl-kdtree1.13 libpcl-octree1.13 libpcl-search1.13
   libsqlite3-0 libcpp-httplib0.11
 )

@@ -5,7 +5,7 @@
 // ifunc when the CPU has FMA and AVX2 (or FMA4), and the SSE2 variants otherwise. The two
 // round differently: on 2e7 random arguments sin, cos, exp and pow differ in about 7 of 10,000
 // calls, atan2 in 2.5 and log in 0.4 (docs/determinism.md). Every library of a mission calls
-// them (Eigen, Ceres's rotations, OpenCV, Bullet, PCL, our own code), and SLAM and flight
+// them (Eigen, OpenCV, Bullet, PCL, our own code), and SLAM and flight
 // amplify a last-bit difference into a different map. glibc makes the choice while loading
 // the process, before main(), and only the GLIBC_TUNABLES environment variable changes it:
 // EnsurePortableLibm therefore re-executes the program once with the tunable set.

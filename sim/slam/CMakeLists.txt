@@ -7,6 +7,7 @@ uavrecon_library(uavrecon_sim_slam
     map.cc
     projection_matcher.cc
     pose_optimizer.cc
+    bundle_adjustment.cc
     local_bundle_adjuster.cc
     keyframe_triangulator.cc
     local_mapper.cc
@@ -14,6 +15,5 @@ uavrecon_library(uavrecon_sim_slam
     tracking.cc
     stereo_slam.cc
   DEPS uavrecon_proto uavrecon_sim_geometry uavrecon_sim_spec absl::status absl::statusor Eigen3::Eigen opencv_core
-  PRIVATE_DEPS opencv_imgproc opencv_features2d opencv_calib3d Ceres::ceres absl::strings absl::flat_hash_map absl::flat_hash_set)
+  PRIVATE_DEPS opencv_imgproc opencv_features2d opencv_calib3d absl::strings absl::flat_hash_map absl::flat_hash_set)
 target_include_directories(uavrecon_sim_slam SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_include_directories(uavrecon_sim_slam SYSTEM PRIVATE ${CERES_INCLUDE_DIRS})

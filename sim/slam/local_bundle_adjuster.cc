@@ -1,13 +1,11 @@
 #include "sim/slam/local_bundle_adjuster.h"
 
-#include <array>
+#include <algorithm>
 #include <cmath>
-#include <map>
-#include <set>
 #include <vector>
 
-#include <ceres/ceres.h>
-
+#include "absl/container/flat_hash_map.h"
+#include "sim/slam/bundle_adjustment.h"
 #include "sim/slam/reprojection_error.h"
 
 namespace uavrecon::slam {
@@ -30,6 +28,11 @@ double KeyFrameObservationChi2(const KeyFrame& kf, int index, const Eigen::Vecto
                          scales.inv_sigma2[k.octave], *stereo);
 }
 
+void SortUnique(std::vector<int64_t>* ids) {
+  std::sort(ids->begin(), ids->end());
+  ids->erase(std::unique(ids->begin(), ids->end()), ids->end());
+}
+
 }  // namespace
 
 LocalBundleAdjustmentStats LocalBundleAdjust(int64_t keyframe_id, const StereoCameraModel& camera,
@@ -38,96 +41,58 @@ LocalBundleAdjustmentStats LocalBundleAdjust(int64_t keyframe_id, const StereoCa
   auto& keyframes = map->keyframes();
   auto& points = map->points();
 
-  std::set<int64_t> local_kfs = {keyframe_id};
-  for (int64_t other : map->BestCovisible(keyframe_id, kMaxLocalKeyFrames)) local_kfs.insert(other);
-  std::set<int64_t> local_points;
+  // The window: sorted ids, so the problem (and so the result) depends on the map alone.
+  std::vector<int64_t> local_kfs = map->BestCovisible(keyframe_id, kMaxLocalKeyFrames);
+  local_kfs.push_back(keyframe_id);
+  SortUnique(&local_kfs);
+  std::vector<int64_t> local_points;
   for (int64_t kf_id : local_kfs) {
     for (int64_t pid : keyframes.at(kf_id).frame.map_point_ids) {
-      if (pid >= 0 && points.count(pid)) local_points.insert(pid);
+      if (pid >= 0 && points.count(pid)) local_points.push_back(pid);
     }
   }
-  std::set<int64_t> fixed_kfs;
+  SortUnique(&local_points);
+  std::vector<int64_t> window_kfs = local_kfs;  // local, then the fixed ones that see a point
   for (int64_t pid : local_points) {
-    for (const auto& [kf_id, index] : points.at(pid).observations) {
-      if (!local_kfs.count(kf_id)) fixed_kfs.insert(kf_id);
-    }
+    for (const auto& [kf_id, index] : points.at(pid).observations) window_kfs.push_back(kf_id);
   }
-  if (local_kfs.count(0)) {
-    local_kfs.erase(0);
-    fixed_kfs.insert(0);  // the anchor keyframe is never moved
+  SortUnique(&window_kfs);
+  // The anchor keyframe is never moved.
+  const auto is_free = [&](int64_t id) {
+    return id != 0 && std::binary_search(local_kfs.begin(), local_kfs.end(), id);
+  };
+  BundleProblem problem;
+  absl::flat_hash_map<int64_t, int> pose_index;
+  for (int64_t id : window_kfs) {
+    pose_index[id] = static_cast<int>(problem.T_camera_world.size());
+    problem.T_camera_world.push_back(keyframes.at(id).frame.T_camera_world);
+    problem.pose_fixed.push_back(is_free(id) ? 0 : 1);
+    if (is_free(id)) ++stats.local_keyframes;
   }
-  stats.local_keyframes = static_cast<int>(local_kfs.size());
-  stats.fixed_keyframes = static_cast<int>(fixed_kfs.size());
+  stats.fixed_keyframes = static_cast<int>(window_kfs.size()) - stats.local_keyframes;
   stats.points = static_cast<int>(local_points.size());
-  if (local_kfs.empty()) return stats;
+  if (stats.local_keyframes == 0) return stats;
 
-  std::map<int64_t, std::array<double, 6>> deltas;
-  std::map<int64_t, Eigen::Isometry3d> T0s;
-  std::map<int64_t, std::array<double, 3>> positions;
-  for (int64_t id : local_kfs) {
-    deltas[id] = {0, 0, 0, 0, 0, 0};
-    T0s[id] = keyframes.at(id).frame.T_camera_world;
-  }
-  for (int64_t id : fixed_kfs) {
-    deltas[id] = {0, 0, 0, 0, 0, 0};
-    T0s[id] = keyframes.at(id).frame.T_camera_world;
-  }
-
-  // One robust loss per residual kind, shared by all residual blocks (it has no state): saves
-  // an allocation per observation. Declared before the problem, which must not outlive them.
-  ceres::HuberLoss stereo_loss(std::sqrt(kChi2Stereo)), mono_loss(std::sqrt(kChi2Mono));
-  ceres::Problem::Options problem_options;
-  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem problem(problem_options);
   for (int64_t pid : local_points) {
-    const Eigen::Vector3d& p = points.at(pid).position_world;
-    positions[pid] = {p.x(), p.y(), p.z()};
-  }
-  for (int64_t pid : local_points) {
-    double* point = positions[pid].data();
-    for (const auto& [kf_id, index] : points.at(pid).observations) {
-      const KeyFrame& kf = keyframes.at(kf_id);
-      const auto& k = kf.frame.keypoints[index];
-      const double inv_sigma = std::sqrt(scales.inv_sigma2[k.octave]);
-      double* delta = deltas.at(kf_id).data();
-      if (kf.frame.u_right[index] >= 0) {
-        problem.AddResidualBlock(
-            new ceres::AutoDiffCostFunction<ReprojectionError<true>, 3, 6, 3>(
-                new ReprojectionError<true>(camera, k.pt.x, k.pt.y, kf.frame.u_right[index],
-                                            inv_sigma, T0s.at(kf_id))),
-            &stereo_loss, delta, point);
-      } else {
-        problem.AddResidualBlock(
-            new ceres::AutoDiffCostFunction<ReprojectionError<false>, 2, 6, 3>(
-                new ReprojectionError<false>(camera, k.pt.x, k.pt.y, -1, inv_sigma,
-                                             T0s.at(kf_id))),
-            &mono_loss, delta, point);
-      }
-      ++stats.observations;
+    const MapPoint& point = points.at(pid);
+    const int point_index = static_cast<int>(problem.points_world.size());
+    problem.points_world.push_back(point.position_world);
+    for (const auto& [kf_id, index] : point.observations) {
+      const Frame& frame = keyframes.at(kf_id).frame;
+      const auto& k = frame.keypoints[index];
+      problem.observations.push_back({pose_index.at(kf_id), point_index, k.pt.x, k.pt.y,
+                                      frame.u_right[index] >= 0 ? frame.u_right[index] : -1.0,
+                                      std::sqrt(scales.inv_sigma2[k.octave])});
     }
   }
-  for (int64_t id : fixed_kfs) {
-    if (problem.HasParameterBlock(deltas.at(id).data())) {
-      problem.SetParameterBlockConstant(deltas.at(id).data());
-    }
-  }
-
-  ceres::Solver::Options options;
-  // At most 11 free poses: the reduced camera system is at most 66 x 66, which a dense
-  // Cholesky solves faster than the sparse one (measured with callgrind, docs/slam.md).
-  options.linear_solver_type = ceres::DENSE_SCHUR;
-  options.num_threads = 1;
-  options.max_num_iterations = kMaxIterations;
-  options.logging_type = ceres::SILENT;
-  ceres::Solver::Summary summary;
-  ceres::Solve(options, &problem, &summary);
+  stats.observations = static_cast<int>(problem.observations.size());
+  SolveBundleAdjustment(camera, kMaxIterations, &problem);
 
   for (int64_t id : local_kfs) {
-    keyframes.at(id).frame.T_camera_world = ApplyIncrement(deltas.at(id).data(), T0s.at(id));
+    if (is_free(id)) keyframes.at(id).frame.T_camera_world = problem.T_camera_world[pose_index.at(id)];
   }
-  for (int64_t pid : local_points) {
-    const auto& p = positions.at(pid);
-    points.at(pid).position_world = Eigen::Vector3d(p[0], p[1], p[2]);
+  for (size_t i = 0; i < local_points.size(); ++i) {
+    points.at(local_points[i]).position_world = problem.points_world[i];
   }
 
   // Remove observations that fail the chi-square test (ORB-SLAM2's outlier handling).

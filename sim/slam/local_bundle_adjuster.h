@@ -21,7 +21,8 @@ struct LocalBundleAdjustmentStats {
   int removed_observations = 0;
 };
 
-// Single-threaded and deterministic (ordered containers, Ceres with one thread).
+// Single-threaded and deterministic: the problem is built from sorted ids and solved by
+// bundle_adjustment.h.
 LocalBundleAdjustmentStats LocalBundleAdjust(int64_t keyframe_id, const StereoCameraModel& camera,
                                              const PyramidScales& scales, Map* map);
 

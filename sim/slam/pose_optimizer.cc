@@ -12,7 +12,6 @@ namespace {
 
 constexpr int kRounds = 4;               // ORB-SLAM2: 4 optimisations, re-classifying between
 constexpr int kMaxIterations = 10;       // per round (ORB-SLAM2: 10)
-constexpr double kMinDepth_m = 1e-6;
 constexpr double kFunctionTolerance = 1e-6;   // relative cost change that ends a round
 constexpr double kStepTolerance = 1e-10;      // |delta| that ends a round
 
@@ -24,43 +23,17 @@ struct Observation {
   bool stereo;
 };
 
-// Huber cost of one observation's squared whitened residual `s` (Ceres's HuberLoss(a) with
-// a^2 = `chi2`: s below a^2, 2 a sqrt(s) - a^2 above) and its IRLS weight rho'(s).
-inline double Huber(double s, double chi2, double* weight) {
-  if (s <= chi2) {
-    *weight = 1.0;
-    return s;
-  }
-  const double a = std::sqrt(chi2), r = std::sqrt(s);
-  *weight = a / r;
-  return 2.0 * a * r - chi2;
-}
-
-// Whitened residual (observed minus projected, as ReprojectionError) of `o` at pose T.
-// Returns the number of rows (2 or 3), 0 if the point is behind the camera. With J != null
-// also fills the rows of d residual / d delta, delta = (omega, t) applied on the left.
+// Whitened residual of `o` at pose T (reprojection_error.h). Returns the number of rows (2 or
+// 3), 0 if the point is behind the camera. With J != null also fills the rows of
+// d residual / d delta, delta = (omega, t) applied on the left.
 int Residual(const StereoCameraModel& camera, const Observation& o, const Eigen::Matrix3d& R,
              const Eigen::Vector3d& t, double* r, Eigen::Matrix<double, 3, 6>* J) {
   const Eigen::Vector3d p = R * o.p_world + t;
-  if (p.z() < kMinDepth_m) return 0;
-  const double inv_z = 1.0 / p.z();
-  const double x = p.x() * inv_z, y = p.y() * inv_z;
-  r[0] = (o.u - (camera.fx_px * x + camera.cx_px)) * o.inv_sigma;
-  r[1] = (o.v - (camera.fy_px * y + camera.cy_px)) * o.inv_sigma;
-  if (o.stereo) r[2] = (o.u - o.ur) - camera.bf() * inv_z;
-  if (J != nullptr) {
-    // d r / d p, then d p / d delta = [-[p]x  I], so a row a gives (p x a, a).
-    Eigen::Vector3d a[3];
-    a[0] = Eigen::Vector3d(camera.fx_px * inv_z, 0, -camera.fx_px * x * inv_z) * -o.inv_sigma;
-    a[1] = Eigen::Vector3d(0, camera.fy_px * inv_z, -camera.fy_px * y * inv_z) * -o.inv_sigma;
-    a[2] = Eigen::Vector3d(0, 0, camera.bf() * inv_z * inv_z);
-    const int rows = o.stereo ? 3 : 2;
-    for (int k = 0; k < rows; ++k) {
-      J->row(k).head<3>() = p.cross(a[k]).transpose();
-      J->row(k).tail<3>() = a[k].transpose();
-    }
-  }
-  return o.stereo ? 3 : 2;
+  Eigen::Matrix3d dr_dp;
+  const int rows = WhitenedResidual(camera, p, o.u, o.v, o.stereo ? o.ur : -1.0, o.inv_sigma, r,
+                                    J != nullptr ? &dr_dp : nullptr);
+  if (rows > 0 && J != nullptr) PoseJacobian(dr_dp, p, rows, J);
+  return rows;
 }
 
 double TotalCost(const StereoCameraModel& camera, const std::vector<Observation>& obs,
@@ -74,7 +47,7 @@ double TotalCost(const StereoCameraModel& camera, const std::vector<Observation>
     if (rows == 0) continue;
     double s = 0;
     for (int i = 0; i < rows; ++i) s += r[i] * r[i];
-    cost += Huber(s, obs[k].stereo ? kChi2Stereo : kChi2Mono, &weight);
+    cost += HuberCost(s, obs[k].stereo ? kChi2Stereo : kChi2Mono, &weight);
   }
   return cost;
 }
@@ -97,7 +70,7 @@ Eigen::Isometry3d Minimize(const StereoCameraModel& camera, const std::vector<Ob
       if (rows == 0) continue;
       double s = 0;
       for (int i = 0; i < rows; ++i) s += r[i] * r[i];
-      Huber(s, obs[k].stereo ? kChi2Stereo : kChi2Mono, &weight);
+      HuberCost(s, obs[k].stereo ? kChi2Stereo : kChi2Mono, &weight);
       for (int i = 0; i < rows; ++i) {
         H.selfadjointView<Eigen::Upper>().rankUpdate(J.row(i).transpose(), weight);
         g += weight * r[i] * J.row(i).transpose();

@@ -1,75 +1,71 @@
-// Stereo and monocular reprojection residuals for Ceres (ORB-SLAM2 III-B). A pose is a
-// 6-vector increment (angle-axis, translation) applied on the left of a fixed linearisation
-// pose: p_camera = R(delta) * (T0 * p_world) + t(delta). Increments stay small, so the
-// angle-axis parameterisation never nears its singularity.
+// Stereo and monocular reprojection residuals (ORB-SLAM2 III-B), their derivatives and the
+// robust loss, shared by motion-only BA (pose_optimizer.h) and bundle adjustment
+// (bundle_adjustment.h). A pose increment is a 6-vector delta = (omega, t) applied on the
+// left: T <- exp(delta) * T, so d p_camera / d delta = [-[p_camera]x  I].
 #ifndef UAVRECON_SIM_SLAM_REPROJECTION_ERROR_H_
 #define UAVRECON_SIM_SLAM_REPROJECTION_ERROR_H_
 
-#include <ceres/ceres.h>
-#include <ceres/rotation.h>
+#include <cmath>
 
+#include <Eigen/Core>
 #include <Eigen/Geometry>
 
 #include "sim/slam/types.h"
 
 namespace uavrecon::slam {
 
-// Residual (u_l, v, [disparity]) observed minus projected. u_l and v are whitened by 1/sigma
-// of the keypoint's level (ORB-SLAM2 III-B). kStereo adds the disparity u_l - u_r = bf / z
-// with sigma 1 px at every level: our stereo matcher measures it on the full-resolution
-// image (stereo_matcher.h), so a coarse keypoint's depth is as well known as a fine one's.
-// This is ORB-SLAM2's (u_l, v, u_r) observation with a different (diagonal) weighting.
-template <bool kStereo>
-struct ReprojectionError {
-  ReprojectionError(const StereoCameraModel& camera, double u, double v, double ur,
-                    double inv_sigma, const Eigen::Isometry3d& T0)
-      : camera(camera), u(u), v(v), ur(ur), inv_sigma(inv_sigma), T0(T0) {}
+// Points closer to the image plane than this give no residual (they are behind the camera).
+inline constexpr double kMinResidualDepth_m = 1e-6;
 
-  // Pose-and-point form: parameters delta[6], point_world[3].
-  template <typename T>
-  bool operator()(const T* delta, const T* point_world, T* residual) const {
-    T p0[3];
-    for (int r = 0; r < 3; ++r) {
-      p0[r] = T(T0.translation()[r]);
-      for (int c = 0; c < 3; ++c) p0[r] += T(T0.linear()(r, c)) * point_world[c];
-    }
-    return Residual(delta, p0, residual);
+// Residual (u_l, v, [disparity]) observed minus projected of a keypoint at (u, v) seeing the
+// camera-frame point `p`. u and v are whitened by 1/sigma of the keypoint's level
+// (`inv_sigma`, ORB-SLAM2 III-B). A stereo keypoint (ur >= 0) adds the disparity
+// u - ur = bf / z with sigma 1 px at every level: our stereo matcher measures it on the
+// full-resolution image (stereo_matcher.h), so a coarse keypoint's depth is as well known as
+// a fine one's. This is ORB-SLAM2's (u_l, v, u_r) observation with a different (diagonal)
+// weighting. Returns the number of rows (2 or 3), or 0 if p.z() < kMinResidualDepth_m. With
+// `dr_dp` != null also fills its first rows with d r / d p.
+inline int WhitenedResidual(const StereoCameraModel& camera, const Eigen::Vector3d& p, double u,
+                            double v, double ur, double inv_sigma, double* r,
+                            Eigen::Matrix3d* dr_dp) {
+  if (p.z() < kMinResidualDepth_m) return 0;
+  const bool stereo = ur >= 0;
+  const double inv_z = 1.0 / p.z();
+  const double x = p.x() * inv_z, y = p.y() * inv_z;
+  r[0] = (u - (camera.fx_px * x + camera.cx_px)) * inv_sigma;
+  r[1] = (v - (camera.fy_px * y + camera.cy_px)) * inv_sigma;
+  if (stereo) r[2] = (u - ur) - camera.bf() * inv_z;
+  if (dr_dp != nullptr) {
+    dr_dp->row(0) = Eigen::RowVector3d(camera.fx_px * inv_z, 0, -camera.fx_px * x * inv_z) * -inv_sigma;
+    dr_dp->row(1) = Eigen::RowVector3d(0, camera.fy_px * inv_z, -camera.fy_px * y * inv_z) * -inv_sigma;
+    dr_dp->row(2) = Eigen::RowVector3d(0, 0, camera.bf() * inv_z * inv_z);
   }
+  return stereo ? 3 : 2;
+}
 
-  template <typename T>
-  bool Residual(const T* delta, const T* p0, T* residual) const {
-    T p[3];
-    ceres::AngleAxisRotatePoint(delta, p0, p);
-    p[0] += delta[3];
-    p[1] += delta[4];
-    p[2] += delta[5];
-    if (p[2] < T(1e-6)) p[2] = T(1e-6);
-    const T inv_z = T(1.0) / p[2];
-    const T pu = T(camera.fx_px) * p[0] * inv_z + T(camera.cx_px);
-    residual[0] = (T(u) - pu) * T(inv_sigma);
-    residual[1] = (T(v) - (T(camera.fy_px) * p[1] * inv_z + T(camera.cy_px))) * T(inv_sigma);
-    if constexpr (kStereo) residual[2] = T(u - ur) - T(camera.bf()) * inv_z;
-    return true;
+// d r / d delta from d r / d p (rows of WhitenedResidual) at camera-frame point `p`: a row a
+// gives (p x a, a).
+inline void PoseJacobian(const Eigen::Matrix3d& dr_dp, const Eigen::Vector3d& p, int rows,
+                         Eigen::Matrix<double, 3, 6>* J) {
+  for (int k = 0; k < rows; ++k) {
+    const Eigen::Vector3d a = dr_dp.row(k).transpose();
+    J->row(k).head<3>() = p.cross(a).transpose();
+    J->row(k).tail<3>() = a.transpose();
   }
+}
 
-  StereoCameraModel camera;
-  double u, v, ur, inv_sigma;
-  Eigen::Isometry3d T0;
-};
-
-// Pose-only form: the point is fixed, parameters delta[6].
-template <bool kStereo>
-struct PoseOnlyReprojectionError {
-  PoseOnlyReprojectionError(const ReprojectionError<kStereo>& base, const Eigen::Vector3d& p0)
-      : base(base), p0(p0) {}
-  template <typename T>
-  bool operator()(const T* delta, T* residual) const {
-    const T p[3] = {T(p0.x()), T(p0.y()), T(p0.z())};
-    return base.Residual(delta, p, residual);
+// Huber cost of one observation's squared whitened residual `s`, with a^2 = `chi2` (Ceres's
+// HuberLoss(a)): s below a^2, 2 a sqrt(s) - a^2 above. `weight` gets rho'(s), the IRLS weight
+// (for Huber the same as Ceres's residual correction, since rho'' <= 0).
+inline double HuberCost(double s, double chi2, double* weight) {
+  if (s <= chi2) {
+    *weight = 1.0;
+    return s;
   }
-  ReprojectionError<kStereo> base;
-  Eigen::Vector3d p0;  // T0 * p_world
-};
+  const double a = std::sqrt(chi2), root = std::sqrt(s);
+  *weight = a / root;
+  return 2.0 * a * root - chi2;
+}
 
 // Chi-square of a stereo or monocular observation (same weighting as the residuals).
 inline double ObservationChi2(const StereoCameraModel& camera, const Eigen::Vector3d& p_camera,

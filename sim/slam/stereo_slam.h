@@ -1,7 +1,8 @@
 // Stereo visual SLAM after ORB-SLAM2 (Mur-Artal and Tardos, IEEE T-RO 2017), written from the
 // paper: ORB features on a pyramid, stereo matching along rectified rows, tracking with a
-// constant-velocity model and the local map, Ceres pose optimisation, keyframes and map points
-// by ORB-SLAM2's rules, local bundle adjustment, culling, relocalisation by PnP RANSAC.
+// constant-velocity model and the local map, pose-only optimisation, keyframes and map points
+// by ORB-SLAM2's rules, local bundle adjustment (our own Schur-complement solver), culling,
+// relocalisation by PnP RANSAC.
 // No loop closing. The map is anchored by the known pose of the first frame, so it lives in
 // the world frame.
 //
