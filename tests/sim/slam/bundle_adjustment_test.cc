@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <vector>
 
@@ -12,8 +13,9 @@
 namespace uavrecon::slam {
 namespace {
 
-// The default camera: 640x480, 60 degrees horizontal field of view, 12 cm baseline.
-StereoCameraModel Camera() { return {640, 480, 554.3, 554.3, 320.0, 240.0, 0.12}; }
+// The default camera: 640x480, 80 degrees horizontal field of view (f = 320 / tan 40 deg),
+// 11 cm baseline.
+StereoCameraModel Camera() { return {640, 480, 381.4, 381.4, 319.5, 239.5, 0.11}; }
 
 struct Truth {
   std::vector<Eigen::Isometry3d> T_camera_world;
@@ -169,16 +171,22 @@ TEST(BundleAdjustmentTest, MonocularObservationsAloneConvergeWithTwoFixedPoses) 
   EXPECT_LT(MedianPointError_m(truth, problem), 1e-4);
 }
 
+// 5% of the observations 30 px off (wrong matches): the poses end about where the clean
+// observations put them.
 TEST(BundleAdjustmentTest, HuberLossKeepsGrossOutliersFromPullingThePoses) {
   Case c = MakeCase(5, 8, 400, 0.5);
-  const Truth& truth = c.truth;
-  BundleProblem& problem = c.problem;
-  for (size_t k = 0; k < problem.observations.size(); k += 20) {  // 5% wrong by 30 px
-    problem.observations[k].u_px += 30;
-    problem.observations[k].u_right_px += 30;
+  BundleProblem corrupted = c.problem;
+  for (size_t k = 0; k < corrupted.observations.size(); k += 20) {
+    corrupted.observations[k].u_px += 30;
+    corrupted.observations[k].u_right_px += 30;
   }
-  SolveBundleAdjustment(Camera(), 10, &problem);
-  EXPECT_LT(WorstPositionError_m(truth, problem), 0.01);
+  SolveBundleAdjustment(Camera(), 10, &c.problem);
+  SolveBundleAdjustment(Camera(), 10, &corrupted);
+  const double clean_m = WorstPositionError_m(c.truth, c.problem);
+  const double corrupted_m = WorstPositionError_m(c.truth, corrupted);
+  printf("worst pose error: clean %.4f m, with outliers %.4f m\n", clean_m, corrupted_m);
+  EXPECT_LT(corrupted_m, clean_m + 0.005);
+  EXPECT_LT(corrupted_m, 0.02);
 }
 
 TEST(BundleAdjustmentTest, SameProblemGivesTheSameResultBitForBit) {
