@@ -1,0 +1,6 @@
+# The dense surface model (issue 17): stereo depth per keyframe, fused into a TSDF.
+uavrecon_library(uavrecon_sim_dense
+  SOURCES stereo_depth.cc
+  DEPS uavrecon_sim_geometry absl::status absl::statusor Eigen3::Eigen opencv_core
+  PRIVATE_DEPS opencv_calib3d opencv_imgproc absl::strings)
+target_include_directories(uavrecon_sim_dense SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -1,0 +1,154 @@
+#include "sim/dense/stereo_depth.h"
+
+#include <cmath>
+#include <algorithm>
+#include <cstdint>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "absl/strings/str_cat.h"
+
+namespace uavrecon::dense {
+namespace {
+
+constexpr int kDisparityScale = 16;  // StereoBM's CV_16S output: 4 fractional bits
+constexpr int16_t kNoDisparity = -kDisparityScale;  // what StereoBM writes where it found none
+
+absl::Status OutOfRange(const char* field, double value, const char* rule) {
+  return absl::InvalidArgumentError(
+      absl::StrCat("dense stereo: ", field, " = ", value, " must be ", rule));
+}
+
+cv::Ptr<cv::StereoBM> MakeMatcher(const StereoDepthOptions& options) {
+  cv::Ptr<cv::StereoBM> matcher = cv::StereoBM::create(options.num_disparities, options.block_size_px);
+  matcher->setMinDisparity(0);
+  matcher->setUniquenessRatio(options.uniqueness_ratio_percent);
+  matcher->setTextureThreshold(options.texture_threshold);
+  matcher->setSpeckleWindowSize(0);  // ours runs after the left-right check, below
+  matcher->setDisp12MaxDiff(-1);
+  return matcher;
+}
+
+// Drops left disparities the right image's own match does not confirm: the right pixel a left
+// pixel matched must match back within `max_difference_px` (the mirrored pair gives the
+// right image's disparities with the same matcher).
+void CheckLeftRight(const cv::Mat& right_disparity, double max_difference_px, cv::Mat* left_disparity) {
+  const double max_difference = max_difference_px * kDisparityScale;
+  for (int y = 0; y < left_disparity->rows; ++y) {
+    int16_t* left_row = left_disparity->ptr<int16_t>(y);
+    const int16_t* right_row = right_disparity.ptr<int16_t>(y);
+    for (int x = 0; x < left_disparity->cols; ++x) {
+      const int d = left_row[x];
+      if (d <= 0) continue;
+      const int xr = x - static_cast<int>(std::lround(static_cast<double>(d) / kDisparityScale));
+      if (xr < 0 || right_row[xr] <= 0 || std::abs(right_row[xr] - d) > max_difference) {
+        left_row[x] = kNoDisparity;
+      }
+    }
+  }
+}
+
+// Drops disparities within `margin_px` of a pixel without one or of a step of more than one
+// pixel to a 4-neighbour (a silhouette: the nearer surface is smeared across it).
+void DropNearEdges(int margin_px, cv::Mat* disparity) {
+  cv::Mat edge(disparity->size(), CV_8UC1, cv::Scalar(0));
+  const int step = kDisparityScale;
+  for (int y = 0; y < disparity->rows; ++y) {
+    const int16_t* row = disparity->ptr<int16_t>(y);
+    const int16_t* up = disparity->ptr<int16_t>(std::max(y - 1, 0));
+    const int16_t* down = disparity->ptr<int16_t>(std::min(y + 1, disparity->rows - 1));
+    uint8_t* e = edge.ptr<uint8_t>(y);
+    for (int x = 0; x < disparity->cols; ++x) {
+      const int d = row[x];
+      if (d <= 0) {
+        e[x] = 1;
+        continue;
+      }
+      const int left = row[std::max(x - 1, 0)], right = row[std::min(x + 1, disparity->cols - 1)];
+      for (int n : {left, right, static_cast<int>(up[x]), static_cast<int>(down[x])}) {
+        if (n > 0 && std::abs(n - d) > step) e[x] = 1;
+      }
+    }
+  }
+  cv::dilate(edge, edge, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * margin_px + 1, 2 * margin_px + 1)));
+  disparity->setTo(kNoDisparity, edge);
+}
+
+}  // namespace
+
+absl::Status ValidateStereoDepthOptions(const StereoDepthOptions& o) {
+  if (o.num_disparities <= 0 || o.num_disparities % 16 != 0 || o.num_disparities > 256) {
+    return OutOfRange("num_disparities", o.num_disparities, "a multiple of 16 in [16, 256]");
+  }
+  if (o.block_size_px < 5 || o.block_size_px > 31 || o.block_size_px % 2 == 0) {
+    return OutOfRange("block_size_px", o.block_size_px, "odd, in [5, 31]");
+  }
+  if (o.uniqueness_ratio_percent < 0 || o.uniqueness_ratio_percent > 100) {
+    return OutOfRange("uniqueness_ratio_percent", o.uniqueness_ratio_percent, "in [0, 100]");
+  }
+  if (o.texture_threshold < 0) return OutOfRange("texture_threshold", o.texture_threshold, ">= 0");
+  if (!std::isfinite(o.max_left_right_difference_px)) {
+    return OutOfRange("max_left_right_difference_px", o.max_left_right_difference_px, "finite");
+  }
+  if (o.speckle_window_px < 0) return OutOfRange("speckle_window_px", o.speckle_window_px, ">= 0");
+  if (o.speckle_range_px < 1) return OutOfRange("speckle_range_px", o.speckle_range_px, ">= 1");
+  if (o.edge_margin_px < 0 || o.edge_margin_px > 32) {
+    return OutOfRange("edge_margin_px", o.edge_margin_px, "in [0, 32]");
+  }
+  if (!(o.min_depth_m > 0) || !std::isfinite(o.min_depth_m)) {
+    return OutOfRange("min_depth_m", o.min_depth_m, "positive and finite");
+  }
+  if (!(o.max_depth_m > o.min_depth_m) || !std::isfinite(o.max_depth_m)) {
+    return OutOfRange("max_depth_m", o.max_depth_m, "finite and above min_depth_m");
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<cv::Mat> DepthFromStereo(const cv::Mat& left, const cv::Mat& right,
+                                        const geometry::StereoCameraModel& camera,
+                                        const StereoDepthOptions& options) {
+  if (absl::Status s = ValidateStereoDepthOptions(options); !s.ok()) return s;
+  for (const cv::Mat* image : {&left, &right}) {
+    if (image->type() != CV_8UC1 || image->cols != camera.width_px || image->rows != camera.height_px) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "dense stereo: images must be CV_8UC1 of the camera's ", camera.width_px, "x",
+          camera.height_px, " px, got type ", image->type(), " of ", image->cols, "x", image->rows));
+    }
+  }
+  if (!(camera.fx_px > 0) || !(camera.baseline_m > 0)) {
+    return absl::InvalidArgumentError(absl::StrCat("dense stereo: camera fx_px = ", camera.fx_px,
+                                                   " and baseline_m = ", camera.baseline_m,
+                                                   " must be positive"));
+  }
+  const cv::Ptr<cv::StereoBM> matcher = MakeMatcher(options);
+  cv::Mat disparity;
+  matcher->compute(left, right, disparity);
+  if (options.max_left_right_difference_px >= 0) {
+    cv::Mat left_mirrored, right_mirrored, right_disparity_mirrored, right_disparity;
+    cv::flip(left, left_mirrored, 1);
+    cv::flip(right, right_mirrored, 1);
+    matcher->compute(right_mirrored, left_mirrored, right_disparity_mirrored);
+    cv::flip(right_disparity_mirrored, right_disparity, 1);
+    CheckLeftRight(right_disparity, options.max_left_right_difference_px, &disparity);
+  }
+  if (options.speckle_window_px > 0) {
+    cv::filterSpeckles(disparity, kNoDisparity, options.speckle_window_px,
+                       options.speckle_range_px * kDisparityScale);
+  }
+  if (options.edge_margin_px > 0) DropNearEdges(options.edge_margin_px, &disparity);
+  cv::Mat depth(disparity.size(), CV_32FC1, cv::Scalar(0));
+  const double bf_scaled = camera.bf() * kDisparityScale;
+  for (int y = 0; y < disparity.rows; ++y) {
+    const int16_t* d = disparity.ptr<int16_t>(y);
+    float* z = depth.ptr<float>(y);
+    for (int x = 0; x < disparity.cols; ++x) {
+      if (d[x] <= 0) continue;
+      const double depth_m = bf_scaled / d[x];
+      if (depth_m >= options.min_depth_m && depth_m <= options.max_depth_m) z[x] = static_cast<float>(depth_m);
+    }
+  }
+  return depth;
+}
+
+}  // namespace uavrecon::dense

@@ -1,0 +1,168 @@
+// Dense stereo depth on rendered pairs of the reference scene, against the renderer's true
+// depth of the left image.
+#include "sim/dense/stereo_depth.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <vector>
+
+#include "gtest/gtest.h"
+#include "sim/camera/renderer.h"
+#include "sim/geometry/pose.h"
+#include "sim/spec/defaults.h"
+#include "sim/world/scene.h"
+
+namespace uavrecon::dense {
+namespace {
+
+struct Pair {
+  geometry::StereoCameraModel camera;
+  camera::StereoFrame frame;
+};
+
+// The default scene (scratched-metal cylinder of radius 1.5 m) seen from `distance_m` from
+// its axis at height `z_m`, looking at the axis.
+Pair RenderPair(double distance_m, double z_m) {
+  Pair pair;
+  const auto spec = spec::DefaultMissionSpec();
+  auto scene = world::Scene::Create(spec.scene(), spec.seed());
+  EXPECT_TRUE(scene.ok()) << scene.status();
+  auto renderer = camera::StereoRenderer::Create(spec.camera(), scene->get(), spec.seed());
+  EXPECT_TRUE(renderer.ok()) << renderer.status();
+  pair.camera = (*renderer)->intrinsics();
+  const Eigen::Vector3d position(distance_m, 0, z_m);
+  Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
+  T_world_body.translation() = position;
+  T_world_body.linear() = geometry::BodyRotationFromYawPitch(geometry::YawFacingAxis(position), 0.0);
+  (*renderer)->RenderStereo(T_world_body, 0.0, 0, true, &pair.frame);
+  return pair;
+}
+
+struct DepthErrors {
+  double coverage = 0;        // share of the pixels in range that got a depth
+  double median_m = 0, p95_m = 0;
+  double within_5cm = 0;      // share of the depths given within 5 cm of the truth
+};
+
+// Over the pixels whose true depth lies in [near_m, far_m].
+DepthErrors Compare(const cv::Mat& depth, const cv::Mat& truth, double near_m, double far_m) {
+  std::vector<double> errors;
+  int in_range = 0;
+  for (int y = 0; y < depth.rows; ++y) {
+    for (int x = 0; x < depth.cols; ++x) {
+      const float t = truth.at<float>(y, x);
+      if (!(t >= near_m && t <= far_m)) continue;
+      ++in_range;
+      const float d = depth.at<float>(y, x);
+      if (d > 0) errors.push_back(std::abs(d - t));
+    }
+  }
+  DepthErrors e;
+  if (in_range == 0 || errors.empty()) return e;
+  e.coverage = static_cast<double>(errors.size()) / in_range;
+  e.within_5cm = std::count_if(errors.begin(), errors.end(), [](double v) { return v <= 0.05; }) /
+                 static_cast<double>(errors.size());
+  std::sort(errors.begin(), errors.end());
+  e.median_m = errors[errors.size() / 2];
+  e.p95_m = errors[errors.size() * 95 / 100];
+  return e;
+}
+
+TEST(StereoDepthTest, DepthOfTheCylinderAtInspectionRangeIsCentimetreAccurate) {
+  const Pair pair = RenderPair(4.0, 2.0);  // wall 2.5 m away
+  const auto start = std::chrono::steady_clock::now();
+  auto depth = DepthFromStereo(pair.frame.left, pair.frame.right, pair.camera, StereoDepthOptions{});
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  ASSERT_TRUE(depth.ok()) << depth.status();
+  const DepthErrors e = Compare(*depth, pair.frame.left_depth_m, 2.4, 3.6);
+  printf("depth 2.4-3.6 m: coverage %.3f, median %.4f m, p95 %.4f m, within 5 cm %.3f (%.1f ms)\n",
+         e.coverage, e.median_m, e.p95_m, e.within_5cm, ms);
+  EXPECT_GT(e.coverage, 0.85);
+  EXPECT_LT(e.median_m, 0.015);
+  EXPECT_LT(e.p95_m, 0.05);
+  EXPECT_GT(e.within_5cm, 0.95);
+}
+
+// Share of the depths given whose pixel shows something outside [0.5, 4.4] m (sky, far
+// ground) but got a depth more than 20 cm off: the nearer surface smeared over a silhouette.
+double SmearedShare(const cv::Mat& depth, const cv::Mat& truth) {
+  int given = 0, smeared = 0;
+  for (int y = 0; y < depth.rows; ++y) {
+    for (int x = 0; x < depth.cols; ++x) {
+      const float d = depth.at<float>(y, x), t = truth.at<float>(y, x);
+      if (d <= 0) continue;
+      ++given;
+      if (!(t >= 0.5 && t <= 4.4) && std::abs(d - t) > 0.2) ++smeared;
+    }
+  }
+  return given > 0 ? static_cast<double>(smeared) / given : 0.0;
+}
+
+// From the top of the helix the cylinder's rim stands against the sky and far ground.
+TEST(StereoDepthTest, EdgeMarginAndLeftRightCheckDropSmearedSilhouettes) {
+  const Pair pair = RenderPair(4.0, 4.4);
+  StereoDepthOptions raw;
+  raw.edge_margin_px = 0;
+  StereoDepthOptions checked = raw;
+  checked.max_left_right_difference_px = 1;
+  auto raw_depth = DepthFromStereo(pair.frame.left, pair.frame.right, pair.camera, raw);
+  auto checked_depth = DepthFromStereo(pair.frame.left, pair.frame.right, pair.camera, checked);
+  auto default_depth = DepthFromStereo(pair.frame.left, pair.frame.right, pair.camera, StereoDepthOptions{});
+  ASSERT_TRUE(raw_depth.ok() && checked_depth.ok() && default_depth.ok());
+  const double raw_share = SmearedShare(*raw_depth, pair.frame.left_depth_m);
+  const double checked_share = SmearedShare(*checked_depth, pair.frame.left_depth_m);
+  const double default_share = SmearedShare(*default_depth, pair.frame.left_depth_m);
+  const double coverage = Compare(*default_depth, pair.frame.left_depth_m, 0.5, 4.4).coverage;
+  printf("smeared: raw %.4f, left-right checked %.4f, default (edge margin) %.4f; coverage %.3f\n",
+         raw_share, checked_share, default_share, coverage);
+  EXPECT_GT(raw_share, 0.02);
+  EXPECT_LT(checked_share, raw_share);
+  EXPECT_LT(default_share, 0.01);
+  EXPECT_GT(coverage, 0.85);
+}
+
+TEST(StereoDepthTest, NoDepthBeyondTheTrustedRange) {
+  const Pair pair = RenderPair(6.0, 1.0);  // wall 4.5 m away: outside 4.4 m
+  StereoDepthOptions options;
+  options.max_depth_m = 4.0;
+  auto depth = DepthFromStereo(pair.frame.left, pair.frame.right, pair.camera, options);
+  ASSERT_TRUE(depth.ok()) << depth.status();
+  double max_depth = 0;
+  cv::minMaxLoc(*depth, nullptr, &max_depth);
+  EXPECT_LE(max_depth, 4.0);
+  EXPECT_GT(max_depth, 3.5);  // the ground between the camera and the wall is in range
+  EXPECT_GT(cv::countNonZero(*depth), 10000);
+}
+
+TEST(StereoDepthTest, SameImagesGiveTheSameDepthBitForBit) {
+  const Pair pair = RenderPair(4.0, 2.0);
+  auto a = DepthFromStereo(pair.frame.left, pair.frame.right, pair.camera, StereoDepthOptions{});
+  auto b = DepthFromStereo(pair.frame.left, pair.frame.right, pair.camera, StereoDepthOptions{});
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(cv::norm(*a, *b, cv::NORM_INF), 0.0);
+}
+
+TEST(StereoDepthTest, RejectsBadOptionsAndImagesNamingTheField) {
+  const Pair pair = RenderPair(4.0, 2.0);
+  StereoDepthOptions options;
+  options.num_disparities = 60;
+  auto depth = DepthFromStereo(pair.frame.left, pair.frame.right, pair.camera, options);
+  ASSERT_FALSE(depth.ok());
+  EXPECT_NE(depth.status().message().find("num_disparities = 60"), std::string::npos);
+  options = StereoDepthOptions{};
+  options.block_size_px = 4;
+  EXPECT_NE(ValidateStereoDepthOptions(options).message().find("block_size_px"), std::string::npos);
+  options = StereoDepthOptions{};
+  options.max_depth_m = options.min_depth_m;
+  EXPECT_NE(ValidateStereoDepthOptions(options).message().find("max_depth_m"), std::string::npos);
+  cv::Mat small(10, 10, CV_8UC1, cv::Scalar(0));
+  auto wrong = DepthFromStereo(small, small, pair.camera, StereoDepthOptions{});
+  ASSERT_FALSE(wrong.ok());
+  EXPECT_NE(wrong.status().message().find("10x10"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace uavrecon::dense
