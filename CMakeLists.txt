@@ -56,6 +56,8 @@ find_package(embree 3 CONFIG REQUIRED)
 find_package(assimp CONFIG REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d calib3d)
 find_package(Bullet REQUIRED)
+find_package(Open3D REQUIRED)
+find_package(OpenMP REQUIRED)
 find_package(PCL 1.13 REQUIRED COMPONENTS common octree kdtree search filters features registration)
 
 add_subdirectory(base)

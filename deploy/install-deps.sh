@@ -22,6 +22,8 @@ build_packages=(
   libembree-dev libbullet-dev libassimp-dev
   # perception and geometry
   libopencv-dev libpcl-dev
+  # the dense surface model: TSDF fusion and meshing (sim/dense)
+  libopen3d-dev
   # service: storage, HTTP, CLI, JSON
   libsqlite3-dev libcpp-httplib-dev libcli11-dev nlohmann-json3-dev
   # web viewer (three.js from npm)

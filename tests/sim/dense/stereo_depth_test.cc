@@ -23,7 +23,7 @@ struct Pair {
   camera::StereoFrame frame;
 };
 
-// The default scene (scratched-metal cylinder of radius 1.5 m) seen from `distance_m` from
+// The default scene (scratched-metal cylinder of radius 1 m) seen from `distance_m` from
 // its axis at height `z_m`, looking at the axis.
 Pair RenderPair(double distance_m, double z_m) {
   Pair pair;
@@ -72,7 +72,7 @@ DepthErrors Compare(const cv::Mat& depth, const cv::Mat& truth, double near_m, d
 }
 
 TEST(StereoDepthTest, DepthOfTheCylinderAtInspectionRangeIsCentimetreAccurate) {
-  const Pair pair = RenderPair(4.0, 2.0);  // wall 2.5 m away
+  const Pair pair = RenderPair(4.0, 2.0);  // wall 3 m away
   const auto start = std::chrono::steady_clock::now();
   auto depth = DepthFromStereo(pair.frame.left, pair.frame.right, pair.camera, StereoDepthOptions{});
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -125,7 +125,7 @@ TEST(StereoDepthTest, EdgeMarginAndLeftRightCheckDropSmearedSilhouettes) {
 }
 
 TEST(StereoDepthTest, NoDepthBeyondTheTrustedRange) {
-  const Pair pair = RenderPair(6.0, 1.0);  // wall 4.5 m away: outside 4.4 m
+  const Pair pair = RenderPair(6.0, 1.0);  // wall 5 m away: beyond the range
   StereoDepthOptions options;
   options.max_depth_m = 4.0;
   auto depth = DepthFromStereo(pair.frame.left, pair.frame.right, pair.camera, options);

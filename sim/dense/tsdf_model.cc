@@ -1,0 +1,115 @@
+#include "sim/dense/tsdf_model.h"
+
+#include <omp.h>
+
+#include <cmath>
+#include <cstring>
+#include <utility>
+
+#include <open3d/camera/PinholeCameraIntrinsic.h>
+#include <open3d/geometry/Image.h>
+#include <open3d/geometry/PointCloud.h>
+#include <open3d/geometry/RGBDImage.h>
+#include <open3d/geometry/TriangleMesh.h>
+#include <open3d/pipelines/integration/ScalableTSDFVolume.h>
+
+#include "absl/strings/str_cat.h"
+
+namespace uavrecon::dense {
+
+struct TsdfModel::Volume {
+  Volume(const TsdfOptions& options, const geometry::StereoCameraModel& camera)
+      : tsdf(options.voxel_size_m, options.truncation_m,
+             open3d::pipelines::integration::TSDFVolumeColorType::NoColor),
+        intrinsic(camera.width_px, camera.height_px, camera.fx_px, camera.fy_px, camera.cx_px,
+                  camera.cy_px) {}
+  open3d::pipelines::integration::ScalableTSDFVolume tsdf;
+  open3d::camera::PinholeCameraIntrinsic intrinsic;
+};
+
+namespace {
+
+// Open3D's loops run on this thread alone: nthreads-var is per thread, so this leaves every
+// other thread's OpenMP setting alone.
+void UseOneThread() { omp_set_num_threads(1); }
+
+}  // namespace
+
+absl::Status ValidateTsdfOptions(const TsdfOptions& o) {
+  if (!(o.voxel_size_m >= 0.002 && o.voxel_size_m <= 0.5)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("dense model: voxel_size_m = ", o.voxel_size_m, " must be in [0.002, 0.5]"));
+  }
+  if (!(o.truncation_m >= 2 * o.voxel_size_m && o.truncation_m <= 2.0)) {
+    return absl::InvalidArgumentError(absl::StrCat("dense model: truncation_m = ", o.truncation_m,
+                                                   " must be in [2 x voxel_size_m, 2]"));
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<std::unique_ptr<TsdfModel>> TsdfModel::Create(const TsdfOptions& options,
+                                                             const geometry::StereoCameraModel& camera) {
+  if (absl::Status s = ValidateTsdfOptions(options); !s.ok()) return s;
+  if (camera.width_px <= 0 || camera.height_px <= 0 || !(camera.fx_px > 0) || !(camera.fy_px > 0)) {
+    return absl::InvalidArgumentError(absl::StrCat("dense model: camera ", camera.width_px, "x",
+                                                   camera.height_px, " px with fx ", camera.fx_px,
+                                                   ", fy ", camera.fy_px, " must be positive"));
+  }
+  return std::unique_ptr<TsdfModel>(new TsdfModel(options, camera));
+}
+
+TsdfModel::TsdfModel(const TsdfOptions& options, const geometry::StereoCameraModel& camera)
+    : options_(options), camera_(camera), volume_(std::make_unique<Volume>(options, camera)) {}
+
+TsdfModel::~TsdfModel() = default;
+
+absl::Status TsdfModel::Integrate(const cv::Mat& depth_m, const Eigen::Isometry3d& T_world_camera) {
+  if (depth_m.type() != CV_32FC1 || depth_m.cols != camera_.width_px || depth_m.rows != camera_.height_px) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "dense model: depth must be CV_32FC1 of the camera's ", camera_.width_px, "x",
+        camera_.height_px, " px, got type ", depth_m.type(), " of ", depth_m.cols, "x", depth_m.rows));
+  }
+  if (!T_world_camera.matrix().allFinite()) {
+    return absl::InvalidArgumentError("dense model: the camera pose is not finite");
+  }
+  open3d::geometry::RGBDImage image;
+  image.depth_.Prepare(depth_m.cols, depth_m.rows, 1, 4);
+  for (int y = 0; y < depth_m.rows; ++y) {
+    std::memcpy(image.depth_.PointerAt<float>(0, y), depth_m.ptr<float>(y), sizeof(float) * depth_m.cols);
+  }
+  // Open3D takes the extrinsic as world -> camera.
+  UseOneThread();
+  volume_->tsdf.Integrate(image, volume_->intrinsic, T_world_camera.inverse().matrix());
+  ++integrated_frames_;
+  return absl::OkStatus();
+}
+
+DenseCloud TsdfModel::ExtractCloud() const {
+  DenseCloud cloud;
+  if (integrated_frames_ == 0) return cloud;
+  UseOneThread();
+  const std::shared_ptr<open3d::geometry::PointCloud> points = volume_->tsdf.ExtractPointCloud();
+  cloud.points_m.reserve(points->points_.size());
+  cloud.normals.reserve(points->points_.size());
+  for (size_t i = 0; i < points->points_.size(); ++i) {
+    cloud.points_m.push_back(points->points_[i].cast<float>());
+    const Eigen::Vector3d n = i < points->normals_.size() ? points->normals_[i] : Eigen::Vector3d::UnitZ();
+    cloud.normals.push_back(n.normalized().cast<float>());
+  }
+  return cloud;
+}
+
+DenseMesh TsdfModel::ExtractMesh() const {
+  DenseMesh mesh;
+  if (integrated_frames_ == 0) return mesh;
+  UseOneThread();
+  std::shared_ptr<open3d::geometry::TriangleMesh> triangles = volume_->tsdf.ExtractTriangleMesh();
+  triangles->ComputeVertexNormals();
+  mesh.vertices_m.reserve(triangles->vertices_.size());
+  for (const auto& v : triangles->vertices_) mesh.vertices_m.push_back(v.cast<float>());
+  for (const auto& n : triangles->vertex_normals_) mesh.normals.push_back(n.cast<float>());
+  mesh.triangles.assign(triangles->triangles_.begin(), triangles->triangles_.end());
+  return mesh;
+}
+
+}  // namespace uavrecon::dense

@@ -1,0 +1,81 @@
+// The dense surface model (issue 17): depth maps fused into a truncated signed distance field
+// (Curless and Levoy 1996; KinectFusion, Newcombe et al. 2011), with Open3D's
+// ScalableTSDFVolume (voxel blocks allocated where depth lands, so memory follows the observed
+// surface, not a bounding box). The surface is extracted as points with normals (the TSDF's
+// zero crossings) or as a triangle mesh (marching cubes).
+//
+// Poses are whatever the caller gives: the mission gives SLAM's estimates, never the truth.
+// Integration runs on the calling thread only (Open3D's OpenMP loops are limited to one thread
+// per call), so the model depends only on the depth maps, the poses and their order.
+//
+// Not thread-safe: one caller at a time.
+#ifndef UAVRECON_SIM_DENSE_TSDF_MODEL_H_
+#define UAVRECON_SIM_DENSE_TSDF_MODEL_H_
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "sim/geometry/stereo_camera_model.h"
+
+namespace uavrecon::dense {
+
+struct TsdfOptions {
+  double voxel_size_m = 0.02;
+  double truncation_m = 0.08;  // at least 2 voxels
+};
+
+// OK, or INVALID_ARGUMENT naming the first option out of its range.
+absl::Status ValidateTsdfOptions(const TsdfOptions& options);
+
+struct DenseCloud {
+  std::vector<Eigen::Vector3f> points_m;
+  std::vector<Eigen::Vector3f> normals;  // unit, one per point
+};
+
+struct DenseMesh {
+  std::vector<Eigen::Vector3f> vertices_m;
+  std::vector<Eigen::Vector3f> normals;  // unit, one per vertex
+  std::vector<Eigen::Vector3i> triangles;  // vertex indices, counter-clockwise seen from outside
+};
+
+class TsdfModel {
+ public:
+  // INVALID_ARGUMENT for invalid options or a camera without a positive size and focal length.
+  static absl::StatusOr<std::unique_ptr<TsdfModel>> Create(const TsdfOptions& options,
+                                                           const geometry::StereoCameraModel& camera);
+  ~TsdfModel();
+  TsdfModel(const TsdfModel&) = delete;
+  TsdfModel& operator=(const TsdfModel&) = delete;
+
+  // Fuses `depth_m` (CV_32FC1 of the camera's size, metres along the optical axis, 0 where
+  // there is none) seen by the left camera at `T_world_camera`. INVALID_ARGUMENT for another
+  // image type or size; the model is unchanged then.
+  absl::Status Integrate(const cv::Mat& depth_m, const Eigen::Isometry3d& T_world_camera);
+
+  // The surface as it stands (both are empty before the first integration).
+  DenseCloud ExtractCloud() const;
+  DenseMesh ExtractMesh() const;
+
+  int64_t integrated_frames() const { return integrated_frames_; }
+  const TsdfOptions& options() const { return options_; }
+
+ private:
+  struct Volume;
+  TsdfModel(const TsdfOptions& options, const geometry::StereoCameraModel& camera);
+
+  TsdfOptions options_;
+  geometry::StereoCameraModel camera_;
+  std::unique_ptr<Volume> volume_;
+  int64_t integrated_frames_ = 0;
+};
+
+}  // namespace uavrecon::dense
+
+#endif  // UAVRECON_SIM_DENSE_TSDF_MODEL_H_
