@@ -80,12 +80,18 @@ int RunMissionIntoFolder(const v1::MissionSpec& spec, const std::filesystem::pat
         v1::Mission::State_Name(result->state), s.message(), s.sim_time_s(), s.wall_time_s(), s.real_time_factor(),
         s.map_points(), 100 * s.recall(), 100 * s.precision(), s.f_score(), s.ate_rmse_m(), s.path_length_m(),
         s.nbv_count(), out_dir.string());
+    if (s.dense_keyframes() > 0) {
+      std::cerr << absl::StrFormat(
+          "dense model: %d keyframes, %d points, %d triangles, recall %.1f%%, precision %.1f%%, F %.3f\n",
+          s.dense_keyframes(), s.dense_points(), s.mesh_triangles(), 100 * s.dense_recall(),
+          100 * s.dense_precision(), s.dense_f_score());
+    }
     const v1::StageTimes& t = s.stage_ms_per_frame();
     std::cerr << absl::StrFormat(
         "ms per frame (%d frames): render %.1f, ORB %.1f, stereo %.1f, tracking %.1f, mapping+BA %.1f "
-        "(BA %.1f), planner %.1f, eval %.1f, physics %.1f; loop %.1f; peak memory %.0f MiB\n",
+        "(BA %.1f), dense %.1f, planner %.1f, eval %.1f, physics %.1f; loop %.1f; peak memory %.0f MiB\n",
         t.camera_frames(), t.render_ms(), t.orb_ms(), t.stereo_ms(), t.tracking_ms(), t.local_mapping_ms(),
-        t.bundle_adjustment_ms(), t.planner_ms(), t.eval_ms(), t.physics_ms(), t.total_ms(),
+        t.bundle_adjustment_ms(), t.dense_ms(), t.planner_ms(), t.eval_ms(), t.physics_ms(), t.total_ms(),
         static_cast<double>(s.peak_resident_bytes()) / (1 << 20));
   }
   return result->state == v1::Mission::SUCCEEDED ? kExitOk : kExitMissionFailed;

@@ -8,12 +8,14 @@ namespace uavrecon::proto {
 namespace v1 = ::uavrecon::v1;
 namespace {
 
-constexpr std::array<ArtifactFile, 6> kArtifactFiles = {{
+constexpr std::array<ArtifactFile, 8> kArtifactFiles = {{
     {v1::CLOUD_PLY, "cloud.ply"},
     {v1::TRAJECTORY_TRUE_TUM, "trajectory_true.tum"},
     {v1::TRAJECTORY_ESTIMATED_TUM, "trajectory_est.tum"},
     {v1::METRICS_CSV, "metrics.csv"},
     {v1::NBVS_CSV, "nbvs.csv"},
+    {v1::DENSE_CLOUD_PLY, "dense_cloud.ply"},
+    {v1::MESH_PLY, "mesh.ply"},
     {v1::SUMMARY_JSON, "summary.json"},
 }};
 

@@ -52,7 +52,7 @@ bool FramePipeline::Process(const vehicle::VehicleState& state, double t_s, int6
     if (sink_) sink_(frame, state, T_world_camera_true);
     std::promise<slam::FrameResult> tracked;
     tracked.set_value(slam_->Track(frame.left, frame.right, t_s));
-    in_flight_ = InFlight{tracked.get_future(), T_world_camera_true, index};
+    in_flight_ = InFlight{tracked.get_future(), T_world_camera_true, index, &frame};
     buffer_ = 1 - buffer_;
     return true;
   }
@@ -75,14 +75,15 @@ bool FramePipeline::Process(const vehicle::VehicleState& state, double t_s, int6
   in_flight_ = InFlight{helper_->Submit([this, l = std::move(left_features), r = std::move(features), t_s]() mutable {
                           return slam_->TrackFeatures(std::move(l), std::move(r), t_s);
                         }),
-                        T_world_camera_true, index};
+                        T_world_camera_true, index, &frame};
   buffer_ = 1 - buffer_;
   return true;
 }
 
 bool FramePipeline::Settle(const ApplyTracking& apply) {
   if (!in_flight_) return true;
-  TrackedFrame done{in_flight_->result.get(), in_flight_->T_world_camera_true, in_flight_->index};
+  TrackedFrame done{in_flight_->result.get(), in_flight_->T_world_camera_true, in_flight_->index,
+                    in_flight_->images};
   in_flight_.reset();
   AddSlamTimes(done.slam, times_);
   return apply(done);

@@ -36,6 +36,8 @@ struct TrackedFrame {
   slam::FrameResult slam;
   Eigen::Isometry3d T_world_camera_true = Eigen::Isometry3d::Identity();
   int64_t index = 0;
+  // The frame's images, valid while `apply` runs (the dense model reads a keyframe's pair).
+  const camera::StereoFrame* images = nullptr;
 };
 
 // Called with each frame's result, in frame order; returns false when the mission must end
@@ -71,6 +73,7 @@ class FramePipeline {
     std::future<slam::FrameResult> result;
     Eigen::Isometry3d T_world_camera_true;
     int64_t index = 0;
+    const camera::StereoFrame* images = nullptr;  // its buffer, not rendered into before it is applied
   };
 
   const camera::StereoRenderer* renderer_;

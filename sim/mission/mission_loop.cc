@@ -52,6 +52,7 @@ v1::StageTimes PerFrame(const StageTimes& totals, int64_t frames) {
   per_frame.set_eval_ms(totals.eval_s * ms);
   per_frame.set_physics_ms(totals.physics_s * ms);
   per_frame.set_total_ms(totals.total_s * ms);
+  per_frame.set_dense_ms(totals.dense_s * ms);
   return per_frame;
 }
 
@@ -139,6 +140,16 @@ absl::Status MissionLoop::Build(const CancelToken* cancel) {
                                        start.T_world_body() * renderer_->T_body_camera());
   if (!slam.ok()) return slam.status();
   slam_ = std::move(*slam);
+  if (spec_.dense().enabled()) {
+    // The model is built where the map is scored and planned on: the planner's crop box.
+    dense::FusionRegion region;
+    region.radius_m = spec_.planner().polar_radius_m() - spec_.planner().crop_box().radial_margin_m();
+    region.min_z_m = spec_.planner().crop_box().min_z_m();
+    region.max_z_m = spec_.planner().crop_box().max_z_m();
+    auto dense = dense::DenseMapper::Create(spec_.dense(), renderer_->intrinsics(), region);
+    if (!dense.ok()) return dense.status();
+    dense_ = std::move(*dense);
+  }
   auto planner = planner::CreatePlanner(spec_.planner(), start.position_m,
                                         geometry::DegToRad(spec_.vehicle().start_pose().yaw_deg()));
   if (!planner.ok()) return planner.status();
@@ -304,6 +315,7 @@ bool MissionLoop::ApplyFrame(const TrackedFrame& frame) {
   tracked_ = r;
   result_.true_trajectory.push_back({r.timestamp_s, frame.T_world_camera_true});
   if (r.pose_valid()) {
+    if (dense_ != nullptr && r.keyframe_inserted && frame.images != nullptr) FuseKeyFrame(frame);
     without_pose_s_ = 0;
     result_.estimated_trajectory.push_back({r.timestamp_s, r.T_world_camera});
     estimated_body_position_m_ = (r.T_world_camera * T_camera_body_).translation();
@@ -325,6 +337,47 @@ bool MissionLoop::ApplyFrame(const TrackedFrame& frame) {
 
 bool MissionLoop::Settle() { return pipeline_->Settle(apply_frame_); }
 
+void MissionLoop::FuseKeyFrame(const TrackedFrame& frame) {
+  const Clock::time_point start = Clock::now();
+  // The pair is the camera's own CV_8UC1 size and the pose is SLAM's valid estimate, the only
+  // things AddKeyFrame refuses.
+  (void)dense_->AddKeyFrame(frame.slam.timestamp_s, frame.images->left, frame.images->right,
+                            frame.slam.T_world_camera);
+  result_.stage_times.dense_s += SecondsSince(start);
+}
+
+// The final dense model: fused again from the keyframes' final poses (by timestamp), then
+// extracted and scored like the sparse map.
+void MissionLoop::FinishDense() {
+  if (dense_ == nullptr) return;
+  const Clock::time_point start = Clock::now();
+  if (spec_.dense().refuse_at_end()) {
+    std::map<double, Eigen::Isometry3d> final_poses;
+    for (const auto& kf : slam_->KeyFrames()) final_poses[kf.timestamp_s] = kf.T_world_camera;
+    dense_->Refuse([&final_poses](double t_s) -> std::optional<Eigen::Isometry3d> {
+      const auto it = final_poses.find(t_s);
+      if (it == final_poses.end()) return std::nullopt;
+      return it->second;
+    });
+  }
+  result_.dense_cloud = dense_->ExtractCloud();
+  result_.dense_mesh = dense_->ExtractMesh();
+  result_.stage_times.dense_s += SecondsSince(start);
+  v1::MissionSummary& summary = result_.summary;
+  summary.set_dense_points(static_cast<int64_t>(result_.dense_cloud.points_m.size()));
+  summary.set_mesh_triangles(static_cast<int64_t>(result_.dense_mesh.triangles.size()));
+  summary.set_dense_keyframes(dense_->keyframes());
+  if (final_state_ == v1::Mission::CANCELLED) return;  // not scored, as the sparse map
+  std::vector<Eigen::Vector3f> cropped;
+  for (const auto& p : result_.dense_cloud.points_m) {
+    if (InsideEvaluationCrop(p, spec_.planner())) cropped.push_back(p);
+  }
+  const eval::SurfaceScores scores = metrics_->Evaluate(cropped);
+  summary.set_dense_recall(scores.recall);
+  summary.set_dense_precision(scores.precision);
+  summary.set_dense_f_score(scores.f_score);
+}
+
 void MissionLoop::End(v1::Mission::State state, v1::TerminationReason reason, std::string error) {
   ended_ = true;
   final_state_ = state;
@@ -345,6 +398,7 @@ eval::SurfaceScores MissionLoop::LastScores() const {
 }
 
 MissionResult MissionLoop::Summarise() {
+  FinishDense();
   for (const auto& point : slam_->MapPoints()) {
     result_.cloud.push_back({point.position_world_m.cast<float>(), point.observing_keyframes});
   }

@@ -26,6 +26,7 @@
 
 #include "absl/status/statusor.h"
 #include "sim/camera/renderer.h"
+#include "sim/dense/dense_mapper.h"
 #include "sim/eval/surface_metrics.h"
 #include "sim/mission/frame_pipeline.h"
 #include "sim/mission/mission_result.h"
@@ -84,6 +85,10 @@ class MissionLoop {
   bool ApplyFrame(const TrackedFrame& frame);
   // Waits for the frame in flight and applies it; false when that ended the mission.
   bool Settle();
+  // A new keyframe's stereo depth into the dense model, at SLAM's pose of the frame.
+  void FuseKeyFrame(const TrackedFrame& frame);
+  // The dense model's final fusion, extraction and scores into result_ (Summarise).
+  void FinishDense();
   // The scores of the last metrics sample (zero before the first): a cancelled mission's
   // summary, which is not scored again (against a dense ground truth that takes seconds, and a
   // cancel must not wait for it).
@@ -104,6 +109,7 @@ class MissionLoop {
   std::unique_ptr<vehicle::Hexarotor> vehicle_;
   std::unique_ptr<camera::StereoRenderer> renderer_;
   std::unique_ptr<slam::StereoSlam> slam_;
+  std::unique_ptr<dense::DenseMapper> dense_;  // null when spec.dense is off
   std::unique_ptr<planner::Planner> planner_;
   std::unique_ptr<eval::SurfaceMetrics> metrics_;
   std::vector<Eigen::Vector3f> reference_cloud_;

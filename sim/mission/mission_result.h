@@ -9,6 +9,7 @@
 
 #include <Eigen/Geometry>
 
+#include "sim/dense/tsdf_model.h"
 #include "uavrecon/v1/mission.pb.h"
 
 namespace uavrecon::mission {
@@ -61,6 +62,7 @@ struct StageTimes {
   double planner_s = 0;
   double eval_s = 0;
   double physics_s = 0;           // controller and Bullet
+  double dense_s = 0;             // keyframe depth and fusion, final re-fusion and extraction
   double total_s = 0;
 };
 
@@ -75,6 +77,9 @@ struct MissionResult {
   std::vector<TimedPose> estimated_trajectory;
   std::vector<uavrecon::v1::NbvPlan> nbv_plans;
   std::vector<uavrecon::v1::MetricsSample> metrics;
+  // The dense model (spec.dense), empty when it is off.
+  dense::DenseCloud dense_cloud;
+  dense::DenseMesh dense_mesh;
   // Not deterministic (wall clock); not written to the result files.
   StageTimes stage_times;
 };

@@ -69,6 +69,42 @@ std::string PlyBytes(std::span<const CloudPoint> cloud) {
   return out;
 }
 
+std::string DenseCloudPlyBytes(const dense::DenseCloud& cloud) {
+  std::string out = absl::StrCat(
+      "ply\nformat binary_little_endian 1.0\ncomment uavrecon dense model (TSDF surface), world frame, metres\n"
+      "element vertex ", cloud.points_m.size(),
+      "\nproperty float x\nproperty float y\nproperty float z\n"
+      "property float nx\nproperty float ny\nproperty float nz\nend_header\n");
+  out.reserve(out.size() + cloud.points_m.size() * 24);
+  for (size_t i = 0; i < cloud.points_m.size(); ++i) {
+    AppendLittleEndian(&out, cloud.points_m[i].data(), 3 * sizeof(float));
+    AppendLittleEndian(&out, cloud.normals[i].data(), 3 * sizeof(float));
+  }
+  return out;
+}
+
+std::string MeshPlyBytes(const dense::DenseMesh& mesh) {
+  std::string out = absl::StrCat(
+      "ply\nformat binary_little_endian 1.0\ncomment uavrecon dense model (TSDF, marching cubes), world frame, metres\n"
+      "element vertex ", mesh.vertices_m.size(),
+      "\nproperty float x\nproperty float y\nproperty float z\n"
+      "property float nx\nproperty float ny\nproperty float nz\n"
+      "element face ", mesh.triangles.size(), "\nproperty list uchar int vertex_indices\nend_header\n");
+  out.reserve(out.size() + mesh.vertices_m.size() * 24 + mesh.triangles.size() * 13);
+  for (size_t i = 0; i < mesh.vertices_m.size(); ++i) {
+    AppendLittleEndian(&out, mesh.vertices_m[i].data(), 3 * sizeof(float));
+    const Eigen::Vector3f n = i < mesh.normals.size() ? mesh.normals[i] : Eigen::Vector3f::UnitZ();
+    AppendLittleEndian(&out, n.data(), 3 * sizeof(float));
+  }
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    const uint8_t corners = 3;
+    AppendLittleEndian(&out, &corners, 1);
+    const int32_t v[3] = {t[0], t[1], t[2]};
+    AppendLittleEndian(&out, v, sizeof(v));
+  }
+  return out;
+}
+
 std::string TumBytes(std::span<const TimedPose> trajectory) {
   std::string out;
   for (const TimedPose& pose : trajectory) {
@@ -120,8 +156,12 @@ absl::StatusOr<std::vector<ResultFileBytes>> ResultFilesOf(const MissionResult& 
       {v1::TRAJECTORY_ESTIMATED_TUM, TumBytes(result.estimated_trajectory)},
       {v1::METRICS_CSV, MetricsCsvBytes(result.metrics)},
       {v1::NBVS_CSV, NbvsCsvBytes(result.nbv_plans)},
-      {v1::SUMMARY_JSON, *std::move(summary)},
   };
+  if (result.summary.dense_keyframes() > 0) {  // the dense model ran and saw something
+    files.push_back({v1::DENSE_CLOUD_PLY, DenseCloudPlyBytes(result.dense_cloud)});
+    files.push_back({v1::MESH_PLY, MeshPlyBytes(result.dense_mesh)});
+  }
+  files.push_back({v1::SUMMARY_JSON, *std::move(summary)});
   return files;
 }
 

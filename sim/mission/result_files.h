@@ -5,6 +5,10 @@
 //   metrics.csv          header row, one row per metrics sample; no wall-clock columns, so
 //                        a rerun of the same spec gives the same bytes
 //   nbvs.csv             one row per planned NBV with its plan round
+//   dense_cloud.ply      the dense model's points (spec.dense; absent when it is off): binary
+//                        little-endian PLY, float x y z nx ny nz
+//   mesh.ply             its triangle mesh: float x y z nx ny nz per vertex, faces as
+//                        uchar-counted int vertex_indices (counter-clockwise from outside)
 //   summary.json         protobuf JSON of MissionSummary (includes wall time)
 // Every file is written atomically: a temporary file in the same folder, fsync, rename.
 #ifndef UAVRECON_SIM_MISSION_RESULT_FILES_H_
@@ -27,6 +31,8 @@ namespace uavrecon::mission {
 absl::Status WriteFileAtomically(const std::filesystem::path& path, const std::string& bytes);
 
 std::string PlyBytes(std::span<const CloudPoint> cloud);
+std::string DenseCloudPlyBytes(const dense::DenseCloud& cloud);
+std::string MeshPlyBytes(const dense::DenseMesh& mesh);
 std::string TumBytes(std::span<const TimedPose> trajectory);
 std::string MetricsCsvBytes(std::span<const uavrecon::v1::MetricsSample> metrics);
 std::string NbvsCsvBytes(std::span<const uavrecon::v1::NbvPlan> plans);
@@ -41,7 +47,7 @@ struct ResultFileBytes {
 // writes and what the server stores. INTERNAL when the summary cannot be printed.
 absl::StatusOr<std::vector<ResultFileBytes>> ResultFilesOf(const MissionResult& result);
 
-// Creates `dir` if needed and writes all six files.
+// Creates `dir` if needed and writes the files of ResultFilesOf.
 absl::Status WriteResultDirectory(const std::filesystem::path& dir, const MissionResult& result);
 
 // Reads a PLY point cloud with float x, y, z (binary little-endian or ASCII), and an optional

@@ -96,6 +96,7 @@ absl::Status ProblemsToStatus(const std::vector<SpecProblem>& problems);
 void CheckVehicle(Checker& check, const uavrecon::v1::VehicleSpec& vehicle);
 void CheckCamera(Checker& check, const uavrecon::v1::CameraSpec& camera);
 void CheckSlam(Checker& check, const uavrecon::v1::SlamSpec& slam);
+void CheckDense(Checker& check, const uavrecon::v1::DenseSpec& dense);
 void CheckPlanner(Checker& check, const uavrecon::v1::PlannerSpec& planner);
 
 // Admission by cost (cost.cc): the estimate of `spec` against `limits`, naming the field to

@@ -109,6 +109,22 @@ void FillSlam(uavrecon::v1::SlamSpec* slam) {
   slam->set_mapping_thread(false);
 }
 
+void FillDense(uavrecon::v1::DenseSpec* dense) {
+  // Issue 17, measured in docs/dense.md: StereoBM with 11 px blocks and a 5 px silhouette
+  // margin, depth within ORB-SLAM2's close range (40 baselines of 0.11 m), 2 cm voxels with
+  // 8 cm truncation (4 voxels); fusing again from the final poses changed nothing measurable.
+  dense->set_enabled(true);
+  dense->set_voxel_size_m(0.02);
+  dense->set_truncation_m(0.08);
+  dense->set_min_depth_m(0.5);
+  dense->set_max_depth_m(4.4);
+  dense->set_block_size_px(11);
+  dense->set_num_disparities(64);
+  dense->set_edge_margin_px(5);
+  dense->set_left_right_check(false);
+  dense->set_refuse_at_end(false);
+}
+
 void FillPlanner(uavrecon::v1::PlannerSpec* planner) {
   // Thesis Table 5.3: the proposed method.
   planner->set_strategy(uavrecon::v1::DENSITY_NBV);
@@ -194,6 +210,7 @@ MissionSpec DefaultMissionSpec() {
   FillVehicle(spec.mutable_vehicle());
   FillCamera(spec.mutable_camera());
   FillSlam(spec.mutable_slam());
+  FillDense(spec.mutable_dense());
   FillPlanner(spec.mutable_planner());
   FillEval(spec.mutable_eval());
   FillLimits(spec.mutable_limits());

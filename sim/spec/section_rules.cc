@@ -127,6 +127,30 @@ void CheckSlam(Checker& check, const uavrecon::v1::SlamSpec& slam) {
   }
 }
 
+void CheckDense(Checker& check, const uavrecon::v1::DenseSpec& dense) {
+  if (!dense.enabled()) return;
+  const bool voxel = check.InRange("dense.voxel_size_m", dense.voxel_size_m(), 0.002, 0.5);
+  if (check.InRange("dense.truncation_m", dense.truncation_m(), 0.004, 2.0) && voxel &&
+      dense.truncation_m() < 2 * dense.voxel_size_m()) {
+    check.Add("dense.truncation_m", absl::StrCat("must be at least 2 x dense.voxel_size_m (",
+                                                 2 * dense.voxel_size_m(), "), got ", dense.truncation_m()));
+  }
+  const bool min = check.AboveUpTo("dense.min_depth_m", dense.min_depth_m(), 0.0, 100.0);
+  if (check.AboveUpTo("dense.max_depth_m", dense.max_depth_m(), 0.0, 100.0) && min &&
+      dense.max_depth_m() <= dense.min_depth_m()) {
+    check.Add("dense.max_depth_m", absl::StrCat("must be above dense.min_depth_m (", dense.min_depth_m(),
+                                                "), got ", dense.max_depth_m()));
+  }
+  if (check.IntInRange("dense.block_size_px", dense.block_size_px(), 5, 31) && dense.block_size_px() % 2 == 0) {
+    check.Add("dense.block_size_px", absl::StrCat("must be odd, got ", dense.block_size_px()));
+  }
+  if (check.IntInRange("dense.num_disparities", dense.num_disparities(), 16, 256) &&
+      dense.num_disparities() % 16 != 0) {
+    check.Add("dense.num_disparities", absl::StrCat("must be a multiple of 16, got ", dense.num_disparities()));
+  }
+  check.IntInRange("dense.edge_margin_px", dense.edge_margin_px(), 0, 32);
+}
+
 void CheckPlanner(Checker& check, const uavrecon::v1::PlannerSpec& planner) {
   check.EnumSet("planner.strategy", planner.strategy(), uavrecon::v1::PlannerStrategy_IsValid,
                 [](int v) { return uavrecon::v1::PlannerStrategy_Name(v); });
@@ -197,6 +221,9 @@ absl::Status ValidateCameraSpec(const uavrecon::v1::CameraSpec& camera) {
   return ValidateSection(internal::CheckCamera, camera);
 }
 absl::Status ValidateSlamSpec(const uavrecon::v1::SlamSpec& slam) { return ValidateSection(internal::CheckSlam, slam); }
+absl::Status ValidateDenseSpec(const uavrecon::v1::DenseSpec& dense) {
+  return ValidateSection(internal::CheckDense, dense);
+}
 absl::Status ValidatePlannerSpec(const uavrecon::v1::PlannerSpec& planner) {
   return ValidateSection(internal::CheckPlanner, planner);
 }

@@ -235,6 +235,7 @@ fs::path ResolveSpecPath(const fs::path& base_dir, const std::string& path) {
 using internal::CheckCamera;
 using internal::CheckPlanner;
 using internal::CheckSlam;
+using internal::CheckDense;
 using internal::CheckVehicle;
 
 std::vector<SpecProblem> FindSpecProblems(const MissionSpec& spec,
@@ -250,6 +251,7 @@ std::vector<SpecProblem> FindSpecProblems(const MissionSpec& spec,
   CheckCamera(check, spec.camera());
   CheckCameraRate(check, spec.camera(), spec.vehicle().physics_rate_hz());
   CheckSlam(check, spec.slam());
+  CheckDense(check, spec.dense());
   CheckPlanner(check, spec.planner());
   CheckEnclosure(check, spec.planner(), object.footprint_m, spec.vehicle());
   CheckEval(check, options, spec.eval());

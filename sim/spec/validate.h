@@ -62,6 +62,7 @@ absl::Status ValidateMissionSpec(const uavrecon::v1::MissionSpec& spec,
 absl::Status ValidateVehicleSpec(const uavrecon::v1::VehicleSpec& vehicle);  // Hexarotor::Create
 absl::Status ValidateCameraSpec(const uavrecon::v1::CameraSpec& camera);     // StereoRenderer::Create
 absl::Status ValidateSlamSpec(const uavrecon::v1::SlamSpec& slam);           // StereoSlam::Create
+absl::Status ValidateDenseSpec(const uavrecon::v1::DenseSpec& dense);        // DenseMapper::Create
 absl::Status ValidatePlannerSpec(const uavrecon::v1::PlannerSpec& planner);  // CreatePlanner
 
 // `path` resolved against `base_dir` when relative.

@@ -40,7 +40,8 @@ TEST(ArtifactKindsTest, TheNamesResultFoldersAndTheStoreUse) {
   EXPECT_EQ(ArtifactKindOfFileName("cloud"), std::nullopt);
   EXPECT_EQ(ArtifactKindOfFileName(""), std::nullopt);
   EXPECT_EQ(ArtifactFileNameList(),
-            "cloud.ply, trajectory_true.tum, trajectory_est.tum, metrics.csv, nbvs.csv, summary.json");
+            "cloud.ply, trajectory_true.tum, trajectory_est.tum, metrics.csv, nbvs.csv, dense_cloud.ply, mesh.ply, "
+            "summary.json");
 }
 
 }  // namespace

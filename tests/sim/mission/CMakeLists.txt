@@ -1,6 +1,6 @@
 uavrecon_test(uavrecon_sim_mission_test
   SOURCES mission_runner_test.cc result_files_test.cc
-  DEPS uavrecon_sim_mission uavrecon_sim_spec
+  DEPS uavrecon_sim_mission uavrecon_sim_spec Open3D::Open3D
   LABELS mission
   WHOLE_BINARY)
 

@@ -6,6 +6,11 @@
 #include <fstream>
 #include <sstream>
 
+#include <open3d/geometry/PointCloud.h>
+#include <open3d/geometry/TriangleMesh.h>
+#include <open3d/io/PointCloudIO.h>
+#include <open3d/io/TriangleMeshIO.h>
+
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "sim/eval/surface_metrics.h"
@@ -85,6 +90,35 @@ TEST_F(MissionRunnerTest, SucceedsWithinTheSimTimeWithAnNbvRound) {
   EXPECT_LE(result_->summary.sim_time_s(), 60.0 + 1e-9);
   EXPECT_GE(result_->nbv_plans.size(), 1u);
   EXPECT_GT(result_->summary.map_points(), 300);
+}
+
+// The dense model (spec.dense, on by default) beside the sparse map, from SLAM's poses.
+TEST_F(MissionRunnerTest, DenseModelIsScoredBesideTheSparseMap) {
+  ASSERT_NE(result_, nullptr);
+  const v1::MissionSummary& s = result_->summary;
+  EXPECT_GT(s.dense_keyframes(), 5);
+  EXPECT_EQ(s.dense_points(), static_cast<int64_t>(result_->dense_cloud.points_m.size()));
+  EXPECT_EQ(s.mesh_triangles(), static_cast<int64_t>(result_->dense_mesh.triangles.size()));
+  EXPECT_GT(s.dense_points(), s.map_points());
+  EXPECT_GT(s.dense_recall(), s.recall());
+  EXPECT_GT(s.dense_precision(), 0.8);
+  EXPECT_GT(s.stage_ms_per_frame().dense_ms(), 0.0);
+}
+
+// Open3D (and so its users) reads both files unchanged.
+TEST_F(MissionRunnerTest, DenseFilesAreReadableByOpen3D) {
+  ASSERT_NE(result_, nullptr);
+  open3d::geometry::PointCloud cloud;
+  ASSERT_TRUE(open3d::io::ReadPointCloud((*dir_ / "dense_cloud.ply").string(), cloud));
+  ASSERT_EQ(cloud.points_.size(), result_->dense_cloud.points_m.size());
+  ASSERT_TRUE(cloud.HasNormals());
+  ASSERT_FALSE(cloud.points_.empty());
+  EXPECT_EQ(cloud.points_[0].cast<float>(), result_->dense_cloud.points_m[0]);
+  open3d::geometry::TriangleMesh mesh;
+  ASSERT_TRUE(open3d::io::ReadTriangleMesh((*dir_ / "mesh.ply").string(), mesh));
+  EXPECT_EQ(mesh.vertices_.size(), result_->dense_mesh.vertices_m.size());
+  ASSERT_EQ(mesh.triangles_.size(), result_->dense_mesh.triangles.size());
+  EXPECT_EQ(mesh.triangles_.back(), result_->dense_mesh.triangles.back());
 }
 
 TEST_F(MissionRunnerTest, FilesAreWrittenAndParseable) {

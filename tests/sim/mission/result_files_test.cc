@@ -82,8 +82,9 @@ TEST(ResultFilesTest, MetricsCsvParsesBackTheColumnsReportsUse) {
 TEST(ResultFolderTest, ReadsWhatWriteResultDirectoryWroteWithLabels) {
   const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "result_folder_test";
   std::filesystem::remove_all(dir);
-  MissionResult result;  // an empty mission still writes all six files
+  MissionResult result;  // an empty mission with a dense model writes all eight files
   result.cloud = {{Eigen::Vector3f(1, 2, 3), 4}};
+  result.summary.set_dense_keyframes(1);
   ASSERT_TRUE(WriteResultDirectory(dir, result).ok());
   ASSERT_TRUE(WriteFileAtomically(dir / "labels.json", LabelsJsonBytes({{"sweep", "s"}, {"trial", "0"}})).ok());
   absl::StatusOr<ResultFolder> folder = ReadResultFolder(dir);
@@ -99,6 +100,34 @@ TEST(ResultFolderTest, ReadsWhatWriteResultDirectoryWroteWithLabels) {
   EXPECT_EQ(missing.code(), absl::StatusCode::kNotFound);
   EXPECT_THAT(missing.message(), HasSubstr("summary.json"));
   EXPECT_EQ(ReadResultFolder(dir / "absent").status().code(), absl::StatusCode::kNotFound);
+}
+
+TEST(ResultFilesTest, DenseFilesComeOnlyWithADenseModelAndBeforeTheSummary) {
+  MissionResult result;
+  auto files = ResultFilesOf(result);
+  ASSERT_TRUE(files.ok());
+  ASSERT_EQ(files->size(), 6u);
+  for (const auto& f : *files) EXPECT_NE(f.kind, v1::DENSE_CLOUD_PLY);
+
+  result.summary.set_dense_keyframes(3);
+  result.dense_cloud.points_m = {Eigen::Vector3f(1, 2, 3)};
+  result.dense_cloud.normals = {Eigen::Vector3f(0, 0, 1)};
+  result.dense_mesh.vertices_m = {Eigen::Vector3f(0, 0, 0), Eigen::Vector3f(1, 0, 0), Eigen::Vector3f(0, 1, 0)};
+  result.dense_mesh.normals.assign(3, Eigen::Vector3f(0, 0, 1));
+  result.dense_mesh.triangles = {Eigen::Vector3i(0, 1, 2)};
+  files = ResultFilesOf(result);
+  ASSERT_TRUE(files.ok());
+  ASSERT_EQ(files->size(), 8u);
+  EXPECT_EQ((*files)[5].kind, v1::DENSE_CLOUD_PLY);
+  EXPECT_EQ((*files)[6].kind, v1::MESH_PLY);
+  EXPECT_EQ(files->back().kind, v1::SUMMARY_JSON);
+  // Headers as PLY readers expect them, and the payload sizes they announce.
+  const std::string& cloud = (*files)[5].bytes;
+  EXPECT_THAT(cloud, HasSubstr("element vertex 1\nproperty float x"));
+  EXPECT_EQ(cloud.size() - (cloud.find("end_header\n") + 11), 24u);
+  const std::string& mesh = (*files)[6].bytes;
+  EXPECT_THAT(mesh, HasSubstr("element face 1\nproperty list uchar int vertex_indices\nend_header\n"));
+  EXPECT_EQ(mesh.size() - (mesh.find("end_header\n") + 11), 3 * 24u + 13u);
 }
 
 }  // namespace

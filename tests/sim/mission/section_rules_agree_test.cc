@@ -9,6 +9,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "sim/camera/renderer.h"
+#include "sim/dense/dense_mapper.h"
 #include "sim/planner/planner.h"
 #include "sim/slam/stereo_slam.h"
 #include "sim/spec/defaults.h"
@@ -90,6 +91,17 @@ TEST(SectionRulesAgreeTest, PlannerValidationAndCreatePlanner) {
       [](const v1::MissionSpec& spec) {
         return planner::CreatePlanner(spec.planner(), Eigen::Vector3d(4, 0, 0), 3.14159).status();
       });
+}
+
+TEST(SectionRulesAgreeTest, DenseValidationAndDenseMapperCreate) {
+  const geometry::StereoCameraModel camera{640, 480, 381.4, 381.4, 319.5, 239.5, 0.11};
+  ExpectBothRefuse(
+      {{"dense.block_size_px must be odd, got 12", [](v1::MissionSpec* s) { s->mutable_dense()->set_block_size_px(12); }},
+       {"dense.truncation_m must be at least 2 x dense.voxel_size_m (0.04), got 0.03",
+        [](v1::MissionSpec* s) { s->mutable_dense()->set_truncation_m(0.03); }},
+       {"dense.num_disparities must be in [16, 256], got 512",
+        [](v1::MissionSpec* s) { s->mutable_dense()->set_num_disparities(512); }}},
+      [&camera](const v1::MissionSpec& spec) { return dense::DenseMapper::Create(spec.dense(), camera).status(); });
 }
 
 }  // namespace

@@ -227,3 +227,45 @@ TEST(ValidateTest, LongDisplayNameIsRejected) {
 
 }  // namespace
 }  // namespace uavrecon::spec
+
+namespace uavrecon::spec {
+namespace {
+
+TEST(ValidateDenseTest, DefaultsAreOnAndValid) {
+  const MissionSpec spec = DefaultMissionSpec();
+  EXPECT_TRUE(spec.dense().enabled());
+  EXPECT_TRUE(FindSpecProblems(spec).empty());
+}
+
+TEST(ValidateDenseTest, BadNumbersAreNamedWithTheRule) {
+  MissionSpec spec = DefaultMissionSpec();
+  auto* dense = spec.mutable_dense();
+  dense->set_truncation_m(0.03);  // under 2 voxels of 2 cm
+  dense->set_max_depth_m(0.4);    // under min_depth_m
+  dense->set_block_size_px(12);
+  dense->set_num_disparities(40);
+  dense->set_edge_margin_px(-1);
+  const auto problems = FindSpecProblems(spec);
+  std::vector<std::string> messages;
+  for (const auto& p : problems) messages.push_back(p.message);
+  EXPECT_THAT(messages, ElementsAre("dense.truncation_m must be at least 2 x dense.voxel_size_m (0.04), got 0.03",
+                                    "dense.max_depth_m must be above dense.min_depth_m (0.5), got 0.4",
+                                    "dense.block_size_px must be odd, got 12",
+                                    "dense.num_disparities must be a multiple of 16, got 40",
+                                    HasSubstr("dense.edge_margin_px")));
+  dense->set_voxel_size_m(kNaN);
+  EXPECT_THAT(ProblemPaths(spec), ::testing::Contains("dense.voxel_size_m"));
+}
+
+TEST(ValidateDenseTest, AnOffSectionIsNotChecked) {
+  MissionSpec spec = DefaultMissionSpec();
+  spec.mutable_dense()->Clear();  // enabled false, every number 0
+  EXPECT_TRUE(FindSpecProblems(spec).empty());
+  auto parsed = MissionSpecFromJson(R"({"dense": {"enabled": false}})");
+  ASSERT_TRUE(parsed.ok()) << parsed.status();
+  EXPECT_FALSE(parsed->dense().enabled());
+  EXPECT_EQ(parsed->dense().voxel_size_m(), 0.02);  // the rest keeps the defaults
+}
+
+}  // namespace
+}  // namespace uavrecon::spec

@@ -1,0 +1,94 @@
+// A mission's dense model (issue 17, docs/dense.md): the stereo depth of every SLAM keyframe,
+// fused with SLAM's estimate of the keyframe's pose as it is made. With the spec's
+// refuse_at_end the depth maps are also kept (in millimetres, 0.6 MB per 640x480 keyframe)
+// so that the model can be fused again from the final poses once local BA has moved them;
+// off by default, because on the reference mission it changed nothing measurable
+// (docs/dense.md) and costs the memory and a second fusion.
+//
+// Knows nothing of the world or ground truth: it sees images, timestamps and SLAM's poses.
+// Not thread-safe: one caller at a time. Deterministic: the model depends only on the calls
+// and their order.
+#ifndef UAVRECON_SIM_DENSE_DENSE_MAPPER_H_
+#define UAVRECON_SIM_DENSE_DENSE_MAPPER_H_
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "sim/dense/stereo_depth.h"
+#include "sim/dense/tsdf_model.h"
+#include "sim/geometry/stereo_camera_model.h"
+#include "uavrecon/v1/mission.pb.h"
+
+namespace uavrecon::dense {
+
+// The library's options from a spec's dense section (validated by the spec's rules).
+StereoDepthOptions StereoDepthOptionsFromSpec(const uavrecon::v1::DenseSpec& spec);
+TsdfOptions TsdfOptionsFromSpec(const uavrecon::v1::DenseSpec& spec);
+
+// The part of the world the model is built in: a z-axis cylinder (the planner's crop box,
+// thesis 3.3). Depths landing outside it are not fused or kept, so the ground around the
+// object costs neither time nor memory.
+struct FusionRegion {
+  double radius_m = 1e9;
+  double min_z_m = -1e9, max_z_m = 1e9;
+  bool Contains(const Eigen::Vector3d& p_world) const {
+    return p_world.head<2>().norm() < radius_m && p_world.z() > min_z_m && p_world.z() < max_z_m;
+  }
+};
+
+class DenseMapper {
+ public:
+  // INVALID_ARGUMENT when the section is off or breaks the spec's rules
+  // (spec::ValidateDenseSpec, the sentence FindSpecProblems gives), or the camera cannot work.
+  static absl::StatusOr<std::unique_ptr<DenseMapper>> Create(const uavrecon::v1::DenseSpec& spec,
+                                                             const geometry::StereoCameraModel& camera,
+                                                             const FusionRegion& region = FusionRegion{});
+
+  // The depth of keyframe `timestamp_s`'s rectified pair, fused at `T_world_camera` (SLAM's
+  // estimate) and kept. INVALID_ARGUMENT for images that are not the camera's CV_8UC1 pair.
+  absl::Status AddKeyFrame(double timestamp_s, const cv::Mat& left, const cv::Mat& right,
+                           const Eigen::Isometry3d& T_world_camera);
+
+  // With refuse_at_end (else a no-op): fuses every kept depth map again, in the order they
+  // came, into a new volume: at
+  // `final_pose(timestamp_s)` where it has one (the keyframe's final estimate), else at the
+  // pose it was first fused at (a keyframe SLAM has culled since).
+  using FinalPose = std::function<std::optional<Eigen::Isometry3d>(double timestamp_s)>;
+  void Refuse(const FinalPose& final_pose);
+
+  DenseCloud ExtractCloud() const { return model_->ExtractCloud(); }
+  DenseMesh ExtractMesh() const { return model_->ExtractMesh(); }
+  int keyframes() const { return static_cast<int>(kept_.size()); }
+
+ private:
+  struct KeptDepth {
+    double timestamp_s;
+    Eigen::Isometry3d T_world_camera;
+    cv::Mat depth_mm;  // CV_16UC1, 0 where there is none; empty unless keep_depth_
+  };
+  DenseMapper(const uavrecon::v1::DenseSpec& spec, const geometry::StereoCameraModel& camera,
+              const FusionRegion& region, std::unique_ptr<TsdfModel> model);
+  static cv::Mat Metres(const cv::Mat& depth_mm);
+  // Zeroes the depths whose points at `T_world_camera` fall outside the region.
+  void KeepInsideRegion(const Eigen::Isometry3d& T_world_camera, cv::Mat* depth_m) const;
+
+  StereoDepthOptions depth_options_;
+  TsdfOptions tsdf_options_;
+  geometry::StereoCameraModel camera_;
+  FusionRegion region_;
+  bool keep_depth_;  // spec.refuse_at_end
+  std::unique_ptr<TsdfModel> model_;
+  std::vector<KeptDepth> kept_;
+};
+
+}  // namespace uavrecon::dense
+
+#endif  // UAVRECON_SIM_DENSE_DENSE_MAPPER_H_

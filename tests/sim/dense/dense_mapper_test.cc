@@ -1,0 +1,114 @@
+// The mission's dense mapper: keyframe pairs in, the fusion region, and re-fusion from moved
+// poses, on rendered views of the reference scene.
+#include "sim/dense/dense_mapper.h"
+
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "gtest/gtest.h"
+#include "sim/camera/renderer.h"
+#include "sim/geometry/pose.h"
+#include "sim/spec/defaults.h"
+#include "sim/world/scene.h"
+
+namespace uavrecon::dense {
+namespace {
+
+struct Keyframes {
+  geometry::StereoCameraModel camera;
+  std::vector<camera::StereoFrame> frames;
+  std::vector<Eigen::Isometry3d> T_world_camera;
+};
+
+// Eight views 4 m from the cylinder's axis at 2 m height, 45 degrees apart, facing it.
+const Keyframes& Ring() {
+  static const Keyframes* ring = [] {
+    auto* k = new Keyframes;
+    const auto spec = spec::DefaultMissionSpec();
+    auto scene = world::Scene::Create(spec.scene(), spec.seed()).value();
+    auto renderer = camera::StereoRenderer::Create(spec.camera(), scene.get(), spec.seed()).value();
+    k->camera = renderer->intrinsics();
+    for (int i = 0; i < 8; ++i) {
+      const Eigen::Vector3d p(4 * std::cos(i * M_PI / 4), 4 * std::sin(i * M_PI / 4), 2.0);
+      Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
+      T_world_body.translation() = p;
+      T_world_body.linear() = geometry::BodyRotationFromYawPitch(geometry::YawFacingAxis(p), 0.0);
+      camera::StereoFrame frame;
+      renderer->RenderStereo(T_world_body, i * 0.1, i, false, &frame);
+      k->frames.push_back({frame.timestamp_s, frame.frame_index, frame.left.clone(), frame.right.clone(), cv::Mat()});
+      k->T_world_camera.push_back(T_world_body * renderer->T_body_camera());
+    }
+    return k;
+  }();
+  return *ring;
+}
+
+std::unique_ptr<DenseMapper> Fused(const uavrecon::v1::DenseSpec& spec, const FusionRegion& region) {
+  const Keyframes& ring = Ring();
+  auto mapper = DenseMapper::Create(spec, ring.camera, region).value();
+  for (size_t i = 0; i < ring.frames.size(); ++i) {
+    EXPECT_TRUE(mapper->AddKeyFrame(0.1 * i, ring.frames[i].left, ring.frames[i].right, ring.T_world_camera[i]).ok());
+  }
+  return mapper;
+}
+
+TEST(DenseMapperTest, OnlyTheFusionRegionIsModelled) {
+  FusionRegion region;
+  region.radius_m = 3.5;
+  region.min_z_m = 0.05;
+  region.max_z_m = 20;
+  const DenseCloud all = Fused(spec::DefaultMissionSpec().dense(), FusionRegion{})->ExtractCloud();
+  const DenseCloud inside = Fused(spec::DefaultMissionSpec().dense(), region)->ExtractCloud();
+  int ground = 0;
+  for (const auto& p : all.points_m) ground += p.z() < 0.03 ? 1 : 0;
+  EXPECT_GT(ground, 1000);  // the gravel between the views and the object
+  for (const auto& p : inside.points_m) {
+    // Within a voxel or two of the region: the surface of a voxel block at its edge.
+    EXPECT_LT(std::hypot(p.x(), p.y()), region.radius_m + 0.1);
+    EXPECT_GT(p.z(), region.min_z_m - 0.1);
+  }
+  EXPECT_LT(inside.points_m.size(), all.points_m.size());
+}
+
+double MeanHeight_m(const DenseCloud& cloud) {
+  double sum = 0;
+  for (const auto& p : cloud.points_m) sum += p.z();
+  return cloud.points_m.empty() ? 0.0 : sum / cloud.points_m.size();
+}
+
+TEST(DenseMapperTest, RefusionUsesTheFinalPosesOnlyWhenAskedTo) {
+  uavrecon::v1::DenseSpec spec = spec::DefaultMissionSpec().dense();
+  const Keyframes& ring = Ring();
+  const auto raised = [&ring](double t_s) -> std::optional<Eigen::Isometry3d> {
+    Eigen::Isometry3d T = ring.T_world_camera[static_cast<int>(std::lround(t_s / 0.1))];
+    T.translation().z() += 0.1;
+    return T;
+  };
+  const DenseCloud before = Fused(spec, FusionRegion{})->ExtractCloud();
+  auto off = Fused(spec, FusionRegion{});
+  off->Refuse(raised);  // refuse_at_end is off by default: nothing happens
+  EXPECT_EQ(off->ExtractCloud().points_m, before.points_m);
+
+  spec.set_refuse_at_end(true);
+  auto on = Fused(spec, FusionRegion{});
+  on->Refuse(raised);  // every keyframe 10 cm higher: the whole model rises with them
+  EXPECT_NEAR(MeanHeight_m(on->ExtractCloud()) - MeanHeight_m(before), 0.1, 0.005);
+  on->Refuse([](double) { return std::nullopt; });  // all culled: each keeps its last pose
+  EXPECT_NEAR(MeanHeight_m(on->ExtractCloud()) - MeanHeight_m(before), 0.1, 0.005);
+  EXPECT_EQ(on->keyframes(), 8);
+}
+
+TEST(DenseMapperTest, RefusesPairsThatAreNotTheCamerasImages) {
+  const Keyframes& ring = Ring();
+  auto mapper = DenseMapper::Create(spec::DefaultMissionSpec().dense(), ring.camera).value();
+  const cv::Mat small(10, 10, CV_8UC1, cv::Scalar(0));
+  EXPECT_FALSE(mapper->AddKeyFrame(0, small, small, ring.T_world_camera[0]).ok());
+  EXPECT_EQ(mapper->keyframes(), 0);
+  uavrecon::v1::DenseSpec bad = spec::DefaultMissionSpec().dense();
+  bad.set_block_size_px(4);
+  EXPECT_FALSE(DenseMapper::Create(bad, ring.camera).ok());
+}
+
+}  // namespace
+}  // namespace uavrecon::dense
