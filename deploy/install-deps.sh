@@ -53,6 +53,8 @@ runtime_packages=(
   libopencv-core406 libopencv-imgproc406 libopencv-imgcodecs406 libopencv-features2d406
   libopencv-calib3d406
   libpcl-common1.13 libpcl-kdtree1.13 libpcl-octree1.13 libpcl-search1.13
+  # the dense model: Open3D and the OpenMP runtime its loops (and ours) link
+  libopen3d0.16 libgomp1
   libsqlite3-0 libcpp-httplib0.11
 )
 
