@@ -3,7 +3,9 @@
 #include <omp.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <mutex>
 #include <utility>
 
 #include <open3d/camera/PinholeCameraIntrinsic.h>
@@ -29,9 +31,17 @@ struct TsdfModel::Volume {
 
 namespace {
 
-// Open3D's loops run on this thread alone: nthreads-var is per thread, so this leaves every
-// other thread's OpenMP setting alone.
-void UseOneThread() { omp_set_num_threads(1); }
+// Open3D's loops run on this thread alone. They ask utility::EstimateMaxThreads(), which
+// follows OpenMP's per-thread setting only when OMP_NUM_THREADS (or OMP_DYNAMIC) is in the
+// environment and otherwise takes every physical core: so the variable is set once (never
+// overriding a user's), and nthreads-var, which is per thread, is set to 1 on each call.
+// Without this a one-thread mission used both cores for every fusion (measured: the dense
+// stage read 20-36% of a frame with two missions on two cores, 6-12% with one per core).
+void UseOneThread() {
+  static std::once_flag once;
+  std::call_once(once, [] { setenv("OMP_NUM_THREADS", "1", /*overwrite=*/0); });
+  omp_set_num_threads(1);
+}
 
 }  // namespace
 

@@ -9,6 +9,8 @@
 #include <memory>
 #include <vector>
 
+#include <open3d/utility/Parallel.h>
+
 #include "gtest/gtest.h"
 #include "sim/camera/renderer.h"
 #include "sim/dense/stereo_depth.h"
@@ -139,6 +141,15 @@ TEST(TsdfModelTest, SameDepthAndPosesGiveTheSameCloudBitForBit) {
   ASSERT_EQ(ca.points_m.size(), cb.points_m.size());
   ASSERT_GT(ca.points_m.size(), 1000u);
   for (size_t i = 0; i < ca.points_m.size(); ++i) ASSERT_EQ(ca.points_m[i], cb.points_m[i]) << i;
+}
+
+// Open3D sizes its OpenMP loops by EstimateMaxThreads(): after a fusion it must say one
+// thread on the fusing thread, so a mission keeps to its core.
+TEST(TsdfModelTest, OpenThreeDLoopsRunOnTheCallingThreadOnly) {
+  const Views& views = RingViews();
+  auto model = TsdfModel::Create(TsdfOptions{}, views.camera).value();
+  ASSERT_TRUE(model->Integrate(views.depth_m[0], views.T_world_camera[0]).ok());
+  EXPECT_EQ(open3d::utility::EstimateMaxThreads(), 1);
 }
 
 TEST(TsdfModelTest, RejectsBadOptionsDepthAndPosesNamingTheField) {
