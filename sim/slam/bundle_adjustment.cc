@@ -222,10 +222,6 @@ double ParameterNormSquared(const BundleProblem& problem) {
 
 }  // namespace
 
-double BundleCost(const StereoCameraModel& camera, const BundleProblem& problem) {
-  return Cost(camera, problem.observations, problem.T_camera_world, problem.points_world);
-}
-
 BundleSolveSummary SolveBundleAdjustment(const StereoCameraModel& camera, int max_iterations,
                                          BundleProblem* problem) {
   BundleSolveSummary summary;

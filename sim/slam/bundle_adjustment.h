@@ -56,9 +56,6 @@ struct BundleSolveSummary {
 BundleSolveSummary SolveBundleAdjustment(const StereoCameraModel& camera, int max_iterations,
                                          BundleProblem* problem);
 
-// Sum of Huber costs of all observations of `problem` as it stands.
-double BundleCost(const StereoCameraModel& camera, const BundleProblem& problem);
-
 }  // namespace uavrecon::slam
 
 #endif  // UAVRECON_SIM_SLAM_BUNDLE_ADJUSTMENT_H_

@@ -7,10 +7,8 @@
 #include <vector>
 
 #include "gtest/gtest.h"
-#include "sim/camera/renderer.h"
-#include "sim/geometry/pose.h"
 #include "sim/spec/defaults.h"
-#include "sim/world/scene.h"
+#include "tests/sim/dense/facing_views.h"
 
 namespace uavrecon::dense {
 namespace {
@@ -25,19 +23,13 @@ struct Keyframes {
 const Keyframes& Ring() {
   static const Keyframes* ring = [] {
     auto* k = new Keyframes;
-    const auto spec = spec::DefaultMissionSpec();
-    auto scene = world::Scene::Create(spec.scene(), spec.seed()).value();
-    auto renderer = camera::StereoRenderer::Create(spec.camera(), scene.get(), spec.seed()).value();
-    k->camera = renderer->intrinsics();
+    const testing::DefaultSceneCamera made = testing::MakeDefaultSceneCamera();
+    k->camera = made.renderer->intrinsics();
     for (int i = 0; i < 8; ++i) {
       const Eigen::Vector3d p(4 * std::cos(i * M_PI / 4), 4 * std::sin(i * M_PI / 4), 2.0);
-      Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
-      T_world_body.translation() = p;
-      T_world_body.linear() = geometry::BodyRotationFromYawPitch(geometry::YawFacingAxis(p), 0.0);
-      camera::StereoFrame frame;
-      renderer->RenderStereo(T_world_body, i * 0.1, i, false, &frame);
-      k->frames.push_back({frame.timestamp_s, frame.frame_index, frame.left.clone(), frame.right.clone(), cv::Mat()});
-      k->T_world_camera.push_back(T_world_body * renderer->T_body_camera());
+      testing::FacingView view = testing::RenderFacingAxis(*made.renderer, p, 0.0, i, false);
+      k->frames.push_back(std::move(view.frame));
+      k->T_world_camera.push_back(view.T_world_camera);
     }
     return k;
   }();

@@ -10,10 +10,7 @@
 #include <vector>
 
 #include "gtest/gtest.h"
-#include "sim/camera/renderer.h"
-#include "sim/geometry/pose.h"
-#include "sim/spec/defaults.h"
-#include "sim/world/scene.h"
+#include "tests/sim/dense/facing_views.h"
 
 namespace uavrecon::dense {
 namespace {
@@ -26,19 +23,9 @@ struct Pair {
 // The default scene (scratched-metal cylinder of radius 1 m) seen from `distance_m` from
 // its axis at height `z_m`, looking at the axis.
 Pair RenderPair(double distance_m, double z_m) {
-  Pair pair;
-  const auto spec = spec::DefaultMissionSpec();
-  auto scene = world::Scene::Create(spec.scene(), spec.seed());
-  EXPECT_TRUE(scene.ok()) << scene.status();
-  auto renderer = camera::StereoRenderer::Create(spec.camera(), scene->get(), spec.seed());
-  EXPECT_TRUE(renderer.ok()) << renderer.status();
-  pair.camera = (*renderer)->intrinsics();
-  const Eigen::Vector3d position(distance_m, 0, z_m);
-  Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
-  T_world_body.translation() = position;
-  T_world_body.linear() = geometry::BodyRotationFromYawPitch(geometry::YawFacingAxis(position), 0.0);
-  (*renderer)->RenderStereo(T_world_body, 0.0, 0, true, &pair.frame);
-  return pair;
+  const testing::DefaultSceneCamera made = testing::MakeDefaultSceneCamera();
+  return {made.renderer->intrinsics(),
+          testing::RenderFacingAxis(*made.renderer, Eigen::Vector3d(distance_m, 0, z_m), 0.0, 0, true).frame};
 }
 
 struct DepthErrors {

@@ -12,12 +12,10 @@
 #include <open3d/utility/Parallel.h>
 
 #include "gtest/gtest.h"
-#include "sim/camera/renderer.h"
 #include "sim/dense/stereo_depth.h"
 #include "sim/eval/surface_metrics.h"
-#include "sim/geometry/pose.h"
-#include "sim/spec/defaults.h"
 #include "sim/world/scene.h"
+#include "tests/sim/dense/facing_views.h"
 
 namespace uavrecon::dense {
 namespace {
@@ -30,14 +28,12 @@ struct Views {
 };
 
 // Rings of views around the default scene's cylinder (radius 1 m, 4.5 m tall) 4 m from
-// its axis at four heights facing it, and one ring 5.5 m up pitched 40 degrees down.
+// its axis at four heights facing it, and one ring 3 m from it 6 m up pitched 50 degrees down.
 const Views& RingViews() {
   static const Views* views = [] {
     auto* v = new Views;
-    const auto spec = spec::DefaultMissionSpec();
-    v->scene = std::move(world::Scene::Create(spec.scene(), spec.seed()).value());
-    auto renderer = camera::StereoRenderer::Create(spec.camera(), v->scene.get(), spec.seed()).value();
-    v->camera = renderer->intrinsics();
+    testing::DefaultSceneCamera made = testing::MakeDefaultSceneCamera();
+    v->camera = made.renderer->intrinsics();
     struct Ring { double radius_m, z_m, pitch_deg; int views; };
     int index = 0;
     for (const Ring ring : {Ring{4, 0.8, 0, 16}, Ring{4, 2.0, 0, 16}, Ring{4, 3.2, 0, 16},
@@ -45,17 +41,14 @@ const Views& RingViews() {
       for (int i = 0; i < ring.views; ++i) {
         const double angle = 2 * M_PI * i / ring.views;
         const Eigen::Vector3d p(ring.radius_m * std::cos(angle), ring.radius_m * std::sin(angle), ring.z_m);
-        Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
-        T_world_body.translation() = p;
-        T_world_body.linear() = geometry::BodyRotationFromYawPitch(geometry::YawFacingAxis(p),
-                                                                   ring.pitch_deg * M_PI / 180);
-        camera::StereoFrame frame;
-        renderer->RenderStereo(T_world_body, index * 0.1, index, false, &frame);
-        ++index;
-        v->depth_m.push_back(DepthFromStereo(frame.left, frame.right, v->camera, StereoDepthOptions{}).value());
-        v->T_world_camera.push_back(T_world_body * renderer->T_body_camera());
+        const testing::FacingView view =
+            testing::RenderFacingAxis(*made.renderer, p, ring.pitch_deg * M_PI / 180, index++, false);
+        v->depth_m.push_back(
+            DepthFromStereo(view.frame.left, view.frame.right, v->camera, StereoDepthOptions{}).value());
+        v->T_world_camera.push_back(view.T_world_camera);
       }
     }
+    v->scene = std::move(made.scene);  // after the renderer that uses it is gone
     return v;
   }();
   return *views;
