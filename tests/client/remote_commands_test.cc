@@ -299,7 +299,7 @@ TEST_F(RemoteCommandsTest, LocalCompareStillTakesResultFolders) {
   EXPECT_THAT(incomplete.err, HasSubstr("empty-folder"));
 }
 
-TEST_F(RemoteCommandsTest, EvaluateRescoresAResultFolderAsTheMissionDidWithRegions) {
+TEST_F(RemoteCommandsTest, EvaluateRescoresBothModelsOfAResultFolderAsTheMissionDidWithRegions) {
   const std::string spec = (*dir_ / "short.json").string();
   const fs::path run = *dir_ / "evaluate-run";
   ASSERT_EQ(Run(kCli + " run --spec " + spec + " --out " + run.string()).exit_code, 0);
@@ -318,9 +318,33 @@ TEST_F(RemoteCommandsTest, EvaluateRescoresAResultFolderAsTheMissionDidWithRegio
   EXPECT_NEAR(shares, 1.0, 1e-9);
   // Regions partition the samples, so their recalls average to the overall one.
   EXPECT_NEAR(weighted, json["recall"].get<double>(), 1e-9);
+  // The dense model (on by default) is scored the same way, under "dense", and agrees with
+  // the summary's dense recall exactly; on this short flight it already covers more.
+  ASSERT_TRUE(fs::exists(run / "dense_cloud.ply"));
+  ASSERT_TRUE(json.contains("dense")) << evaluated.out;
+  const auto& dense = json["dense"];
+  EXPECT_EQ(dense["recall"].get<double>(), dense["summary_recall"].get<double>());
+  EXPECT_GT(dense["recall"].get<double>(), json["recall"].get<double>());
+  ASSERT_EQ(dense["regions"].size(), 4u);
+  double dense_weighted = 0;
+  for (const auto& region : dense["regions"]) {
+    dense_weighted += region["share"].get<double>() * region["recall"].get<double>();
+  }
+  EXPECT_NEAR(dense_weighted, dense["recall"].get<double>(), 1e-9);
   Result table = Run(kCli + " evaluate " + run.string());
   EXPECT_EQ(table.exit_code, 0);
   EXPECT_THAT(table.out, HasSubstr("recall lost"));
+  EXPECT_THAT(table.out, HasSubstr("dense model:"));
+  EXPECT_THAT(table.out, HasSubstr("dense recall"));
+  // A dense cloud that does not parse is an error naming the file, not a silent sparse-only score.
+  const fs::path broken = *dir_ / "evaluate-broken";
+  fs::create_directories(broken);
+  fs::copy_file(run / "spec.json", broken / "spec.json");
+  fs::copy_file(run / "cloud.ply", broken / "cloud.ply");
+  std::ofstream(broken / "dense_cloud.ply") << "ply\nformat binary_little_endian 1.0\nelement vertex 9\n";
+  Result corrupt = Run(kCli + " evaluate " + broken.string());
+  EXPECT_EQ(corrupt.exit_code, 2);
+  EXPECT_THAT(corrupt.err, HasSubstr("dense_cloud.ply"));
   fs::create_directories(*dir_ / "no-results");
   Result missing = Run(kCli + " evaluate " + (*dir_ / "no-results").string());
   EXPECT_EQ(missing.exit_code, 2);
