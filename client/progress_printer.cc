@@ -23,12 +23,18 @@ void ProgressPrinter::OnEvent(const v1::MissionEvent& event) {
                                  event.nbv_plan().views_size());
     return;
   }
+  if (event.has_log()) {  // warnings and errors always; they say what the mission gave up
+    if (event.log().severity() < v1::LogLine::WARNING) return;
+    std::cerr << absl::StrFormat("%st=%7.1fs %s: %s\n", terminal_ ? "\n" : "", event.sim_time_s(),
+                                 v1::LogLine::Severity_Name(event.log().severity()), event.log().text());
+    return;
+  }
   if (!event.has_metrics()) return;
   const v1::MetricsSample& m = event.metrics();
-  const std::string line = absl::StrFormat("t=%7.1fs %-10s points %6d recall %5.1f%% precision %5.1f%% %s RTF %.2f",
-                                           m.sim_time_s(), phase_, m.map_points(), 100 * m.recall(),
-                                           100 * m.precision(), v1::TrackingState_Name(m.tracking_state()),
-                                           m.real_time_factor());
+  std::string line = absl::StrFormat("t=%7.1fs %-10s points %6d recall %5.1f%% precision %5.1f%%", m.sim_time_s(),
+                                     phase_, m.map_points(), 100 * m.recall(), 100 * m.precision());
+  if (m.dense_points() > 0) absl::StrAppendFormat(&line, " dense recall %5.1f%%", 100 * m.dense_recall());
+  absl::StrAppendFormat(&line, " %s RTF %.2f", v1::TrackingState_Name(m.tracking_state()), m.real_time_factor());
   if (terminal_) {
     std::cerr << "\r" << line << "   " << std::flush;
   } else if (m.sim_time_s() >= next_minute_s_) {

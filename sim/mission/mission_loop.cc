@@ -244,8 +244,15 @@ bool MissionLoop::OnMetricsTick(const CancelToken* cancel) {
     End(v1::Mission::CANCELLED, v1::CANCELLED_BY_USER, "cancelled");
     return false;
   }
-  v1::MetricsSample sample = Sample(scores);
   result_.stage_times.eval_s += SecondsSince(start);
+  if (dense_ != nullptr && spec_.dense().metrics_period_s() > 0 && t_s_ >= next_dense_scores_s_) {
+    UpdateDenseScores(cancelled);
+    if (cancel != nullptr && cancel->cancelled()) {
+      End(v1::Mission::CANCELLED, v1::CANCELLED_BY_USER, "cancelled");
+      return false;
+    }
+  }
+  v1::MetricsSample sample = Sample(scores);
   sample.set_wall_time_s(WallSeconds());
   sample.set_real_time_factor(t_s_ / std::max(WallSeconds(), 1e-9));
   *events_.Begin(t_s_)->mutable_metrics() = sample;
@@ -279,6 +286,10 @@ v1::MetricsSample MissionLoop::Sample(const eval::SurfaceScores& scores) {
   sample.set_tracking_state(tracked_.state);
   sample.set_keyframes(tracked_.num_keyframes);
   sample.set_pending_nbvs(planner_->pending_nbvs());
+  sample.set_dense_points(dense_scores_.points);
+  sample.set_dense_recall(dense_scores_.recall);
+  sample.set_dense_precision(dense_scores_.precision);
+  sample.set_dense_f_score(dense_scores_.f_score);
   return sample;
 }
 
@@ -350,6 +361,17 @@ void MissionLoop::FuseKeyFrame(const TrackedFrame& frame) {
 // extracted and scored like the sparse map.
 void MissionLoop::FinishDense() {
   if (dense_ == nullptr) return;
+  if (reason_ == v1::SLAM_LOST) {
+    // SLAM lost the vehicle, so the poses its keyframes were fused at are not to be trusted
+    // (on glass they were 0.3-0.5 m off before it said so, and the model's precision was
+    // 0.67): no dense model, rather than a wrong one. The sparse map stays, as it always has.
+    auto* log = events_.Begin(t_s_)->mutable_log();
+    log->set_severity(v1::LogLine::WARNING);
+    log->set_text(absl::StrFormat("dense model discarded (%d keyframes fused): SLAM lost track, its poses are "
+                                  "not trusted", dense_->keyframes()));
+    events_.Send();
+    return;
+  }
   const Clock::time_point start = Clock::now();
   if (spec_.dense().refuse_at_end()) {
     std::map<double, Eigen::Isometry3d> final_poses;
@@ -367,15 +389,30 @@ void MissionLoop::FinishDense() {
   summary.set_dense_points(static_cast<int64_t>(result_.dense_cloud.points_m.size()));
   summary.set_mesh_triangles(static_cast<int64_t>(result_.dense_mesh.triangles.size()));
   summary.set_dense_keyframes(dense_->keyframes());
-  if (final_state_ == v1::Mission::CANCELLED) return;  // not scored, as the sparse map
-  std::vector<Eigen::Vector3f> cropped;
-  for (const auto& p : result_.dense_cloud.points_m) {
-    if (InsideEvaluationCrop(p, spec_.planner())) cropped.push_back(p);
-  }
-  const eval::SurfaceScores scores = metrics_->Evaluate(cropped);
+  // A cancelled mission is not scored again, as the sparse map: its latest scores stand.
+  const eval::SurfaceScores scores =
+      final_state_ == v1::Mission::CANCELLED ? dense_scores_ : ScoreDenseCloud(result_.dense_cloud, {});
   summary.set_dense_recall(scores.recall);
   summary.set_dense_precision(scores.precision);
   summary.set_dense_f_score(scores.f_score);
+}
+
+eval::SurfaceScores MissionLoop::ScoreDenseCloud(const dense::DenseCloud& cloud,
+                                                 const std::function<bool()>& cancelled) {
+  std::vector<Eigen::Vector3f> cropped;
+  for (const auto& p : cloud.points_m) {
+    if (InsideEvaluationCrop(p, spec_.planner())) cropped.push_back(p);
+  }
+  return metrics_->Evaluate(cropped, cancelled);
+}
+
+void MissionLoop::UpdateDenseScores(const std::function<bool()>& cancelled) {
+  const Clock::time_point start = Clock::now();
+  const double period_s = spec_.dense().metrics_period_s();
+  while (next_dense_scores_s_ <= t_s_) next_dense_scores_s_ += period_s;
+  const eval::SurfaceScores scores = ScoreDenseCloud(dense_->ExtractCloud(), cancelled);
+  if (!cancelled || !cancelled()) dense_scores_ = scores;  // incomplete scores are not kept
+  result_.stage_times.dense_s += SecondsSince(start);
 }
 
 void MissionLoop::End(v1::Mission::State state, v1::TerminationReason reason, std::string error) {

@@ -18,6 +18,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -89,6 +90,12 @@ class MissionLoop {
   void FuseKeyFrame(const TrackedFrame& frame);
   // The dense model's final fusion, extraction and scores into result_ (Summarise).
   void FinishDense();
+  // The dense model's points inside the crop box scored like the sparse map; `cancelled`
+  // (may be empty) stops the scoring early (then the scores are incomplete).
+  eval::SurfaceScores ScoreDenseCloud(const dense::DenseCloud& cloud, const std::function<bool()>& cancelled);
+  // Every dense.metrics_period_s (OnMetricsTick): the model extracted and scored into
+  // dense_scores_, which the metrics samples carry until the next time.
+  void UpdateDenseScores(const std::function<bool()>& cancelled);
   // The scores of the last metrics sample (zero before the first): a cancelled mission's
   // summary, which is not scored again (against a dense ground truth that takes seconds, and a
   // cancel must not wait for it).
@@ -135,6 +142,8 @@ class MissionLoop {
   std::vector<planner::MapPoint> map_for_planner_;  // copied for the next tick (OnCameraFrame)
   std::vector<Eigen::Vector3f> eval_cloud_;
   std::vector<CloudPoint> snapshot_;
+  eval::SurfaceScores dense_scores_;  // the latest UpdateDenseScores
+  double next_dense_scores_s_ = 0;
 
   // How it ended.
   bool ended_ = false;  // End was called: a later SLAM loss does not change the ending

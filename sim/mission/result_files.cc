@@ -119,14 +119,17 @@ std::string TumBytes(std::span<const TimedPose> trajectory) {
 std::string MetricsCsvBytes(std::span<const uavrecon::v1::MetricsSample> metrics) {
   std::string out =
       "sim_time_s,map_points,recall,precision,f_score,ate_rmse_m,path_length_m,energy_j,phase,"
-      "tracking_state,keyframes,pending_nbvs,true_x_m,true_y_m,true_z_m\n";
+      "tracking_state,keyframes,pending_nbvs,true_x_m,true_y_m,true_z_m,dense_points,dense_recall,"
+      "dense_precision,dense_f_score\n";
   for (const auto& s : metrics) {
-    absl::StrAppendFormat(&out, "%.3f,%d,%.6f,%.6f,%.6f,%.6f,%.4f,%.2f,%s,%s,%d,%d,%.5f,%.5f,%.5f\n", s.sim_time_s(),
+    absl::StrAppendFormat(&out, "%.3f,%d,%.6f,%.6f,%.6f,%.6f,%.4f,%.2f,%s,%s,%d,%d,%.5f,%.5f,%.5f,%d,%.6f,%.6f,%.6f\n",
+                          s.sim_time_s(),
                           s.map_points(), s.recall(), s.precision(), s.f_score(), s.ate_rmse_m(), s.path_length_m(),
                           s.energy_j(), uavrecon::v1::FlightPhase_Name(s.phase()),
                           uavrecon::v1::TrackingState_Name(s.tracking_state()), s.keyframes(), s.pending_nbvs(),
                           s.true_pose().position_m().x(), s.true_pose().position_m().y(),
-                          s.true_pose().position_m().z());
+                          s.true_pose().position_m().z(), s.dense_points(), s.dense_recall(), s.dense_precision(),
+                          s.dense_f_score());
   }
   return out;
 }

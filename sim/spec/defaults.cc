@@ -123,6 +123,9 @@ void FillDense(uavrecon::v1::DenseSpec* dense) {
   dense->set_edge_margin_px(5);
   dense->set_left_right_check(false);
   dense->set_refuse_at_end(false);
+  // Extracting and scoring ~100k points takes ~0.3-0.5 s (docs/dense.md): every 30 s of
+  // flight is about 1% of a mission's wall time.
+  dense->set_metrics_period_s(30.0);
 }
 
 void FillPlanner(uavrecon::v1::PlannerSpec* planner) {

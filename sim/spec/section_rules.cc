@@ -149,6 +149,7 @@ void CheckDense(Checker& check, const uavrecon::v1::DenseSpec& dense) {
     check.Add("dense.num_disparities", absl::StrCat("must be a multiple of 16, got ", dense.num_disparities()));
   }
   check.IntInRange("dense.edge_margin_px", dense.edge_margin_px(), 0, 32);
+  check.InRange("dense.metrics_period_s", dense.metrics_period_s(), 0.0, 3600.0);
 }
 
 void CheckPlanner(Checker& check, const uavrecon::v1::PlannerSpec& planner) {

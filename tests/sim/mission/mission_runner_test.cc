@@ -2,8 +2,10 @@
 // time, at 320x240 to keep the suite quick.
 #include "sim/mission/mission_runner.h"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <open3d/geometry/PointCloud.h>
@@ -103,6 +105,31 @@ TEST_F(MissionRunnerTest, DenseModelIsScoredBesideTheSparseMap) {
   EXPECT_GT(s.dense_recall(), s.recall());
   EXPECT_GT(s.dense_precision(), 0.8);
   EXPECT_GT(s.stage_ms_per_frame().dense_ms(), 0.0);
+}
+
+// Issue 17: the dense model is scored into the metrics every dense.metrics_period_s of sim
+// time (the first tick at or after each multiple); the samples in between carry those scores.
+TEST_F(MissionRunnerTest, DenseModelIsScoredIntoTheMetricsEveryPeriod) {
+  ASSERT_NE(result_, nullptr);
+  const double period_s = ShortMission().dense().metrics_period_s();
+  ASSERT_GT(period_s, 0.0);
+  ASSERT_GT(result_->summary.sim_time_s(), period_s);
+  std::map<int64_t, std::vector<const v1::MetricsSample*>> by_period;
+  for (const auto& sample : result_->metrics) {
+    by_period[static_cast<int64_t>(std::floor(sample.sim_time_s() / period_s + 1e-9))].push_back(&sample);
+  }
+  ASSERT_GE(by_period.size(), 2u);
+  for (const auto& [period, samples] : by_period) {
+    for (const v1::MetricsSample* s : samples) {
+      EXPECT_EQ(s->dense_points(), samples.front()->dense_points()) << s->sim_time_s();
+      EXPECT_EQ(s->dense_recall(), samples.front()->dense_recall()) << s->sim_time_s();
+    }
+    // The first sample (t = 1 s) already has the take-off's keyframes fused.
+    EXPECT_GT(samples.front()->dense_points(), 0) << samples.front()->sim_time_s();
+    EXPECT_GT(samples.front()->dense_recall(), samples.front()->recall()) << samples.front()->sim_time_s();
+  }
+  EXPECT_GT(by_period.rbegin()->second.front()->dense_points(), by_period.begin()->second.front()->dense_points());
+  EXPECT_THAT(ReadFile(*dir_ / "metrics.csv"), HasSubstr(",dense_points,dense_recall,dense_precision,dense_f_score\n"));
 }
 
 // Open3D (and so its users) reads both files unchanged.

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "sim/mission/mission_runner.h"
+#include "sim/mission/result_files.h"
 #include "sim/spec/defaults.h"
 
 namespace uavrecon::mission {
@@ -121,6 +122,14 @@ TEST(ObjectShapesTest, GlassAboveTexturedGroundLeavesNoWrongCloud) {
   if (result->state == v1::Mission::FAILED) {
     EXPECT_EQ(result->summary.termination_reason(), v1::SLAM_LOST);
     EXPECT_THAT(result->error, HasSubstr("GLASS"));
+    // Issue 17: no dense model from the poses SLAM lost (its keyframes were fused, then dropped).
+    EXPECT_TRUE(result->dense_cloud.points_m.empty());
+    EXPECT_TRUE(result->dense_mesh.triangles.empty());
+    EXPECT_EQ(result->summary.dense_points(), 0);
+    EXPECT_EQ(result->summary.dense_keyframes(), 0);
+    auto files = ResultFilesOf(*result);
+    ASSERT_TRUE(files.ok());
+    for (const auto& file : *files) EXPECT_NE(file.kind, v1::DENSE_CLOUD_PLY);
   } else {
     EXPECT_EQ(result->state, v1::Mission::SUCCEEDED) << result->error;
     EXPECT_GT(result->summary.precision(), 0.7);
