@@ -20,6 +20,11 @@ std::vector<std::string> StrategiesInOrder(const std::vector<ExperimentRun>& run
   return order;
 }
 
+// A dense score of `summary`, or -1 (not computed) when it has no dense model.
+double DenseScore(const v1::MissionSummary& summary, double score) {
+  return summary.dense_keyframes() > 0 ? score : -1;
+}
+
 }  // namespace
 
 MeanStd MeanStdOfNonNegative(const std::vector<double>& values) {
@@ -69,6 +74,10 @@ std::string ExperimentTableMarkdown(const std::vector<ExperimentRun>& runs) {
       {"recall@τ", 3, [](const ExperimentRun& r) { return r.summary.recall(); }},
       {"precision@τ", 3, [](const ExperimentRun& r) { return r.summary.precision(); }},
       {"F", 3, [](const ExperimentRun& r) { return r.summary.f_score(); }},
+      // The dense model's scores (negative, so left out, for a run without one: dense off or
+      // discarded after SLAM_LOST).
+      {"dense recall@τ", 3, [](const ExperimentRun& r) { return DenseScore(r.summary, r.summary.dense_recall()); }},
+      {"dense precision@τ", 3, [](const ExperimentRun& r) { return DenseScore(r.summary, r.summary.dense_precision()); }},
       // A level every strategy reaches in our simulator (none reaches 95%, docs/experiments.md),
       // so "sooner to the same recall" can be compared at all.
       {"time to 85% recall [s]", 0, [](const ExperimentRun& r) { return TimeToRecall_s(r.metrics, 0.85); }},

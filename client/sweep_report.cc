@@ -26,6 +26,11 @@ const Column kColumns[] = {
     {"recall", "recall", 3, [](const SweepRun& r) { return r.summary.recall(); }},
     {"precision", "precision", 3, [](const SweepRun& r) { return r.summary.precision(); }},
     {"F", "f_score", 3, [](const SweepRun& r) { return r.summary.f_score(); }},
+    // The dense model's (docs/dense.md); -1 for a run without one (dense off, or SLAM_LOST).
+    {"dense recall", "dense_recall", 3,
+     [](const SweepRun& r) { return r.summary.dense_keyframes() > 0 ? r.summary.dense_recall() : -1.0; }},
+    {"dense precision", "dense_precision", 3,
+     [](const SweepRun& r) { return r.summary.dense_keyframes() > 0 ? r.summary.dense_precision() : -1.0; }},
     {"95% recall at [s]", "time_to_recall_95_s", 0, [](const SweepRun& r) { return r.summary.time_to_recall_95_s(); }},
     {"ICP fitness", "icp_fitness", 3, [](const SweepRun& r) { return r.icp_fitness; }},
     {"ATE [m]", "ate_rmse_m", 3, [](const SweepRun& r) { return r.summary.ate_rmse_m(); }},

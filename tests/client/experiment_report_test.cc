@@ -47,6 +47,17 @@ TEST(ExperimentReportTest, TableHasOneRowPerStrategyInOrder) {
   EXPECT_THAT(table, HasSubstr("| time to 85% recall [s] |"));
 }
 
+TEST(ExperimentReportTest, DenseColumnsAverageOnlyTheRunsWithADenseModel) {
+  std::vector<ExperimentRun> runs = {MakeRun("helix", 300, 1000, -1), MakeRun("helix", 310, 1100, -1)};
+  runs[0].summary.set_dense_keyframes(500);
+  runs[0].summary.set_dense_recall(0.998);
+  runs[0].summary.set_dense_precision(0.991);
+  const std::string table = ExperimentTableMarkdown(runs);
+  EXPECT_THAT(table, HasSubstr("| dense recall@τ | dense precision@τ |"));
+  // The run without one (dense off, or discarded after SLAM_LOST) is not averaged as 0.
+  EXPECT_THAT(table, HasSubstr("| 0.998 ± 0.000 (1/2) | 0.991 ± 0.000 (1/2) |"));
+}
+
 TEST(ExperimentReportTest, TimeToRecallIsTheFirstSampleAtTheLevel) {
   const ExperimentRun run = MakeRun("helix", 3, 100, -1);  // recall 0.3, 0.6, 0.9 at 1, 2, 3 s
   EXPECT_EQ(TimeToRecall_s(run.metrics, 0.6), 2);

@@ -34,6 +34,14 @@ TEST(SweepReportTest, MeanAndStdPerPointInIndexOrder) {
       MakeRun(1, "b", 0, v1::Mission::SUCCEEDED, 500, 3000, -1),
       MakeRun(4, "a", 2, v1::Mission::RUNNING, 10, 10, -1),
   };
+  // One run of "a" has a dense model; the others have none (dense off), so they are left out.
+  std::vector<SweepRun> with_dense = runs;
+  with_dense[1].summary.set_dense_keyframes(40);
+  with_dense[1].summary.set_dense_recall(0.99);
+  const nlohmann::json dense_report = nlohmann::json::parse(SweepReportJson(with_dense));
+  EXPECT_EQ(dense_report["points"][0]["dense_recall"]["count"], 1);
+  EXPECT_DOUBLE_EQ(dense_report["points"][0]["dense_recall"]["mean"].get<double>(), 0.99);
+  EXPECT_EQ(dense_report["points"][1]["dense_recall"]["count"], 0);
   const nlohmann::json report = nlohmann::json::parse(SweepReportJson(runs));
   ASSERT_EQ(report["points"].size(), 2u);
   const nlohmann::json& a = report["points"][0];
@@ -53,7 +61,8 @@ TEST(SweepReportTest, MeanAndStdPerPointInIndexOrder) {
   EXPECT_LT(table.find("| a |"), table.find("| b |"));
   const std::string csv = SweepRunsCsv(runs);
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
-            "index,point,trial,state,termination,time_s,map_points,recall,precision,f_score,time_to_recall_95_s,"
+            "index,point,trial,state,termination,time_s,map_points,recall,precision,f_score,dense_recall,dense_precision,"
+            "time_to_recall_95_s,"
             "icp_fitness,ate_rmse_m,nbv_count");
   EXPECT_LT(csv.find("\n0,\"a\""), csv.find("\n1,\"b\""));
   EXPECT_THAT(SweepPlotSvg(runs), HasSubstr("<svg"));
