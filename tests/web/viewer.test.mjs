@@ -139,6 +139,54 @@ test('a finished mission\'s page draws its points on the canvas', async () => {
   await page.close();
 });
 
+test('a finished mission\'s page switches between the sparse map, the dense points and the mesh', async () => {
+  const page = await newPage();
+  await page.goto(`${server.base}/mission.html?id=short`);
+  await page.waitForFunction(() => document.body.dataset.loaded === 'final', null, { timeout: 30000 });
+  const densePoints = Number(await page.locator('#dense-size').getAttribute('data-points'));
+  const triangles = Number(await page.locator('#dense-size').getAttribute('data-triangles'));
+  assert.ok(densePoints > 0 && triangles > 0, `dense model not loaded: ${densePoints} points, ${triangles} triangles`);
+  assert.match(await page.locator('#stat-dense-recall').textContent(), /%$/);
+  // Each model drawn through the page's own switch, alone, is on the canvas; the others are hidden.
+  const litPixels = async (model) => {
+    await page.selectOption('#model', model);
+    return page.evaluate(async (background) => {
+      const view = window.reconView;
+      const models = [view.cloud, view.denseCloud, view.mesh];
+      const shown = view.scene.children.map((c) => c.visible);
+      const visibleModels = models.filter((m) => m.visible).length;
+      view.scene.children.forEach((c) => { if (!models.includes(c) && !c.isLight) c.visible = false; });
+      view.renderer.render(view.scene, view.camera);
+      const image = new Image();
+      image.src = view.renderer.domElement.toDataURL('image/png');
+      await image.decode();
+      view.scene.children.forEach((c, i) => { c.visible = shown[i]; });
+      view.renderer.render(view.scene, view.camera);
+      const canvas = document.createElement('canvas');
+      canvas.width = image.width;
+      canvas.height = image.height;
+      const ctx = canvas.getContext('2d');
+      ctx.drawImage(image, 0, 0);
+      const { data } = ctx.getImageData(0, 0, canvas.width, canvas.height);
+      let count = 0;
+      for (let i = 0; i < data.length; i += 4) {
+        const d = Math.abs(data[i] - background[0]) + Math.abs(data[i + 1] - background[1]) + Math.abs(data[i + 2] - background[2]);
+        if (d > 40) count++;
+      }
+      return { count, visibleModels };
+    }, BACKGROUND);
+  };
+  for (const model of ['dense', 'mesh', 'sparse']) {
+    const { count, visibleModels } = await litPixels(model);
+    assert.equal(visibleModels, 1, `${model}: ${visibleModels} models shown at once`);
+    assert.ok(count > 50, `${model}: only ${count} pixels differ from the background`);
+    if (model === 'mesh') await shot(page, 'mission-mesh');
+  }
+  const links = await page.locator('#downloads a').allTextContents();
+  assert.ok(links.includes('dense_cloud.ply') && links.includes('mesh.ply'), `downloads: ${links.join(', ')}`);
+  await page.close();
+});
+
 test('the compare page shows the server\'s ICP fitness and both missions\' curves', async () => {
   await waitForState(server.base, 'short', ['SUCCEEDED'], 180000);
   await waitForState(server.base, 'live', ['SUCCEEDED'], 240000);

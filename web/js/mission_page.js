@@ -90,8 +90,12 @@ function showSummary(summary) {
     $('stat-ate').textContent = `${fixed(summary.ate_rmse_m, 3)} m`;
     $('stat-time').textContent = `${fixed(summary.sim_time_s, 0)} s`;
     $('stat-nbvs').textContent = String(num(summary.nbv_count));
+    $('stat-dense-recall').textContent = hasDenseModel(summary) ? percent(summary.dense_recall) : '–';
   }
 }
+
+// The dense files exist when the model fused a keyframe (result_files.h).
+const hasDenseModel = (summary) => num(summary?.dense_keyframes) > 0;
 
 function showDownloads(m) {
   const mid = missionId(m.name);
@@ -100,6 +104,9 @@ function showDownloads(m) {
     ['trajectory_est.tum', artifactUrl(mid, 'trajectory_est.tum')], ['metrics.csv', artifactUrl(mid, 'metrics.csv')],
     ['nbvs.csv', artifactUrl(mid, 'nbvs.csv')], ['summary.json', artifactUrl(mid, 'summary.json')],
   ];
+  if (hasDenseModel(m.summary)) {
+    files.splice(1, 0, ['dense_cloud.ply', artifactUrl(mid, 'dense_cloud.ply')], ['mesh.ply', artifactUrl(mid, 'mesh.ply')]);
+  }
   const ended = ENDED_STATES.has(m.state);
   $('downloads').replaceChildren(...files.map(([name, url]) => ended
     ? downloadLink(url, `${mid}-${name}`, name)
@@ -135,6 +142,21 @@ async function loadCloud(url) {
   view.setCloud(cloud);
   $('cloud-points').textContent = cloud.count.toLocaleString('en');
   $('cloud-points').dataset.value = String(cloud.count);
+}
+
+/** The dense model of an ended mission: its points and mesh, then the model switch enabled. */
+async function loadDense() {
+  const [cloud, mesh] = await Promise.all([
+    fetchBinary(artifactUrl(id, 'dense_cloud.ply')).then(parsePly),
+    fetchBinary(artifactUrl(id, 'mesh.ply')).then(parsePly),
+  ]);
+  view.setDenseCloud(cloud);
+  view.setMesh(mesh);
+  const triangles = mesh.indices ? mesh.indices.length / 3 : 0;
+  $('dense-size').textContent = ` · dense: ${cloud.count.toLocaleString('en')} points, ${triangles.toLocaleString('en')} triangles`;
+  $('dense-size').dataset.points = String(cloud.count);
+  $('dense-size').dataset.triangles = String(triangles);
+  for (const option of $('model').options) option.disabled = false;
 }
 
 function onEvent(event) {
@@ -191,6 +213,7 @@ async function loadFinal() {
   };
   await Promise.all([
     attempt('cloud', () => loadCloud(cloudUrl(id))),
+    hasDenseModel(mission?.summary) ? attempt('dense model', loadDense) : Promise.resolve(),
     attempt('metrics', async () => {
       const next = new Track();
       parseCsv(await fetchText(artifactUrl(id, 'metrics.csv'))).forEach((r) => next.addCsvRow(r));
@@ -240,6 +263,7 @@ function startLive() {
 }
 
 function setUpControls() {
+  $('model').addEventListener('change', (e) => view.setModel(e.target.value));
   $('colour-mode').addEventListener('change', (e) => view.setColourMode(e.target.value));
   $('point-size').addEventListener('input', (e) => view.setPointSize(Number(e.target.value)));
   $('show-true').addEventListener('change', (e) => view.setTrajectoryVisible('true', e.target.checked));

@@ -14,6 +14,7 @@ export const COLOURS = {
   nbv: 0xe056fd,
   nbvLatest: 0xff4d6d,
   vehicle: 0xffffff,
+  mesh: 0xb8c2cf,
 };
 
 export class ReconView {
@@ -37,8 +38,19 @@ export class ReconView {
     grid.rotation.x = Math.PI / 2; // GridHelper lies in x-z; the ground is x-y.
     this.scene.add(grid, new THREE.AxesHelper(1));
 
+    // The three models, one shown at a time (setModel): SLAM's sparse map, the dense model's
+    // points and its mesh (lit, so the only objects the lights affect).
     this.cloud = new THREE.Points(new THREE.BufferGeometry(),
       new THREE.PointsMaterial({ size: 3, sizeAttenuation: false, vertexColors: true }));
+    this.denseCloud = new THREE.Points(new THREE.BufferGeometry(),
+      new THREE.PointsMaterial({ size: 2, sizeAttenuation: false, vertexColors: true }));
+    this.mesh = new THREE.Mesh(new THREE.BufferGeometry(),
+      new THREE.MeshLambertMaterial({ color: COLOURS.mesh, side: THREE.DoubleSide }));
+    this.denseCloud.visible = false;
+    this.mesh.visible = false;
+    const sun = new THREE.DirectionalLight(0xffffff, 2.2);
+    sun.position.set(6, -4, 9);
+    this.scene.add(this.denseCloud, this.mesh, sun, new THREE.HemisphereLight(0xdde6f0, 0x3a3228, 1.2));
     this.outline = this.#lines(COLOURS.outline);
     this.trueTrajectory = this.#polyline(COLOURS.trueTrajectory);
     this.estTrajectory = this.#polyline(COLOURS.estTrajectory);
@@ -48,7 +60,9 @@ export class ReconView {
     this.scene.add(this.cloud, this.outline, this.trueTrajectory, this.estTrajectory, this.nbvs, this.vehicle);
 
     this.colourMode = 'height';
+    this.model = 'sparse';
     this.cloudData = null;
+    this.denseData = null;
     this.pointCount = 0;
     new ResizeObserver(() => this.resize()).observe(container);
     this.resize();
@@ -103,6 +117,38 @@ export class ReconView {
     this.render();
   }
 
+  /** cloud: parsePly of dense_cloud.ply (coloured by height: it has no observations). */
+  setDenseCloud(cloud) {
+    this.denseData = cloud;
+    const geometry = new THREE.BufferGeometry();
+    geometry.setAttribute('position', new THREE.BufferAttribute(cloud.positions, 3));
+    geometry.setAttribute('color', new THREE.BufferAttribute(cloudColours(cloud, 'height'), 3));
+    this.denseCloud.geometry.dispose();
+    this.denseCloud.geometry = geometry;
+    this.render();
+  }
+
+  /** mesh: parsePly of mesh.ply (positions, normals, triangle indices). */
+  setMesh(mesh) {
+    const geometry = new THREE.BufferGeometry();
+    geometry.setAttribute('position', new THREE.BufferAttribute(mesh.positions, 3));
+    if (mesh.normals) geometry.setAttribute('normal', new THREE.BufferAttribute(mesh.normals, 3));
+    geometry.setIndex(new THREE.BufferAttribute(mesh.indices || new Uint32Array(0), 1));
+    if (!mesh.normals) geometry.computeVertexNormals();
+    this.mesh.geometry.dispose();
+    this.mesh.geometry = geometry;
+    this.render();
+  }
+
+  /** model: 'sparse' | 'dense' | 'mesh', the one shown. */
+  setModel(model) {
+    this.model = model;
+    this.cloud.visible = model === 'sparse';
+    this.denseCloud.visible = model === 'dense';
+    this.mesh.visible = model === 'mesh';
+    this.render();
+  }
+
   setColourMode(mode) {
     this.colourMode = mode;
     if (this.cloudData) this.setCloud(this.cloudData);
@@ -110,6 +156,7 @@ export class ReconView {
 
   setPointSize(pixels) {
     this.cloud.material.size = pixels;
+    this.denseCloud.material.size = Math.max(1, pixels - 1);
     this.render();
   }
 

@@ -5,12 +5,13 @@ import { linePlot, phaseBar } from './plot.js';
 
 export class Track {
   constructor() {
-    this.samples = []; // {t, points, recall, precision, ate, phase, tracking, truePos, estPos}
+    this.samples = []; // {t, points, recall, precision, denseRecall, ate, phase, tracking, truePos, estPos}
   }
 
   addCsvRow(r) {
     this.#push({
       t: num(r.sim_time_s), points: num(r.map_points), recall: num(r.recall), precision: num(r.precision),
+      denseRecall: num(r.dense_recall), densePoints: num(r.dense_points),
       ate: num(r.ate_rmse_m), phase: r.phase, tracking: r.tracking_state, pendingNbvs: num(r.pending_nbvs),
       truePos: { x: num(r.true_x_m), y: num(r.true_y_m), z: num(r.true_z_m) },
     });
@@ -21,6 +22,7 @@ export class Track {
     const pos = (pose) => (pose?.position_m ? { x: num(pose.position_m.x), y: num(pose.position_m.y), z: num(pose.position_m.z) } : null);
     this.#push({
       t: num(m.sim_time_s), points: num(m.map_points), recall: num(m.recall), precision: num(m.precision),
+      denseRecall: num(m.dense_recall), densePoints: num(m.dense_points),
       ate: num(m.ate_rmse_m), phase: m.phase, tracking: m.tracking_state, pendingNbvs: num(m.pending_nbvs),
       truePos: pos(m.true_pose), estPos: pos(m.estimated_pose),
     });
@@ -53,6 +55,9 @@ export function drawTrackPlots(track, canvases, tMax) {
   linePlot(canvases.recall, [
     { label: 'recall', colour: '#3ddc84', points: track.series('recall') },
     { label: 'precision', colour: '#ffd43b', points: track.series('precision'), dashed: true },
+    // The dense model is scored every dense.metrics_period_s: a step curve, absent when it is off.
+    ...(track.samples.some((s) => s.densePoints > 0)
+      ? [{ label: 'dense recall', colour: '#e056fd', points: track.series('denseRecall') }] : []),
   ], { title: 'Recall / precision', xLabel: 'sim time (s)', yMin: 0, yMax: 1 });
   linePlot(canvases.ate, [{ label: 'ATE RMSE (m)', colour: '#ff9f43', points: track.series('ate') }],
     { title: 'ATE RMSE (m)', xLabel: 'sim time (s)' });
