@@ -3,7 +3,8 @@
 // seconds: take-off, the initial helix (to ~40 s), the first NBV plan and ~110 s of
 // inspection, where the map grows fastest. Arguments: mission threads (RunOptions::threads;
 // 1 on one core with `taskset -c 0`, 2 for the render/SLAM pipeline on two cores) and the sim
-// seconds flown.
+// seconds flown, and whether the dense model (spec.dense, issue 17) is on: the pair {1, 150,
+// 1} / {1, 150, 0} measures its whole cost, cache effects included, beside its own dense_ms.
 // Counters: rtf (sim s per wall s; targets >= 5 on one core, >= 10 on two), each stage's
 // wall-clock milliseconds per camera frame (MissionSummary.stage_ms_per_frame; with two
 // threads the stages overlap, so they add up to more than loop_ms), and the process's peak
@@ -19,6 +20,7 @@ namespace {
 void BM_ReferenceMission(benchmark::State& state) {
   uavrecon::v1::MissionSpec spec = spec::DefaultMissionSpec();
   spec.mutable_limits()->set_max_sim_time_s(static_cast<double>(state.range(1)));
+  spec.mutable_dense()->set_enabled(state.range(2) != 0);
   RunOptions options;
   options.threads = static_cast<int>(state.range(0));
   uavrecon::v1::MissionSummary summary;
@@ -41,15 +43,19 @@ void BM_ReferenceMission(benchmark::State& state) {
   state.counters["planner_ms"] = ms.planner_ms();
   state.counters["eval_ms"] = ms.eval_ms();
   state.counters["physics_ms"] = ms.physics_ms();
+  state.counters["dense_ms"] = ms.dense_ms();  // depth, fusion, periodic and final extraction + scores
   state.counters["loop_ms"] = ms.total_ms();
+  state.counters["dense_share"] = ms.total_ms() > 0 ? ms.dense_ms() / ms.total_ms() : 0;  // target <= 0.20
+  state.counters["dense_recall"] = summary.dense_recall();
   state.counters["keyframes"] = summary.keyframes();
   state.counters["recall"] = summary.recall();
   state.counters["peak_rss_MiB"] = static_cast<double>(summary.peak_resident_bytes()) / (1 << 20);
 }
 BENCHMARK(BM_ReferenceMission)
-    ->ArgNames({"threads", "sim_s"})
-    ->Args({1, 150})
-    ->Args({2, 150})
+    ->ArgNames({"threads", "sim_s", "dense"})
+    ->Args({1, 150, 1})
+    ->Args({1, 150, 0})
+    ->Args({2, 150, 1})
     ->Unit(benchmark::kSecond)
     ->UseRealTime()
     ->Iterations(1);
