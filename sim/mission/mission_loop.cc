@@ -216,8 +216,15 @@ bool MissionLoop::OnCameraFrame(int64_t step, const CancelToken* cancel) {
 bool MissionLoop::OnPlannerTick() {
   const Clock::time_point start = Clock::now();
   planner_map_ = map_for_planner_;
-  planner_->Update({t_s_, planner_map_, estimated_body_position_m_});
-  result_.stage_times.planner_s += SecondsSince(start);
+  if (spec_.planner().map_source() == v1::DENSE) {
+    RefreshDensePlannerMap();
+    const Clock::time_point planning = Clock::now();
+    planner_->Update({t_s_, dense_planner_map_, estimated_body_position_m_});
+    result_.stage_times.planner_s += SecondsSince(planning);
+  } else {
+    planner_->Update({t_s_, planner_map_, estimated_body_position_m_});
+    result_.stage_times.planner_s += SecondsSince(start);
+  }
   if (auto plan = planner_->TakeNewPlan()) {
     *events_.Begin(t_s_)->mutable_nbv_plan() = *plan;
     events_.Send();
@@ -412,6 +419,18 @@ void MissionLoop::UpdateDenseScores(const std::function<bool()>& cancelled) {
   while (next_dense_scores_s_ <= t_s_) next_dense_scores_s_ += period_s;
   const eval::SurfaceScores scores = ScoreDenseCloud(dense_->ExtractCloud(), cancelled);
   if (!cancelled || !cancelled()) dense_scores_ = scores;  // incomplete scores are not kept
+  result_.stage_times.dense_s += SecondsSince(start);
+}
+
+void MissionLoop::RefreshDensePlannerMap() {
+  if (t_s_ < next_dense_planner_map_s_) return;
+  const Clock::time_point start = Clock::now();
+  while (next_dense_planner_map_s_ <= t_s_) next_dense_planner_map_s_ += spec_.planner().dense_map_period_s();
+  const dense::DenseCloud cloud = dense_->ExtractCloud();
+  dense_planner_map_.clear();
+  dense_planner_map_.reserve(cloud.points_m.size());
+  // Each surface sample counts once: the density planners' NoP counts become surface area.
+  for (const Eigen::Vector3f& p : cloud.points_m) dense_planner_map_.push_back({p, 1});
   result_.stage_times.dense_s += SecondsSince(start);
 }
 

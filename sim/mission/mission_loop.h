@@ -96,6 +96,9 @@ class MissionLoop {
   // Every dense.metrics_period_s (OnMetricsTick): the model extracted and scored into
   // dense_scores_, which the metrics samples carry until the next time.
   void UpdateDenseScores(const std::function<bool()>& cancelled);
+  // With planner.map_source DENSE (OnPlannerTick): the dense model's points into
+  // dense_planner_map_ when planner.dense_map_period_s has passed since the last time.
+  void RefreshDensePlannerMap();
   // The scores of the last metrics sample (zero before the first): a cancelled mission's
   // summary, which is not scored again (against a dense ground truth that takes seconds, and a
   // cancel must not wait for it).
@@ -144,6 +147,8 @@ class MissionLoop {
   std::vector<CloudPoint> snapshot_;
   eval::SurfaceScores dense_scores_;  // the latest UpdateDenseScores
   double next_dense_scores_s_ = 0;
+  std::vector<planner::MapPoint> dense_planner_map_;  // what the planner reads with map_source DENSE
+  double next_dense_planner_map_s_ = 0;
 
   // How it ended.
   bool ended_ = false;  // End was called: a later SLAM loss does not change the ending

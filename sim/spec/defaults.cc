@@ -161,6 +161,10 @@ void FillPlanner(uavrecon::v1::PlannerSpec* planner) {
   // Thesis 3.5 holds each NBV for a "predefined" time it does not state; ours 2 s.
   planner->set_dwell_time_s(2.0);
   planner->set_update_period_s(1.0);
+  // The thesis plans on SLAM's map; the dense model's cloud costs an extraction (~0.1 s for
+  // 100k points, bench/dense_bench.cc) each time the planner is given it.
+  planner->set_map_source(uavrecon::v1::SPARSE);
+  planner->set_dense_map_period_s(5.0);
   // Thesis 3.7 / overall algorithm: F_THRESHOLD of 500 points; the window is ours.
   planner->mutable_termination()->set_points_growth_threshold(500);
   planner->mutable_termination()->set_growth_window_s(60.0);

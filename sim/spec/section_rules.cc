@@ -185,6 +185,12 @@ void CheckPlanner(Checker& check, const uavrecon::v1::PlannerSpec& planner) {
   }
   check.InRange("planner.dwell_time_s", planner.dwell_time_s(), 0.0, 600.0);
   check.AboveUpTo("planner.update_period_s", planner.update_period_s(), 0.0, 600.0);
+  if (!uavrecon::v1::MapSource_IsValid(planner.map_source())) {
+    check.Add("planner.map_source", absl::StrCat("must be SPARSE or DENSE, got ", planner.map_source()));
+  }
+  if (planner.map_source() == uavrecon::v1::DENSE) {
+    check.AboveUpTo("planner.dense_map_period_s", planner.dense_map_period_s(), 0.0, 3600.0);
+  }
   const auto& termination = planner.termination();
   check.IntInRange("planner.termination.points_growth_threshold", termination.points_growth_threshold(), 0,
                    100000000);

@@ -254,6 +254,9 @@ std::vector<SpecProblem> FindSpecProblems(const MissionSpec& spec,
   CheckDense(check, spec.dense());
   CheckPlanner(check, spec.planner());
   CheckEnclosure(check, spec.planner(), object.footprint_m, spec.vehicle());
+  if (spec.planner().map_source() == uavrecon::v1::DENSE && !spec.dense().enabled()) {
+    check.Add("planner.map_source", "DENSE needs the dense model: dense.enabled is false");
+  }
   CheckEval(check, options, spec.eval());
   CheckLimits(check, spec.limits());
   // Costs are products of fields: only worth estimating once every field is in range.

@@ -132,6 +132,22 @@ TEST_F(MissionRunnerTest, DenseModelIsScoredIntoTheMetricsEveryPeriod) {
   EXPECT_THAT(ReadFile(*dir_ / "metrics.csv"), HasSubstr(",dense_points,dense_recall,dense_precision,dense_f_score\n"));
 }
 
+// planner.map_source DENSE (issue 17): the same strategy plans on the dense model's points,
+// refreshed every planner.dense_map_period_s, while the metrics still score the sparse map.
+TEST(MissionMapSourceTest, DenseMapSourcePlansOnTheDenseModel) {
+  v1::MissionSpec spec = ShortMission();
+  spec.mutable_planner()->set_map_source(v1::DENSE);
+  auto result = RunMission(spec, {}, nullptr, nullptr);
+  ASSERT_TRUE(result.ok()) << result.status();
+  EXPECT_EQ(result->state, v1::Mission::SUCCEEDED) << result->error;
+  ASSERT_FALSE(result->nbv_plans.empty());
+  // The first plan was made from a dense cloud (every point counts once): many times the
+  // sparse map's points at the end of the mission.
+  EXPECT_GT(result->nbv_plans.front().map_points(), 5 * result->summary.map_points());
+  EXPECT_LT(result->metrics.back().map_points(), result->nbv_plans.front().map_points());  // sparse
+  EXPECT_GT(result->summary.dense_recall(), result->summary.recall());
+}
+
 // Open3D (and so its users) reads both files unchanged.
 TEST_F(MissionRunnerTest, DenseFilesAreReadableByOpen3D) {
   ASSERT_NE(result_, nullptr);

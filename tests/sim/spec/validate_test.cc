@@ -18,6 +18,7 @@ using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using ::testing::SizeIs;
 using uavrecon::v1::MissionSpec;
+namespace v1 = ::uavrecon::v1;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -265,6 +266,29 @@ TEST(ValidateDenseTest, AnOffSectionIsNotChecked) {
   ASSERT_TRUE(parsed.ok()) << parsed.status();
   EXPECT_FALSE(parsed->dense().enabled());
   EXPECT_EQ(parsed->dense().voxel_size_m(), 0.02);  // the rest keeps the defaults
+}
+
+// planner.map_source (issue 17): the thesis's SPARSE by default; DENSE needs the dense model
+// and a refresh period; a spec from before the field (UNSPECIFIED) reads as SPARSE.
+TEST(ValidatePlannerMapSourceTest, DenseNeedsTheDenseModelAndAPeriod) {
+  MissionSpec spec = DefaultMissionSpec();
+  EXPECT_EQ(spec.planner().map_source(), v1::SPARSE);
+  spec.mutable_planner()->set_map_source(v1::MAP_SOURCE_UNSPECIFIED);
+  EXPECT_TRUE(FindSpecProblems(spec).empty());
+  spec.mutable_planner()->set_map_source(v1::DENSE);
+  EXPECT_TRUE(FindSpecProblems(spec).empty());
+  spec.mutable_planner()->set_dense_map_period_s(0);
+  EXPECT_THAT(ProblemPaths(spec), ElementsAre("planner.dense_map_period_s"));
+  spec.mutable_planner()->set_dense_map_period_s(5);
+  spec.mutable_dense()->set_enabled(false);
+  const auto problems = FindSpecProblems(spec);
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_EQ(problems[0].message, "planner.map_source DENSE needs the dense model: dense.enabled is false");
+  spec.mutable_planner()->set_map_source(static_cast<v1::MapSource>(7));
+  EXPECT_THAT(ProblemPaths(spec), ElementsAre("planner.map_source"));
+  auto parsed = MissionSpecFromJson(R"({"planner": {"map_source": "DENSE"}})");
+  ASSERT_TRUE(parsed.ok()) << parsed.status();
+  EXPECT_EQ(parsed->planner().map_source(), v1::DENSE);
 }
 
 }  // namespace
