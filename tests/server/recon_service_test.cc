@@ -72,8 +72,15 @@ TEST(ReconServiceTest, SubmitWatchFetchAndCompareEndToEnd) {
   auto points = mission::ReadPlyCloud(fetched);
   ASSERT_TRUE(points.ok()) << points.status();
   EXPECT_EQ(static_cast<int64_t>(points->size()), mission.summary().map_points());
+  // The dense model's files are stored and served like the rest (issue 17).
+  ASSERT_GT(mission.summary().dense_keyframes(), 0);
+  testing::Download dense = testing::Fetch(*running.stub, "missions/e2e", v1::DENSE_CLOUD_PLY);
+  ASSERT_TRUE(dense.status.ok()) << dense.status.error_message();
+  auto dense_points = mission::ParsePlyCloudBytes(dense.bytes, "dense_cloud.ply");
+  ASSERT_TRUE(dense_points.ok()) << dense_points.status();
+  EXPECT_EQ(static_cast<int64_t>(dense_points->size()), mission.summary().dense_points());
   for (v1::ArtifactKind kind : {v1::TRAJECTORY_TRUE_TUM, v1::TRAJECTORY_ESTIMATED_TUM, v1::METRICS_CSV, v1::NBVS_CSV,
-                                v1::SUMMARY_JSON}) {
+                                v1::MESH_PLY, v1::SUMMARY_JSON}) {
     testing::Download artifact = testing::Fetch(*running.stub, "missions/e2e", kind);
     EXPECT_TRUE(artifact.status.ok()) << v1::ArtifactKind_Name(kind) << ": " << artifact.status.error_message();
     EXPECT_EQ(artifact.sha256, storage::Sha256Hex(artifact.bytes)) << v1::ArtifactKind_Name(kind);

@@ -1,8 +1,12 @@
+# PCL's PLY reader checks that users of PCL read the dense files unchanged (issue 17); only
+# this test links pcl_io.
+find_package(PCL 1.13 REQUIRED COMPONENTS io)
 uavrecon_test(uavrecon_sim_mission_test
   SOURCES mission_runner_test.cc result_files_test.cc
-  DEPS uavrecon_sim_mission uavrecon_sim_spec Open3D::Open3D
+  DEPS uavrecon_sim_mission uavrecon_sim_spec Open3D::Open3D ${PCL_IO_LIBRARIES}
   LABELS mission
   WHOLE_BINARY)
+target_include_directories(uavrecon_sim_mission_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 
 # One process per test, so CTest runs these missions in parallel.
 uavrecon_test(uavrecon_sim_mission_shapes_test

@@ -12,6 +12,9 @@
 #include <open3d/geometry/TriangleMesh.h>
 #include <open3d/io/PointCloudIO.h>
 #include <open3d/io/TriangleMeshIO.h>
+#include <pcl/PolygonMesh.h>
+#include <pcl/io/ply_io.h>
+#include <pcl/point_types.h>
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -148,8 +151,8 @@ TEST(MissionMapSourceTest, DenseMapSourcePlansOnTheDenseModel) {
   EXPECT_GT(result->summary.dense_recall(), result->summary.recall());
 }
 
-// Open3D (and so its users) reads both files unchanged.
-TEST_F(MissionRunnerTest, DenseFilesAreReadableByOpen3D) {
+// Open3D and PCL (and so their users) read both files unchanged.
+TEST_F(MissionRunnerTest, DenseFilesAreReadableByOpen3DAndPcl) {
   ASSERT_NE(result_, nullptr);
   open3d::geometry::PointCloud cloud;
   ASSERT_TRUE(open3d::io::ReadPointCloud((*dir_ / "dense_cloud.ply").string(), cloud));
@@ -162,6 +165,18 @@ TEST_F(MissionRunnerTest, DenseFilesAreReadableByOpen3D) {
   EXPECT_EQ(mesh.vertices_.size(), result_->dense_mesh.vertices_m.size());
   ASSERT_EQ(mesh.triangles_.size(), result_->dense_mesh.triangles.size());
   EXPECT_EQ(mesh.triangles_.back(), result_->dense_mesh.triangles.back());
+  pcl::PointCloud<pcl::PointNormal> pcl_cloud;
+  ASSERT_EQ(pcl::io::loadPLYFile((*dir_ / "dense_cloud.ply").string(), pcl_cloud), 0);
+  ASSERT_EQ(pcl_cloud.size(), result_->dense_cloud.points_m.size());
+  EXPECT_EQ(pcl_cloud[0].getVector3fMap(), result_->dense_cloud.points_m[0]);
+  EXPECT_EQ(pcl_cloud[0].getNormalVector3fMap(), result_->dense_cloud.normals[0]);
+  pcl::PolygonMesh pcl_mesh;
+  ASSERT_EQ(pcl::io::loadPLYFile((*dir_ / "mesh.ply").string(), pcl_mesh), 0);
+  ASSERT_EQ(pcl_mesh.polygons.size(), result_->dense_mesh.triangles.size());
+  const Eigen::Vector3i& last = result_->dense_mesh.triangles.back();
+  EXPECT_EQ(pcl_mesh.polygons.back().vertices,
+            (std::vector<pcl::index_t>{static_cast<pcl::index_t>(last.x()), static_cast<pcl::index_t>(last.y()),
+                                       static_cast<pcl::index_t>(last.z())}));
 }
 
 TEST_F(MissionRunnerTest, FilesAreWrittenAndParseable) {
