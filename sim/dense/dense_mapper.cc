@@ -71,6 +71,7 @@ absl::Status DenseMapper::AddKeyFrame(double timestamp_s, const cv::Mat& left, c
   // Kept in millimetres, and fused from the kept copy, so a re-fusion with the same poses
   // gives the same volume.
   KeepInsideRegion(T_world_camera, &*depth_m);
+  if (cv::countNonZero(*depth_m) == 0) return absl::OkStatus();  // nothing of the object in view
   KeptDepth kept{timestamp_s, T_world_camera, cv::Mat()};
   depth_m->convertTo(kept.depth_mm, CV_16UC1, 1e3);
   if (absl::Status s = model_->Integrate(Metres(kept.depth_mm), T_world_camera); !s.ok()) return s;

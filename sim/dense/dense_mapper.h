@@ -54,6 +54,8 @@ class DenseMapper {
 
   // The depth of keyframe `timestamp_s`'s rectified pair, fused at `T_world_camera` (SLAM's
   // estimate) and kept. INVALID_ARGUMENT for images that are not the camera's CV_8UC1 pair.
+  // A pair with no depth inside the region (sky, far ground) is skipped: OK, nothing fused or
+  // kept, keyframes() unchanged.
   absl::Status AddKeyFrame(double timestamp_s, const cv::Mat& left, const cv::Mat& right,
                            const Eigen::Isometry3d& T_world_camera);
 

@@ -43,6 +43,23 @@ void UseOneThread() {
   omp_set_num_threads(1);
 }
 
+// OK when every depth is finite and >= 0 and at least one is > 0.
+absl::Status CheckDepthValues(const cv::Mat& depth_m) {
+  int64_t with_depth = 0;
+  for (int y = 0; y < depth_m.rows; ++y) {
+    const float* row = depth_m.ptr<float>(y);
+    for (int x = 0; x < depth_m.cols; ++x) {
+      if (!std::isfinite(row[x]) || row[x] < 0) {
+        return absl::InvalidArgumentError(absl::StrCat("dense model: corrupted depth map: pixel (", x, ", ", y,
+                                                       ") has depth ", row[x], " m"));
+      }
+      with_depth += row[x] > 0 ? 1 : 0;
+    }
+  }
+  if (with_depth == 0) return absl::InvalidArgumentError("dense model: empty depth map (no pixel has depth)");
+  return absl::OkStatus();
+}
+
 }  // namespace
 
 absl::Status ValidateTsdfOptions(const TsdfOptions& o) {
@@ -82,6 +99,7 @@ absl::Status TsdfModel::Integrate(const cv::Mat& depth_m, const Eigen::Isometry3
   if (!T_world_camera.matrix().allFinite()) {
     return absl::InvalidArgumentError("dense model: the camera pose is not finite");
   }
+  if (absl::Status usable = CheckDepthValues(depth_m); !usable.ok()) return usable;
   open3d::geometry::RGBDImage image;
   image.depth_.Prepare(depth_m.cols, depth_m.rows, 1, 4);
   for (int y = 0; y < depth_m.rows; ++y) {

@@ -55,8 +55,9 @@ class TsdfModel {
   TsdfModel& operator=(const TsdfModel&) = delete;
 
   // Fuses `depth_m` (CV_32FC1 of the camera's size, metres along the optical axis, 0 where
-  // there is none) seen by the left camera at `T_world_camera`. INVALID_ARGUMENT for another
-  // image type or size; the model is unchanged then.
+  // there is none) seen by the left camera at `T_world_camera`. INVALID_ARGUMENT, and the
+  // model unchanged, for another image type or size, a non-finite pose, a corrupted map (a
+  // depth that is negative or not finite) or an empty one (no pixel with depth).
   absl::Status Integrate(const cv::Mat& depth_m, const Eigen::Isometry3d& T_world_camera);
 
   // The surface as it stands (both are empty before the first integration).

@@ -102,5 +102,18 @@ TEST(DenseMapperTest, RefusesPairsThatAreNotTheCamerasImages) {
   EXPECT_FALSE(DenseMapper::Create(bad, ring.camera).ok());
 }
 
+// A keyframe whose depth all lands outside the region (here a region far from the object)
+// is not fused or counted: an empty depth map is never integrated.
+TEST(DenseMapperTest, APairWithNoDepthInTheRegionIsSkipped) {
+  const Keyframes& ring = Ring();
+  FusionRegion elsewhere;
+  elsewhere.min_z_m = 50;
+  elsewhere.max_z_m = 60;
+  auto mapper = DenseMapper::Create(spec::DefaultMissionSpec().dense(), ring.camera, elsewhere).value();
+  ASSERT_TRUE(mapper->AddKeyFrame(0, ring.frames[0].left, ring.frames[0].right, ring.T_world_camera[0]).ok());
+  EXPECT_EQ(mapper->keyframes(), 0);
+  EXPECT_TRUE(mapper->ExtractCloud().points_m.empty());
+}
+
 }  // namespace
 }  // namespace uavrecon::dense

@@ -167,7 +167,21 @@ TEST(TsdfModelTest, RejectsBadOptionsDepthAndPosesNamingTheField) {
   Eigen::Isometry3d nan_pose = views.T_world_camera[0];
   nan_pose.translation().x() = std::nan("");
   EXPECT_FALSE(model->Integrate(views.depth_m[0], nan_pose).ok());
+  // Corrupted depth (one NaN, one negative value) and an empty map are refused, not fused.
+  cv::Mat corrupted = views.depth_m[0].clone();
+  corrupted.at<float>(7, 9) = std::nanf("");
+  const absl::Status nan_depth = model->Integrate(corrupted, views.T_world_camera[0]);
+  EXPECT_NE(nan_depth.message().find("corrupted depth map: pixel (9, 7)"), std::string::npos) << nan_depth;
+  corrupted = views.depth_m[0].clone();
+  corrupted.at<float>(0, 0) = -1.0f;
+  EXPECT_FALSE(model->Integrate(corrupted, views.T_world_camera[0]).ok());
+  const cv::Mat empty(views.camera.height_px, views.camera.width_px, CV_32FC1, cv::Scalar(0.0f));
+  const absl::Status no_depth = model->Integrate(empty, views.T_world_camera[0]);
+  EXPECT_NE(no_depth.message().find("empty depth map"), std::string::npos) << no_depth;
   EXPECT_EQ(model->integrated_frames(), 0);
+  EXPECT_TRUE(model->ExtractCloud().points_m.empty());
+  ASSERT_TRUE(model->Integrate(views.depth_m[0], views.T_world_camera[0]).ok());
+  EXPECT_EQ(model->integrated_frames(), 1);
 }
 
 }  // namespace
