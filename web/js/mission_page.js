@@ -157,6 +157,12 @@ async function loadDense() {
   $('dense-size').dataset.points = String(cloud.count);
   $('dense-size').dataset.triangles = String(triangles);
   for (const option of $('model').options) option.disabled = false;
+  // mission.html?id=ID&model=dense|mesh opens on that model (a link to share).
+  const wanted = new URLSearchParams(location.search).get('model');
+  if (wanted === 'dense' || wanted === 'mesh') {
+    $('model').value = wanted;
+    view.setModel(wanted);
+  }
 }
 
 function onEvent(event) {
