@@ -184,6 +184,11 @@ test('a finished mission\'s page switches between the sparse map, the dense poin
   }
   const links = await page.locator('#downloads a').allTextContents();
   assert.ok(links.includes('dense_cloud.ply') && links.includes('mesh.ply'), `downloads: ${links.join(', ')}`);
+  // An address with &model=mesh opens on the mesh.
+  await page.goto(`${server.base}/mission.html?id=short&model=mesh`);
+  await page.waitForFunction(() => document.body.dataset.loaded === 'final', null, { timeout: 30000 });
+  assert.equal(await page.locator('#model').inputValue(), 'mesh');
+  assert.ok(await page.evaluate(() => window.reconView.mesh.visible && !window.reconView.cloud.visible));
   await page.close();
 });
 
