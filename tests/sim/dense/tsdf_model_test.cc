@@ -122,6 +122,39 @@ TEST(TsdfModelTest, MeshLiesOnTheSurfaceWithOutwardNormals) {
   EXPECT_GT(outward_winding, 0.95 * wall_triangles);
 }
 
+// Issue 17's reference test: the renderer's true depth fused at the true poses reproduces the
+// analytic cylinder (radius 1 m) within a voxel (2 cm) at every wall vertex of the mesh.
+TEST(TsdfModelTest, TrueDepthAtTruePosesReproducesTheCylinderWithinAVoxel) {
+  testing::DefaultSceneCamera made = testing::MakeDefaultSceneCamera();
+  const TsdfOptions options;
+  auto model = TsdfModel::Create(options, made.renderer->intrinsics()).value();
+  int index = 0;
+  for (const double z_m : {1.0, 2.2, 3.4}) {
+    for (int i = 0; i < 12; ++i) {
+      const double angle = 2 * M_PI * i / 12;
+      testing::FacingView view = testing::RenderFacingAxis(
+          *made.renderer, Eigen::Vector3d(4 * std::cos(angle), 4 * std::sin(angle), z_m), 0.0, index++, true);
+      cv::Mat depth_m = view.frame.left_depth_m.clone();
+      // The object and the ground near it only (sky and far ground carry no depth to fuse).
+      depth_m.setTo(0.0f, ~(depth_m < 4.4f));
+      ASSERT_TRUE(model->Integrate(depth_m, view.T_world_camera).ok());
+    }
+  }
+  const DenseMesh mesh = model->ExtractMesh();
+  std::vector<double> radial_error_m;
+  for (const auto& v : mesh.vertices_m) {
+    const double r = std::hypot(v.x(), v.y());
+    if (r < 2.0 && v.z() > 0.3 && v.z() < 4.2) radial_error_m.push_back(std::abs(r - 1.0));
+  }
+  ASSERT_GT(radial_error_m.size(), 10000u);
+  std::sort(radial_error_m.begin(), radial_error_m.end());
+  const double median_m = radial_error_m[radial_error_m.size() / 2];
+  printf("true depth: %zu wall vertices, radial error median %.4f m, max %.4f m\n", radial_error_m.size(),
+         median_m, radial_error_m.back());
+  EXPECT_LT(median_m, options.voxel_size_m / 4);
+  EXPECT_LT(radial_error_m.back(), options.voxel_size_m);
+}
+
 TEST(TsdfModelTest, SameDepthAndPosesGiveTheSameCloudBitForBit) {
   const Views& views = RingViews();
   auto a = TsdfModel::Create(TsdfOptions{}, views.camera).value();
