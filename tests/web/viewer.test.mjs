@@ -192,6 +192,25 @@ test('a finished mission\'s page switches between the sparse map, the dense poin
   await page.close();
 });
 
+test('three.js\'s own PLYLoader reads the dense files the server serves, unchanged', async () => {
+  const { pathToFileURL } = await import('node:url');
+  const loaderPath = join(webDir, 'node_modules', 'three', 'examples', 'jsm', 'loaders', 'PLYLoader.js');
+  const { PLYLoader } = await import(pathToFileURL(loaderPath).href);
+  await waitForState(server.base, 'short', ['SUCCEEDED'], 180000);
+  const mission = await api(server.base, 'GET', '/api/v1/missions/short');
+  const read = async (name) => {
+    const r = await fetch(`${server.base}/api/v1/missions/short/artifacts/${name}`);
+    assert.equal(r.status, 200, name);
+    return new PLYLoader().parse(await r.arrayBuffer());
+  };
+  const cloud = await read('dense_cloud.ply');
+  assert.equal(cloud.attributes.position.count, Number(mission.summary.dense_points));
+  assert.equal(cloud.attributes.normal.count, cloud.attributes.position.count);
+  const mesh = await read('mesh.ply');
+  assert.equal(mesh.index.count / 3, Number(mission.summary.mesh_triangles));
+  assert.ok(mesh.attributes.normal.count > 0);
+});
+
 test('the compare page shows the server\'s ICP fitness and both missions\' curves', async () => {
   await waitForState(server.base, 'short', ['SUCCEEDED'], 180000);
   await waitForState(server.base, 'live', ['SUCCEEDED'], 240000);
