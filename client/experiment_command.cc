@@ -129,6 +129,9 @@ int RunExperiment(const ExperimentArgs& args) {
       v1::MissionSpec spec = base;
       spec.set_seed(job.seed);
       spec.mutable_planner()->set_strategy(job.strategy->strategy);
+      // The thesis's reproduction flies the thesis's initial helix (3.2), whatever the base
+      // spec's first flight, so its figures stay comparable with docs/experiments.md.
+      spec.mutable_planner()->set_first_flight(v1::THESIS_HELIX);
       auto result = mission::RunMission(spec, options, nullptr, nullptr);
       std::lock_guard lock(print_mutex);
       if (!result.ok()) {
@@ -203,7 +206,7 @@ void AddExperimentCommand(CLI::App& app, int* exit_code) {
   CLI::App* experiment = app.add_subcommand("experiment", "Run a reference experiment");
   experiment->require_subcommand(1);
   CLI::App* thesis = experiment->add_subcommand(
-      "thesis", "Helix baseline, the thesis's density-NBV method and NBV+ over N seeds, with tables and a plot");
+      "thesis", "Helix baseline, the thesis's density-NBV method and NBV+ over N seeds (all with the thesis's initial helix), with tables and a plot");
   thesis->add_option("--out", args->out_dir, "Output folder")->required();
   thesis->add_option("--spec", args->spec_path, "Base spec (default: the default spec, thesis Table 5.3)");
   thesis->add_option("--seeds", args->seeds, "Seeds 1..N")->check(CLI::Range(1, 100))->capture_default_str();

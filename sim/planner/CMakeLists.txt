@@ -7,6 +7,7 @@ uavrecon_library(uavrecon_sim_planner
     nbv_positioning.cc
     nbv_ordering.cc
     nbv_pipeline.cc
+    first_flight.cc
     termination.cc
     planner_spec.cc
     coverage_planner.cc

@@ -9,6 +9,7 @@
 #include "sim/geometry/pose.h"
 #include "sim/planner/nbv_ordering.h"
 #include "sim/spec/validate.h"
+#include "absl/strings/str_format.h"
 
 namespace uavrecon::planner {
 namespace {
@@ -51,18 +52,24 @@ void AddLineWaypoint(std::vector<LineWaypoint>& waypoints, const LineWaypoint& w
 
 absl::StatusOr<std::unique_ptr<CoveragePlanner>> CoveragePlanner::Create(
     const PlannerSpec& spec, const Eigen::Vector3d& start_position_m, double start_yaw_rad,
-    double start_time_s) {
+    double start_time_s, const PlannerCamera& camera) {
   if (absl::Status status = spec::ValidatePlannerSpec(spec); !status.ok()) return status;
   if (!start_position_m.allFinite() || !std::isfinite(start_yaw_rad) ||
       !std::isfinite(start_time_s)) {
     return absl::InvalidArgumentError("planner start pose and time must be finite");
   }
+  if (!(camera.vertical_half_fov_rad > 0.0 && camera.vertical_half_fov_rad < 1.5)) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "planner camera vertical half field of view must be in (0, 1.5) rad, got %g",
+        camera.vertical_half_fov_rad));
+  }
   return std::unique_ptr<CoveragePlanner>(
-      new CoveragePlanner(spec, start_position_m, start_yaw_rad, start_time_s));
+      new CoveragePlanner(spec, start_position_m, start_yaw_rad, start_time_s, camera));
 }
 
 CoveragePlanner::CoveragePlanner(const PlannerSpec& spec, const Eigen::Vector3d& start_position_m,
-                                 double start_yaw_rad, double start_time_s)
+                                 double start_yaw_rad, double start_time_s,
+                                 const PlannerCamera& camera)
     : spec_(spec),
       start_position_m_(start_position_m),
       start_yaw_rad_(start_yaw_rad),
@@ -78,7 +85,8 @@ CoveragePlanner::CoveragePlanner(const PlannerSpec& spec, const Eigen::Vector3d&
         hold.yaw_rad = geometry::WrapToPi(start_yaw_rad);
         return hold;
       }()),
-      growth_(spec.termination().points_growth_threshold(), spec.termination().growth_window_s()) {
+      growth_(spec.termination().points_growth_threshold(), spec.termination().growth_window_s()),
+      camera_(camera) {
   // Thesis Algorithm 1, U_INIT: lift to H_INIT (eq. 3.3) while turning to face the axis, then
   // onto the polar cylinder at the start's bearing.
   const double bearing = Bearing(start_position_m, start_yaw_rad + std::numbers::pi);
@@ -123,6 +131,7 @@ void CoveragePlanner::Update(const PlannerInput& input) {
     case uavrecon::v1::HELIX_DOWN:
     case uavrecon::v1::INSPECTION:
       if (phase_ == uavrecon::v1::INSPECTION) StopTourAtTimeLimit(input.sim_time_s);
+      if (phase_ == uavrecon::v1::HELIX_UP && climb_.has_value()) WatchClimb(input);
       // Algorithm 1: every flight phase ends in U_WAIT, remembering itself in S_PREV.
       if (PhaseFinished(input)) {
         if (phase_ == uavrecon::v1::INSPECTION) CompleteTour(input.sim_time_s);
@@ -150,7 +159,19 @@ void CoveragePlanner::LeaveWait(const PlannerInput& input) {
                                : strategy == uavrecon::v1::DOUBLE_HELIX
                                    ? spec_.double_helix_rotations_per_leg()
                                    : spec_.initial_helix_rotations();
+      // The size-free first flight climbs the same helix, its height only a bound, and
+      // watches for the top (WatchClimb).
       StartHelix(now_s, rotations, spec_.helix_height_m(), uavrecon::v1::HELIX_UP);
+      if (size_free()) {
+        SizeFreeClimbOptions options;
+        options.top_margin_m = spec_.first_flight_top_margin_m();
+        options.vertical_half_fov_rad = camera_.vertical_half_fov_rad;
+        options.polar_radius_m = radius_m_;
+        options.min_z_m = spec_.initial_height_m();
+        options.max_z_m = spec_.initial_height_m() + spec_.helix_height_m();
+        options.min_points = spec_.normal_neighbours();
+        climb_.emplace(options);
+      }
       return;
     }
     case uavrecon::v1::HELIX_UP:
@@ -185,6 +206,56 @@ void CoveragePlanner::StartHelix(double now_s, double rotations, double height_m
   phase_ = phase;
 }
 
+bool CoveragePlanner::size_free() const {
+  const auto strategy = spec_.strategy();
+  return (strategy == uavrecon::v1::DENSITY_NBV || strategy == uavrecon::v1::DENSITY_NBV_PLUS) &&
+         spec_.first_flight() == uavrecon::v1::SIZE_FREE;
+}
+
+ObservedTop CoveragePlanner::MeasureTop(std::span<const MapPoint> map) const {
+  return MeasureObservedTop(
+      CropToPolarBox(map, {crop_radius_m_, spec_.crop_box().min_z_m(), spec_.crop_box().max_z_m()}),
+      spec_.voxel_resolution_m(), spec_.nbv_plus().min_support_points(),
+      std::max(spec_.crop_box().min_z_m(), kGroundBand_m));
+}
+
+void CoveragePlanner::WatchClimb(const PlannerInput& input) {
+  const double now_s = input.sim_time_s;
+  if (now_s >= trajectory_.end_time_s()) {
+    climb_.reset();  // the bound reached first: the helix ended where the thesis's does
+    return;
+  }
+  const std::optional<TopLoop> loop = climb_->Observe(now_s, MeasureTop(input.map),
+                                                      input.vehicle_position_m.z(),
+                                                      trajectory_.At(now_s).pitch_rad);
+  if (!loop.has_value()) return;
+  climb_.reset();
+  FlyTopLoop(now_s, *loop);
+}
+
+void CoveragePlanner::FlyTopLoop(double now_s, const TopLoop& loop) {
+  // A smooth stop on the helix, then on to the loop's height and pitch while still turning,
+  // and once around at that height (the rest of HELIX_UP).
+  trajectory_.ReplaceFrom(now_s, CylinderPath::StopFrom(radius_m_, trajectory_.At(now_s), limits_));
+  const geometry::PoseSetpoint from = trajectory_.EndSetpoint();
+  const double theta = Bearing(from.position_m, 0.0);
+  const double transition_s =
+      std::max({std::abs(loop.z_m - from.position_m.z()) / limits_.vertical_velocity_m_s,
+                std::abs(loop.pitch_rad - from.pitch_rad) / limits_.pitch_rate_rad_s,
+                limits_.blend_time_s});
+  const double theta_on_loop = theta + transition_s * limits_.angular_velocity_rad_s;
+  trajectory_.Append(
+      CylinderPath::Through(radius_m_,
+                            {{theta, from.position_m.z(), from.pitch_rad, 0.0},
+                             {theta_on_loop, loop.z_m, loop.pitch_rad, 0.0},
+                             {theta_on_loop + 2.0 * std::numbers::pi, loop.z_m, loop.pitch_rad, 0.0}},
+                            limits_),
+      now_s);
+  top_loop_ = loop;
+  // Views above the loop would look past the observed top (issue 18).
+  flight_top_z_m_ = std::min(flight_top_z_m_, loop.z_m + std::max(spec_.nbv_z_offset_m(), 0.0));
+}
+
 void CoveragePlanner::AdaptGeometry(const PlannerInput& input) {
   // NBV+ (d): the object's extent from the cloud of the initial helix, so the user need not
   // know its size. Never closer than the observed surface's farthest point plus the standoff.
@@ -217,7 +288,7 @@ void CoveragePlanner::AdaptGeometry(const PlannerInput& input) {
                      input.sim_time_s);
 }
 
-NbvPipelineOptions CoveragePlanner::PipelineOptions() const {
+NbvPipelineOptions CoveragePlanner::PipelineOptions(std::span<const MapPoint> map) const {
   NbvPipelineOptions options;
   options.crop = {crop_radius_m_, spec_.crop_box().min_z_m(), spec_.crop_box().max_z_m()};
   options.voxel_resolution_m = spec_.voxel_resolution_m();
@@ -228,6 +299,18 @@ NbvPipelineOptions CoveragePlanner::PipelineOptions() const {
   options.placement.pitch_rad = geometry::DegToRad(spec_.nbv_pitch_deg());
   options.placement.min_z_m = spec_.initial_height_m();
   options.placement.max_z_m = flight_top_z_m_;
+  if (size_free()) {
+    // Issue 18: no view whose optical axis passes above the observed top at the standoff
+    // (height plus pitch), so no view looks past the object into sky and far ground.
+    const ObservedTop top = MeasureTop(map);
+    if (top.points >= spec_.normal_neighbours()) {
+      const double standoff_m = std::max(radius_m_ - top.top_radius_m, 0.5);
+      const double pitch_rad = std::max(geometry::DegToRad(spec_.nbv_pitch_deg()), 0.0);
+      options.placement.max_z_m =
+          std::max(std::min(options.placement.max_z_m, top.top_z_m + standoff_m * std::tan(pitch_rad)),
+                   options.placement.min_z_m);
+    }
+  }
   if (plus()) {
     options.max_visits_per_voxel = spec_.nbv_plus().max_visits_per_voxel();
     options.cover_top = spec_.nbv_plus().cover_top();
@@ -251,7 +334,7 @@ void CoveragePlanner::InspectOrTerminate(const PlannerInput& input) {
     StartReturn(now_s, uavrecon::v1::POINTS_SATURATED);
     return;
   }
-  NbvPipelineResult result = PlanNextBestViews(input.map, PipelineOptions(), visits_);
+  NbvPipelineResult result = PlanNextBestViews(input.map, PipelineOptions(input.map), visits_);
   if (result.nbvs.empty()) {
     if (plus() && spec_.nbv_plus().stop_when_no_nbvs()) {
       StartReturn(now_s, uavrecon::v1::NO_NBVS_LEFT);  // NBV+ (b)

@@ -17,6 +17,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "sim/geometry/setpoint.h"
+#include "sim/planner/first_flight.h"
 #include "sim/planner/map_point.h"
 #include "sim/planner/nbv_pipeline.h"
 #include "sim/planner/planner.h"
@@ -32,10 +33,11 @@ class CoveragePlanner : public Planner {
  public:
   // Validates `spec` (INVALID_ARGUMENT on error) and plans the take-off from the start pose
   // (at rest, pitch 0) at start_time_s: lift to initial_height_m (eq. 3.3), turning to face the
-  // axis, then straight onto the polar cylinder if the start is not on it.
+  // axis, then straight onto the polar cylinder if the start is not on it. `camera` is what
+  // the size-free first flight needs to know of the camera (planner.h).
   static absl::StatusOr<std::unique_ptr<CoveragePlanner>> Create(
       const uavrecon::v1::PlannerSpec& spec, const Eigen::Vector3d& start_position_m,
-      double start_yaw_rad, double start_time_s = 0.0);
+      double start_yaw_rad, double start_time_s = 0.0, const PlannerCamera& camera = {});
 
   // The setpoint at `sim_time_s`: position, velocity and acceleration feed-forward, yaw (facing
   // the axis on the cylinder), yaw rate and pitch. Position and velocity are continuous in
@@ -63,24 +65,30 @@ class CoveragePlanner : public Planner {
   // The polar radius and flight envelope top in use (NBV+ (d) adapts them after the helix).
   double polar_radius_m() const { return radius_m_; }
   double flight_top_z_m() const { return flight_top_z_m_; }
+  // The size-free first flight's go-around, once the climb found the top (first_flight.h).
+  const std::optional<TopLoop>& top_loop() const { return top_loop_; }
   // Visits per voxel (kept for every NBV strategy; only NBV+ acts on it).
   const std::map<VoxelKey, int>& voxel_visits() const { return visits_; }
 
  private:
   CoveragePlanner(const uavrecon::v1::PlannerSpec& spec, const Eigen::Vector3d& start_position_m,
-                  double start_yaw_rad, double start_time_s);
+                  double start_yaw_rad, double start_time_s, const PlannerCamera& camera);
 
   bool plus() const { return spec_.strategy() == uavrecon::v1::DENSITY_NBV_PLUS; }
   bool PhaseFinished(const PlannerInput& input) const;
   void LeaveWait(const PlannerInput& input);
   void StartHelix(double now_s, double rotations, double height_m, uavrecon::v1::FlightPhase phase);
+  bool size_free() const;
+  void WatchClimb(const PlannerInput& input);
+  void FlyTopLoop(double now_s, const TopLoop& loop);
   void AdaptGeometry(const PlannerInput& input);
   void InspectOrTerminate(const PlannerInput& input);
   void StartTour(double now_s, std::vector<NbvCandidate> nbvs, int64_t cropped_points);
   void CompleteTour(double now_s);
   void StopTourAtTimeLimit(double now_s);
   void StartReturn(double now_s, uavrecon::v1::TerminationReason reason);
-  NbvPipelineOptions PipelineOptions() const;
+  NbvPipelineOptions PipelineOptions(std::span<const MapPoint> map) const;
+  ObservedTop MeasureTop(std::span<const MapPoint> map) const;
 
   uavrecon::v1::PlannerSpec spec_;
   Eigen::Vector3d start_position_m_;
@@ -92,6 +100,9 @@ class CoveragePlanner : public Planner {
   MotionLimits limits_;
   Trajectory trajectory_;
   PointGrowthMonitor growth_;
+  PlannerCamera camera_;
+  std::optional<SizeFreeClimb> climb_;  // watching the climb of the size-free first flight
+  std::optional<TopLoop> top_loop_;
 
   uavrecon::v1::FlightPhase phase_ = uavrecon::v1::TAKEOFF;
   uavrecon::v1::FlightPhase previous_phase_ = uavrecon::v1::FLIGHT_PHASE_UNSPECIFIED;

@@ -7,13 +7,14 @@ namespace uavrecon::planner {
 
 absl::StatusOr<std::unique_ptr<Planner>> CreatePlanner(const uavrecon::v1::PlannerSpec& spec,
                                                        const Eigen::Vector3d& start_position_m,
-                                                       double start_yaw_rad, double start_time_s) {
+                                                       double start_yaw_rad, double start_time_s,
+                                                       const PlannerCamera& camera) {
   switch (spec.strategy()) {
     case uavrecon::v1::HELIX:
     case uavrecon::v1::DOUBLE_HELIX:
     case uavrecon::v1::DENSITY_NBV:
     case uavrecon::v1::DENSITY_NBV_PLUS: {
-      auto planner = CoveragePlanner::Create(spec, start_position_m, start_yaw_rad, start_time_s);
+      auto planner = CoveragePlanner::Create(spec, start_position_m, start_yaw_rad, start_time_s, camera);
       if (!planner.ok()) return planner.status();
       return std::unique_ptr<Planner>(std::move(*planner));
     }

@@ -37,6 +37,11 @@ struct PlannerInput {
   Eigen::Vector3d vehicle_position_m = Eigen::Vector3d::Zero();  // the SLAM estimate
 };
 
+// What a planner knows of the camera it plans views for.
+struct PlannerCamera {
+  double vertical_half_fov_rad = 0.5621;  // the default camera's (640 x 480, 80 deg across)
+};
+
 class Planner {
  public:
   virtual ~Planner() = default;
@@ -69,7 +74,8 @@ class Planner {
 absl::StatusOr<std::unique_ptr<Planner>> CreatePlanner(const uavrecon::v1::PlannerSpec& spec,
                                                        const Eigen::Vector3d& start_position_m,
                                                        double start_yaw_rad,
-                                                       double start_time_s = 0.0);
+                                                       double start_time_s = 0.0,
+                                                       const PlannerCamera& camera = {});
 
 }  // namespace uavrecon::planner
 

@@ -165,6 +165,11 @@ void FillPlanner(uavrecon::v1::PlannerSpec* planner) {
   // 100k points, bench/dense_bench.cc) each time the planner is given it.
   planner->set_map_source(uavrecon::v1::SPARSE);
   planner->set_dense_map_period_s(5.0);
+  // Issue 18: the NBV strategies' first flight needs no object size (the thesis's helix
+  // assumes the 4.5 m cylinder); the thesis reproductions ask for THESIS_HELIX. The margin is
+  // the NBVs' own height offset (nbv_z_offset_m, thesis 4.2).
+  planner->set_first_flight(uavrecon::v1::SIZE_FREE);
+  planner->set_first_flight_top_margin_m(0.5);
   // Thesis 3.7 / overall algorithm: F_THRESHOLD of 500 points; the window is ours.
   planner->mutable_termination()->set_points_growth_threshold(500);
   planner->mutable_termination()->set_growth_window_s(60.0);

@@ -191,6 +191,13 @@ void CheckPlanner(Checker& check, const uavrecon::v1::PlannerSpec& planner) {
   if (planner.map_source() == uavrecon::v1::DENSE) {
     check.AboveUpTo("planner.dense_map_period_s", planner.dense_map_period_s(), 0.0, 3600.0);
   }
+  if (!uavrecon::v1::FirstFlight_IsValid(planner.first_flight())) {
+    check.Add("planner.first_flight",
+              absl::StrCat("must be THESIS_HELIX or SIZE_FREE, got ", planner.first_flight()));
+  }
+  if (planner.first_flight() == uavrecon::v1::SIZE_FREE) {
+    check.AboveUpTo("planner.first_flight_top_margin_m", planner.first_flight_top_margin_m(), 0.0, 10.0);
+  }
   const auto& termination = planner.termination();
   check.IntInRange("planner.termination.points_growth_threshold", termination.points_growth_threshold(), 0,
                    100000000);

@@ -8,4 +8,5 @@ uavrecon_test(uavrecon_sim_planner_test
     coverage_planner_test.cc
     nbv_pipeline_test.cc
     planner_spec_test.cc
+    first_flight_test.cc
   DEPS uavrecon_sim_planner uavrecon_sim_spec)

@@ -35,9 +35,12 @@ std::vector<MapPoint> CylinderCloud(int count) {
   return map;
 }
 
+// The thesis's Algorithm 1 with its initial helix (the size-free first flight has its own
+// tests, first_flight_test.cc).
 uavrecon::v1::PlannerSpec Spec(uavrecon::v1::PlannerStrategy strategy) {
   uavrecon::v1::PlannerSpec spec = spec::DefaultMissionSpec().planner();
   spec.set_strategy(strategy);
+  spec.set_first_flight(uavrecon::v1::THESIS_HELIX);
   return spec;
 }
 
