@@ -150,8 +150,12 @@ absl::Status MissionLoop::Build(const CancelToken* cancel) {
     if (!dense.ok()) return dense.status();
     dense_ = std::move(*dense);
   }
+  planner::PlannerCamera planner_camera;
+  const geometry::StereoCameraModel& intrinsics = renderer_->intrinsics();
+  planner_camera.vertical_half_fov_rad = std::atan2(intrinsics.cy_px, intrinsics.fy_px);
   auto planner = planner::CreatePlanner(spec_.planner(), start.position_m,
-                                        geometry::DegToRad(spec_.vehicle().start_pose().yaw_deg()));
+                                        geometry::DegToRad(spec_.vehicle().start_pose().yaw_deg()), 0.0,
+                                        planner_camera);
   if (!planner.ok()) return planner.status();
   planner_ = std::move(*planner);
   if (absl::Status s = CancelledAfter(cancel, "making the vehicle, camera, SLAM and planner"); !s.ok()) return s;
@@ -342,13 +346,20 @@ bool MissionLoop::ApplyFrame(const TrackedFrame& frame) {
     return true;
   }
   if (frame.index == 0) return true;  // not initialised yet: no limit runs
+  if (without_pose_s_ == 0) {
+    first_without_pose_ = r;
+    first_without_pose_z_m_ = frame.T_world_camera_true.translation().z();
+  }
   without_pose_s_ += 1.0 / spec_.camera().frame_rate_hz();
   if (without_pose_s_ <= spec_.limits().max_slam_lost_s() || ended_) return true;
+  // Issue 18: the message says what the frames measured, not a guess about the texture.
+  const double close_depth_m = spec_.slam().max_depth_baselines() * spec_.camera().baseline_m();
   End(v1::Mission::FAILED, v1::SLAM_LOST,
-      absl::StrFormat("SLAM had no pose for %.1f s (state %s) at t = %.1f s: the %s texture gives too few "
-                      "features to track",
+      absl::StrFormat("SLAM had no pose for %.1f s (state %s) at t = %.1f s. The first frame without a pose "
+                      "(t = %.1f s, camera at z = %.2f m) had %s",
                       without_pose_s_, v1::TrackingState_Name(r.state), r.timestamp_s,
-                      v1::TextureKind_Name(spec_.scene().texture().kind())));
+                      first_without_pose_.timestamp_s, first_without_pose_z_m_,
+                      slam::DescribeTrackingLoss(first_without_pose_, close_depth_m)));
   t_s_ = r.timestamp_s;  // the mission ends at the frame that exceeded the limit
   return false;
 }

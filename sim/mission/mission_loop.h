@@ -140,6 +140,8 @@ class MissionLoop {
   Eigen::Vector3d estimated_body_position_m_ = Eigen::Vector3d::Zero();
   Eigen::Isometry3d T_camera_body_ = Eigen::Isometry3d::Identity();
   double without_pose_s_ = 0;
+  slam::FrameResult first_without_pose_;  // the first frame of the current run without a pose
+  double first_without_pose_z_m_ = 0;      // where the camera truly was then (for the message)
   std::vector<Eigen::Vector3d> ate_estimated_, ate_true_;
   std::vector<planner::MapPoint> planner_map_;      // the last planner tick's map
   std::vector<planner::MapPoint> map_for_planner_;  // copied for the next tick (OnCameraFrame)

@@ -4,6 +4,8 @@
 #include <vector>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <limits>
 
 #include "sim/slam/reprojection_error.h"
 
@@ -153,6 +155,38 @@ int OptimizePose(const Map& map, const StereoCameraModel& camera, const PyramidS
     if (inliers < 10) break;
   }
   return inliers;
+}
+
+double PoseTranslationStd_m(const Map& map, const StereoCameraModel& camera, const PyramidScales& scales,
+                            const Frame& frame) {
+  const Eigen::Matrix3d R = frame.T_camera_world.linear();
+  const Eigen::Vector3d t = frame.T_camera_world.translation();
+  Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Matrix<double, 3, 6> J;
+  double r[3];
+  int used = 0;
+  for (int i = 0; i < frame.size(); ++i) {
+    const int64_t pid = frame.map_point_ids[i];
+    if (pid < 0 || (i < static_cast<int>(frame.outlier.size()) && frame.outlier[i])) continue;
+    auto it = map.points().find(pid);
+    if (it == map.points().end()) continue;
+    const auto& k = frame.keypoints[i];
+    const double inv_sigma2 = scales.inv_sigma2[k.octave];
+    const Observation o{i, it->second.position_world, k.pt.x, k.pt.y, frame.u_right[i], std::sqrt(inv_sigma2),
+                        inv_sigma2, frame.u_right[i] >= 0};
+    const int rows = Residual(camera, o, R, t, r, &J);
+    for (int row = 0; row < rows; ++row) H.selfadjointView<Eigen::Upper>().rankUpdate(J.row(row).transpose());
+    used += rows > 0 ? 1 : 0;
+  }
+  if (used < 3) return std::numeric_limits<double>::infinity();
+  H.triangularView<Eigen::StrictlyLower>() = H.transpose();
+  const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(H);
+  if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0)) {
+    return std::numeric_limits<double>::infinity();
+  }
+  const Eigen::Matrix<double, 6, 6> covariance = ldlt.solve(Eigen::Matrix<double, 6, 6>::Identity());
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(covariance.bottomRightCorner<3, 3>());
+  return std::sqrt(std::max(eigen.eigenvalues().maxCoeff(), 0.0));
 }
 
 }  // namespace uavrecon::slam

@@ -19,6 +19,15 @@ namespace uavrecon::slam {
 int OptimizePose(const Map& map, const StereoCameraModel& camera, const PyramidScales& scales,
                  Frame* frame);
 
+// How well the frame's inliers fix its position (issue 18): the largest standard deviation, in
+// metres, of the camera centre under 1 px (level-scaled) keypoint noise, from the inverse of
+// the Gauss-Newton information matrix of the inlier residuals at the current pose (the
+// marginal of the translation, so what the rotation leaves uncertain counts too). Infinity
+// when fewer than 3 inliers or the matrix is singular. Far points give small disparities and
+// so weak depth: a view of sky and far ground has few inliers and a large value.
+double PoseTranslationStd_m(const Map& map, const StereoCameraModel& camera, const PyramidScales& scales,
+                            const Frame& frame);
+
 }  // namespace uavrecon::slam
 
 #endif  // UAVRECON_SIM_SLAM_POSE_OPTIMIZER_H_

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <set>
 #include <utility>
@@ -9,6 +10,7 @@
 #include <opencv2/core/utility.hpp>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "sim/spec/validate.h"
 #include "sim/slam/tracking.h"
 
@@ -96,5 +98,17 @@ int StereoSlam::num_keyframes() const {
   return static_cast<int>(impl_->tracker.map().keyframes().size());
 }
 uavrecon::v1::TrackingState StereoSlam::state() const { return impl_->tracker.state(); }
+
+std::string DescribeTrackingLoss(const FrameResult& frame, double close_depth_m) {
+  return absl::StrFormat(
+      "%d tracked inliers (%d needed), %d of them closer than %.1f m (%d needed, or a position "
+      "known to %.0f mm: it was %s); %d keypoints, %d with close stereo depth; %.0f%% of the view "
+      "has no close stereo point (sky, ground beyond %.1f m, or untextured surface)",
+      frame.tracked_inliers, kMinTrackedInliers, frame.close_inliers, close_depth_m, kMinTrackedCloseInliers,
+      1000.0 * kMaxTranslationStdWithFewCloseInliers_m,
+      std::isfinite(frame.translation_std_m) ? absl::StrFormat("%.1f mm", 1000.0 * frame.translation_std_m)
+                                             : std::string("unknown"),
+      frame.keypoints, frame.close_stereo_keypoints, 100.0 * frame.view_without_close_depth, close_depth_m);
+}
 
 }  // namespace uavrecon::slam

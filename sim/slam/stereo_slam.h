@@ -21,7 +21,9 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -53,6 +55,17 @@ struct FrameResult {
   int keypoints = 0;
   int stereo_keypoints = 0;
   int tracked_inliers = 0;
+  // Of the tracked inliers, those with a stereo depth below the close depth (ORB-SLAM2 III-A,
+  // slam.max_depth_baselines x baseline); tracking needs 100 (docs/slam.md).
+  int close_inliers = 0;
+  // Keypoints with a stereo depth below the close depth, tracked or not.
+  int close_stereo_keypoints = 0;
+  // Share of the image, in a grid of 8 x 6 cells, whose cells hold no close stereo keypoint:
+  // sky, ground beyond the close depth, or surface without texture. What a lost frame saw.
+  double view_without_close_depth = 0.0;
+  // PoseTranslationStd_m of the tracked pose (pose_optimizer.h): how well the inliers fix the
+  // position, metres at 1 px noise; infinity when not tracked.
+  double translation_std_m = std::numeric_limits<double>::infinity();
   bool keyframe_inserted = false;
   int num_map_points = 0;
   int num_keyframes = 0;
@@ -132,6 +145,12 @@ class StereoSlam {
   explicit StereoSlam(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
+
+// What a frame without a pose measured, for the SLAM_LOST message (issue 18): its tracked
+// and close inliers against the thresholds tracking needs (docs/slam.md), its keypoints and
+// close stereo keypoints, and the share of the view with no close stereo point (sky, ground
+// beyond `close_depth_m`, untextured surface). Names no texture: the cause is what was seen.
+std::string DescribeTrackingLoss(const FrameResult& frame, double close_depth_m);
 
 }  // namespace uavrecon::slam
 

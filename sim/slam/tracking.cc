@@ -1,6 +1,7 @@
 #include "sim/slam/tracking.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -114,6 +115,7 @@ FrameResult Tracker::TrackFeatures(OrbFeatures left, OrbFeatures right, double t
   ++frame_count_;
   result.keypoints = frame.size();
   for (double d : frame.depth_m) result.stereo_keypoints += d > 0 ? 1 : 0;
+  DescribeView(frame, &result);
 
   const auto start = Clock::now();
   if (state_ == uavrecon::v1::NOT_INITIALIZED) {
@@ -163,8 +165,14 @@ FrameResult Tracker::TrackFeatures(OrbFeatures left, OrbFeatures right, double t
       // Ours (ORB-SLAM2 III-A's close/far split): and below a minimum of close stereo
       // inliers, which are what fixes the translation; without them the pose drifts while
       // the inlier count still looks healthy (measured on glass, docs/slam.md).
+      // Issue 18: a pose the far points and fewer close ones still fix well is kept (a view
+      // past an object's narrow top); glass, whose pose bends while the close inliers fall,
+      // is not (kMaxTranslationStdWithFewCloseInliers_m).
+      result.close_inliers = CloseInliers(frame);
+      result.translation_std_m = PoseTranslationStd_m(map_, camera_, extractor_.scales(), frame);
       ok = inliers >= (recent ? kMinInliersAfterRelocalization : kMinTrackedInliers) &&
-           CloseInliers(frame) >= kMinTrackedCloseInliers;
+           (result.close_inliers >= kMinTrackedCloseInliers ||
+            result.translation_std_m <= kMaxTranslationStdWithFewCloseInliers_m);
     }
     result.tracked_inliers = inliers;
     result.timings.tracking_ms = MsSince(start);
@@ -225,6 +233,22 @@ bool Tracker::Initialize(Frame* frame) {
   reference_keyframe_id_ = kf.id;
   last_keyframe_frame_id_ = frame->id;
   return true;
+}
+
+void Tracker::DescribeView(const Frame& frame, FrameResult* result) const {
+  constexpr int kCols = 8, kRows = 6;
+  std::array<bool, kCols * kRows> has_close{};
+  for (int i = 0; i < frame.size(); ++i) {
+    const double d = frame.depth_m[i];
+    if (d <= 0 || d >= options_.close_depth_m) continue;
+    ++result->close_stereo_keypoints;
+    const cv::Point2f& p = frame.keypoints[i].pt;
+    const int col = std::clamp(static_cast<int>(p.x * kCols / camera_.width_px), 0, kCols - 1);
+    const int row = std::clamp(static_cast<int>(p.y * kRows / camera_.height_px), 0, kRows - 1);
+    has_close[row * kCols + col] = true;
+  }
+  const int empty = static_cast<int>(std::count(has_close.begin(), has_close.end(), false));
+  result->view_without_close_depth = static_cast<double>(empty) / (kCols * kRows);
 }
 
 int Tracker::CloseInliers(const Frame& frame) const {

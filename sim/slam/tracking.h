@@ -65,6 +65,8 @@ class Tracker {
   void DropOutliers(Frame* frame) const;
   // Matched keypoints (outliers dropped) with a stereo depth below the close depth.
   int CloseInliers(const Frame& frame) const;
+  // Fills the close stereo keypoints and the share of the view without them.
+  void DescribeView(const Frame& frame, FrameResult* result) const;
   // Where the camera can be at `timestamp_s`: the last good pose plus a bounded flight.
   std::optional<PositionPrior> PriorFor(double timestamp_s) const;
 

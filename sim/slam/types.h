@@ -49,6 +49,13 @@ inline constexpr int kMinTrackedInliers = 30;        // tracking is lost below t
 // than this many inliers are close stereo points (depth < max_depth_baselines x baseline).
 // A pose held mainly by far or monocular points is not trusted. See docs/slam.md.
 inline constexpr int kMinTrackedCloseInliers = 100;
+// Issue 18: the close-inlier minimum does not apply while the inliers still fix the position
+// to this standard deviation (PoseTranslationStd_m at 1 px noise). A view past an object (its
+// narrow top at 3.7 m, far ground behind) kept 89-99 close inliers at 5.0-6.4 mm, 3-6 cm off;
+// glass over gravel, where the pose follows horizon corners, had 94 close inliers at 8.2 mm
+// (helix) and 9.4 mm (thesis method) on its first frame under 100, and more from there
+// (docs/slam.md, "Looking past an object"): the bound sits between them.
+inline constexpr double kMaxTranslationStdWithFewCloseInliers_m = 0.007;
 
 }  // namespace uavrecon::slam
 

@@ -88,12 +88,14 @@ TEST(ObjectShapesTest, GlassWithNothingElseInViewFailsWithSlamLost) {
   ASSERT_TRUE(result.ok()) << result.status();
   EXPECT_EQ(result->state, v1::Mission::FAILED);
   EXPECT_EQ(result->summary.termination_reason(), v1::SLAM_LOST);
-  EXPECT_THAT(result->error, HasSubstr("GLASS"));
+  // Issue 18: the message says what the frames measured, not which texture it guesses at.
+  EXPECT_THAT(result->error, HasSubstr("close stereo point"));
+  EXPECT_THAT(result->error, HasSubstr("(100 needed)"));
   EXPECT_LT(result->summary.sim_time_s(), 20.0);
 }
 
 // Issue 5 and 7: on glass the gravel ground carries tracking, but the glass gives the pose
-// little to hold on to. Either SLAM says it is lost (the mission fails naming GLASS), or every
+// little to hold on to. Either SLAM says it is lost (the mission fails naming what it saw), or every
 // pose it reports is close to the truth and the object cloud is right. Over seeds 1-6 every
 // mission fails SLAM_LOST at 22.7-24.1 s, the worst pose reported OK before that being 0.33,
 // 0.35, 0.32, 0.41, 0.46 and 0.31 m off (issue 16): the bound is 0.75 m, well below the 1 m
@@ -121,7 +123,7 @@ TEST(ObjectShapesTest, GlassAboveTexturedGroundLeavesNoWrongCloud) {
   EXPECT_LE(worst_m, 0.75);
   if (result->state == v1::Mission::FAILED) {
     EXPECT_EQ(result->summary.termination_reason(), v1::SLAM_LOST);
-    EXPECT_THAT(result->error, HasSubstr("GLASS"));
+    EXPECT_THAT(result->error, HasSubstr("close stereo point"));
     // Issue 17: no dense model from the poses SLAM lost (its keyframes were fused, then dropped).
     EXPECT_TRUE(result->dense_cloud.points_m.empty());
     EXPECT_TRUE(result->dense_mesh.triangles.empty());
