@@ -13,6 +13,7 @@
 #include "client/remote_commands.h"
 #include "client/render_command.h"
 #include "client/run_command.h"
+#include "client/mesh_command.h"
 #include "client/spec_command.h"
 #include "client/sweep_commands.h"
 #include "sim/numerics/numerics_mode.h"
@@ -29,6 +30,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   int exit_code = uavrecon::client::kExitOk;
   uavrecon::client::AddSpecCommand(app, &exit_code);
+  uavrecon::client::AddMeshCommand(app, &exit_code);
   uavrecon::client::AddRenderCommand(app, &exit_code);
   uavrecon::client::AddRunCommand(app, &exit_code);
   uavrecon::client::AddCompareCommand(app, &exit_code);

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <utility>
+#include <vector>
 
 #include <Eigen/Geometry>
 #include <assimp/Importer.hpp>
@@ -13,6 +16,57 @@
 #include "sim/geometry/angles.h"
 
 namespace uavrecon::world {
+namespace {
+
+// Box (triplanar) projection for meshes without texture coordinates (issue 18): each
+// triangle takes the two world coordinates across the axis its face normal is nearest to, so
+// walls, tops and bottoms all get the texture at its own scale (metres). A cylindrical
+// projection about z, used before, stretched every horizontal surface into radial streaks.
+// Vertices shared by faces that project along different axes are split, one copy per axis
+// (positions and normals unchanged), so each face's coordinates are its own.
+void ProjectTexturePerFace(TriangleMesh& mesh) {
+  std::map<std::pair<uint32_t, int>, uint32_t> copies;
+  const size_t original_vertices = mesh.vertices.size();
+  std::vector<bool> used(original_vertices, false);
+  std::vector<int> axis_of(original_vertices, -1);
+  for (auto& triangle : mesh.triangles) {
+    const Eigen::Vector3f& a = mesh.vertices[triangle[0]];
+    const Eigen::Vector3f normal = (mesh.vertices[triangle[1]] - a).cross(mesh.vertices[triangle[2]] - a);
+    int axis = 2;
+    if (std::abs(normal.x()) > std::abs(normal.y()) && std::abs(normal.x()) > std::abs(normal.z())) {
+      axis = 0;
+    } else if (std::abs(normal.y()) > std::abs(normal.z())) {
+      axis = 1;
+    }
+    for (uint32_t& index : triangle) {
+      if (!used[index]) {
+        used[index] = true;
+        axis_of[index] = axis;
+        continue;
+      }
+      if (axis_of[index] == axis) continue;
+      auto [it, inserted] = copies.try_emplace({index, axis}, static_cast<uint32_t>(mesh.vertices.size()));
+      if (inserted) {
+        mesh.vertices.push_back(mesh.vertices[index]);
+        mesh.normals.push_back(mesh.normals[index]);
+        mesh.uvs_m.push_back(Eigen::Vector2f::Zero());
+        axis_of.push_back(axis);
+        used.push_back(true);
+      }
+      index = it->second;
+    }
+  }
+  for (size_t i = 0; i < mesh.vertices.size(); ++i) {
+    const Eigen::Vector3f& v = mesh.vertices[i];
+    switch (axis_of[i]) {
+      case 0: mesh.uvs_m[i] = Eigen::Vector2f(v.y(), v.z()); break;
+      case 1: mesh.uvs_m[i] = Eigen::Vector2f(v.x(), v.z()); break;
+      default: mesh.uvs_m[i] = Eigen::Vector2f(v.x(), v.y()); break;
+    }
+  }
+}
+
+}  // namespace
 
 absl::StatusOr<TriangleMesh> LoadMeshFile(const std::filesystem::path& path,
                                           const uavrecon::v1::MeshSpec& spec, double tile_size_m) {
@@ -85,16 +139,7 @@ absl::StatusOr<TriangleMesh> LoadMeshFile(const std::filesystem::path& path,
     for (const auto& v : mesh.vertices) min_z = std::min(min_z, v.z());
     for (auto& v : mesh.vertices) v.z() -= min_z;
   }
-  if (!has_uvs) {
-    // Cylindrical projection about z, in metres at the mean horizontal radius.
-    double mean_radius = 0;
-    for (const auto& v : mesh.vertices) mean_radius += std::hypot(v.x(), v.y());
-    mean_radius = std::max(mean_radius / mesh.vertices.size(), 1e-3);
-    for (size_t i = 0; i < mesh.vertices.size(); ++i) {
-      const auto& v = mesh.vertices[i];
-      mesh.uvs_m[i] = Eigen::Vector2f(static_cast<float>(std::atan2(v.y(), v.x()) * mean_radius), v.z());
-    }
-  }
+  if (!has_uvs) ProjectTexturePerFace(mesh);
   return mesh;
 }
 

@@ -14,7 +14,9 @@ namespace uavrecon::world {
 // Loads `path` and applies the spec's scale, rotation (roll about x, pitch about y, yaw about
 // z, applied in that order), translation, and rest-on-ground shift. Surface coordinates: the
 // file's UVs scaled so one UV unit is one texture tile (`tile_size_m`), or, when the file has
-// none, a cylindrical projection about the z axis (u = angle x mean radius, v = z).
+// none, a box (triplanar) projection by face normal in metres: each triangle takes the two
+// world coordinates across the axis its normal is nearest to (vertices on the seams between
+// axes are duplicated, so the mesh may hold more vertices than the file).
 // NOT_FOUND for a missing file; INVALID_ARGUMENT, with the importer's reason, for a file that
 // does not parse or holds no triangles. Thread-safe (one importer per call).
 absl::StatusOr<TriangleMesh> LoadMeshFile(const std::filesystem::path& path,

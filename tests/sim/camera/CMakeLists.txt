@@ -1,3 +1,3 @@
 uavrecon_test(uavrecon_sim_camera_test
-  SOURCES renderer_test.cc round_object_test.cc shading_test.cc texture_richness_test.cc
+  SOURCES renderer_test.cc round_object_test.cc shading_test.cc texture_richness_test.cc mesh_top_texture_test.cc
   DEPS uavrecon_sim_camera uavrecon_sim_spec opencv_calib3d opencv_features2d opencv_imgproc)
