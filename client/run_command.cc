@@ -35,6 +35,7 @@ int Run(const RunArgs& args) {
     std::cerr << spec.status().message() << "\n";
     return kExitBadInput;
   }
+  PrintSpecWarnings(*spec, args.spec_path, std::cerr);
   return RunMissionIntoFolder(*spec, SpecBaseDir(args.spec_path), args.out_dir, args.json, {},
                               args.threads);
 }

@@ -31,6 +31,8 @@ int Validate(const std::string& path) {
     std::cerr << spec.status().message() << "\n";
     return kExitBadInput;
   }
+  // Issue 18: advice for objects the defaults were not made for (exit 0: the spec is valid).
+  PrintSpecWarnings(*spec, path, std::cerr);
   return PrintSpec(*spec);
 }
 

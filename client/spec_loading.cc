@@ -4,6 +4,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "sim/mission/result_files.h"
+#include "sim/spec/advice.h"
 #include "sim/spec/json.h"
 #include "sim/world/mesh_loader.h"
 
@@ -66,6 +67,12 @@ absl::StatusOr<uavrecon::v1::MissionSpec> LoadSpecWithOverrides(const std::strin
   if (overrides.max_sim_time_s > 0) spec->mutable_limits()->set_max_sim_time_s(overrides.max_sim_time_s);
   if (absl::Status problems = SpecProblems(*spec, path, overrides.files_are_remote); !problems.ok()) return problems;
   return spec;
+}
+
+int PrintSpecWarnings(const uavrecon::v1::MissionSpec& spec, const std::string& path, std::ostream& out) {
+  const auto warnings = spec::FindSpecWarnings(spec, CliValidationOptions(path));
+  for (const auto& warning : warnings) out << "warning: " << warning.message << "\n";
+  return static_cast<int>(warnings.size());
 }
 
 absl::Status WriteSpecJson(const std::filesystem::path& path, const uavrecon::v1::MissionSpec& spec) {

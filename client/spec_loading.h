@@ -4,6 +4,7 @@
 #define UAVRECON_CLIENT_SPEC_LOADING_H_
 
 #include <filesystem>
+#include <ostream>
 #include <string>
 
 #include "absl/status/statusor.h"
@@ -36,6 +37,10 @@ struct SpecOverrides {
 // the accepted values for an unknown --planner.
 absl::StatusOr<uavrecon::v1::MissionSpec> LoadSpecWithOverrides(const std::string& path,
                                                                  const SpecOverrides& overrides);
+
+// Prints spec::FindSpecWarnings of `spec` (read from `path`), one "warning: ..." line each, to
+// `out`; returns how many.
+int PrintSpecWarnings(const uavrecon::v1::MissionSpec& spec, const std::string& path, std::ostream& out);
 
 // Writes `spec` as spec.json's JSON (spec::MissionSpecToJson) to `path`, atomically: the
 // copy of the spec a result folder keeps. INTERNAL when it cannot be printed or written.
