@@ -359,7 +359,9 @@ bool MissionLoop::ApplyFrame(const TrackedFrame& frame) {
                       "(t = %.1f s, camera at z = %.2f m) had %s",
                       without_pose_s_, v1::TrackingState_Name(r.state), r.timestamp_s,
                       first_without_pose_.timestamp_s, first_without_pose_z_m_,
-                      slam::DescribeTrackingLoss(first_without_pose_, close_depth_m)));
+                      slam::DescribeTrackingLoss(first_without_pose_, close_depth_m,
+                                                 slam::MaxTranslationStdWithFewCloseInliers_m(
+                                                     renderer_->intrinsics()))));
   t_s_ = r.timestamp_s;  // the mission ends at the frame that exceeded the limit
   return false;
 }

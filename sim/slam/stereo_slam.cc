@@ -99,13 +99,17 @@ int StereoSlam::num_keyframes() const {
 }
 uavrecon::v1::TrackingState StereoSlam::state() const { return impl_->tracker.state(); }
 
-std::string DescribeTrackingLoss(const FrameResult& frame, double close_depth_m) {
+double MaxTranslationStdWithFewCloseInliers_m(const StereoCameraModel& camera) {
+  return kMaxTranslationStdWithFewCloseInliers_m * kReferenceFocalLength_px / camera.fx_px;
+}
+
+std::string DescribeTrackingLoss(const FrameResult& frame, double close_depth_m, double max_translation_std_m) {
   return absl::StrFormat(
       "%d tracked inliers (%d needed), %d of them closer than %.1f m (%d needed, or a position "
       "known to %.0f mm: it was %s); %d keypoints, %d with close stereo depth; %.0f%% of the view "
       "has no close stereo point (sky, ground beyond %.1f m, or untextured surface)",
       frame.tracked_inliers, kMinTrackedInliers, frame.close_inliers, close_depth_m, kMinTrackedCloseInliers,
-      1000.0 * kMaxTranslationStdWithFewCloseInliers_m,
+      1000.0 * max_translation_std_m,
       std::isfinite(frame.translation_std_m) ? absl::StrFormat("%.1f mm", 1000.0 * frame.translation_std_m)
                                              : std::string("unknown"),
       frame.keypoints, frame.close_stereo_keypoints, 100.0 * frame.view_without_close_depth, close_depth_m);

@@ -148,9 +148,14 @@ class StereoSlam {
 
 // What a frame without a pose measured, for the SLAM_LOST message (issue 18): its tracked
 // and close inliers against the thresholds tracking needs (docs/slam.md), its keypoints and
-// close stereo keypoints, and the share of the view with no close stereo point (sky, ground
-// beyond `close_depth_m`, untextured surface). Names no texture: the cause is what was seen.
-std::string DescribeTrackingLoss(const FrameResult& frame, double close_depth_m);
+// close stereo keypoints, its position std against `max_translation_std_m`, and the share of
+// the view with no close stereo point (sky, ground beyond `close_depth_m`, untextured
+// surface). Names no texture: the cause is what was seen.
+std::string DescribeTrackingLoss(const FrameResult& frame, double close_depth_m, double max_translation_std_m);
+
+// The position std below which tracking accepts fewer than 100 close inliers, for `camera`
+// (kMaxTranslationStdWithFewCloseInliers_m scaled by kReferenceFocalLength_px / fx).
+double MaxTranslationStdWithFewCloseInliers_m(const StereoCameraModel& camera);
 
 }  // namespace uavrecon::slam
 

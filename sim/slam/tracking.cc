@@ -94,6 +94,8 @@ Tracker::Tracker(const uavrecon::v1::SlamSpec& spec, const StereoCameraModel& ca
       T_camera_world_first_(T_world_camera_first.inverse()),
       mapper_(&map_, camera, extractor_.scales(), MapperTriangulation(spec, camera, options)) {
   options_.close_depth_m = spec.max_depth_baselines() * camera.baseline_m;
+  // The bound is for the default camera; a pixel of another focal length is another angle.
+  options_.max_translation_std_m = MaxTranslationStdWithFewCloseInliers_m(camera);
 }
 
 FrameResult Tracker::Track(const cv::Mat& left, const cv::Mat& right, double timestamp_s) {
@@ -167,12 +169,12 @@ FrameResult Tracker::TrackFeatures(OrbFeatures left, OrbFeatures right, double t
       // the inlier count still looks healthy (measured on glass, docs/slam.md).
       // Issue 18: a pose the far points and fewer close ones still fix well is kept (a view
       // past an object's narrow top); glass, whose pose bends while the close inliers fall,
-      // is not (kMaxTranslationStdWithFewCloseInliers_m).
+      // is not (TrackingOptions::max_translation_std_m).
       result.close_inliers = CloseInliers(frame);
       result.translation_std_m = PoseTranslationStd_m(map_, camera_, extractor_.scales(), frame);
       ok = inliers >= (recent ? kMinInliersAfterRelocalization : kMinTrackedInliers) &&
            (result.close_inliers >= kMinTrackedCloseInliers ||
-            result.translation_std_m <= kMaxTranslationStdWithFewCloseInliers_m);
+            result.translation_std_m <= options_.max_translation_std_m);
     }
     result.tracked_inliers = inliers;
     result.timings.tracking_ms = MsSince(start);

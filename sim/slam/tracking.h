@@ -22,6 +22,10 @@ namespace uavrecon::slam {
 struct TrackingOptions {
   // ORB-SLAM2 III-A: a stereo point is "close" below this depth.
   double close_depth_m = 4.4;
+  // Issue 18: fewer close inliers than kMinTrackedCloseInliers are accepted while the position
+  // std is at most this: kMaxTranslationStdWithFewCloseInliers_m scaled by the reference focal
+  // length over the camera's (the std is at 1 px noise, and a pixel's angle scales with 1/f).
+  double max_translation_std_m = 0.007;
   // Minimum stereo points of the first frame to initialise the map (ORB-SLAM2 uses 500 with
   // 1200 features; we scale down with the textured share of our images).
   int min_initial_stereo_points = 150;

@@ -55,7 +55,10 @@ inline constexpr int kMinTrackedCloseInliers = 100;
 // glass over gravel, where the pose follows horizon corners, had 94 close inliers at 8.2 mm
 // (helix) and 9.4 mm (thesis method) on its first frame under 100, and more from there
 // (docs/slam.md, "Looking past an object"): the bound sits between them.
+// For the default camera (640 px across 80 deg); scaled by kReferenceFocalLength_px / fx for
+// others (at 320x240, 14 mm: there the view past an object had 10.7 mm, glass 15.1 mm).
 inline constexpr double kMaxTranslationStdWithFewCloseInliers_m = 0.007;
+inline constexpr double kReferenceFocalLength_px = 381.36;
 
 }  // namespace uavrecon::slam
 

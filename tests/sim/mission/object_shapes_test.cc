@@ -90,7 +90,7 @@ TEST(ObjectShapesTest, GlassWithNothingElseInViewFailsWithSlamLost) {
   EXPECT_EQ(result->summary.termination_reason(), v1::SLAM_LOST);
   // Issue 18: the message says what the frames measured, not which texture it guesses at.
   EXPECT_THAT(result->error, HasSubstr("close stereo point"));
-  EXPECT_THAT(result->error, HasSubstr("(100 needed)"));
+  EXPECT_THAT(result->error, HasSubstr("100 needed"));
   EXPECT_LT(result->summary.sim_time_s(), 20.0);
 }
 
