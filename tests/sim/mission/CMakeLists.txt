@@ -17,3 +17,9 @@ uavrecon_test(uavrecon_sim_mission_shapes_test
 uavrecon_test(uavrecon_sim_mission_rules_test
   SOURCES section_rules_agree_test.cc
   DEPS uavrecon_sim_mission uavrecon_sim_spec)
+
+# Issue 18: objects of other sizes and shapes, one process per test.
+uavrecon_test(uavrecon_sim_mission_any_object_test
+  SOURCES any_object_test.cc
+  DEPS uavrecon_sim_mission uavrecon_sim_spec uavrecon_sim_world
+  LABELS mission)
