@@ -317,6 +317,7 @@ NbvPipelineOptions CoveragePlanner::PipelineOptions(std::span<const MapPoint> ma
     options.top_pitch_rad = geometry::DegToRad(spec_.nbv_plus().top_pitch_deg());
     options.min_support_points = spec_.nbv_plus().min_support_points();
     options.top_view_max_distance_m = spec_.nbv_plus().top_view_max_distance_m();
+    options.surface_min_z_m = std::max(spec_.crop_box().min_z_m(), kGroundBand_m);
   }
   options.fallback_theta_rad = Bearing(trajectory_.EndSetpoint().position_m, 0.0);
   return options;

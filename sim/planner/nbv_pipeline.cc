@@ -46,14 +46,19 @@ NbvPipelineResult PlanNextBestViews(std::span<const MapPoint> map,
   result.cropped = MeasureCloudExtent(cloud);
   if (cloud.empty()) return result;
   std::optional<VoxelSupport> support;
+  std::optional<VoxelSupport> surface_nearby;  // NBV+ (f): the observed surface, by voxel
   // The top that NBV+ (e) covers: of the supported points only under (f).
   double top_z_m = result.cropped.max_z_m;
   if (options.min_support_points > 0) {
     support.emplace(cloud, options.voxel_resolution_m);
     top_z_m = -std::numeric_limits<double>::infinity();
+    std::vector<Eigen::Vector3f> surface;
     for (const Eigen::Vector3f& p : cloud) {
-      if (support->PointsAround(p) >= options.min_support_points) top_z_m = std::max(top_z_m, double{p.z()});
+      if (support->PointsAround(p) < options.min_support_points) continue;
+      top_z_m = std::max(top_z_m, double{p.z()});
+      if (p.z() >= options.surface_min_z_m) surface.push_back(p);
     }
+    surface_nearby.emplace(surface, options.voxel_resolution_m);
   }
   const DensityOctree octree(std::move(cloud), options.voxel_resolution_m);
   // Thesis Algorithm 2: centroids of low-density voxels (eq. 3.4), sorted by key.
@@ -65,6 +70,10 @@ NbvPipelineResult PlanNextBestViews(std::span<const MapPoint> map,
     // NBV+ (f): a sparse voxel with sparse surroundings is SLAM noise, not thin surface.
     if (support && support->PointsAround(voxel.key) < options.min_support_points) {
       ++result.unsupported_voxels;
+      continue;
+    }
+    if (surface_nearby && surface_nearby->PointsAround(voxel.key) == 0) {
+      ++result.off_surface_voxels;
       continue;
     }
     // Thesis 3.4: the local surface normal from neighbouring map points.

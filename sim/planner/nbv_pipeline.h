@@ -34,6 +34,11 @@ struct NbvPipelineOptions {
   // NBV+ (f): low-density voxels whose 3x3x3 neighbourhood holds fewer points are outliers and
   // give no NBV (VoxelSupport); 0 disables (the thesis).
   int min_support_points = 0;
+  // NBV+ (f), issue 18: ... and so are low-density voxels with no observed surface within one
+  // voxel: no supported point at or above this height in their 3x3x3 neighbourhood. A cluster
+  // of ground noise or horizon mismatches metres from the object can support itself; it is
+  // not next to the object's surface. Applies with min_support_points > 0.
+  double surface_min_z_m = 0.25;
 };
 
 struct NbvCandidate {
@@ -56,6 +61,7 @@ struct NbvPipelineResult {
   CloudExtent cropped;             // of the points after the crop box
   int unsupported_voxels = 0;      // low-density voxels dropped by NBV+ (f)
   int top_voxels_out_of_range = 0;  // dropped by NBV+ (e)'s top_view_max_distance_m
+  int off_surface_voxels = 0;       // dropped by NBV+ (f): no observed surface next to them
 };
 
 // Runs the pass. `visits` counts the visits per voxel (NBV+ (a); ignored when

@@ -72,6 +72,29 @@ TEST(NbvPipelineTest, OutlierClustersGiveNoNbvsUnderTheSupportRule) {
             static_cast<int>(thesis.nbvs.size()));
 }
 
+// Issue 18: ground noise 1.6 m out from a narrow object's base, spread so that every voxel
+// holds 4 points (low density) and every 3x3 block 36 (it passes the support rule).
+void AddSelfSupportingGroundNoise(std::vector<MapPoint>* map) {
+  for (int i = -1; i <= 1; ++i) {
+    for (int j = -1; j <= 1; ++j) {
+      for (int k = 0; k < 4; ++k) {
+        map->push_back({Eigen::Vector3f(2.6f + 0.4f * i + 0.05f * k, 0.4f * j + 0.05f * k, 0.1f + 0.02f * k), 2});
+      }
+    }
+  }
+}
+
+TEST(NbvPipelineTest, SelfSupportingNoiseAwayFromTheSurfaceGivesNoNbvs) {
+  std::vector<MapPoint> map = CylinderWithThinPatch(6000);
+  AddSelfSupportingGroundNoise(&map);
+  EXPECT_TRUE(HasNbvFarFromTheAxis(PlanNextBestViews(map, Options(0), {}), 2.0));
+  const NbvPipelineResult plus = PlanNextBestViews(map, Options(30), {});
+  EXPECT_FALSE(HasNbvFarFromTheAxis(plus, 2.0));
+  EXPECT_GE(plus.off_surface_voxels, 1);
+  // The wall's own thin patch keeps its NBVs.
+  EXPECT_TRUE(HasNbvFarFromTheAxis(plus, 0.5));
+}
+
 TEST(NbvPipelineTest, ThinSurfaceNextToObservedSurfaceKeepsItsNbvs) {
   const std::vector<MapPoint> map = CylinderWithThinPatch(6000);
   const NbvPipelineResult thesis = PlanNextBestViews(map, Options(0), {});
@@ -84,6 +107,7 @@ TEST(NbvPipelineTest, ThinSurfaceNextToObservedSurfaceKeepsItsNbvs) {
   }
   EXPECT_GT(patch_nbvs, 0);
   EXPECT_EQ(plus.unsupported_voxels, 0);
+  EXPECT_EQ(plus.off_surface_voxels, 0);
   ASSERT_EQ(plus.nbvs.size(), thesis.nbvs.size());
   for (size_t i = 0; i < plus.nbvs.size(); ++i) EXPECT_EQ(plus.nbvs[i].key, thesis.nbvs[i].key);
 }
