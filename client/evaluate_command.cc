@@ -99,7 +99,8 @@ void PrintRegions(const ModelScores& sparse, const ModelScores* dense) {
 
 int Evaluate(const EvaluateArgs& args) {
   const fs::path dir(args.dir);
-  auto spec = LoadAndValidateSpec((dir / "spec.json").string());
+  // A copied spec names its files relative to where it was first run: --base-dir says where.
+  auto spec = LoadAndValidateSpec((dir / "spec.json").string(), fs::path(args.base_dir));
   if (!spec.ok()) {
     std::cerr << spec.status().message() << "\n";
     return kExitBadInput;

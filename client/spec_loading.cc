@@ -25,8 +25,10 @@ spec::ValidationOptions CliValidationOptions(const std::string& path) {
 namespace {
 
 // Every problem of `spec`, one per line, then a count line naming `path`; OK when valid.
-absl::Status SpecProblems(const uavrecon::v1::MissionSpec& spec, const std::string& path, bool files_are_remote) {
+absl::Status SpecProblems(const uavrecon::v1::MissionSpec& spec, const std::string& path, bool files_are_remote,
+                          const std::filesystem::path& base_dir) {
   spec::ValidationOptions options = CliValidationOptions(path);
+  if (!base_dir.empty()) options.base_dir = base_dir;
   if (files_are_remote) {
     options.check_files = false;
     options.inspect_mesh = nullptr;
@@ -44,6 +46,14 @@ absl::Status SpecProblems(const uavrecon::v1::MissionSpec& spec, const std::stri
 
 absl::StatusOr<uavrecon::v1::MissionSpec> LoadAndValidateSpec(const std::string& path) {
   return LoadSpecWithOverrides(path, {});
+}
+
+absl::StatusOr<uavrecon::v1::MissionSpec> LoadAndValidateSpec(const std::string& path,
+                                                              const std::filesystem::path& base_dir) {
+  auto spec = spec::LoadMissionSpecFile(path);
+  if (!spec.ok()) return spec.status();
+  if (absl::Status problems = SpecProblems(*spec, path, false, base_dir); !problems.ok()) return problems;
+  return spec;
 }
 
 absl::StatusOr<uavrecon::v1::MissionSpec> LoadSpecWithOverrides(const std::string& path,
@@ -65,7 +75,7 @@ absl::StatusOr<uavrecon::v1::MissionSpec> LoadSpecWithOverrides(const std::strin
   }
   if (overrides.seed >= 0) spec->set_seed(static_cast<uint64_t>(overrides.seed));
   if (overrides.max_sim_time_s > 0) spec->mutable_limits()->set_max_sim_time_s(overrides.max_sim_time_s);
-  if (absl::Status problems = SpecProblems(*spec, path, overrides.files_are_remote); !problems.ok()) return problems;
+  if (absl::Status problems = SpecProblems(*spec, path, overrides.files_are_remote, {}); !problems.ok()) return problems;
   return spec;
 }
 

@@ -22,6 +22,10 @@ spec::ValidationOptions CliValidationOptions(const std::string& path);
 // The filled, valid spec, or INVALID_ARGUMENT / NOT_FOUND with every problem, one per line,
 // followed by a count line.
 absl::StatusOr<uavrecon::v1::MissionSpec> LoadAndValidateSpec(const std::string& path);
+// The same with the spec's relative files resolved against `base_dir` (when not empty) instead
+// of the spec file's folder: a result folder's copied spec names them as its first run did.
+absl::StatusOr<uavrecon::v1::MissionSpec> LoadAndValidateSpec(const std::string& path,
+                                                              const std::filesystem::path& base_dir);
 
 // Command-line overrides shared by the commands that fly a spec.
 struct SpecOverrides {

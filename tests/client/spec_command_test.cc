@@ -57,6 +57,34 @@ TEST(SpecCommandTest, FiveMistakesGiveFiveNamedErrorsAndExitTwo) {
   EXPECT_THAT(result.out, HasSubstr("5 problems in " + path));
 }
 
+// Issue 18: a valid spec for an object the defaults were not made for gets advice naming the
+// field, and still exits 0.
+TEST(SpecCommandTest, ATallObjectIsValidWithAWarningNamingTheHelixHeight) {
+  const std::string path = ::testing::TempDir() + "/tall.json";
+  std::ofstream(path) << R"({"scene": {"object": {"cylinder": {"height_m": 7}}}})";
+  const Result result = RunShell(kCli + " spec validate " + path + " 2>&1 >/dev/null");
+  EXPECT_EQ(result.exit_code, 0);
+  EXPECT_THAT(result.out, HasSubstr("warning: planner.helix_height_m: the object's top (7.00 m)"));
+  EXPECT_THAT(result.out, HasSubstr("raise planner.helix_height_m to at least 5.63 m"));
+}
+
+// Issue 18: `mesh revolve` writes an OBJ without UVs that a spec can name, and the advice
+// measures it (its 3.4 m top is within what the first flight sees: no warning).
+TEST(MeshCommandTest, RevolvedObjectIsAValidMeshObject) {
+  const std::string dir = ::testing::TempDir();
+  Result result = RunShell(kCli + " mesh revolve --out " + dir + "/vase.obj 2>&1");
+  ASSERT_EQ(result.exit_code, 0) << result.out;
+  EXPECT_THAT(result.out, HasSubstr("triangles"));
+  std::ofstream(dir + "/vase.json")
+      << R"({"scene": {"object": {"shape": "MESH", "mesh": {"path": "vase.obj", "scale": 1, "rest_on_ground": true}}}})";
+  result = RunShell(kCli + " spec validate " + dir + "/vase.json 2>&1 >/dev/null");
+  EXPECT_EQ(result.exit_code, 0) << result.out;
+  EXPECT_THAT(result.out, ::testing::Not(HasSubstr("warning")));
+  result = RunShell(kCli + " mesh revolve --out " + dir + "/bad.obj --profile \"1,0 1,-1\" 2>&1");
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_THAT(result.out, HasSubstr("profile point 1: heights must increase"));
+}
+
 TEST(SpecCommandTest, MalformedJsonExitsTwoWithTheReason) {
   const Result result = RunShell("printf '{\"seed\": ' | " + kCli + " spec validate - 2>&1");
   EXPECT_EQ(result.exit_code, 2);
