@@ -28,8 +28,9 @@ web: deps
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
 
-# The reference experiment: the thesis's proposed method with the default spec (Table 5.3),
-# then the 10-rotation helix baseline (Table 5.1), then both side by side.
+# The reference experiment: the thesis's proposed method with the default spec (Table 5.3, with
+# the size-free first flight of issue 18), then the 10-rotation helix baseline (Table 5.1), then
+# both side by side.
 DEMO_DIR := $(BUILD_DIR)/demo
 demo: build
 	@mkdir -p $(DEMO_DIR)
