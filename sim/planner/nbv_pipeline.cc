@@ -1,6 +1,7 @@
 #include "sim/planner/nbv_pipeline.h"
 
 #include <algorithm>
+#include <map>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -24,6 +25,49 @@ CloudExtent MeasureCloudExtent(const std::vector<Eigen::Vector3f>& cloud_m) {
     extent.max_z_m = std::max(extent.max_z_m, double{p.z()});
   }
   return extent;
+}
+
+std::vector<Eigen::Vector3f> ObjectSurface(const std::vector<Eigen::Vector3f>& surface_m, double resolution_m) {
+  // Points per voxel, then 26-connected components of the occupied voxels (breadth first, in
+  // key order: deterministic).
+  std::map<VoxelKey, int> points;
+  for (const Eigen::Vector3f& p : surface_m) ++points[VoxelKeyOf(p, resolution_m)];
+  std::map<VoxelKey, int> component_of;
+  std::vector<int> component_points;
+  for (const auto& [seed, unused] : points) {
+    if (component_of.count(seed)) continue;
+    const int id = static_cast<int>(component_points.size());
+    component_points.push_back(0);
+    std::vector<VoxelKey> frontier = {seed};
+    component_of[seed] = id;
+    while (!frontier.empty()) {
+      const VoxelKey key = frontier.back();
+      frontier.pop_back();
+      component_points[id] += points[key];
+      for (int dx = -1; dx <= 1; ++dx) {
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dz = -1; dz <= 1; ++dz) {
+            const VoxelKey next = {key[0] + dx, key[1] + dy, key[2] + dz};
+            if (points.count(next) && !component_of.count(next)) {
+              component_of[next] = id;
+              frontier.push_back(next);
+            }
+          }
+        }
+      }
+    }
+  }
+  const int largest = component_points.empty()
+                          ? 0
+                          : *std::max_element(component_points.begin(), component_points.end());
+  std::vector<Eigen::Vector3f> object;
+  object.reserve(surface_m.size());
+  for (const Eigen::Vector3f& p : surface_m) {
+    if (component_points[component_of[VoxelKeyOf(p, resolution_m)]] >= kMinObjectComponentShare * largest) {
+      object.push_back(p);
+    }
+  }
+  return object;
 }
 
 CloudExtent MeasureSurfaceExtent(const std::vector<Eigen::Vector3f>& cloud_m, double resolution_m,
@@ -58,7 +102,7 @@ NbvPipelineResult PlanNextBestViews(std::span<const MapPoint> map,
       top_z_m = std::max(top_z_m, double{p.z()});
       if (p.z() >= options.surface_min_z_m) surface.push_back(p);
     }
-    surface_nearby.emplace(surface, options.voxel_resolution_m);
+    surface_nearby.emplace(ObjectSurface(surface, options.voxel_resolution_m), options.voxel_resolution_m);
   }
   const DensityOctree octree(std::move(cloud), options.voxel_resolution_m);
   // Thesis Algorithm 2: centroids of low-density voxels (eq. 3.4), sorted by key.

@@ -34,10 +34,11 @@ struct NbvPipelineOptions {
   // NBV+ (f): low-density voxels whose 3x3x3 neighbourhood holds fewer points are outliers and
   // give no NBV (VoxelSupport); 0 disables (the thesis).
   int min_support_points = 0;
-  // NBV+ (f), issue 18: ... and so are low-density voxels with no observed surface within one
-  // voxel: no supported point at or above this height in their 3x3x3 neighbourhood. A cluster
-  // of ground noise or horizon mismatches metres from the object can support itself; it is
-  // not next to the object's surface. Applies with min_support_points > 0.
+  // NBV+ (f), issue 18: ... and so are low-density voxels with no object surface within one
+  // voxel: no supported point at or above this height, in a piece of the surface connected to
+  // the object's (ObjectSurface), in their 3x3x3 neighbourhood. A cluster of ground noise or
+  // stereo mismatches metres from the object can support itself; it is not next to the
+  // object. Applies with min_support_points > 0.
   double surface_min_z_m = 0.25;
 };
 
@@ -71,6 +72,14 @@ NbvPipelineResult PlanNextBestViews(std::span<const MapPoint> map,
                                     const std::map<VoxelKey, int>& visits);
 
 CloudExtent MeasureCloudExtent(const std::vector<Eigen::Vector3f>& cloud_m);
+
+// Issue 18: the object's part of an observed surface. The surface's occupied voxels of
+// `resolution_m` split into 26-connected pieces; the pieces holding at least
+// kMinObjectComponentShare of the largest one's points are the object, the rest (a dense
+// cluster of wrong stereo points by the take-off spot, 0.4-0.6 m above the ground, measured on
+// the 2 x 2 x 4 m cuboid) is not. Returns the object's points in input order.
+inline constexpr double kMinObjectComponentShare = 0.1;
+std::vector<Eigen::Vector3f> ObjectSurface(const std::vector<Eigen::Vector3f>& surface_m, double resolution_m);
 
 // NBV+ (d) with (f): the extent of the observed surface. Counts only points at or above
 // `min_z_m` (ground noise near z = 0 cannot be told from the object's base) whose voxel of

@@ -72,27 +72,42 @@ TEST(NbvPipelineTest, OutlierClustersGiveNoNbvsUnderTheSupportRule) {
             static_cast<int>(thesis.nbvs.size()));
 }
 
-// Issue 18: ground noise 1.6 m out from a narrow object's base, spread so that every voxel
-// holds 4 points (low density) and every 3x3 block 36 (it passes the support rule).
-void AddSelfSupportingGroundNoise(std::vector<MapPoint>* map) {
+// Issue 18: noise 1.6 m out from the object, spread so that every voxel holds 4 points (low
+// density) and the 3x3 block around its middle 36 (it passes the support rule), at `z_m`: on
+// the ground (0.1 m) or above the ground band (0.45 m, as the wrong stereo points by the
+// cuboid mission's take-off spot were).
+void AddSelfSupportingNoise(std::vector<MapPoint>* map, float z_m) {
   for (int i = -1; i <= 1; ++i) {
     for (int j = -1; j <= 1; ++j) {
       for (int k = 0; k < 4; ++k) {
-        map->push_back({Eigen::Vector3f(2.6f + 0.4f * i + 0.05f * k, 0.4f * j + 0.05f * k, 0.1f + 0.02f * k), 2});
+        map->push_back({Eigen::Vector3f(2.6f + 0.4f * i + 0.05f * k, 0.4f * j + 0.05f * k, z_m + 0.02f * k), 2});
       }
     }
   }
 }
 
 TEST(NbvPipelineTest, SelfSupportingNoiseAwayFromTheSurfaceGivesNoNbvs) {
+  for (const float z_m : {0.1f, 0.45f}) {
   std::vector<MapPoint> map = CylinderWithThinPatch(6000);
-  AddSelfSupportingGroundNoise(&map);
+  AddSelfSupportingNoise(&map, z_m);
   EXPECT_TRUE(HasNbvFarFromTheAxis(PlanNextBestViews(map, Options(0), {}), 2.0));
   const NbvPipelineResult plus = PlanNextBestViews(map, Options(30), {});
   EXPECT_FALSE(HasNbvFarFromTheAxis(plus, 2.0));
   EXPECT_GE(plus.off_surface_voxels, 1);
   // The wall's own thin patch keeps its NBVs.
   EXPECT_TRUE(HasNbvFarFromTheAxis(plus, 0.5));
+  }
+}
+
+TEST(NbvPipelineTest, ObjectSurfaceKeepsTheLargePiecesAndDropsSmallDetachedOnes) {
+  std::vector<Eigen::Vector3f> surface;
+  for (int i = 0; i < 1000; ++i) surface.push_back(Eigen::Vector3f(1.0f, 0.0f, 0.01f * i));  // a 10 m pole
+  for (int i = 0; i < 200; ++i) surface.push_back(Eigen::Vector3f(-1.0f, 0.0f, 0.01f * i));  // a 2 m one, 20%
+  for (int i = 0; i < 50; ++i) surface.push_back(Eigen::Vector3f(3.0f, 0.0f, 0.4f + 0.001f * i));  // 5%
+  const std::vector<Eigen::Vector3f> object = ObjectSurface(surface, 0.4);
+  ASSERT_EQ(object.size(), 1200u);
+  for (const auto& p : object) EXPECT_LT(p.x(), 2.0f);
+  EXPECT_TRUE(ObjectSurface({}, 0.4).empty());
 }
 
 TEST(NbvPipelineTest, ThinSurfaceNextToObservedSurfaceKeepsItsNbvs) {
