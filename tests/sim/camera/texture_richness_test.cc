@@ -1,9 +1,8 @@
 // Texture richness as SLAM sees it (thesis 5.1.1): on a view of the cylinder at 3 m, ORB with
 // 1000 features finds at least 4x more well-spread keypoints on scratched metal and bark than
 // on glass.
-#include <opencv2/features2d.hpp>
-
 #include "gtest/gtest.h"
+#include "tests/sim/camera/orb_cells.h"
 #include "sim/camera/renderer.h"
 #include "sim/geometry/pose.h"
 #include "sim/spec/defaults.h"
@@ -21,19 +20,7 @@ int WellSpreadObjectKeypoints(uavrecon::v1::TextureKind kind) {
   Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
   T_world_body.translation() = Eigen::Vector3d(4.0, 0.0, 2.0);  // 3 m from the surface
   T_world_body.linear() = geometry::BodyRotationFromYawPitch(geometry::YawFacingAxis(T_world_body.translation()), 0);
-  RenderedView view;
-  (*renderer)->RenderView(T_world_body * (*renderer)->T_body_camera(), false, 0, &view);
-  auto orb = cv::ORB::create(1000, 1.2f, 8, 31, 0, 2, cv::ORB::HARRIS_SCORE, 31, 20);
-  std::vector<cv::KeyPoint> keypoints;
-  orb->detect(view.image, keypoints);
-  constexpr int kCell = 16;
-  cv::Mat occupied = cv::Mat::zeros(view.image.rows / kCell + 1, view.image.cols / kCell + 1, CV_8U);
-  for (const auto& kp : keypoints) {
-    const int x = static_cast<int>(kp.pt.x), y = static_cast<int>(kp.pt.y);
-    if (view.surface_class.at<uint8_t>(y, x) != static_cast<uint8_t>(SurfaceClass::kObject)) continue;
-    occupied.at<uint8_t>(y / kCell, x / kCell) = 1;
-  }
-  return cv::countNonZero(occupied);
+  return OccupiedObjectOrbCells(**renderer, T_world_body);
 }
 
 TEST(TextureRichnessTest, MetalAndBarkHaveFourTimesTheCornersOfGlass) {
