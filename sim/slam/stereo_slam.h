@@ -64,7 +64,8 @@ struct FrameResult {
   // sky, ground beyond the close depth, or surface without texture. What a lost frame saw.
   double view_without_close_depth = 0.0;
   // PoseTranslationStd_m of the tracked pose (pose_optimizer.h): how well the inliers fix the
-  // position, metres at 1 px noise; infinity when not tracked.
+  // position, metres at 1 px noise. Computed only for frames with fewer close inliers than
+  // tracking's minimum (where it decides); infinity otherwise and when not tracked.
   double translation_std_m = std::numeric_limits<double>::infinity();
   bool keyframe_inserted = false;
   int num_map_points = 0;

@@ -170,8 +170,12 @@ FrameResult Tracker::TrackFeatures(OrbFeatures left, OrbFeatures right, double t
       // Issue 18: a pose the far points and fewer close ones still fix well is kept (a view
       // past an object's narrow top); glass, whose pose bends while the close inliers fall,
       // is not (TrackingOptions::max_translation_std_m).
+      // The std is only needed (and only computed) below the close-inlier minimum: it costs
+      // a pass over the inliers, and most frames have hundreds of close ones.
       result.close_inliers = CloseInliers(frame);
-      result.translation_std_m = PoseTranslationStd_m(map_, camera_, extractor_.scales(), frame);
+      if (result.close_inliers < kMinTrackedCloseInliers) {
+        result.translation_std_m = PoseTranslationStd_m(map_, camera_, extractor_.scales(), frame);
+      }
       ok = inliers >= (recent ? kMinInliersAfterRelocalization : kMinTrackedInliers) &&
            (result.close_inliers >= kMinTrackedCloseInliers ||
             result.translation_std_m <= options_.max_translation_std_m);
