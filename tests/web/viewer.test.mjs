@@ -18,6 +18,9 @@ const { chromium } = createRequire(join(webDir, 'package.json'))('playwright-cor
 
 const SHORT = { camera: { width_px: 320, height_px: 240 }, planner: { strategy: 'HELIX' }, limits: { max_sim_time_s: 6 } };
 const LONGER = { ...SHORT, limits: { max_sim_time_s: 20 } };
+// Long enough that it cannot end while a loaded CI machine is still loading the page (three.js
+// on swiftshader can take tens of seconds): the test cancels it once it has seen the count rise.
+const UNENDING = { ...SHORT, limits: { max_sim_time_s: 900 } };
 const BACKGROUND = [0x11, 0x15, 0x1c]; // recon_view.js COLOURS.background
 
 let server;
@@ -42,9 +45,11 @@ before(async () => {
     `three.js is not vendored into ${webDir}/vendor: run \`make web\``);
   mkdirSync(artifacts, { recursive: true });
   server = await startServer({ binary, webDir, logPath: join(artifacts, 'server.log') });
-  // Both missions start at once on the two workers: "live" is watched while it runs.
-  await api(server.base, 'POST', '/api/v1/missions?mission_id=live', LONGER);
+  // Both missions start at once on the two workers: "live" is watched while it runs; "longer"
+  // waits for a free worker and is compared with "short".
+  await api(server.base, 'POST', '/api/v1/missions?mission_id=live', UNENDING);
   await api(server.base, 'POST', '/api/v1/missions?mission_id=short', SHORT);
+  await api(server.base, 'POST', '/api/v1/missions?mission_id=longer', LONGER);
   browser = await chromium.launch({
     executablePath: process.env.UAVRECON_CHROMIUM || '/usr/bin/chromium',
     args: ['--headless', '--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
@@ -57,7 +62,7 @@ after(async () => {
 });
 
 test('a running mission\'s point count rises on its page', async () => {
-  await waitForState(server.base, 'live', ['RUNNING', 'SUCCEEDED', 'FAILED'], 120000);
+  await waitForState(server.base, 'live', ['RUNNING'], 120000);
   const page = await newPage();
   await page.goto(`${server.base}/mission.html?id=live`);
   const seen = [];
@@ -72,9 +77,11 @@ test('a running mission\'s point count rises on its page', async () => {
     await page.waitForTimeout(200);
   }
   await shot(page, 'mission-running');
-  assert.ok(seen.length >= 2, `the live point count never changed while running (saw ${JSON.stringify(seen)})`);
+  const { state } = await api(server.base, 'GET', '/api/v1/missions/live');
+  await api(server.base, 'POST', '/api/v1/missions/live:cancel', {});
+  assert.ok(seen.length >= 2, `the live point count never changed while running (saw ${JSON.stringify(seen)}; state ${state})`);
   for (let i = 1; i < seen.length; i++) assert.ok(seen[i] > seen[i - 1], `point count fell: ${JSON.stringify(seen)}`);
-  // The page follows the mission to its end and then shows the stored results.
+  // The page follows the mission to its end (here: cancelled) and then shows the stored results.
   await page.waitForFunction(() => document.body.dataset.loaded === 'final', null, { timeout: 180000 });
   await page.close();
 });
@@ -213,15 +220,15 @@ test('three.js\'s own PLYLoader reads the dense files the server serves, unchang
 
 test('the compare page shows the server\'s ICP fitness and both missions\' curves', async () => {
   await waitForState(server.base, 'short', ['SUCCEEDED'], 180000);
-  await waitForState(server.base, 'live', ['SUCCEEDED'], 240000);
+  await waitForState(server.base, 'longer', ['SUCCEEDED'], 240000);
   const expected = await api(server.base, 'POST',
-    '/api/v1/compare?name=missions%2Flive&reference_name=missions%2Fshort');
+    '/api/v1/compare?name=missions%2Flonger&reference_name=missions%2Fshort');
   const page = await newPage();
-  await page.goto(`${server.base}/compare.html?a=live&b=short`);
+  await page.goto(`${server.base}/compare.html?a=longer&b=short`);
   await page.waitForFunction(() => /^\d\.\d{4}$/.test(document.getElementById('icp-fitness').textContent),
     null, { timeout: 60000 });
   assert.equal(await page.locator('#icp-fitness').innerText(), expected.icp_fitness.toFixed(4));
-  assert.match(await page.locator('#title-a').innerText(), /^live/);
+  assert.match(await page.locator('#title-a').innerText(), /^longer/);
   assert.match(await page.locator('#title-b').innerText(), /^short/);
   // Both plots carry ink: the two missions' map points and recall against sim time.
   for (const id of ['plot-points', 'plot-recall']) {
