@@ -24,6 +24,8 @@ build_packages=(
   libopencv-dev libpcl-dev
   # the dense surface model: TSDF fusion and meshing (sim/dense)
   libopen3d-dev
+  # the coverage planner's occupancy map of observed and unknown space (sim/occupancy)
+  liboctomap-dev
   # service: storage, HTTP, CLI, JSON
   libsqlite3-dev libcpp-httplib-dev libcli11-dev nlohmann-json3-dev
   # web viewer (three.js from npm)
@@ -55,6 +57,8 @@ runtime_packages=(
   libpcl-common1.13 libpcl-kdtree1.13 libpcl-octree1.13 libpcl-search1.13
   # the dense model: Open3D and the OpenMP runtime its loops (and ours) link
   libopen3d0.16 libgomp1
+  # the coverage planner's occupancy map
+  liboctomap1.9
   libsqlite3-0 libcpp-httplib0.11
 )
 
