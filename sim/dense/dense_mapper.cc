@@ -65,9 +65,11 @@ cv::Mat DenseMapper::Metres(const cv::Mat& depth_mm) {
 }
 
 absl::Status DenseMapper::AddKeyFrame(double timestamp_s, const cv::Mat& left, const cv::Mat& right,
-                                      const Eigen::Isometry3d& T_world_camera) {
+                                      const Eigen::Isometry3d& T_world_camera, cv::Mat* stereo_depth_m) {
+  if (stereo_depth_m != nullptr) stereo_depth_m->release();
   absl::StatusOr<cv::Mat> depth_m = DepthFromStereo(left, right, camera_, depth_options_);
   if (!depth_m.ok()) return depth_m.status();
+  if (stereo_depth_m != nullptr) *stereo_depth_m = depth_m->clone();
   // Kept in millimetres, and fused from the kept copy, so a re-fusion with the same poses
   // gives the same volume.
   KeepInsideRegion(T_world_camera, &*depth_m);

@@ -55,9 +55,11 @@ class DenseMapper {
   // The depth of keyframe `timestamp_s`'s rectified pair, fused at `T_world_camera` (SLAM's
   // estimate) and kept. INVALID_ARGUMENT for images that are not the camera's CV_8UC1 pair.
   // A pair with no depth inside the region (sky, far ground) is skipped: OK, nothing fused or
-  // kept, keyframes() unchanged.
+  // kept, keyframes() unchanged. With `stereo_depth_m` the pair's whole depth map (CV_32FC1,
+  // metres, 0 where none; before the region cut, so the ground's rays too) is also returned,
+  // for the coverage planner's occupancy map; it is left empty when the images are refused.
   absl::Status AddKeyFrame(double timestamp_s, const cv::Mat& left, const cv::Mat& right,
-                           const Eigen::Isometry3d& T_world_camera);
+                           const Eigen::Isometry3d& T_world_camera, cv::Mat* stereo_depth_m = nullptr);
 
   // With refuse_at_end (else a no-op): fuses every kept depth map again, in the order they
   // came, into a new volume: at

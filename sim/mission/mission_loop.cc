@@ -150,9 +150,20 @@ absl::Status MissionLoop::Build(const CancelToken* cancel) {
     if (!dense.ok()) return dense.status();
     dense_ = std::move(*dense);
   }
+  if (spec_.planner().strategy() == v1::COVERAGE_NBV && dense_ != nullptr) {
+    occupancy::OccupancyOptions options;
+    options.resolution_m = spec_.planner().coverage().occupancy_resolution_m();
+    options.pixel_step = spec_.planner().coverage().ray_pixel_step();
+    options.max_range_m = spec_.dense().max_depth_m();
+    auto occupancy = occupancy::OccupancyMap::Create(options, renderer_->intrinsics());
+    if (!occupancy.ok()) return occupancy.status();
+    occupancy_ = std::move(*occupancy);
+  }
   planner::PlannerCamera planner_camera;
   const geometry::StereoCameraModel& intrinsics = renderer_->intrinsics();
   planner_camera.vertical_half_fov_rad = std::atan2(intrinsics.cy_px, intrinsics.fy_px);
+  planner_camera.model = intrinsics;
+  planner_camera.T_body_camera = renderer_->T_body_camera();
   auto planner = planner::CreatePlanner(spec_.planner(), start.position_m,
                                         geometry::DegToRad(spec_.vehicle().start_pose().yaw_deg()), 0.0,
                                         planner_camera);
@@ -223,10 +234,10 @@ bool MissionLoop::OnPlannerTick() {
   if (spec_.planner().map_source() == v1::DENSE) {
     RefreshDensePlannerMap();
     const Clock::time_point planning = Clock::now();
-    planner_->Update({t_s_, dense_planner_map_, estimated_body_position_m_});
+    planner_->Update({t_s_, dense_planner_map_, estimated_body_position_m_, occupancy_.get()});
     result_.stage_times.planner_s += SecondsSince(planning);
   } else {
-    planner_->Update({t_s_, planner_map_, estimated_body_position_m_});
+    planner_->Update({t_s_, planner_map_, estimated_body_position_m_, occupancy_.get()});
     result_.stage_times.planner_s += SecondsSince(start);
   }
   if (auto plan = planner_->TakeNewPlan()) {
@@ -373,7 +384,12 @@ void MissionLoop::FuseKeyFrame(const TrackedFrame& frame) {
   // The pair is the camera's own CV_8UC1 size and the pose is SLAM's valid estimate, the only
   // things AddKeyFrame refuses.
   (void)dense_->AddKeyFrame(frame.slam.timestamp_s, frame.images->left, frame.images->right,
-                            frame.slam.T_world_camera);
+                            frame.slam.T_world_camera, occupancy_ != nullptr ? &keyframe_depth_m_ : nullptr);
+  // The depth map is the camera's size with depths >= 0 and the pose SLAM's valid estimate:
+  // nothing InsertDepth refuses.
+  if (occupancy_ != nullptr && !keyframe_depth_m_.empty()) {
+    (void)occupancy_->InsertDepth(keyframe_depth_m_, frame.slam.T_world_camera);
+  }
   result_.stage_times.dense_s += SecondsSince(start);
 }
 

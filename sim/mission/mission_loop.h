@@ -30,6 +30,7 @@
 #include "sim/dense/dense_mapper.h"
 #include "sim/eval/surface_metrics.h"
 #include "sim/mission/frame_pipeline.h"
+#include "sim/occupancy/occupancy_map.h"
 #include "sim/mission/mission_result.h"
 #include "sim/mission/mission_runner.h"
 #include "sim/planner/planner.h"
@@ -120,6 +121,9 @@ class MissionLoop {
   std::unique_ptr<camera::StereoRenderer> renderer_;
   std::unique_ptr<slam::StereoSlam> slam_;
   std::unique_ptr<dense::DenseMapper> dense_;  // null when spec.dense is off
+  // COVERAGE_NBV's occupancy map, fed with each fused keyframe's depth; null otherwise.
+  std::unique_ptr<occupancy::OccupancyMap> occupancy_;
+  cv::Mat keyframe_depth_m_;  // the last fused keyframe's whole depth map (reused buffer)
   std::unique_ptr<planner::Planner> planner_;
   std::unique_ptr<eval::SurfaceMetrics> metrics_;
   std::vector<Eigen::Vector3f> reference_cloud_;

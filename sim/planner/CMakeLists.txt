@@ -8,11 +8,12 @@ uavrecon_library(uavrecon_sim_planner
     nbv_ordering.cc
     nbv_pipeline.cc
     first_flight.cc
+    coverage_views.cc
     termination.cc
     planner_spec.cc
     coverage_planner.cc
     planner.cc
-  DEPS uavrecon_sim_spec uavrecon_sim_geometry uavrecon_proto absl::status absl::statusor
+  DEPS uavrecon_sim_spec uavrecon_sim_geometry uavrecon_sim_occupancy uavrecon_proto absl::status absl::statusor
        absl::strings Eigen3::Eigen
   PRIVATE_DEPS uavrecon_base ${PCL_LIBRARIES})
 target_include_directories(uavrecon_sim_planner SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})

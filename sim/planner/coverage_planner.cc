@@ -7,7 +7,9 @@
 
 #include "sim/geometry/angles.h"
 #include "sim/geometry/pose.h"
+#include "sim/planner/coverage_views.h"
 #include "sim/planner/nbv_ordering.h"
+#include "sim/occupancy/frontier.h"
 #include "sim/spec/validate.h"
 #include "absl/strings/str_format.h"
 
@@ -48,6 +50,12 @@ void AddLineWaypoint(std::vector<LineWaypoint>& waypoints, const LineWaypoint& w
   waypoints.push_back(w);
 }
 
+// The occupancy voxel of a voxel centre, as a key that does not depend on the snapshot's box.
+VoxelKey OccupancyKey(const Eigen::Vector3d& centre_m, double resolution_m) {
+  return {static_cast<int>(std::floor(centre_m.x() / resolution_m)), static_cast<int>(std::floor(centre_m.y() / resolution_m)),
+          static_cast<int>(std::floor(centre_m.z() / resolution_m))};
+}
+
 }  // namespace
 
 absl::StatusOr<std::unique_ptr<CoveragePlanner>> CoveragePlanner::Create(
@@ -62,6 +70,9 @@ absl::StatusOr<std::unique_ptr<CoveragePlanner>> CoveragePlanner::Create(
     return absl::InvalidArgumentError(absl::StrFormat(
         "planner camera vertical half field of view must be in (0, 1.5) rad, got %g",
         camera.vertical_half_fov_rad));
+  }
+  if (spec.strategy() == uavrecon::v1::COVERAGE_NBV && camera.model.width_px <= 0) {
+    return absl::InvalidArgumentError("planner COVERAGE_NBV needs the camera model to score views (PlannerCamera.model)");
   }
   return std::unique_ptr<CoveragePlanner>(
       new CoveragePlanner(spec, start_position_m, start_yaw_rad, start_time_s, camera));
@@ -182,7 +193,7 @@ void CoveragePlanner::LeaveWait(const PlannerInput& input) {
         StartHelix(now_s, spec_.double_helix_rotations_per_leg(), -spec_.helix_height_m(),
                    uavrecon::v1::HELIX_DOWN);
       } else {
-        if (plus() && spec_.nbv_plus().adapt_geometry()) AdaptGeometry(input);
+        if ((plus() && spec_.nbv_plus().adapt_geometry()) || coverage()) AdaptGeometry(input);
         InspectOrTerminate(input);
       }
       return;
@@ -208,7 +219,8 @@ void CoveragePlanner::StartHelix(double now_s, double rotations, double height_m
 
 bool CoveragePlanner::size_free() const {
   const auto strategy = spec_.strategy();
-  return (strategy == uavrecon::v1::DENSITY_NBV || strategy == uavrecon::v1::DENSITY_NBV_PLUS) &&
+  return (strategy == uavrecon::v1::DENSITY_NBV || strategy == uavrecon::v1::DENSITY_NBV_PLUS ||
+          strategy == uavrecon::v1::COVERAGE_NBV) &&
          spec_.first_flight() == uavrecon::v1::SIZE_FREE;
 }
 
@@ -269,7 +281,7 @@ void CoveragePlanner::AdaptGeometry(const PlannerInput& input) {
       spec_.voxel_resolution_m(), spec_.nbv_plus().min_support_points(),
       std::max(spec_.crop_box().min_z_m(), kGroundBand_m));
   if (extent.points < spec_.normal_neighbours()) return;  // too little to judge
-  const double standoff_m = spec_.nbv_plus().standoff_m();
+  const double standoff_m = coverage() ? spec_.coverage().standoff_m() : spec_.nbv_plus().standoff_m();
   const double new_radius_m = extent.max_radius_m + standoff_m;
   flight_top_z_m_ =
       std::max(extent.max_z_m, spec_.initial_height_m()) + std::max(spec_.nbv_z_offset_m(), 0.0);
@@ -329,6 +341,10 @@ void CoveragePlanner::InspectOrTerminate(const PlannerInput& input) {
   // cuts a tour short (StopTourAtTimeLimit) and ends here.
   if (now_s - start_time_s_ >= spec_.termination().max_mission_time_s()) {
     StartReturn(now_s, uavrecon::v1::MAX_SIM_TIME);
+    return;
+  }
+  if (coverage()) {  // ends by its own rule, not by the sparse map's growth
+    PlanCoverageTour(input);
     return;
   }
   if (growth_.Saturated()) {
@@ -397,13 +413,122 @@ void CoveragePlanner::StartTour(double now_s, std::vector<NbvCandidate> nbvs,
   phase_ = uavrecon::v1::INSPECTION;
 }
 
+void CoveragePlanner::PlanCoverageTour(const PlannerInput& input) {
+  const double now_s = input.sim_time_s;
+  const uavrecon::v1::CoverageSpec& options = spec_.coverage();
+  const ObservedTop top = MeasureTop(input.map);
+  const double top_z_m = top.points >= spec_.normal_neighbours() ? top.top_z_m : flight_top_z_m_;
+  const double ring_z_m = top_z_m + options.above_top_m();
+  std::vector<occupancy::FrontierVoxel> frontier;
+  std::optional<occupancy::OccupancyGrid> grid;
+  if (input.occupancy != nullptr) {
+    // The crop cylinder's box, up to above the ring (rays from the ring cross it).
+    grid = input.occupancy->Snapshot(Eigen::Vector3d(-crop_radius_m_, -crop_radius_m_, 0.0),
+                                     Eigen::Vector3d(crop_radius_m_, crop_radius_m_, ring_z_m + 1.0));
+    // Surface stops at the observed top: a frontier voxel higher up would be sky seen past it.
+    const double resolution_m = grid->resolution_m();
+    occupancy::FrontierRegion region{crop_radius_m_, std::max(spec_.crop_box().min_z_m(), kGroundBand_m),
+                                     std::min(spec_.crop_box().max_z_m(), top_z_m + 2.0 * resolution_m)};
+    for (occupancy::FrontierVoxel& voxel : occupancy::FindSurfaceFrontier(*grid, region)) {
+      const auto it = frontier_views_.find(OccupancyKey(voxel.centre_m, resolution_m));
+      if (it == frontier_views_.end() || it->second < options.max_views_per_voxel()) frontier.push_back(voxel);
+    }
+  }
+  CoverageSelectionOptions selection_options;
+  selection_options.max_views = options.max_views_per_tour();
+  selection_options.min_gain_voxels = options.min_gain_voxels();
+  selection_options.cost_offset_s = options.cost_offset_s();
+  selection_options.limits = limits_;
+  selection_options.polar_radius_m = radius_m_;
+  CoverageCandidateOptions candidates;
+  candidates.polar_radius_m = radius_m_;
+  candidates.bearing_step_rad = geometry::DegToRad(options.bearing_step_deg());
+  candidates.min_z_m = spec_.initial_height_m();
+  candidates.max_z_m = std::max(flight_top_z_m_, candidates.min_z_m);
+  candidates.height_step_m = options.height_step_m();
+  candidates.pitches_rad.clear();
+  for (const double pitch_deg : options.pitches_deg()) candidates.pitches_rad.push_back(geometry::DegToRad(pitch_deg));
+  const double ring_radius_m = top.top_radius_m + options.ring_offset_m();
+  if (options.views_from_above() && top.points >= spec_.normal_neighbours() && ring_radius_m < radius_m_) {
+    candidates.ring_radius_m = selection_options.ring_radius_m = ring_radius_m;
+    candidates.ring_z_m = selection_options.ring_z_m = ring_z_m;
+    candidates.ring_pitch_rad = geometry::DegToRad(options.ring_pitch_deg());
+  }
+  occupancy::ViewGainOptions gain;
+  gain.max_range_m = options.max_view_distance_m();
+  gain.max_incidence_rad = geometry::DegToRad(options.max_incidence_deg());
+  std::vector<CoverageView> views;
+  if (grid.has_value() && !frontier.empty()) {
+    views = EvaluateCandidateViews(*grid, frontier, candidates, camera_, gain);
+  }
+  const geometry::PoseSetpoint from = trajectory_.EndSetpoint();
+  CoverageView here;
+  here.view = {from.position_m, from.yaw_rad, from.pitch_rad};
+  const CoverageSelection selection =
+      SelectCoverageViews(views, static_cast<int>(frontier.size()), here, selection_options);
+  if (selection.order.empty()) {
+    StartReturn(now_s, uavrecon::v1::COVERAGE_COMPLETE);
+    return;
+  }
+  // One visit to the ring per tour: its views where the first of them was picked.
+  std::vector<CoverageView> tour;
+  std::vector<int> gains;
+  bool ring_added = false;
+  for (size_t k = 0; k < selection.order.size(); ++k) {
+    const CoverageView& view = views[selection.order[k]];
+    if (view.on_ring && ring_added) continue;
+    if (view.on_ring) {
+      ring_added = true;
+      for (size_t m = k; m < selection.order.size(); ++m) {
+        if (!views[selection.order[m]].on_ring) continue;
+        tour.push_back(views[selection.order[m]]);
+        gains.push_back(selection.new_gain[m]);
+      }
+    } else {
+      tour.push_back(view);
+      gains.push_back(selection.new_gain[k]);
+    }
+  }
+  const CoverageTourFlight flight =
+      BuildCoverageTour(from, tour, selection_options, LimitsForRadius(spec_, std::max(candidates.ring_radius_m, 0.1)));
+  const double start_s = std::max(now_s, trajectory_.end_time_s());
+  uavrecon::v1::NbvPlan plan;
+  plan.set_round(++plan_round_);
+  plan.set_map_points(static_cast<int64_t>(frontier.size()));
+  tour_.clear();
+  tour_frontier_.clear();
+  for (size_t k = 0; k < tour.size(); ++k) {
+    tour_.push_back({VoxelKey{}, start_s + flight.arrival_s[k]});
+    std::vector<VoxelKey>& keys = tour_frontier_.emplace_back();
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    for (const int index : tour[k].visible) {
+      keys.push_back(OccupancyKey(frontier[index].centre_m, grid->resolution_m()));
+      centroid += frontier[index].centre_m;
+    }
+    auto* view = plan.add_views();
+    *view->mutable_position_m() = ToProto(tour[k].view.position_m);
+    view->set_yaw_deg(geometry::RadToDeg(tour[k].view.yaw_rad));
+    view->set_pitch_deg(geometry::RadToDeg(tour[k].view.pitch_rad));
+    *view->mutable_voxel_centroid_m() = ToProto(centroid / std::max<size_t>(1, tour[k].visible.size()));
+    view->set_voxel_points(gains[k]);
+  }
+  for (const Trajectory::Path& path : flight.paths) trajectory_.Append(path, now_s);
+  new_plan_ = std::move(plan);
+  phase_ = uavrecon::v1::INSPECTION;
+}
+
 void CoveragePlanner::CompleteTour(double now_s) {
   // NBV+ (a) counts visits per voxel key; the thesis's method keeps the count unused. A tour
   // cut short by the time limit counts only the NBVs reached.
-  for (const TourStop& stop : tour_) {
-    if (stop.arrival_s <= now_s) ++visits_[stop.key];
+  for (size_t k = 0; k < tour_.size(); ++k) {
+    if (tour_[k].arrival_s > now_s) continue;
+    ++visits_[tour_[k].key];
+    if (k < tour_frontier_.size()) {
+      for (const VoxelKey& voxel : tour_frontier_[k]) ++frontier_views_[voxel];
+    }
   }
   tour_.clear();
+  tour_frontier_.clear();
 }
 
 void CoveragePlanner::StopTourAtTimeLimit(double now_s) {

@@ -1,6 +1,7 @@
 // The coverage planner (thesis chapter 3, Algorithm 1 and the overall algorithm of 3.7): helix
-// baselines (HELIX, DOUBLE_HELIX), the thesis's density-driven NBV method (DENSITY_NBV) and
-// ours, DENSITY_NBV_PLUS (the thesis's future work, 6.2).
+// baselines (HELIX, DOUBLE_HELIX), the thesis's density-driven NBV method (DENSITY_NBV),
+// ours, DENSITY_NBV_PLUS (the thesis's future work, 6.2), and COVERAGE_NBV (issue 19: views by
+// unobserved surface over flight time, on the dense model's occupancy map; coverage_views.h).
 //
 // It is a Planner (planner.h: inputs, outputs, how the mission loop calls it, thread-safety);
 // the mission creates it through CreatePlanner.
@@ -53,10 +54,10 @@ class CoveragePlanner : public Planner {
   // DONE after the return for the NBV strategies, at the helix end for the helices.
   uavrecon::v1::FlightPhase phase() const override { return phase_; }
   // Why the planner stopped: PLANNER_DONE (helix finished), POINTS_SATURATED (3.7),
-  // NO_NBVS_LEFT (NBV+ (b)) or MAX_SIM_TIME (planner's max_mission_time_s, counted from
+  // NO_NBVS_LEFT (NBV+ (b)), COVERAGE_COMPLETE (COVERAGE_NBV) or MAX_SIM_TIME (planner's max_mission_time_s, counted from
   // start_time_s; a tour in flight is stopped smoothly at the limit). UNSPECIFIED until
-  // decided; decided when the return starts. Saturation and NO_NBVS_LEFT are checked between
-  // tours.
+  // decided; decided when the return starts. Saturation, NO_NBVS_LEFT and COVERAGE_COMPLETE
+  // are checked between tours.
   uavrecon::v1::TerminationReason termination_reason() const override { return termination_reason_; }
   std::optional<uavrecon::v1::NbvPlan> TakeNewPlan() override;
   // NBVs of the current tour not yet reached at the last Update.
@@ -75,6 +76,7 @@ class CoveragePlanner : public Planner {
                   double start_yaw_rad, double start_time_s, const PlannerCamera& camera);
 
   bool plus() const { return spec_.strategy() == uavrecon::v1::DENSITY_NBV_PLUS; }
+  bool coverage() const { return spec_.strategy() == uavrecon::v1::COVERAGE_NBV; }
   bool PhaseFinished(const PlannerInput& input) const;
   void LeaveWait(const PlannerInput& input);
   void StartHelix(double now_s, double rotations, double height_m, uavrecon::v1::FlightPhase phase);
@@ -84,6 +86,8 @@ class CoveragePlanner : public Planner {
   void AdaptGeometry(const PlannerInput& input);
   void InspectOrTerminate(const PlannerInput& input);
   void StartTour(double now_s, std::vector<NbvCandidate> nbvs, int64_t cropped_points);
+  // COVERAGE_NBV's round: plans and starts a tour, or returns with COVERAGE_COMPLETE.
+  void PlanCoverageTour(const PlannerInput& input);
   void CompleteTour(double now_s);
   void StopTourAtTimeLimit(double now_s);
   void StartReturn(double now_s, uavrecon::v1::TerminationReason reason);
@@ -115,6 +119,10 @@ class CoveragePlanner : public Planner {
   };
   std::vector<TourStop> tour_;  // thesis 3.5: held unchanged until flown
   std::map<VoxelKey, int> visits_;
+  // COVERAGE_NBV: per tour stop, the frontier voxels (occupancy grid keys) it was flown for,
+  // and how often flown views were meant to see each voxel that is still unknown.
+  std::vector<std::vector<VoxelKey>> tour_frontier_;
+  std::map<VoxelKey, int> frontier_views_;
   std::optional<uavrecon::v1::NbvPlan> new_plan_;
   int plan_round_ = 0;
   double last_update_s_ = 0.0;

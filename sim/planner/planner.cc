@@ -13,7 +13,8 @@ absl::StatusOr<std::unique_ptr<Planner>> CreatePlanner(const uavrecon::v1::Plann
     case uavrecon::v1::HELIX:
     case uavrecon::v1::DOUBLE_HELIX:
     case uavrecon::v1::DENSITY_NBV:
-    case uavrecon::v1::DENSITY_NBV_PLUS: {
+    case uavrecon::v1::DENSITY_NBV_PLUS:
+    case uavrecon::v1::COVERAGE_NBV: {
       auto planner = CoveragePlanner::Create(spec, start_position_m, start_yaw_rad, start_time_s, camera);
       if (!planner.ok()) return planner.status();
       return std::unique_ptr<Planner>(std::move(*planner));

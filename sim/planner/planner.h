@@ -23,9 +23,13 @@
 #include <span>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "absl/status/statusor.h"
+#include "sim/geometry/pose.h"
 #include "sim/geometry/setpoint.h"
+#include "sim/geometry/stereo_camera_model.h"
+#include "sim/occupancy/occupancy_map.h"
 #include "sim/planner/map_point.h"
 #include "uavrecon/v1/mission.pb.h"
 
@@ -35,11 +39,18 @@ struct PlannerInput {
   double sim_time_s = 0.0;
   std::span<const MapPoint> map;  // the whole current SLAM map; only read during the call
   Eigen::Vector3d vehicle_position_m = Eigen::Vector3d::Zero();  // the SLAM estimate
+  // COVERAGE_NBV's view of space: the dense depth maps cast into occupancy at SLAM's poses
+  // (sim/occupancy). Null for the other strategies; COVERAGE_NBV without it sees no frontier.
+  const occupancy::OccupancyMap* occupancy = nullptr;
 };
 
 // What a planner knows of the camera it plans views for.
 struct PlannerCamera {
   double vertical_half_fov_rad = 0.5621;  // the default camera's (640 x 480, 80 deg across)
+  // The left camera and its mount, for the views COVERAGE_NBV scores; a model of width 0 is
+  // unknown (COVERAGE_NBV refuses it).
+  geometry::StereoCameraModel model;
+  Eigen::Isometry3d T_body_camera = Eigen::Isometry3d(geometry::RotationBodyFromOptical());
 };
 
 class Planner {
@@ -70,7 +81,7 @@ class Planner {
 
 // The planner of spec.strategy(), starting at rest at the start pose at start_time_s.
 // INVALID_ARGUMENT for a spec it cannot fly (every problem named). HELIX, DOUBLE_HELIX,
-// DENSITY_NBV and DENSITY_NBV_PLUS are CoveragePlanner's.
+// DENSITY_NBV, DENSITY_NBV_PLUS and COVERAGE_NBV are CoveragePlanner's.
 absl::StatusOr<std::unique_ptr<Planner>> CreatePlanner(const uavrecon::v1::PlannerSpec& spec,
                                                        const Eigen::Vector3d& start_position_m,
                                                        double start_yaw_rad,

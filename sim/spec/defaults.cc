@@ -193,6 +193,27 @@ void FillPlanner(uavrecon::v1::PlannerSpec* planner) {
   // Inside the default camera's close range of 40 baselines = 4.4 m (docs/slam.md): a seed-1
   // mission lost track between top views 4.05 m and 4.4 m from their voxels (docs/planner.md).
   plus->set_top_view_max_distance_m(4.0);
+  // COVERAGE_NBV (ours, issue 19; docs/planner.md gives each choice's reason).
+  auto* coverage = planner->mutable_coverage();
+  // 10 cm voxels: 3,100 surface voxels on the reference cylinder; 80 x 60 rays per keyframe.
+  coverage->set_occupancy_resolution_m(0.1);
+  coverage->set_ray_pixel_step(8);
+  // Inside the dense model's 4.4 m depth range, where a pixel of disparity is 0.37 m at 4 m.
+  coverage->set_max_view_distance_m(4.0);
+  coverage->set_max_incidence_deg(70.0);
+  coverage->set_bearing_step_deg(20.0);
+  coverage->set_height_step_m(0.5);
+  // Within the default vehicle's hover pitch range (-14 .. +26 deg, docs/vehicle.md).
+  for (const double pitch_deg : {-10.0, 0.0, 12.0, 25.0}) coverage->add_pitches_deg(pitch_deg);
+  coverage->set_views_from_above(true);
+  coverage->set_above_top_m(1.0);
+  coverage->set_ring_offset_m(0.75);
+  coverage->set_ring_pitch_deg(25.0);
+  coverage->set_max_views_per_tour(6);
+  coverage->set_min_gain_voxels(30);
+  coverage->set_cost_offset_s(10.0);
+  coverage->set_max_views_per_voxel(2);
+  coverage->set_standoff_m(3.0);
 }
 
 void FillEval(uavrecon::v1::EvalSpec* eval) {

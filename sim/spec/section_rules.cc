@@ -152,6 +152,29 @@ void CheckDense(Checker& check, const uavrecon::v1::DenseSpec& dense) {
   check.InRange("dense.metrics_period_s", dense.metrics_period_s(), 0.0, 3600.0);
 }
 
+void CheckCoverage(Checker& check, const uavrecon::v1::CoverageSpec& coverage) {
+  check.InRange("planner.coverage.occupancy_resolution_m", coverage.occupancy_resolution_m(), 0.02, 1.0);
+  check.IntInRange("planner.coverage.ray_pixel_step", coverage.ray_pixel_step(), 1, 64);
+  check.AboveUpTo("planner.coverage.max_view_distance_m", coverage.max_view_distance_m(), 0.5, 100.0);
+  check.AboveUpTo("planner.coverage.max_incidence_deg", coverage.max_incidence_deg(), 0.0, 90.0);
+  check.InRange("planner.coverage.bearing_step_deg", coverage.bearing_step_deg(), 1.0, 180.0);
+  check.InRange("planner.coverage.height_step_m", coverage.height_step_m(), 0.05, 50.0);
+  if (coverage.pitches_deg().empty()) check.Add("planner.coverage.pitches_deg", "must hold at least one pitch");
+  for (int i = 0; i < coverage.pitches_deg().size(); ++i) {
+    check.InRange(absl::StrCat("planner.coverage.pitches_deg[", i, "]"), coverage.pitches_deg(i), -45.0, 45.0);
+  }
+  if (coverage.views_from_above()) {
+    check.AboveUpTo("planner.coverage.above_top_m", coverage.above_top_m(), 0.0, 50.0);
+    check.InRange("planner.coverage.ring_offset_m", coverage.ring_offset_m(), 0.0, 50.0);
+    check.AboveUpTo("planner.coverage.ring_pitch_deg", coverage.ring_pitch_deg(), 0.0, 45.0);
+  }
+  check.IntInRange("planner.coverage.max_views_per_tour", coverage.max_views_per_tour(), 1, 100);
+  check.IntInRange("planner.coverage.min_gain_voxels", coverage.min_gain_voxels(), 1, 1000000);
+  check.InRange("planner.coverage.cost_offset_s", coverage.cost_offset_s(), 0.1, 10000.0);
+  check.IntInRange("planner.coverage.max_views_per_voxel", coverage.max_views_per_voxel(), 1, 1000);
+  check.AboveUpTo("planner.coverage.standoff_m", coverage.standoff_m(), 0.0, 500.0);
+}
+
 void CheckPlanner(Checker& check, const uavrecon::v1::PlannerSpec& planner) {
   check.EnumSet("planner.strategy", planner.strategy(), uavrecon::v1::PlannerStrategy_IsValid,
                 [](int v) { return uavrecon::v1::PlannerStrategy_Name(v); });
@@ -209,6 +232,7 @@ void CheckPlanner(Checker& check, const uavrecon::v1::PlannerSpec& planner) {
   check.AboveUpTo("planner.nbv_plus.top_pitch_deg", plus.top_pitch_deg(), 0.0, 60.0);
   check.IntInRange("planner.nbv_plus.min_support_points", plus.min_support_points(), 0, 1000000);
   check.InRange("planner.nbv_plus.top_view_max_distance_m", plus.top_view_max_distance_m(), 0.0, 500.0);
+  if (planner.strategy() == uavrecon::v1::COVERAGE_NBV) CheckCoverage(check, planner.coverage());
 }
 
 }  // namespace uavrecon::spec::internal

@@ -257,6 +257,9 @@ std::vector<SpecProblem> FindSpecProblems(const MissionSpec& spec,
   if (spec.planner().map_source() == uavrecon::v1::DENSE && !spec.dense().enabled()) {
     check.Add("planner.map_source", "DENSE needs the dense model: dense.enabled is false");
   }
+  if (spec.planner().strategy() == uavrecon::v1::COVERAGE_NBV && !spec.dense().enabled()) {
+    check.Add("planner.strategy", "COVERAGE_NBV plans on the dense model's depth maps: dense.enabled is false");
+  }
   CheckEval(check, options, spec.eval());
   CheckLimits(check, spec.limits());
   // Costs are products of fields: only worth estimating once every field is in range.

@@ -1,0 +1,214 @@
+#include "sim/planner/coverage_views.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "sim/geometry/angles.h"
+#include "sim/geometry/pose.h"
+#include "sim/planner/nbv_ordering.h"
+
+namespace uavrecon::planner {
+namespace {
+
+double Bearing(const Eigen::Vector3d& position_m) { return std::atan2(position_m.y(), position_m.x()); }
+
+ViewPose ViewAt(double radius_m, double theta_rad, double z_m, double pitch_rad) {
+  ViewPose view;
+  view.position_m = Eigen::Vector3d(radius_m * std::cos(theta_rad), radius_m * std::sin(theta_rad), z_m);
+  view.yaw_rad = geometry::YawFacingAxis(view.position_m);
+  view.pitch_rad = pitch_rad;
+  return view;
+}
+
+Eigen::Isometry3d CameraPose(const ViewPose& view, const PlannerCamera& camera) {
+  Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
+  T_world_body.translation() = view.position_m;
+  T_world_body.linear() = geometry::BodyRotationFromYawPitch(view.yaw_rad, view.pitch_rad);
+  return T_world_body * camera.T_body_camera;
+}
+
+// Time for one surface's move: the slowest of turn, climb and pitch.
+double SurfaceMove_s(double dtheta_rad, double dz_m, double dpitch_rad, const MotionLimits& limits) {
+  return std::max({std::abs(dtheta_rad) / limits.angular_velocity_rad_s, std::abs(dz_m) / limits.vertical_velocity_m_s,
+                   std::abs(dpitch_rad) / limits.pitch_rate_rad_s});
+}
+
+}  // namespace
+
+std::vector<CoverageView> EvaluateCandidateViews(const occupancy::OccupancyGrid& grid,
+                                                 std::span<const occupancy::FrontierVoxel> frontier,
+                                                 const CoverageCandidateOptions& options,
+                                                 const PlannerCamera& camera,
+                                                 const occupancy::ViewGainOptions& gain) {
+  std::vector<CoverageView> views;
+  const int bearings = std::max(1, static_cast<int>(std::lround(2.0 * std::numbers::pi / options.bearing_step_rad)));
+  const double step_rad = 2.0 * std::numbers::pi / bearings;
+  const int heights = std::max(0, static_cast<int>(std::floor((options.max_z_m - options.min_z_m) /
+                                                              options.height_step_m + 1e-9))) + 1;
+  auto add = [&](const ViewPose& view, bool on_ring) {
+    CoverageView candidate;
+    candidate.view = view;
+    candidate.on_ring = on_ring;
+    candidate.visible = occupancy::VisibleFrontier(grid, frontier, camera.model, CameraPose(view, camera), gain);
+    views.push_back(std::move(candidate));
+  };
+  for (int h = 0; h < heights; ++h) {
+    const double z_m = std::min(options.min_z_m + h * options.height_step_m, options.max_z_m);
+    for (int b = 0; b < bearings; ++b) {
+      for (const double pitch_rad : options.pitches_rad) {
+        add(ViewAt(options.polar_radius_m, b * step_rad, z_m, pitch_rad), false);
+      }
+    }
+  }
+  if (options.ring_radius_m > 0.0) {
+    for (int b = 0; b < bearings; ++b) {
+      add(ViewAt(options.ring_radius_m, b * step_rad, options.ring_z_m, options.ring_pitch_rad), true);
+    }
+  }
+  return views;
+}
+
+double CoverageFlightTime_s(const CoverageView& a, const CoverageView& b, const CoverageSelectionOptions& options) {
+  const MotionLimits& limits = options.limits;
+  const double turn_rad = ShorterTurn_rad(Bearing(a.view.position_m), Bearing(b.view.position_m));
+  const double dpitch_rad = b.view.pitch_rad - a.view.pitch_rad;
+  if (a.on_ring == b.on_ring) {
+    return SurfaceMove_s(turn_rad, b.view.position_m.z() - a.view.position_m.z(), dpitch_rad, limits);
+  }
+  // Between the surfaces: climb (or descend) on the cylinder at the ring's height, the radial
+  // move, then the turn on the arriving surface.
+  const CoverageView& on_cylinder = a.on_ring ? b : a;
+  const double climb_s = std::abs(options.ring_z_m - on_cylinder.view.position_m.z()) / limits.vertical_velocity_m_s;
+  const double radial_s = std::abs(options.polar_radius_m - options.ring_radius_m) / limits.horizontal_velocity_m_s;
+  return climb_s + radial_s + SurfaceMove_s(turn_rad, 0.0, dpitch_rad, limits);
+}
+
+CoverageSelection SelectCoverageViews(std::span<const CoverageView> candidates, int frontier_size,
+                                      const CoverageView& from, const CoverageSelectionOptions& options) {
+  CoverageSelection selection;
+  for (const CoverageView& c : candidates) selection.best_gain = std::max<int>(selection.best_gain, c.visible.size());
+  if (selection.best_gain < options.min_gain_voxels) return selection;
+  std::vector<char> covered(frontier_size, 0);
+  std::vector<char> picked(candidates.size(), 0);
+  const CoverageView* previous = &from;
+  while (static_cast<int>(selection.order.size()) < options.max_views) {
+    int best = -1;
+    int best_gain = 0;
+    double best_score = 0.0;
+    for (size_t i = 0; i < candidates.size(); ++i) {
+      if (picked[i]) continue;
+      int gain = 0;
+      for (const int voxel : candidates[i].visible) gain += covered[voxel] ? 0 : 1;
+      if (gain < options.min_gain_voxels) continue;
+      const double score = gain / (CoverageFlightTime_s(*previous, candidates[i], options) + options.cost_offset_s);
+      if (score > best_score) {
+        best = static_cast<int>(i);
+        best_gain = gain;
+        best_score = score;
+      }
+    }
+    if (best < 0) break;
+    picked[best] = 1;
+    for (const int voxel : candidates[best].visible) covered[voxel] = 1;
+    selection.order.push_back(best);
+    selection.new_gain.push_back(best_gain);
+    previous = &candidates[best];
+  }
+  return selection;
+}
+
+namespace {
+
+// Builds the tour leg by leg, tracking where the vehicle is.
+class TourBuilder {
+ public:
+  TourBuilder(const geometry::PoseSetpoint& from, const CoverageSelectionOptions& options,
+              const MotionLimits& ring_limits)
+      : options_(options), ring_limits_(ring_limits), theta_(Bearing(from.position_m)),
+        z_(from.position_m.z()), pitch_(from.pitch_rad) {}
+
+  void FlyRun(std::span<const CoverageView> run, std::vector<double>* arrival_s) {
+    const bool ring = run.front().on_ring;
+    if (ring && !on_ring_) MoveOntoRing();
+    if (!ring && on_ring_) MoveOffRing();
+    const double radius_m = ring ? options_.ring_radius_m : options_.polar_radius_m;
+    std::vector<CylinderWaypoint> waypoints = {{theta_, z_, pitch_, 0.0}};
+    for (const CoverageView& view : run) {
+      const double theta = waypoints.back().theta_rad + ShorterTurn_rad(waypoints.back().theta_rad, Bearing(view.view.position_m));
+      waypoints.push_back({theta, view.view.position_m.z(), view.view.pitch_rad, 0.0});
+    }
+    CylinderPath path = CylinderPath::Through(radius_m, waypoints, ring ? ring_limits_ : options_.limits);
+    for (size_t k = 0; k < run.size(); ++k) arrival_s->push_back(elapsed_s_ + path.ArrivalTime_s(static_cast<int>(k) + 1));
+    theta_ = waypoints.back().theta_rad;
+    z_ = waypoints.back().z_m;
+    pitch_ = waypoints.back().pitch_rad;
+    Add(std::move(path));
+  }
+
+  void Finish() {
+    if (on_ring_) MoveOffRing();
+  }
+
+  std::vector<Trajectory::Path> TakePaths() { return std::move(paths_); }
+
+ private:
+  void Add(Trajectory::Path path) {
+    elapsed_s_ += std::visit([](const auto& p) { return p.duration_s(); }, path);
+    paths_.push_back(std::move(path));
+  }
+
+  // On the cylinder up (or down) to the ring's height, then radially in, above the top.
+  void MoveOntoRing() {
+    if (std::abs(z_ - options_.ring_z_m) > 1e-6) {
+      CylinderPath climb = CylinderPath::Through(
+          options_.polar_radius_m, {{theta_, z_, pitch_, 0.0}, {theta_, options_.ring_z_m, pitch_, 0.0}}, options_.limits);
+      Add(std::move(climb));
+      z_ = options_.ring_z_m;
+    }
+    Add(Radial(options_.polar_radius_m, options_.ring_radius_m));
+    on_ring_ = true;
+  }
+
+  void MoveOffRing() {
+    Add(Radial(options_.ring_radius_m, options_.polar_radius_m));
+    on_ring_ = false;
+  }
+
+  LinePath Radial(double from_radius_m, double to_radius_m) const {
+    const Eigen::Vector3d direction(std::cos(theta_), std::sin(theta_), 0.0);
+    const Eigen::Vector3d a = from_radius_m * direction + Eigen::Vector3d(0, 0, z_);
+    const Eigen::Vector3d b = to_radius_m * direction + Eigen::Vector3d(0, 0, z_);
+    const double yaw = geometry::YawFacingAxis(a);
+    return LinePath::Through({{a, yaw, pitch_}, {b, yaw, pitch_}}, options_.limits);
+  }
+
+  const CoverageSelectionOptions& options_;
+  const MotionLimits& ring_limits_;
+  double theta_;
+  double z_;
+  double pitch_;
+  bool on_ring_ = false;
+  double elapsed_s_ = 0.0;
+  std::vector<Trajectory::Path> paths_;
+};
+
+}  // namespace
+
+CoverageTourFlight BuildCoverageTour(const geometry::PoseSetpoint& from, std::span<const CoverageView> views,
+                                     const CoverageSelectionOptions& options, const MotionLimits& ring_limits) {
+  CoverageTourFlight flight;
+  TourBuilder builder(from, options, ring_limits);
+  size_t start = 0;
+  while (start < views.size()) {
+    size_t end = start + 1;
+    while (end < views.size() && views[end].on_ring == views[start].on_ring) ++end;
+    builder.FlyRun(views.subspan(start, end - start), &flight.arrival_s);
+    start = end;
+  }
+  builder.Finish();
+  flight.paths = builder.TakePaths();
+  return flight;
+}
+
+}  // namespace uavrecon::planner
