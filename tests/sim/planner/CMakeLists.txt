@@ -9,4 +9,5 @@ uavrecon_test(uavrecon_sim_planner_test
     nbv_pipeline_test.cc
     planner_spec_test.cc
     first_flight_test.cc
+    coverage_views_test.cc
   DEPS uavrecon_sim_planner uavrecon_sim_spec)

@@ -62,7 +62,9 @@ struct FirstFlight {
 // what it has seen.
 FirstFlight Fly(const uavrecon::v1::PlannerSpec& spec, double object_height_m, double extra_s = 0.0) {
   const std::vector<MapPoint> cloud = ObjectCloud(object_height_m);
-  auto planner = CoveragePlanner::Create(spec, Eigen::Vector3d(4, 0, 0), kPi, 0.0, {kHalfFov_rad}).value();
+  PlannerCamera camera;
+  camera.vertical_half_fov_rad = kHalfFov_rad;
+  auto planner = CoveragePlanner::Create(spec, Eigen::Vector3d(4, 0, 0), kPi, 0.0, camera).value();
   FirstFlight flight;
   geometry::PoseSetpoint previous = planner->SetpointAt(0.0);
   double highest_seen_z_m = 0.0;

@@ -28,7 +28,13 @@ void Randomize(Message* message, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   for (int i = 0; i < descriptor->field_count(); ++i) {
     const FieldDescriptor* field = descriptor->field(i);
-    ASSERT_FALSE(field->is_repeated()) << "extend Randomize for " << field->full_name();
+    if (field->is_repeated()) {
+      ASSERT_EQ(field->cpp_type(), FieldDescriptor::CPPTYPE_DOUBLE) << "extend Randomize for " << field->full_name();
+      reflection->ClearField(message, field);
+      const int count = static_cast<int>(rng() % 4);  // an empty list round-trips too
+      for (int k = 0; k < count; ++k) reflection->AddDouble(message, field, k % 2 ? 1.0 / 3.0 : unit(rng) * 1e3);
+      continue;
+    }
     switch (field->cpp_type()) {
       case FieldDescriptor::CPPTYPE_MESSAGE:
         Randomize(reflection->MutableMessage(message, field), rng);

@@ -291,5 +291,30 @@ TEST(ValidatePlannerMapSourceTest, DenseNeedsTheDenseModelAndAPeriod) {
   EXPECT_EQ(parsed->planner().map_source(), v1::DENSE);
 }
 
+// COVERAGE_NBV (issue 19): plans on the dense depth maps, so it needs the dense model; its
+// section is checked only when it is the strategy, each field by name.
+TEST(ValidatePlannerCoverageTest, CoverageNeedsTheDenseModelAndValidOptions) {
+  MissionSpec spec = DefaultMissionSpec();
+  spec.mutable_planner()->set_strategy(v1::COVERAGE_NBV);
+  EXPECT_TRUE(FindSpecProblems(spec).empty());
+  spec.mutable_dense()->set_enabled(false);
+  const auto problems = FindSpecProblems(spec);
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_EQ(problems[0].message,
+            "planner.strategy COVERAGE_NBV plans on the dense model's depth maps: dense.enabled is false");
+  spec.mutable_dense()->set_enabled(true);
+  auto* coverage = spec.mutable_planner()->mutable_coverage();
+  coverage->set_occupancy_resolution_m(0);
+  coverage->set_pitches_deg(1, 60.0);
+  coverage->set_min_gain_voxels(0);
+  EXPECT_THAT(ProblemPaths(spec), ElementsAre("planner.coverage.occupancy_resolution_m",
+                                              "planner.coverage.pitches_deg[1]", "planner.coverage.min_gain_voxels"));
+  coverage->clear_pitches_deg();
+  EXPECT_THAT(ProblemPaths(spec), ::testing::Contains("planner.coverage.pitches_deg"));
+  // Another strategy ignores the section.
+  spec.mutable_planner()->set_strategy(v1::DENSITY_NBV);
+  EXPECT_TRUE(FindSpecProblems(spec).empty());
+}
+
 }  // namespace
 }  // namespace uavrecon::spec
