@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <iostream>
 #include <mutex>
+#include <span>
 #include <sstream>
 #include <thread>
 #include <vector>
@@ -28,6 +29,8 @@ namespace {
 namespace fs = std::filesystem;
 namespace v1 = ::uavrecon::v1;
 
+enum class ExperimentKind { kThesis, kCoverage };
+
 struct ExperimentArgs {
   std::string out_dir;
   std::string spec_path;  // empty: the default spec
@@ -37,18 +40,34 @@ struct ExperimentArgs {
   int jobs = static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 64u));
   double max_sim_time_s = -1;
   bool report_only = false;
+  ExperimentKind kind = ExperimentKind::kThesis;
+  // kCoverage: the dense scores' period, so the time to a dense recall level is resolved.
+  double dense_metrics_period_s = 5.0;
 };
 
 struct Strategy {
   const char* folder;
   const char* label;
   v1::PlannerStrategy strategy;
+  v1::MapSource map_source = v1::SPARSE;
 };
-constexpr Strategy kStrategies[] = {
+// `experiment thesis`: the thesis's comparison, every NBV strategy with the thesis's helix.
+constexpr Strategy kThesisStrategies[] = {
     {"helix", "helix, 10 rotations (Table 5.1)", v1::HELIX},
     {"density-nbv", "thesis method (Table 5.3)", v1::DENSITY_NBV},
     {"nbv-plus", "NBV+", v1::DENSITY_NBV_PLUS},
 };
+// `experiment coverage` (issue 19): the strategies on the dense model, with the spec's first
+// flight; the thesis's method also planning on the dense model, to show what the model alone
+// changes.
+constexpr Strategy kCoverageStrategies[] = {
+    {"helix", "helix, 10 rotations (Table 5.1)", v1::HELIX},
+    {"density-nbv", "thesis method", v1::DENSITY_NBV},
+    {"density-nbv-dense", "thesis method on the dense model", v1::DENSITY_NBV, v1::DENSE},
+    {"nbv-plus", "NBV+", v1::DENSITY_NBV_PLUS},
+    {"coverage", "coverage NBV (issue 19)", v1::COVERAGE_NBV},
+};
+
 
 struct Job {
   const Strategy* strategy;
@@ -62,16 +81,18 @@ struct Job {
 std::string RunsCsv(const std::vector<Job>& jobs) {
   std::string csv =
       "strategy,seed,state,termination,sim_time_s,map_points,icp_fitness_vs_helix,recall,precision,f_score,"
-      "time_to_recall_90_s,time_to_recall_95_s,path_length_m,ate_rmse_m,nbv_count,wall_time_s,real_time_factor\n";
+      "time_to_recall_90_s,time_to_recall_95_s,path_length_m,ate_rmse_m,nbv_count,wall_time_s,real_time_factor,"
+      "dense_recall,dense_precision,time_to_dense_recall_90_s,time_to_dense_recall_95_s,time_to_dense_recall_99_s\n";
   for (const Job& job : jobs) {
     if (!job.error.empty()) continue;
     const v1::MissionSummary& s = job.run.summary;
-    absl::StrAppendFormat(&csv, "%s,%d,%s,%s,%.1f,%d,%.4f,%.4f,%.4f,%.4f,%.1f,%.1f,%.1f,%.4f,%d,%.1f,%.2f\n",
+    absl::StrAppendFormat(&csv, "%s,%d,%s,%s,%.1f,%d,%.4f,%.4f,%.4f,%.4f,%.1f,%.1f,%.1f,%.4f,%d,%.1f,%.2f,%.4f,%.4f,%.1f,%.1f,%.1f\n",
                           job.strategy->folder, job.seed, v1::Mission::State_Name(job.run.state),
                           v1::TerminationReason_Name(s.termination_reason()), s.sim_time_s(), s.map_points(),
                           job.run.icp_fitness_vs_helix, s.recall(), s.precision(), s.f_score(), s.time_to_recall_90_s(),
                           s.time_to_recall_95_s(), s.path_length_m(), s.ate_rmse_m(), s.nbv_count(), s.wall_time_s(),
-                          s.real_time_factor());
+                          s.real_time_factor(), s.dense_recall(), s.dense_precision(), s.time_to_dense_recall_90_s(),
+                          s.time_to_dense_recall_95_s(), s.time_to_dense_recall_99_s());
   }
   return csv;
 }
@@ -109,9 +130,13 @@ int RunExperiment(const ExperimentArgs& args) {
   } else if (args.max_sim_time_s > 0) {
     base.mutable_limits()->set_max_sim_time_s(args.max_sim_time_s);
   }
+  const bool thesis = args.kind == ExperimentKind::kThesis;
+  if (!thesis) base.mutable_dense()->set_metrics_period_s(args.dense_metrics_period_s);
+  const std::span<const Strategy> strategies =
+      thesis ? std::span<const Strategy>(kThesisStrategies) : std::span<const Strategy>(kCoverageStrategies);
   std::vector<Job> jobs;
   for (int seed = 1; seed <= args.seeds; ++seed) {
-    for (const Strategy& strategy : kStrategies) {
+    for (const Strategy& strategy : strategies) {
       Job job;
       job.strategy = &strategy;
       job.seed = static_cast<uint64_t>(seed);
@@ -129,9 +154,10 @@ int RunExperiment(const ExperimentArgs& args) {
       v1::MissionSpec spec = base;
       spec.set_seed(job.seed);
       spec.mutable_planner()->set_strategy(job.strategy->strategy);
+      spec.mutable_planner()->set_map_source(job.strategy->map_source);
       // The thesis's reproduction flies the thesis's initial helix (3.2), whatever the base
       // spec's first flight, so its figures stay comparable with docs/experiments.md.
-      spec.mutable_planner()->set_first_flight(v1::THESIS_HELIX);
+      if (thesis) spec.mutable_planner()->set_first_flight(v1::THESIS_HELIX);
       auto result = mission::RunMission(spec, options, nullptr, nullptr);
       std::lock_guard lock(print_mutex);
       if (!result.ok()) {
@@ -207,15 +233,34 @@ void AddExperimentCommand(CLI::App& app, int* exit_code) {
   experiment->require_subcommand(1);
   CLI::App* thesis = experiment->add_subcommand(
       "thesis", "Helix baseline, the thesis's density-NBV method and NBV+ over N seeds (all with the thesis's initial helix), with tables and a plot");
-  thesis->add_option("--out", args->out_dir, "Output folder")->required();
-  thesis->add_option("--spec", args->spec_path, "Base spec (default: the default spec, thesis Table 5.3)");
-  thesis->add_option("--seeds", args->seeds, "Seeds 1..N")->check(CLI::Range(1, 100))->capture_default_str();
-  thesis->add_option("--jobs", args->jobs, "Missions at once (one core each; default: the cores)")->check(CLI::Range(1, 64))
-      ->capture_default_str();
-  thesis->add_option("--max-sim-time-s", args->max_sim_time_s, "Override limits.max_sim_time_s");
-  thesis->add_flag("--report-only", args->report_only,
-                   "Fly nothing: rebuild the tables and plot from the result folders already in --out "
-                   "(missing ones are skipped, e.g. after an interrupted run)");
+  CLI::App* coverage = experiment->add_subcommand(
+      "coverage", "Helix, the thesis's method (sparse and dense map), NBV+ and COVERAGE_NBV over N seeds with the "
+                  "spec's first flight, scored on the dense model (time to 90/95/99% dense recall)");
+  for (CLI::App* command : {thesis, coverage}) {
+    command->add_option("--out", args->out_dir, "Output folder")->required();
+    command->add_option("--spec", args->spec_path, "Base spec (default: the default spec, thesis Table 5.3)");
+    command->add_option("--seeds", args->seeds, "Seeds 1..N")->check(CLI::Range(1, 100))->capture_default_str();
+    command->add_option("--jobs", args->jobs, "Missions at once (one core each; default: the cores)")->check(CLI::Range(1, 64))
+        ->capture_default_str();
+    command->add_option("--max-sim-time-s", args->max_sim_time_s, "Override limits.max_sim_time_s");
+    command->add_flag("--report-only", args->report_only,
+                      "Fly nothing: rebuild the tables and plot from the result folders already in --out "
+                      "(missing ones are skipped, e.g. after an interrupted run)");
+  }
+  coverage->add_option("--dense-metrics-period-s", args->dense_metrics_period_s,
+                       "dense.metrics_period_s of every mission (the resolution of the times to a dense recall)")
+      ->check(CLI::Range(0.1, 600.0))->capture_default_str();
+  coverage->callback([exit_code, args] {
+    args->kind = ExperimentKind::kCoverage;
+    std::error_code error;
+    std::filesystem::create_directories(args->out_dir, error);
+    if (error) {
+      std::cerr << "cannot create " << args->out_dir << ": " << error.message() << "\n";
+      *exit_code = kExitBadInput;
+      return;
+    }
+    *exit_code = RunExperiment(*args);
+  });
   thesis->callback([exit_code, args] {
     std::error_code error;
     std::filesystem::create_directories(args->out_dir, error);

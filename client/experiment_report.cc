@@ -61,6 +61,14 @@ double TimeToRecall_s(const std::vector<v1::MetricsSample>& metrics, double reca
   return -1;
 }
 
+double TimeToDenseRecall_s(const ExperimentRun& run, double recall) {
+  if (run.summary.dense_points() <= 0) return -1;  // no dense model, or discarded (SLAM_LOST)
+  for (const v1::MetricsSample& sample : run.metrics) {
+    if (sample.dense_recall() >= recall) return sample.sim_time_s();
+  }
+  return -1;
+}
+
 std::string ExperimentTableMarkdown(const std::vector<ExperimentRun>& runs) {
   struct Column {
     const char* header;
@@ -83,6 +91,10 @@ std::string ExperimentTableMarkdown(const std::vector<ExperimentRun>& runs) {
       {"time to 85% recall [s]", 0, [](const ExperimentRun& r) { return TimeToRecall_s(r.metrics, 0.85); }},
       {"time to 90% recall [s]", 0, [](const ExperimentRun& r) { return r.summary.time_to_recall_90_s(); }},
       {"time to 95% recall [s]", 0, [](const ExperimentRun& r) { return r.summary.time_to_recall_95_s(); }},
+      // Issue 19: the same on the dense model (to within dense.metrics_period_s).
+      {"time to 90% dense recall [s]", 0, [](const ExperimentRun& r) { return TimeToDenseRecall_s(r, 0.90); }},
+      {"time to 95% dense recall [s]", 0, [](const ExperimentRun& r) { return TimeToDenseRecall_s(r, 0.95); }},
+      {"time to 99% dense recall [s]", 0, [](const ExperimentRun& r) { return TimeToDenseRecall_s(r, 0.99); }},
       {"path [m]", 0, [](const ExperimentRun& r) { return r.summary.path_length_m(); }},
       {"ATE [cm]", 1, [](const ExperimentRun& r) { return 100 * r.summary.ate_rmse_m(); }},
       {"NBVs", 0, [](const ExperimentRun& r) { return static_cast<double>(r.summary.nbv_count()); }},

@@ -36,6 +36,9 @@ std::string FormatMeanStd(const MeanStd& value, int decimals, int runs);
 
 // Sim time of the first metrics sample with at least `recall`; -1 when none has.
 double TimeToRecall_s(const std::vector<uavrecon::v1::MetricsSample>& metrics, double recall);
+// The same on the dense model's scores in `run.metrics`; negative without a dense model (off,
+// or discarded after SLAM_LOST) or when never reached.
+double TimeToDenseRecall_s(const ExperimentRun& run, double recall);
 
 // The Markdown table, one row per strategy in first-appearance order.
 std::string ExperimentTableMarkdown(const std::vector<ExperimentRun>& runs);

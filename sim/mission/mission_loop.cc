@@ -501,15 +501,21 @@ MissionResult MissionLoop::Summarise() {
   summary.set_recall(scores.recall);
   summary.set_precision(scores.precision);
   summary.set_f_score(scores.f_score);
-  auto time_to = [&](double share) {
+  // A discarded dense model (SLAM_LOST) reached no level, whatever it scored on the way.
+  const bool has_dense = summary.dense_points() > 0;
+  auto time_to = [&](double share, bool dense) {
+    if (dense && !has_dense) return -1.0;
     for (const auto& sample : result_.metrics) {
-      if (sample.recall() >= share) return sample.sim_time_s();
+      if ((dense ? sample.dense_recall() : sample.recall()) >= share) return sample.sim_time_s();
     }
     return -1.0;
   };
-  summary.set_time_to_recall_90_s(time_to(0.90));
-  summary.set_time_to_recall_95_s(time_to(0.95));
-  summary.set_time_to_recall_99_s(time_to(0.99));
+  summary.set_time_to_recall_90_s(time_to(0.90, false));
+  summary.set_time_to_recall_95_s(time_to(0.95, false));
+  summary.set_time_to_recall_99_s(time_to(0.99, false));
+  summary.set_time_to_dense_recall_90_s(time_to(0.90, true));
+  summary.set_time_to_dense_recall_95_s(time_to(0.95, true));
+  summary.set_time_to_dense_recall_99_s(time_to(0.99, true));
   summary.set_ate_rmse_m(ate.rmse_raw_m);
   summary.set_ate_rmse_aligned_m(ate.rmse_aligned_m);
   summary.set_path_length_m(state.path_length_m);

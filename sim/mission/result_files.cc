@@ -306,12 +306,19 @@ absl::StatusOr<uavrecon::v1::MissionSummary> ParseSummaryJson(const std::string&
 std::vector<v1::MetricsSample> ParseMetricsCsv(const std::string& text) {
   std::vector<v1::MetricsSample> metrics;
   bool header = true;
+  // The dense columns by name: files written before the dense model have none.
+  int dense_points_column = -1, dense_recall_column = -1, dense_precision_column = -1;
   for (absl::string_view line : absl::StrSplit(text, '\n', absl::SkipEmpty())) {
+    const std::vector<std::string> cells = absl::StrSplit(line, ',');
     if (header) {
       header = false;
+      for (int i = 0; i < static_cast<int>(cells.size()); ++i) {
+        if (cells[i] == "dense_points") dense_points_column = i;
+        if (cells[i] == "dense_recall") dense_recall_column = i;
+        if (cells[i] == "dense_precision") dense_precision_column = i;
+      }
       continue;
     }
-    const std::vector<std::string> cells = absl::StrSplit(line, ',');
     double t = 0, recall = 0, precision = 0;
     int64_t points = 0;
     if (cells.size() < 4 || !absl::SimpleAtod(cells[0], &t) || !absl::SimpleAtoi(cells[1], &points) ||
@@ -323,6 +330,20 @@ std::vector<v1::MetricsSample> ParseMetricsCsv(const std::string& text) {
     sample.set_map_points(points);
     sample.set_recall(recall);
     sample.set_precision(precision);
+    double value = 0;
+    int64_t count = 0;
+    if (dense_points_column >= 0 && dense_points_column < static_cast<int>(cells.size()) &&
+        absl::SimpleAtoi(cells[dense_points_column], &count)) {
+      sample.set_dense_points(count);
+    }
+    if (dense_recall_column >= 0 && dense_recall_column < static_cast<int>(cells.size()) &&
+        absl::SimpleAtod(cells[dense_recall_column], &value)) {
+      sample.set_dense_recall(value);
+    }
+    if (dense_precision_column >= 0 && dense_precision_column < static_cast<int>(cells.size()) &&
+        absl::SimpleAtod(cells[dense_precision_column], &value)) {
+      sample.set_dense_precision(value);
+    }
     metrics.push_back(sample);
   }
   return metrics;

@@ -210,7 +210,10 @@ void FillPlanner(uavrecon::v1::PlannerSpec* planner) {
   coverage->set_ring_offset_m(0.75);
   coverage->set_ring_pitch_deg(25.0);
   coverage->set_max_views_per_tour(6);
-  coverage->set_min_gain_voxels(30);
+  // 10 voxels = 0.1 m^2 of unseen surface. A hole whose front space no ray crossed shows only
+  // its rim as frontier: at 30, a 1 m^2 gap at the bottom of the reference cylinder (seed 2,
+  // rim gain 18) ended the mission at dense recall 0.983; at 10 it was flown to, 1.000.
+  coverage->set_min_gain_voxels(10);
   coverage->set_cost_offset_s(10.0);
   coverage->set_max_views_per_voxel(2);
   coverage->set_standoff_m(3.0);
