@@ -164,6 +164,7 @@ absl::Status MissionLoop::Build(const CancelToken* cancel) {
   planner_camera.vertical_half_fov_rad = std::atan2(intrinsics.cy_px, intrinsics.fy_px);
   planner_camera.model = intrinsics;
   planner_camera.T_body_camera = renderer_->T_body_camera();
+  planner_camera.close_range_m = spec_.slam().max_depth_baselines() * spec_.camera().baseline_m();
   auto planner = planner::CreatePlanner(spec_.planner(), start.position_m,
                                         geometry::DegToRad(spec_.vehicle().start_pose().yaw_deg()), 0.0,
                                         planner_camera);

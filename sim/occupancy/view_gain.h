@@ -34,6 +34,18 @@ std::vector<int> VisibleFrontier(const OccupancyGrid& grid, std::span<const Fron
                                  const geometry::StereoCameraModel& camera,
                                  const Eigen::Isometry3d& T_world_camera, const ViewGainOptions& options);
 
+// The share of the image, in cells of `cell_px` pixels, onto which an occupied voxel of
+// `occupied_m` (voxel centres, edge `resolution_m`) within `close_range_m` of the camera
+// projects: how much of the view stereo SLAM would find close structure in (its close
+// points, ORB-SLAM2's 40 baselines). Occlusion is ignored (a nearer surface only hides a
+// farther close one). In [0, 1]. Thread-safe (pure).
+double CloseStructureShare(std::span<const Eigen::Vector3d> occupied_m, double resolution_m,
+                           const geometry::StereoCameraModel& camera, const Eigen::Isometry3d& T_world_camera,
+                           double close_range_m, int cell_px = 20);
+
+// The centres of the occupied voxels of `grid`, in grid order.
+std::vector<Eigen::Vector3d> OccupiedCentres(const OccupancyGrid& grid);
+
 }  // namespace uavrecon::occupancy
 
 #endif  // UAVRECON_SIM_OCCUPANCY_VIEW_GAIN_H_

@@ -454,6 +454,8 @@ void CoveragePlanner::PlanCoverageTour(const PlannerInput& input) {
     candidates.ring_z_m = selection_options.ring_z_m = ring_z_m;
     candidates.ring_pitch_rad = geometry::DegToRad(options.ring_pitch_deg());
   }
+  candidates.min_gain_voxels = options.min_gain_voxels();
+  candidates.min_close_share = options.min_close_view_share();
   occupancy::ViewGainOptions gain;
   gain.max_range_m = options.max_view_distance_m();
   gain.max_incidence_rad = geometry::DegToRad(options.max_incidence_deg());

@@ -46,11 +46,18 @@ std::vector<CoverageView> EvaluateCandidateViews(const occupancy::OccupancyGrid&
   const double step_rad = 2.0 * std::numbers::pi / bearings;
   const int heights = std::max(0, static_cast<int>(std::floor((options.max_z_m - options.min_z_m) /
                                                               options.height_step_m + 1e-9))) + 1;
+  const std::vector<Eigen::Vector3d> occupied = occupancy::OccupiedCentres(grid);
   auto add = [&](const ViewPose& view, bool on_ring) {
     CoverageView candidate;
     candidate.view = view;
     candidate.on_ring = on_ring;
-    candidate.visible = occupancy::VisibleFrontier(grid, frontier, camera.model, CameraPose(view, camera), gain);
+    const Eigen::Isometry3d T_world_camera = CameraPose(view, camera);
+    candidate.visible = occupancy::VisibleFrontier(grid, frontier, camera.model, T_world_camera, gain);
+    if (static_cast<int>(candidate.visible.size()) >= options.min_gain_voxels) {
+      candidate.close_share = occupancy::CloseStructureShare(occupied, grid.resolution_m(), camera.model,
+                                                             T_world_camera, camera.close_range_m);
+      if (candidate.close_share < options.min_close_share) candidate.visible.clear();
+    }
     views.push_back(std::move(candidate));
   };
   for (int h = 0; h < heights; ++h) {

@@ -40,16 +40,25 @@ struct CoverageCandidateOptions {
   double ring_radius_m = 0.0;
   double ring_z_m = 0.0;
   double ring_pitch_rad = 0.436;  // 25 deg down
+  // Tracking: a candidate that could be picked (at least min_gain_voxels visible) but whose
+  // view would hold close structure (occupied voxels within camera.close_range_m) in less than
+  // min_close_share of the image is dropped: stereo SLAM loses track looking past the object
+  // (a seed-1 dome mission lost it on a ring view with 12% of the image close).
+  int min_gain_voxels = 10;
+  double min_close_share = 0.25;
 };
 
 struct CoverageView {
   ViewPose view;                // the body's pose (yaw faces the axis)
   bool on_ring = false;         // on the ring above the top, else on the polar cylinder
-  std::vector<int> visible;     // indices into the frontier it was evaluated against
+  std::vector<int> visible;     // indices into the frontier it was evaluated against; empty
+                                // when dropped for tracking
+  double close_share = -1.0;    // CloseStructureShare of its view; -1 when not computed
 };
 
-// Every candidate of `options`, with the frontier voxels its camera would see. Cylinder views
-// in (height, bearing, pitch) order, then ring views by bearing; deterministic.
+// Every candidate of `options`, with the frontier voxels its camera would see (none for one
+// dropped for tracking). Cylinder views in (height, bearing, pitch) order, then ring views by
+// bearing; deterministic.
 std::vector<CoverageView> EvaluateCandidateViews(const occupancy::OccupancyGrid& grid,
                                                  std::span<const occupancy::FrontierVoxel> frontier,
                                                  const CoverageCandidateOptions& options,

@@ -51,6 +51,9 @@ struct PlannerCamera {
   // unknown (COVERAGE_NBV refuses it).
   geometry::StereoCameraModel model;
   Eigen::Isometry3d T_body_camera = Eigen::Isometry3d(geometry::RotationBodyFromOptical());
+  // Depth within which SLAM's stereo points count as close (slam.max_depth_baselines times
+  // the baseline: 4.4 m for the default camera).
+  double close_range_m = 4.4;
 };
 
 class Planner {

@@ -217,6 +217,10 @@ void FillPlanner(uavrecon::v1::PlannerSpec* planner) {
   coverage->set_cost_offset_s(10.0);
   coverage->set_max_views_per_voxel(2);
   coverage->set_standoff_m(3.0);
+  // The frame where a seed-1 dome mission lost track on a ring view had 12% of its image with
+  // close stereo points; on the reference cylinder after the first flight the ring views have a
+  // median of 0.44 and the wall views 0.38 (bench/coverage_bench).
+  coverage->set_min_close_view_share(0.25);
 }
 
 void FillEval(uavrecon::v1::EvalSpec* eval) {

@@ -173,6 +173,7 @@ void CheckCoverage(Checker& check, const uavrecon::v1::CoverageSpec& coverage) {
   check.InRange("planner.coverage.cost_offset_s", coverage.cost_offset_s(), 0.1, 10000.0);
   check.IntInRange("planner.coverage.max_views_per_voxel", coverage.max_views_per_voxel(), 1, 1000);
   check.AboveUpTo("planner.coverage.standoff_m", coverage.standoff_m(), 0.0, 500.0);
+  check.InRange("planner.coverage.min_close_view_share", coverage.min_close_view_share(), 0.0, 1.0);
 }
 
 void CheckPlanner(Checker& check, const uavrecon::v1::PlannerSpec& planner) {

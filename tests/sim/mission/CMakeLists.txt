@@ -23,3 +23,9 @@ uavrecon_test(uavrecon_sim_mission_any_object_test
   SOURCES any_object_test.cc
   DEPS uavrecon_sim_mission uavrecon_sim_spec uavrecon_sim_world
   LABELS mission)
+
+# Issue 19: a whole COVERAGE_NBV mission on the reference cylinder.
+uavrecon_test(uavrecon_sim_mission_coverage_test
+  SOURCES coverage_mission_test.cc
+  DEPS uavrecon_sim_mission uavrecon_sim_spec
+  LABELS mission)

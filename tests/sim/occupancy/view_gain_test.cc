@@ -54,5 +54,22 @@ TEST(ViewGainTest, CountsOnlyVoxelsInRangeInViewFacingTheCameraAndNotOccluded) {
             std::vector<int>({0, 6}));
 }
 
+TEST(ViewGainTest, CloseStructureShareCountsTheImageCellsCloseVoxelsCover) {
+  // A wall 2.05 m ahead, 2 m wide and 1.5 m tall (one voxel thick): 372 of 640 pixels across
+  // and 279 of 480 up, 34% of the image, a little more in whole 20-pixel cells.
+  OccupancyGrid grid({0, -2, -2}, {60, 40, 40}, 0.1);
+  for (int j = 10; j < 30; ++j) {
+    for (int k = 12; k < 27; ++k) grid.Set({20, j, k}, VoxelState::kOccupied);
+  }
+  const std::vector<Eigen::Vector3d> occupied = OccupiedCentres(grid);
+  ASSERT_EQ(occupied.size(), 300u);
+  const double share = CloseStructureShare(occupied, 0.1, Camera(), LookingAlongX({0.0, 0.0, 0.0}), 4.4);
+  EXPECT_GT(share, 0.33);
+  EXPECT_LT(share, 0.42);
+  // Beyond the close range it counts for nothing; behind the camera neither.
+  EXPECT_EQ(CloseStructureShare(occupied, 0.1, Camera(), LookingAlongX({0.0, 0.0, 0.0}), 1.9), 0.0);
+  EXPECT_EQ(CloseStructureShare(occupied, 0.1, Camera(), LookingAlongX({4.0, 0.0, 0.0}), 4.4), 0.0);
+}
+
 }  // namespace
 }  // namespace uavrecon::occupancy

@@ -1,0 +1,5 @@
+# COVERAGE_NBV benchmarks (issue 19): occupancy insertion per keyframe and one planning round on
+# the occupancy map the reference mission's first flight leaves.
+uavrecon_benchmark(coverage_bench SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/coverage_bench.cc
+  DEPS uavrecon_sim_planner uavrecon_sim_occupancy uavrecon_sim_dense uavrecon_sim_camera uavrecon_sim_world
+       uavrecon_sim_spec uavrecon_sim_geometry)
