@@ -62,7 +62,7 @@ double TimeToRecall_s(const std::vector<v1::MetricsSample>& metrics, double reca
 }
 
 double TimeToDenseRecall_s(const ExperimentRun& run, double recall) {
-  if (run.summary.dense_points() <= 0) return -1;  // no dense model, or discarded (SLAM_LOST)
+  if (run.summary.dense_keyframes() <= 0) return -1;  // no dense model, or discarded (SLAM_LOST)
   for (const v1::MetricsSample& sample : run.metrics) {
     if (sample.dense_recall() >= recall) return sample.sim_time_s();
   }

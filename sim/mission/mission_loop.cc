@@ -503,7 +503,7 @@ MissionResult MissionLoop::Summarise() {
   summary.set_precision(scores.precision);
   summary.set_f_score(scores.f_score);
   // A discarded dense model (SLAM_LOST) reached no level, whatever it scored on the way.
-  const bool has_dense = summary.dense_points() > 0;
+  const bool has_dense = summary.dense_keyframes() > 0;
   auto time_to = [&](double share, bool dense) {
     if (dense && !has_dense) return -1.0;
     for (const auto& sample : result_.metrics) {

@@ -66,6 +66,17 @@ TEST(ExperimentReportTest, TimeToRecallIsTheFirstSampleAtTheLevel) {
   EXPECT_EQ(TimeToRecall_s({}, 0.1), -1);
 }
 
+TEST(ExperimentReportTest, TimeToDenseRecallReadsTheDenseScoresOfRunsWithADenseModel) {
+  ExperimentRun run = MakeRun("coverage", 3, 100, -1);
+  for (int i = 0; i < 3; ++i) run.metrics[i].set_dense_recall(0.5 + 0.24 * i);  // 0.50, 0.74, 0.98
+  EXPECT_EQ(TimeToDenseRecall_s(run, 0.90), -1);  // no dense model in the summary
+  run.summary.set_dense_keyframes(40);
+  EXPECT_EQ(TimeToDenseRecall_s(run, 0.70), 2);
+  EXPECT_EQ(TimeToDenseRecall_s(run, 0.95), 3);
+  EXPECT_EQ(TimeToDenseRecall_s(run, 0.99), -1);
+  EXPECT_THAT(ExperimentTableMarkdown({run}), HasSubstr("| time to 90% dense recall [s] | time to 95% dense recall [s] |"));
+}
+
 TEST(ExperimentReportTest, PlotHasTwoPanelsWithALinePerRun) {
   const std::string svg = ExperimentPlotSvg({MakeRun("helix", 3, 100, -1), MakeRun("nbv", 3, 200, -1)});
   EXPECT_THAT(svg, HasSubstr("<svg"));

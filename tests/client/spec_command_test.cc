@@ -172,4 +172,20 @@ TEST(RunCommandTest, JsonSummaryCarriesMillisecondsPerFrameOfEachStage) {
   EXPECT_EQ(written["stage_ms_per_frame"].value("camera_frames", ""), "21");
 }
 
+// Issue 19: `--planner coverage` selects COVERAGE_NBV; an unknown name lists the choices.
+TEST(RunCommandTest, PlannerCoverageIsAStrategyAndUnknownNamesListTheChoices) {
+  const std::string out = ::testing::TempDir() + "/run_coverage_out";
+  const Result ran = RunShell("echo '{\"camera\": {\"width_px\": 160, \"height_px\": 120}, "
+                              "\"limits\": {\"max_sim_time_s\": 2}}' | " +
+                              kCli + " run --spec - --planner coverage --threads 1 --json --out " + out + " 2>/dev/null");
+  ASSERT_EQ(ran.exit_code, 0) << ran.out;
+  std::ifstream file(out + "/spec.json");
+  const nlohmann::json spec = nlohmann::json::parse(file);
+  EXPECT_EQ(spec["planner"].value("strategy", ""), "COVERAGE_NBV");
+  const Result bad = RunShell(kCli + " spec default | " + kCli + " run --spec - --planner frontier --out " + out +
+                              " 2>&1 >/dev/null");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.out, HasSubstr("--planner must be helix, double-helix, nbv, nbv-plus or coverage, got \"frontier\""));
+}
+
 }  // namespace

@@ -69,6 +69,9 @@ TEST(ResultFilesTest, MetricsCsvParsesBackTheColumnsReportsUse) {
     samples[i].set_map_points(100 * (i + 1));
     samples[i].set_recall(0.25 * i);
     samples[i].set_precision(0.5);
+    samples[i].set_dense_points(1000 * i);
+    samples[i].set_dense_recall(0.3 * i);
+    samples[i].set_dense_precision(0.9);
   }
   const std::vector<v1::MetricsSample> parsed = ParseMetricsCsv(MetricsCsvBytes(samples) + "garbage,row\n");
   ASSERT_EQ(parsed.size(), 3u);
@@ -76,6 +79,14 @@ TEST(ResultFilesTest, MetricsCsvParsesBackTheColumnsReportsUse) {
   EXPECT_EQ(parsed[2].map_points(), 300);
   EXPECT_NEAR(parsed[2].recall(), 0.5, 1e-6);
   EXPECT_NEAR(parsed[1].precision(), 0.5, 1e-6);
+  // The dense columns, found by name (issue 19's times to a dense recall are read from them).
+  EXPECT_EQ(parsed[2].dense_points(), 2000);
+  EXPECT_NEAR(parsed[2].dense_recall(), 0.6, 1e-6);
+  EXPECT_NEAR(parsed[1].dense_precision(), 0.9, 1e-6);
+  // A file from before the dense model has no such columns: they read as 0.
+  const std::vector<v1::MetricsSample> old = ParseMetricsCsv("sim_time_s,map_points,recall,precision\n1,10,0.5,0.9\n");
+  ASSERT_EQ(old.size(), 1u);
+  EXPECT_EQ(old[0].dense_recall(), 0.0);
   EXPECT_TRUE(ParseMetricsCsv("").empty());
 }
 
