@@ -137,7 +137,7 @@ class TourBuilder {
 
   void FlyRun(std::span<const CoverageView> run, std::vector<double>* arrival_s) {
     const bool ring = run.front().on_ring;
-    if (ring && !on_ring_) MoveOntoRing();
+    if (ring && !on_ring_) MoveOntoRing(run.front().view.pitch_rad);
     if (!ring && on_ring_) MoveOffRing();
     const double radius_m = ring ? options_.ring_radius_m : options_.polar_radius_m;
     std::vector<CylinderWaypoint> waypoints = {{theta_, z_, pitch_, 0.0}};
@@ -165,13 +165,18 @@ class TourBuilder {
     paths_.push_back(std::move(path));
   }
 
-  // On the cylinder up (or down) to the ring's height, then radially in, above the top.
-  void MoveOntoRing() {
-    if (std::abs(z_ - options_.ring_z_m) > 1e-6) {
+  // On the cylinder up (or down) to the ring's height, then radially in, above the top. The
+  // climb pitches down to the ring's pitch on the way: still looking level (or up) when above
+  // the top, the camera would see sky and far ground, and SLAM loses track (a seed-1 dome
+  // mission did, climbing at -10 deg).
+  void MoveOntoRing(double ring_pitch_rad) {
+    if (std::abs(z_ - options_.ring_z_m) > 1e-6 || std::abs(pitch_ - ring_pitch_rad) > 1e-9) {
       CylinderPath climb = CylinderPath::Through(
-          options_.polar_radius_m, {{theta_, z_, pitch_, 0.0}, {theta_, options_.ring_z_m, pitch_, 0.0}}, options_.limits);
+          options_.polar_radius_m, {{theta_, z_, pitch_, 0.0}, {theta_, options_.ring_z_m, ring_pitch_rad, 0.0}},
+          options_.limits);
       Add(std::move(climb));
       z_ = options_.ring_z_m;
+      pitch_ = ring_pitch_rad;
     }
     Add(Radial(options_.polar_radius_m, options_.ring_radius_m));
     on_ring_ = true;

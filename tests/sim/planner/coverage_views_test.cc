@@ -132,6 +132,10 @@ TEST(CoverageViewsTest, TheTourReachesTheRingOnlyAboveTheTopAndEndsOnTheCylinder
     if (radius_m < 4.0 - 1e-6) {
       EXPECT_GT(samples[i].position_m.z(), 5.5 - 1e-6) << i;
     }
+    // Above the top the camera looks down (the climb pitches to the ring's pitch on the way).
+    if (samples[i].position_m.z() > 5.0) {
+      EXPECT_GT(samples[i].pitch_rad, 0.2) << i;
+    }
   }
   EXPECT_NEAR(samples.back().position_m.head<2>().norm(), 4.0, 1e-6);
   // At each arrival the vehicle is at its view, up to the corner the blend cuts when flying
