@@ -152,14 +152,26 @@ void CheckDense(Checker& check, const uavrecon::v1::DenseSpec& dense) {
   check.InRange("dense.metrics_period_s", dense.metrics_period_s(), 0.0, 3600.0);
 }
 
-void CheckCoverage(Checker& check, const uavrecon::v1::CoverageSpec& coverage) {
+// The most voxels a COVERAGE_NBV round's flat snapshot of the crop box may hold (one byte each;
+// the default spec's is at most 1.1 million).
+constexpr double kMaxCoverageSnapshotVoxels = 5e7;
+
+// The most candidate views one COVERAGE_NBV round may score (the default spec has 738; each
+// costs about 40 us on one core, bench/coverage_bench).
+constexpr double kMaxCoverageCandidates = 50000;
+
+void CheckCoverage(Checker& check, const uavrecon::v1::PlannerSpec& planner) {
+  const uavrecon::v1::CoverageSpec& coverage = planner.coverage();
   check.InRange("planner.coverage.occupancy_resolution_m", coverage.occupancy_resolution_m(), 0.02, 1.0);
   check.IntInRange("planner.coverage.ray_pixel_step", coverage.ray_pixel_step(), 1, 64);
   check.AboveUpTo("planner.coverage.max_view_distance_m", coverage.max_view_distance_m(), 0.5, 100.0);
   check.AboveUpTo("planner.coverage.max_incidence_deg", coverage.max_incidence_deg(), 0.0, 90.0);
   check.InRange("planner.coverage.bearing_step_deg", coverage.bearing_step_deg(), 1.0, 180.0);
   check.InRange("planner.coverage.height_step_m", coverage.height_step_m(), 0.05, 50.0);
-  if (coverage.pitches_deg().empty()) check.Add("planner.coverage.pitches_deg", "must hold at least one pitch");
+  if (coverage.pitches_deg().empty() || coverage.pitches_deg().size() > 16) {
+    check.Add("planner.coverage.pitches_deg",
+              absl::StrCat("must hold 1 to 16 pitches, got ", coverage.pitches_deg().size()));
+  }
   for (int i = 0; i < coverage.pitches_deg().size(); ++i) {
     check.InRange(absl::StrCat("planner.coverage.pitches_deg[", i, "]"), coverage.pitches_deg(i), -45.0, 45.0);
   }
@@ -174,6 +186,38 @@ void CheckCoverage(Checker& check, const uavrecon::v1::CoverageSpec& coverage) {
   check.IntInRange("planner.coverage.max_views_per_voxel", coverage.max_views_per_voxel(), 1, 1000);
   check.AboveUpTo("planner.coverage.standoff_m", coverage.standoff_m(), 0.0, 500.0);
   check.InRange("planner.coverage.min_close_view_share", coverage.min_close_view_share(), 0.0, 1.0);
+  // The snapshot: the crop cylinder's square, from the ground to 1 m above the ring over the
+  // highest top the crop box allows.
+  const double crop_radius_m = planner.polar_radius_m() - planner.crop_box().radial_margin_m();
+  if (coverage.occupancy_resolution_m() >= 0.02 && crop_radius_m > 0) {
+    const double side = 2.0 * crop_radius_m / coverage.occupancy_resolution_m();
+    const double voxels =
+        side * side * (planner.crop_box().max_z_m() + coverage.above_top_m() + 1.0) / coverage.occupancy_resolution_m();
+    if (voxels > kMaxCoverageSnapshotVoxels) {
+      check.Add("planner.coverage.occupancy_resolution_m",
+                absl::StrCat(Num(coverage.occupancy_resolution_m()), " m over the crop box (radius ", Num(crop_radius_m),
+                             " m, up to ", Num(planner.crop_box().max_z_m()), " m) gives ", Num(voxels),
+                             " voxels per planning snapshot, more than ", Num(kMaxCoverageSnapshotVoxels),
+                             ": raise it or lower planner.crop_box.max_z_m"));
+    }
+  }
+  // Candidates per round: bearings x heights x pitches. The views span initial_height_m to the
+  // observed top plus nbv_z_offset_m, which the first flight bounds by the helix height and the
+  // crop box bounds after it.
+  if (coverage.bearing_step_deg() >= 1.0 && coverage.height_step_m() >= 0.05) {
+    const double top_m = std::max(planner.initial_height_m() + planner.helix_height_m(), planner.crop_box().max_z_m()) +
+                         std::max(planner.nbv_z_offset_m(), 0.0);
+    const double candidates = std::ceil(360.0 / coverage.bearing_step_deg()) *
+                              (std::floor(std::max(top_m - planner.initial_height_m(), 0.0) / coverage.height_step_m()) + 1) *
+                              std::max(1, coverage.pitches_deg().size());
+    if (candidates > kMaxCoverageCandidates) {
+      check.Add("planner.coverage.height_step_m",
+                absl::StrCat("with bearing_step_deg ", Num(coverage.bearing_step_deg()), ", ", coverage.pitches_deg().size(),
+                             " pitches and views up to ", Num(top_m), " m gives ", Num(candidates),
+                             " candidate views per round, more than ", Num(kMaxCoverageCandidates),
+                             ": raise height_step_m or bearing_step_deg"));
+    }
+  }
 }
 
 void CheckPlanner(Checker& check, const uavrecon::v1::PlannerSpec& planner) {
@@ -233,7 +277,7 @@ void CheckPlanner(Checker& check, const uavrecon::v1::PlannerSpec& planner) {
   check.AboveUpTo("planner.nbv_plus.top_pitch_deg", plus.top_pitch_deg(), 0.0, 60.0);
   check.IntInRange("planner.nbv_plus.min_support_points", plus.min_support_points(), 0, 1000000);
   check.InRange("planner.nbv_plus.top_view_max_distance_m", plus.top_view_max_distance_m(), 0.0, 500.0);
-  if (planner.strategy() == uavrecon::v1::COVERAGE_NBV) CheckCoverage(check, planner.coverage());
+  if (planner.strategy() == uavrecon::v1::COVERAGE_NBV) CheckCoverage(check, planner);
 }
 
 }  // namespace uavrecon::spec::internal

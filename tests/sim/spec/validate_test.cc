@@ -311,6 +311,24 @@ TEST(ValidatePlannerCoverageTest, CoverageNeedsTheDenseModelAndValidOptions) {
                                               "planner.coverage.pitches_deg[1]", "planner.coverage.min_gain_voxels"));
   coverage->clear_pitches_deg();
   EXPECT_THAT(ProblemPaths(spec), ::testing::Contains("planner.coverage.pitches_deg"));
+  // A round's candidates are bounded: 1 deg x 5 cm x 16 pitches would be 2.4 million views.
+  for (int i = 0; i < 16; ++i) coverage->add_pitches_deg(0.0);
+  coverage->set_occupancy_resolution_m(0.1);
+  coverage->set_min_gain_voxels(10);
+  coverage->set_bearing_step_deg(1.0);
+  coverage->set_height_step_m(0.05);
+  const auto candidates = FindSpecProblems(spec);
+  ASSERT_EQ(candidates.size(), 1u);
+  EXPECT_THAT(candidates[0].message, HasSubstr("planner.coverage.height_step_m with bearing_step_deg 1, 16 pitches"));
+  EXPECT_THAT(candidates[0].message, HasSubstr("more than 50000"));
+  coverage->set_bearing_step_deg(20.0);
+  coverage->set_height_step_m(0.5);
+  coverage->clear_pitches_deg();
+  coverage->add_pitches_deg(0.0);
+  EXPECT_TRUE(FindSpecProblems(spec).empty());
+  // So is the snapshot's memory: 2 cm voxels over the default 20 m tall crop box are 1.3e8.
+  coverage->set_occupancy_resolution_m(0.02);
+  EXPECT_THAT(ProblemPaths(spec), ElementsAre("planner.coverage.occupancy_resolution_m"));
   // Another strategy ignores the section.
   spec.mutable_planner()->set_strategy(v1::DENSITY_NBV);
   EXPECT_TRUE(FindSpecProblems(spec).empty());
