@@ -425,14 +425,7 @@ void CoveragePlanner::PlanCoverageTour(const PlannerInput& input) {
     // The crop cylinder's box, up to above the ring (rays from the ring cross it).
     grid = input.occupancy->Snapshot(Eigen::Vector3d(-crop_radius_m_, -crop_radius_m_, 0.0),
                                      Eigen::Vector3d(crop_radius_m_, crop_radius_m_, ring_z_m + 1.0));
-    // Surface stops at the observed top: a frontier voxel higher up would be sky seen past it.
-    const double resolution_m = grid->resolution_m();
-    occupancy::FrontierRegion region{crop_radius_m_, std::max(spec_.crop_box().min_z_m(), kGroundBand_m),
-                                     std::min(spec_.crop_box().max_z_m(), top_z_m + 2.0 * resolution_m)};
-    for (occupancy::FrontierVoxel& voxel : occupancy::FindSurfaceFrontier(*grid, region)) {
-      const auto it = frontier_views_.find(OccupancyKey(voxel.centre_m, resolution_m));
-      if (it == frontier_views_.end() || it->second < options.max_views_per_voxel()) frontier.push_back(voxel);
-    }
+    frontier = CoverageFrontier(*grid, top_z_m);
   }
   CoverageSelectionOptions selection_options;
   selection_options.max_views = options.max_views_per_tour();
@@ -493,6 +486,26 @@ void CoveragePlanner::PlanCoverageTour(const PlannerInput& input) {
   }
   const CoverageTourFlight flight =
       BuildCoverageTour(from, tour, selection_options, LimitsForRadius(spec_, std::max(candidates.ring_radius_m, 0.1)));
+  StartCoverageTour(now_s, tour, gains, flight, frontier, grid->resolution_m());
+}
+
+std::vector<occupancy::FrontierVoxel> CoveragePlanner::CoverageFrontier(const occupancy::OccupancyGrid& grid,
+                                                                        double top_z_m) const {
+  // Surface stops at the observed top: a frontier voxel higher up would be sky seen past it.
+  const double resolution_m = grid.resolution_m();
+  const occupancy::FrontierRegion region{crop_radius_m_, std::max(spec_.crop_box().min_z_m(), kGroundBand_m),
+                                         std::min(spec_.crop_box().max_z_m(), top_z_m + 2.0 * resolution_m)};
+  std::vector<occupancy::FrontierVoxel> frontier;
+  for (occupancy::FrontierVoxel& voxel : occupancy::FindSurfaceFrontier(grid, region)) {
+    const auto it = frontier_views_.find(OccupancyKey(voxel.centre_m, resolution_m));
+    if (it == frontier_views_.end() || it->second < spec_.coverage().max_views_per_voxel()) frontier.push_back(voxel);
+  }
+  return frontier;
+}
+
+void CoveragePlanner::StartCoverageTour(double now_s, const std::vector<CoverageView>& tour,
+                                        const std::vector<int>& gains, const CoverageTourFlight& flight,
+                                        std::span<const occupancy::FrontierVoxel> frontier, double resolution_m) {
   const double start_s = std::max(now_s, trajectory_.end_time_s());
   uavrecon::v1::NbvPlan plan;
   plan.set_round(++plan_round_);
@@ -504,7 +517,7 @@ void CoveragePlanner::PlanCoverageTour(const PlannerInput& input) {
     std::vector<VoxelKey>& keys = tour_frontier_.emplace_back();
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
     for (const int index : tour[k].visible) {
-      keys.push_back(OccupancyKey(frontier[index].centre_m, grid->resolution_m()));
+      keys.push_back(OccupancyKey(frontier[index].centre_m, resolution_m));
       centroid += frontier[index].centre_m;
     }
     auto* view = plan.add_views();

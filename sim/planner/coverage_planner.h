@@ -18,6 +18,9 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "sim/geometry/setpoint.h"
+#include "sim/occupancy/frontier.h"
+#include "sim/occupancy/occupancy_map.h"
+#include "sim/planner/coverage_views.h"
 #include "sim/planner/first_flight.h"
 #include "sim/planner/map_point.h"
 #include "sim/planner/nbv_pipeline.h"
@@ -88,6 +91,13 @@ class CoveragePlanner : public Planner {
   void StartTour(double now_s, std::vector<NbvCandidate> nbvs, int64_t cropped_points);
   // COVERAGE_NBV's round: plans and starts a tour, or returns with COVERAGE_COMPLETE.
   void PlanCoverageTour(const PlannerInput& input);
+  // The surface frontier of `grid` up to just above the observed top, less the voxels flown
+  // views were meant to see max_views_per_voxel times.
+  std::vector<occupancy::FrontierVoxel> CoverageFrontier(const occupancy::OccupancyGrid& grid, double top_z_m) const;
+  // Appends the tour's paths, publishes its plan and keeps what each stop was flown for.
+  void StartCoverageTour(double now_s, const std::vector<CoverageView>& tour, const std::vector<int>& gains,
+                         const CoverageTourFlight& flight, std::span<const occupancy::FrontierVoxel> frontier,
+                         double resolution_m);
   void CompleteTour(double now_s);
   void StopTourAtTimeLimit(double now_s);
   void StartReturn(double now_s, uavrecon::v1::TerminationReason reason);
