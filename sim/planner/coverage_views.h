@@ -43,7 +43,7 @@ struct CoverageCandidateOptions {
   // Tracking: a candidate that could be picked (at least min_gain_voxels visible) but whose
   // view would hold close structure (occupied voxels within camera.close_range_m) in less than
   // min_close_share of the image is dropped: stereo SLAM loses track looking past the object
-  // (a seed-1 dome mission lost it on a ring view with 12% of the image close).
+  // (a seed-1 dome mission lost it climbing above the top pitched up, 12% of the image close).
   int min_gain_voxels = 10;
   double min_close_share = 0.25;
 };

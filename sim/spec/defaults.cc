@@ -217,9 +217,9 @@ void FillPlanner(uavrecon::v1::PlannerSpec* planner) {
   coverage->set_cost_offset_s(10.0);
   coverage->set_max_views_per_voxel(2);
   coverage->set_standoff_m(3.0);
-  // The frame where a seed-1 dome mission lost track on a ring view had 12% of its image with
-  // close stereo points; on the reference cylinder after the first flight the ring views have a
-  // median of 0.44 and the wall views 0.38 (bench/coverage_bench).
+  // Between the frame where a seed-1 dome mission lost track (climbing above the top pitched up:
+  // 12% of its image with close stereo points) and what the reference cylinder's views hold
+  // after the first flight (median 0.44 on the ring, 0.38 on the wall; bench/coverage_bench).
   coverage->set_min_close_view_share(0.25);
 }
 
