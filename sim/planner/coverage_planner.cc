@@ -513,7 +513,7 @@ void CoveragePlanner::StartCoverageTour(double now_s, const std::vector<Coverage
   tour_.clear();
   tour_frontier_.clear();
   for (size_t k = 0; k < tour.size(); ++k) {
-    tour_.push_back({VoxelKey{}, start_s + flight.arrival_s[k]});
+    tour_.push_back({VoxelKey{}, start_s + flight.arrival_s[k]});  // the key is the density NBVs'
     std::vector<VoxelKey>& keys = tour_frontier_.emplace_back();
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
     for (const int index : tour[k].visible) {
@@ -535,12 +535,15 @@ void CoveragePlanner::StartCoverageTour(double now_s, const std::vector<Coverage
 void CoveragePlanner::CompleteTour(double now_s) {
   // NBV+ (a) counts visits per voxel key; the thesis's method keeps the count unused. A tour
   // cut short by the time limit counts only the NBVs reached.
+  // COVERAGE_NBV's stops look at frontier voxels, not at one density voxel: they count views
+  // per frontier voxel instead (their TourStop key is unused).
   for (size_t k = 0; k < tour_.size(); ++k) {
     if (tour_[k].arrival_s > now_s) continue;
-    ++visits_[tour_[k].key];
-    if (k < tour_frontier_.size()) {
-      for (const VoxelKey& voxel : tour_frontier_[k]) ++frontier_views_[voxel];
+    if (!coverage()) {
+      ++visits_[tour_[k].key];
+      continue;
     }
+    for (const VoxelKey& voxel : tour_frontier_[k]) ++frontier_views_[voxel];
   }
   tour_.clear();
   tour_frontier_.clear();

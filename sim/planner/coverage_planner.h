@@ -71,7 +71,8 @@ class CoveragePlanner : public Planner {
   double flight_top_z_m() const { return flight_top_z_m_; }
   // The size-free first flight's go-around, once the climb found the top (first_flight.h).
   const std::optional<TopLoop>& top_loop() const { return top_loop_; }
-  // Visits per voxel (kept for every NBV strategy; only NBV+ acts on it).
+  // Visits per density voxel (kept for the density NBV strategies; only NBV+ acts on it;
+  // empty for COVERAGE_NBV, which counts views per frontier voxel instead).
   const std::map<VoxelKey, int>& voxel_visits() const { return visits_; }
 
  private:
