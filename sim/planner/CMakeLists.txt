@@ -9,6 +9,7 @@ uavrecon_library(uavrecon_sim_planner
     nbv_pipeline.cc
     first_flight.cc
     coverage_views.cc
+    takeoff_return.cc
     termination.cc
     planner_spec.cc
     coverage_planner.cc

@@ -9,6 +9,7 @@
 #include "sim/geometry/pose.h"
 #include "sim/planner/coverage_views.h"
 #include "sim/planner/nbv_ordering.h"
+#include "sim/planner/takeoff_return.h"
 #include "sim/occupancy/frontier.h"
 #include "sim/spec/validate.h"
 #include "absl/strings/str_format.h"
@@ -23,31 +24,12 @@ using uavrecon::v1::PlannerSpec;
 // used to measure the object's extent: stereo depth noise on the ground reaches them.
 constexpr double kGroundBand_m = 0.25;
 
-// Bearing of a position about the z axis; `fallback_rad` on the axis.
-double Bearing(const Eigen::Vector3d& position_m, double fallback_rad) {
-  return position_m.head<2>().norm() > 1e-9 ? std::atan2(position_m.y(), position_m.x())
-                                            : fallback_rad;
-}
-
 uavrecon::v1::Vector3 ToProto(const Eigen::Vector3d& v) {
   uavrecon::v1::Vector3 out;
   out.set_x(v.x());
   out.set_y(v.y());
   out.set_z(v.z());
   return out;
-}
-
-// Appends `w` unless it repeats the previous waypoint (a zero leg would only add a stop).
-void AddLineWaypoint(std::vector<LineWaypoint>& waypoints, const LineWaypoint& w) {
-  if (!waypoints.empty()) {
-    const LineWaypoint& last = waypoints.back();
-    if ((last.position_m - w.position_m).norm() < 1e-6 &&
-        std::abs(geometry::WrapToPi(last.yaw_rad - w.yaw_rad)) < 1e-9 &&
-        std::abs(last.pitch_rad - w.pitch_rad) < 1e-9) {
-      return;
-    }
-  }
-  waypoints.push_back(w);
 }
 
 // The occupancy voxel of a voxel centre, as a key that does not depend on the snapshot's box.
@@ -98,20 +80,10 @@ CoveragePlanner::CoveragePlanner(const PlannerSpec& spec, const Eigen::Vector3d&
       }()),
       growth_(spec.termination().points_growth_threshold(), spec.termination().growth_window_s()),
       camera_(camera) {
-  // Thesis Algorithm 1, U_INIT: lift to H_INIT (eq. 3.3) while turning to face the axis, then
-  // onto the polar cylinder at the start's bearing.
-  const double bearing = Bearing(start_position_m, start_yaw_rad + std::numbers::pi);
-  const double lift_z_m = std::max(start_position_m.z(), spec.initial_height_m());
-  const Eigen::Vector3d on_cylinder(radius_m_ * std::cos(bearing), radius_m_ * std::sin(bearing),
-                                    lift_z_m);
-  const double facing_yaw = geometry::YawFacingAxis(on_cylinder);
-  const double helix_pitch = geometry::DegToRad(spec.helix_pitch_deg());
-  std::vector<LineWaypoint> waypoints;
-  AddLineWaypoint(waypoints, {start_position_m, start_yaw_rad, 0.0});
-  AddLineWaypoint(waypoints, {Eigen::Vector3d(start_position_m.x(), start_position_m.y(), lift_z_m),
-                              facing_yaw, helix_pitch});
-  AddLineWaypoint(waypoints, {on_cylinder, facing_yaw, helix_pitch});
-  trajectory_.Append(LinePath::Through(waypoints, limits_), start_time_s);
+  // Thesis Algorithm 1, U_INIT (takeoff_return.h).
+  trajectory_.Append(TakeOffPath(start_position_m, start_yaw_rad, spec.initial_height_m(), radius_m_,
+                                 geometry::DegToRad(spec.helix_pitch_deg()), limits_),
+                     start_time_s);
 }
 
 std::optional<uavrecon::v1::NbvPlan> CoveragePlanner::TakeNewPlan() {
@@ -211,7 +183,7 @@ void CoveragePlanner::StartHelix(double now_s, double rotations, double height_m
                                  FlightPhase phase) {
   const geometry::PoseSetpoint& from = trajectory_.EndSetpoint();
   trajectory_.Append(
-      CylinderPath::Helix(radius_m_, Bearing(from.position_m, 0.0), from.position_m.z(), rotations,
+      CylinderPath::Helix(radius_m_, BearingAbout(from.position_m, 0.0), from.position_m.z(), rotations,
                           height_m, geometry::DegToRad(spec_.helix_pitch_deg()), limits_),
       now_s);
   phase_ = phase;
@@ -250,7 +222,7 @@ void CoveragePlanner::FlyTopLoop(double now_s, const TopLoop& loop) {
   // and once around at that height (the rest of HELIX_UP).
   trajectory_.ReplaceFrom(now_s, CylinderPath::StopFrom(radius_m_, trajectory_.At(now_s), limits_));
   const geometry::PoseSetpoint from = trajectory_.EndSetpoint();
-  const double theta = Bearing(from.position_m, 0.0);
+  const double theta = BearingAbout(from.position_m, 0.0);
   const double transition_s =
       std::max({std::abs(loop.z_m - from.position_m.z()) / limits_.vertical_velocity_m_s,
                 std::abs(loop.pitch_rad - from.pitch_rad) / limits_.pitch_rate_rad_s,
@@ -331,7 +303,7 @@ NbvPipelineOptions CoveragePlanner::PipelineOptions(std::span<const MapPoint> ma
     options.top_view_max_distance_m = spec_.nbv_plus().top_view_max_distance_m();
     options.surface_min_z_m = std::max(spec_.crop_box().min_z_m(), kGroundBand_m);
   }
-  options.fallback_theta_rad = Bearing(trajectory_.EndSetpoint().position_m, 0.0);
+  options.fallback_theta_rad = BearingAbout(trajectory_.EndSetpoint().position_m, 0.0);
   return options;
 }
 
@@ -369,7 +341,7 @@ void CoveragePlanner::InspectOrTerminate(const PlannerInput& input) {
 void CoveragePlanner::StartTour(double now_s, std::vector<NbvCandidate> nbvs,
                                 int64_t cropped_points) {
   const geometry::PoseSetpoint from = trajectory_.EndSetpoint();
-  const CylinderPoint here{Bearing(from.position_m, 0.0), from.position_m.z()};
+  const CylinderPoint here{BearingAbout(from.position_m, 0.0), from.position_m.z()};
   std::vector<int> order(nbvs.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
   if (plus() && spec_.nbv_plus().optimise_order()) {
@@ -377,7 +349,7 @@ void CoveragePlanner::StartTour(double now_s, std::vector<NbvCandidate> nbvs,
     std::vector<CylinderPoint> points;
     points.reserve(nbvs.size());
     for (const NbvCandidate& nbv : nbvs) {
-      points.push_back({Bearing(nbv.view.position_m, 0.0), nbv.view.position_m.z()});
+      points.push_back({BearingAbout(nbv.view.position_m, 0.0), nbv.view.position_m.z()});
     }
     order = OrderTour(here, points, radius_m_);
   }
@@ -386,7 +358,7 @@ void CoveragePlanner::StartTour(double now_s, std::vector<NbvCandidate> nbvs,
   std::vector<CylinderWaypoint> waypoints = {{here.theta_rad, here.z_m, from.pitch_rad, 0.0}};
   for (const int index : order) {
     const ViewPose& view = nbvs[index].view;
-    const double theta = Bearing(view.position_m, 0.0);
+    const double theta = BearingAbout(view.position_m, 0.0);
     // Thesis Algorithm 4: the shorter way round from the previous bearing.
     const double unwrapped =
         waypoints.back().theta_rad + ShorterTurn_rad(waypoints.back().theta_rad, theta);
@@ -565,26 +537,11 @@ void CoveragePlanner::StopTourAtTimeLimit(double now_s) {
 void CoveragePlanner::StartReturn(double now_s, uavrecon::v1::TerminationReason reason) {
   termination_reason_ = reason;
   phase_ = uavrecon::v1::RETURN;
-  // Thesis Algorithm 1, U_REST: along the cylinder (shorter way, Algorithm 4) to the start's
-  // bearing at the lift height, straight in to above the start, then down.
-  const geometry::PoseSetpoint from = trajectory_.EndSetpoint();
-  const double theta_from = Bearing(from.position_m, 0.0);
-  const double theta_start = Bearing(start_position_m_, start_yaw_rad_ + std::numbers::pi);
-  const double lift_z_m = std::max(start_position_m_.z(), spec_.initial_height_m());
-  trajectory_.Append(CylinderPath::Through(radius_m_,
-                                           {{theta_from, from.position_m.z(), from.pitch_rad, 0.0},
-                                            {theta_from + ShorterTurn_rad(theta_from, theta_start),
-                                             lift_z_m, 0.0, 0.0}},
-                                           limits_),
-                     now_s);
-  const geometry::PoseSetpoint on_cylinder = trajectory_.EndSetpoint();
-  std::vector<LineWaypoint> waypoints;
-  AddLineWaypoint(waypoints, {on_cylinder.position_m, on_cylinder.yaw_rad, 0.0});
-  AddLineWaypoint(waypoints,
-                  {Eigen::Vector3d(start_position_m_.x(), start_position_m_.y(), lift_z_m),
-                   start_yaw_rad_, 0.0});
-  AddLineWaypoint(waypoints, {start_position_m_, start_yaw_rad_, 0.0});
-  if (waypoints.size() > 1) trajectory_.Append(LinePath::Through(waypoints, limits_), now_s);
+  // Thesis Algorithm 1, U_REST (takeoff_return.h).
+  for (Trajectory::Path& path : ReturnPaths(trajectory_.EndSetpoint(), start_position_m_, start_yaw_rad_,
+                                            spec_.initial_height_m(), radius_m_, limits_)) {
+    trajectory_.Append(std::move(path), now_s);
+  }
 }
 
 }  // namespace uavrecon::planner

@@ -10,4 +10,5 @@ uavrecon_test(uavrecon_sim_planner_test
     planner_spec_test.cc
     first_flight_test.cc
     coverage_views_test.cc
+    takeoff_return_test.cc
   DEPS uavrecon_sim_planner uavrecon_sim_spec)
