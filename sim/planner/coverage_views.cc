@@ -21,13 +21,6 @@ ViewPose ViewAt(double radius_m, double theta_rad, double z_m, double pitch_rad)
   return view;
 }
 
-Eigen::Isometry3d CameraPose(const ViewPose& view, const PlannerCamera& camera) {
-  Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
-  T_world_body.translation() = view.position_m;
-  T_world_body.linear() = geometry::BodyRotationFromYawPitch(view.yaw_rad, view.pitch_rad);
-  return T_world_body * camera.T_body_camera;
-}
-
 // Time for one surface's move: the slowest of turn, climb and pitch.
 double SurfaceMove_s(double dtheta_rad, double dz_m, double dpitch_rad, const MotionLimits& limits) {
   return std::max({std::abs(dtheta_rad) / limits.angular_velocity_rad_s, std::abs(dz_m) / limits.vertical_velocity_m_s,
@@ -36,28 +29,16 @@ double SurfaceMove_s(double dtheta_rad, double dz_m, double dpitch_rad, const Mo
 
 }  // namespace
 
-std::vector<CoverageView> EvaluateCandidateViews(const occupancy::OccupancyGrid& grid,
-                                                 std::span<const occupancy::FrontierVoxel> frontier,
-                                                 const CoverageCandidateOptions& options,
-                                                 const PlannerCamera& camera,
-                                                 const occupancy::ViewGainOptions& gain) {
+std::vector<CoverageView> CandidateViewPoses(const CoverageCandidateOptions& options) {
   std::vector<CoverageView> views;
   const int bearings = std::max(1, static_cast<int>(std::lround(2.0 * std::numbers::pi / options.bearing_step_rad)));
   const double step_rad = 2.0 * std::numbers::pi / bearings;
   const int heights = std::max(0, static_cast<int>(std::floor((options.max_z_m - options.min_z_m) /
                                                               options.height_step_m + 1e-9))) + 1;
-  const std::vector<Eigen::Vector3d> occupied = occupancy::OccupiedCentres(grid);
   auto add = [&](const ViewPose& view, bool on_ring) {
     CoverageView candidate;
     candidate.view = view;
     candidate.on_ring = on_ring;
-    const Eigen::Isometry3d T_world_camera = CameraPose(view, camera);
-    candidate.visible = occupancy::VisibleFrontier(grid, frontier, camera.model, T_world_camera, gain);
-    if (static_cast<int>(candidate.visible.size()) >= options.min_gain_voxels) {
-      candidate.close_share = occupancy::CloseStructureShare(occupied, grid.resolution_m(), camera.model,
-                                                             T_world_camera, camera.close_range_m);
-      if (candidate.close_share < options.min_close_share) candidate.visible.clear();
-    }
     views.push_back(std::move(candidate));
   };
   for (int h = 0; h < heights; ++h) {
@@ -71,6 +52,32 @@ std::vector<CoverageView> EvaluateCandidateViews(const occupancy::OccupancyGrid&
   if (options.ring_radius_m > 0.0) {
     for (int b = 0; b < bearings; ++b) {
       add(ViewAt(options.ring_radius_m, b * step_rad, options.ring_z_m, options.ring_pitch_rad), true);
+    }
+  }
+  return views;
+}
+
+Eigen::Isometry3d CameraPoseOfView(const ViewPose& view, const PlannerCamera& camera) {
+  Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
+  T_world_body.translation() = view.position_m;
+  T_world_body.linear() = geometry::BodyRotationFromYawPitch(view.yaw_rad, view.pitch_rad);
+  return T_world_body * camera.T_body_camera;
+}
+
+std::vector<CoverageView> EvaluateCandidateViews(const occupancy::OccupancyGrid& grid,
+                                                 std::span<const occupancy::FrontierVoxel> frontier,
+                                                 const CoverageCandidateOptions& options,
+                                                 const PlannerCamera& camera,
+                                                 const occupancy::ViewGainOptions& gain) {
+  std::vector<CoverageView> views = CandidateViewPoses(options);
+  const std::vector<Eigen::Vector3d> occupied = occupancy::OccupiedCentres(grid);
+  for (CoverageView& candidate : views) {
+    const Eigen::Isometry3d T_world_camera = CameraPoseOfView(candidate.view, camera);
+    candidate.visible = occupancy::VisibleFrontier(grid, frontier, camera.model, T_world_camera, gain);
+    if (static_cast<int>(candidate.visible.size()) >= options.min_gain_voxels) {
+      candidate.close_share = occupancy::CloseStructureShare(occupied, grid.resolution_m(), camera.model,
+                                                             T_world_camera, camera.close_range_m);
+      if (candidate.close_share < options.min_close_share) candidate.visible.clear();
     }
   }
   return views;
@@ -123,6 +130,62 @@ CoverageSelection SelectCoverageViews(std::span<const CoverageView> candidates, 
     previous = &candidates[best];
   }
   return selection;
+}
+
+std::vector<int> OrderCoverageViews(std::span<const CoverageView> views, const CoverageView& from,
+                                    const CoverageSelectionOptions& options) {
+  const int n = static_cast<int>(views.size());
+  if (n == 0) return {};
+  // Node 0 is `from`, nodes 1..n the views; the open path starts at node 0.
+  auto node = [&](int i) -> const CoverageView& { return i == 0 ? from : views[i - 1]; };
+  std::vector<double> cost((n + 1) * (n + 1), 0.0);
+  for (int i = 0; i <= n; ++i) {
+    for (int j = 0; j <= n; ++j) cost[i * (n + 1) + j] = i == j ? 0.0 : CoverageFlightTime_s(node(i), node(j), options);
+  }
+  auto c = [&](int i, int j) { return cost[i * (n + 1) + j]; };
+  // Nearest neighbour (ties to the lower index).
+  std::vector<int> path = {0};
+  std::vector<char> used(n + 1, 0);
+  used[0] = 1;
+  for (int step = 0; step < n; ++step) {
+    int best = -1;
+    for (int j = 1; j <= n; ++j) {
+      if (!used[j] && (best < 0 || c(path.back(), j) < c(path.back(), best))) best = j;
+    }
+    used[best] = 1;
+    path.push_back(best);
+  }
+  // 2-opt on the open path: reverse path[i..j] when that shortens it (flight times are
+  // symmetric); first improvement, repeated until none is left.
+  const double kMinGain_s = 1e-9;
+  for (bool improved = true; improved;) {
+    improved = false;
+    for (int i = 1; i < n; ++i) {
+      for (int j = i + 1; j <= n; ++j) {
+        const double before = c(path[i - 1], path[i]) + (j < n ? c(path[j], path[j + 1]) : 0.0);
+        const double after = c(path[i - 1], path[j]) + (j < n ? c(path[i], path[j + 1]) : 0.0);
+        if (after < before - kMinGain_s) {
+          std::reverse(path.begin() + i, path.begin() + j + 1);
+          improved = true;
+        }
+      }
+    }
+  }
+  std::vector<int> order;
+  order.reserve(n);
+  for (int k = 1; k <= n; ++k) order.push_back(path[k] - 1);
+  return order;
+}
+
+double CoverageTourTime_s(std::span<const CoverageView> views, std::span<const int> order, const CoverageView& from,
+                          const CoverageSelectionOptions& options) {
+  double total_s = 0.0;
+  const CoverageView* previous = &from;
+  for (const int index : order) {
+    total_s += CoverageFlightTime_s(*previous, views[index], options);
+    previous = &views[index];
+  }
+  return total_s;
 }
 
 namespace {

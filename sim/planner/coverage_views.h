@@ -17,6 +17,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "sim/geometry/setpoint.h"
 #include "sim/occupancy/frontier.h"
@@ -56,6 +57,13 @@ struct CoverageView {
   double close_share = -1.0;    // CloseStructureShare of its view; -1 when not computed
 };
 
+// Every candidate pose of `options`, without visibility (`visible` empty): cylinder views in
+// (height, bearing, pitch) order, then ring views by bearing; deterministic.
+std::vector<CoverageView> CandidateViewPoses(const CoverageCandidateOptions& options);
+
+// The world pose of the camera (T_world_camera) when the body holds `view`.
+Eigen::Isometry3d CameraPoseOfView(const ViewPose& view, const PlannerCamera& camera);
+
 // Every candidate of `options`, with the frontier voxels its camera would see (none for one
 // dropped for tracking). Cylinder views in (height, bearing, pitch) order, then ring views by
 // bearing; deterministic.
@@ -92,6 +100,16 @@ double CoverageFlightTime_s(const CoverageView& a, const CoverageView& b, const 
 // min_gain_voxels.
 CoverageSelection SelectCoverageViews(std::span<const CoverageView> candidates, int frontier_size,
                                       const CoverageView& from, const CoverageSelectionOptions& options);
+
+// A short flight order of all `views` from `from` (an open path: no return): nearest neighbour
+// by CoverageFlightTime_s, then 2-opt until no reversal shortens it. Indices into `views`;
+// deterministic. O(n^2) memory and O(n^2) per 2-opt pass: meant for tens to a few hundred views.
+std::vector<int> OrderCoverageViews(std::span<const CoverageView> views, const CoverageView& from,
+                                    const CoverageSelectionOptions& options);
+
+// The estimated flight time of `views` in `order` from `from` (sum of CoverageFlightTime_s).
+double CoverageTourTime_s(std::span<const CoverageView> views, std::span<const int> order, const CoverageView& from,
+                          const CoverageSelectionOptions& options);
 
 // The tour as paths to append back to back, from `from` (at rest on the polar cylinder):
 // cylinder legs on the polar cylinder, ring legs on the ring reached by climbing on the

@@ -206,3 +206,33 @@ TEST(CoverageViewsTest, OnlyViewsFromAboveSeeTheUnobservedTop) {
 
 }  // namespace
 }  // namespace uavrecon::planner
+
+namespace uavrecon::planner {
+namespace {
+
+TEST(CoverageViewsTest, TheTourOrderIsNearestNeighbourImprovedBy2Opt) {
+  const CoverageView from = CylinderView(0.0, 1.0, {});
+  // Bearings 0.2, 0.4, ..., 1.6 rad at one height, given shuffled: the shortest open tour from
+  // bearing 0 sweeps them in increasing bearing.
+  std::vector<CoverageView> views;
+  for (const int k : {5, 1, 7, 3, 2, 8, 4, 6}) views.push_back(CylinderView(0.2 * k, 1.0, {}));
+  const std::vector<int> order = OrderCoverageViews(views, from, Options());
+  ASSERT_EQ(order.size(), views.size());
+  for (size_t k = 1; k < order.size(); ++k) {
+    EXPECT_LT(std::atan2(views[order[k - 1]].view.position_m.y(), views[order[k - 1]].view.position_m.x()),
+              std::atan2(views[order[k]].view.position_m.y(), views[order[k]].view.position_m.x()));
+  }
+  EXPECT_NEAR(CoverageTourTime_s(views, order, from, Options()), 1.6 / 0.2, 1e-9);
+  // A case nearest neighbour gets wrong: from bearing 0 it flies 0.3, -0.4, -0.8 and then all the
+  // way to 1.0 (3.2 rad); reversing the first three gives -0.8, -0.4, 0.3, 1.0 (2.6 rad).
+  const std::vector<CoverageView> mixed = {CylinderView(0.3, 1.0, {}), CylinderView(-0.4, 1.0, {}),
+                                           CylinderView(-0.8, 1.0, {}), CylinderView(1.0, 1.0, {})};
+  const std::vector<int> nearest_first = {0, 1, 2, 3};  // 0.3, -0.4, -0.8, 1.0: what NN flies
+  const std::vector<int> improved = OrderCoverageViews(mixed, from, Options());
+  EXPECT_NEAR(CoverageTourTime_s(mixed, nearest_first, from, Options()), 3.2 / 0.2, 1e-9);
+  EXPECT_NEAR(CoverageTourTime_s(mixed, improved, from, Options()), 2.6 / 0.2, 1e-9);
+  EXPECT_TRUE(OrderCoverageViews({}, from, Options()).empty());
+}
+
+}  // namespace
+}  // namespace uavrecon::planner
