@@ -221,6 +221,19 @@ void FillPlanner(uavrecon::v1::PlannerSpec* planner) {
   // 12% of its image with close stereo points) and what the reference cylinder's views hold
   // after the first flight (median 0.44 on the ring, 0.38 on the wall; bench/coverage_bench).
   coverage->set_min_close_view_share(0.25);
+  // KNOWN_MODEL_COVERAGE (the baseline of issue 24): the issue's 99% of the surface; 5 samples
+  // at 400 per m^2 are 125 cm^2, a gain below which a view only adds stereo noise's worth.
+  auto* known_model = planner->mutable_known_model();
+  known_model->set_target_coverage(0.99);
+  known_model->set_min_gain_samples(5);
+  known_model->set_max_views(200);
+  // Issue 24 compares strategies by their time to 95% dense recall.
+  known_model->set_first_tour_coverage(0.95);
+  // Block matching needs a window's disparity constant along the row, not across it: every
+  // reference first flight fused the cylinder's top seen 82-85 deg off its normal across the
+  // rows (from 0.4 m above it, 3-5 m away: dense recall 0.87 -> 0.97 in that view,
+  // docs/planner.md). 85 deg, not 90: nothing seen edge-on is counted.
+  known_model->set_max_slant_across_rows_deg(85.0);
 }
 
 void FillEval(uavrecon::v1::EvalSpec* eval) {

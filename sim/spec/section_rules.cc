@@ -278,6 +278,15 @@ void CheckPlanner(Checker& check, const uavrecon::v1::PlannerSpec& planner) {
   check.IntInRange("planner.nbv_plus.min_support_points", plus.min_support_points(), 0, 1000000);
   check.InRange("planner.nbv_plus.top_view_max_distance_m", plus.top_view_max_distance_m(), 0.0, 500.0);
   if (planner.strategy() == uavrecon::v1::COVERAGE_NBV) CheckCoverage(check, planner);
+  if (planner.strategy() == uavrecon::v1::KNOWN_MODEL_COVERAGE) {
+    CheckCoverage(check, planner);  // its candidate views' geometry
+    const uavrecon::v1::KnownModelSpec& known = planner.known_model();
+    check.AboveUpTo("planner.known_model.target_coverage", known.target_coverage(), 0.0, 1.0);
+    check.IntInRange("planner.known_model.min_gain_samples", known.min_gain_samples(), 1, 1000000);
+    check.IntInRange("planner.known_model.max_views", known.max_views(), 1, 1000);
+    check.InRange("planner.known_model.first_tour_coverage", known.first_tour_coverage(), 0.0, 1.0);
+    check.AboveUpTo("planner.known_model.max_slant_across_rows_deg", known.max_slant_across_rows_deg(), 0.0, 90.0);
+  }
 }
 
 }  // namespace uavrecon::spec::internal

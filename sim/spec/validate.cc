@@ -260,6 +260,9 @@ std::vector<SpecProblem> FindSpecProblems(const MissionSpec& spec,
   if (spec.planner().strategy() == uavrecon::v1::COVERAGE_NBV && !spec.dense().enabled()) {
     check.Add("planner.strategy", "COVERAGE_NBV plans on the dense model's depth maps: dense.enabled is false");
   }
+  if (spec.planner().strategy() == uavrecon::v1::KNOWN_MODEL_COVERAGE && !spec.dense().enabled()) {
+    check.Add("planner.strategy", "KNOWN_MODEL_COVERAGE is scored on the dense model: dense.enabled is false");
+  }
   CheckEval(check, options, spec.eval());
   CheckLimits(check, spec.limits());
   // Costs are products of fields: only worth estimating once every field is in range.

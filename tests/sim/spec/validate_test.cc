@@ -334,5 +334,33 @@ TEST(ValidatePlannerCoverageTest, CoverageNeedsTheDenseModelAndValidOptions) {
   EXPECT_TRUE(FindSpecProblems(spec).empty());
 }
 
+// KNOWN_MODEL_COVERAGE (issue 24): scored on the dense model; its own section and the coverage
+// section's geometry are checked, each field by name.
+TEST(ValidatePlannerKnownModelTest, TheBaselineNeedsTheDenseModelAndValidOptions) {
+  MissionSpec spec = DefaultMissionSpec();
+  spec.mutable_planner()->set_strategy(v1::KNOWN_MODEL_COVERAGE);
+  EXPECT_TRUE(FindSpecProblems(spec).empty());
+  spec.mutable_dense()->set_enabled(false);
+  const auto problems = FindSpecProblems(spec);
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_EQ(problems[0].message,
+            "planner.strategy KNOWN_MODEL_COVERAGE is scored on the dense model: dense.enabled is false");
+  spec.mutable_dense()->set_enabled(true);
+  auto* known = spec.mutable_planner()->mutable_known_model();
+  known->set_target_coverage(0.0);
+  known->set_min_gain_samples(0);
+  known->set_max_views(5000);
+  known->set_first_tour_coverage(1.5);
+  known->set_max_slant_across_rows_deg(95.0);
+  spec.mutable_planner()->mutable_coverage()->set_bearing_step_deg(0.0);
+  EXPECT_THAT(ProblemPaths(spec),
+              ElementsAre("planner.coverage.bearing_step_deg", "planner.known_model.target_coverage",
+                          "planner.known_model.min_gain_samples", "planner.known_model.max_views",
+                          "planner.known_model.first_tour_coverage",
+                          "planner.known_model.max_slant_across_rows_deg"));
+  spec.mutable_planner()->set_strategy(v1::HELIX);  // another strategy ignores both sections
+  EXPECT_TRUE(FindSpecProblems(spec).empty());
+}
+
 }  // namespace
 }  // namespace uavrecon::spec
