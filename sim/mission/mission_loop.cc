@@ -165,19 +165,49 @@ absl::Status MissionLoop::Build(const CancelToken* cancel) {
   planner_camera.model = intrinsics;
   planner_camera.T_body_camera = renderer_->T_body_camera();
   planner_camera.close_range_m = spec_.slam().max_depth_baselines() * spec_.camera().baseline_m();
-  auto planner = planner::CreatePlanner(spec_.planner(), start.position_m,
-                                        geometry::DegToRad(spec_.vehicle().start_pose().yaw_deg()), 0.0,
-                                        planner_camera);
+  const double start_yaw_rad = geometry::DegToRad(spec_.vehicle().start_pose().yaw_deg());
+  if (spec_.planner().strategy() == v1::KNOWN_MODEL_COVERAGE) {
+    // The baseline that is given the true mesh (issue 24): its tour is planned here, from the
+    // ground truth the mission is scored on, before the planner exists.
+    world::SurfaceSamples truth = MissionGroundTruth(spec_, *scene_, cancel);
+    if (absl::Status s = CancelledAfter(cancel, "sampling the ground truth"); !s.ok()) return s;
+    if (absl::Status planned = PlanKnownModelTour(truth, planner_camera, start.position_m, start_yaw_rad);
+        !planned.ok()) {
+      return planned;
+    }
+    metrics_ = MissionSurfaceMetrics(spec_, *scene_, std::move(truth.points_m));
+  }
+  auto planner = planner::CreatePlanner(spec_.planner(), start.position_m, start_yaw_rad, 0.0, planner_camera,
+                                        known_plan_.has_value() ? &known_plan_->tour : nullptr);
   if (!planner.ok()) return planner.status();
   planner_ = std::move(*planner);
   if (absl::Status s = CancelledAfter(cancel, "making the vehicle, camera, SLAM and planner"); !s.ok()) return s;
-  metrics_ = MissionSurfaceMetrics(spec_, *scene_, MissionGroundTruth(spec_, *scene_, cancel).points_m);
-  if (absl::Status s = CancelledAfter(cancel, "sampling the ground truth"); !s.ok()) return s;
+  if (metrics_ == nullptr) {
+    metrics_ = MissionSurfaceMetrics(spec_, *scene_, MissionGroundTruth(spec_, *scene_, cancel).points_m);
+    if (absl::Status s = CancelledAfter(cancel, "sampling the ground truth"); !s.ok()) return s;
+  }
   if (!spec_.eval().reference_cloud_path().empty()) {
     auto reference = ReadPlyCloud(spec::ResolveSpecPath(options_.base_dir, spec_.eval().reference_cloud_path()));
     if (!reference.ok()) return reference.status();
     for (const auto& p : *reference) reference_cloud_.push_back(p.position_m);
   }
+  return absl::OkStatus();
+}
+
+absl::Status MissionLoop::PlanKnownModelTour(const world::SurfaceSamples& truth,
+                                              const planner::PlannerCamera& camera,
+                                              const Eigen::Vector3d& start_position_m, double start_yaw_rad) {
+  std::vector<Eigen::Vector3f> points_m;
+  std::vector<Eigen::Vector3f> normals;
+  for (size_t i = 0; i < truth.points_m.size(); ++i) {
+    if (!InsideEvaluationCrop(truth.points_m[i], spec_.planner())) continue;
+    points_m.push_back(truth.points_m[i]);
+    normals.push_back(truth.normals[i]);
+  }
+  auto plan = known_model::PlanKnownModelCoverage(spec_, *scene_, points_m, normals, camera, start_position_m,
+                                                  start_yaw_rad);
+  if (!plan.ok()) return plan.status();
+  known_plan_ = std::move(*plan);
   return absl::OkStatus();
 }
 
@@ -517,6 +547,10 @@ MissionResult MissionLoop::Summarise() {
   summary.set_time_to_dense_recall_90_s(time_to(0.90, true));
   summary.set_time_to_dense_recall_95_s(time_to(0.95, true));
   summary.set_time_to_dense_recall_99_s(time_to(0.99, true));
+  if (known_plan_.has_value()) {
+    summary.set_planner_knew_object(true);
+    summary.set_planned_coverage(known_plan_->tour.planned_coverage);
+  }
   summary.set_ate_rmse_m(ate.rmse_raw_m);
   summary.set_ate_rmse_aligned_m(ate.rmse_aligned_m);
   summary.set_path_length_m(state.path_length_m);

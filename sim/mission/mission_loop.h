@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,7 @@
 #include "sim/camera/renderer.h"
 #include "sim/dense/dense_mapper.h"
 #include "sim/eval/surface_metrics.h"
+#include "sim/known_model/known_model_plan.h"
 #include "sim/mission/frame_pipeline.h"
 #include "sim/occupancy/occupancy_map.h"
 #include "sim/mission/mission_result.h"
@@ -100,6 +102,10 @@ class MissionLoop {
   // With planner.map_source DENSE (OnPlannerTick): the dense model's points into
   // dense_planner_map_ when planner.dense_map_period_s has passed since the last time.
   void RefreshDensePlannerMap();
+  // KNOWN_MODEL_COVERAGE (issue 24): the set cover of the ground-truth samples inside the crop
+  // box, into known_plan_.
+  absl::Status PlanKnownModelTour(const world::SurfaceSamples& truth, const planner::PlannerCamera& camera,
+                                  const Eigen::Vector3d& start_position_m, double start_yaw_rad);
   // The scores of the last metrics sample (zero before the first): a cancelled mission's
   // summary, which is not scored again (against a dense ground truth that takes seconds, and a
   // cancel must not wait for it).
@@ -124,6 +130,8 @@ class MissionLoop {
   // COVERAGE_NBV's occupancy map, fed with each fused keyframe's depth; null otherwise.
   std::unique_ptr<occupancy::OccupancyMap> occupancy_;
   cv::Mat keyframe_depth_m_;  // the last fused keyframe's whole depth map (reused buffer)
+  // KNOWN_MODEL_COVERAGE's plan, made from the true mesh before the planner; empty otherwise.
+  std::optional<known_model::KnownModelPlan> known_plan_;
   std::unique_ptr<planner::Planner> planner_;
   std::unique_ptr<eval::SurfaceMetrics> metrics_;
   std::vector<Eigen::Vector3f> reference_cloud_;

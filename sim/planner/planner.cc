@@ -2,13 +2,15 @@
 
 #include "absl/strings/str_cat.h"
 #include "sim/planner/coverage_planner.h"
+#include "sim/planner/known_model_planner.h"
 
 namespace uavrecon::planner {
 
 absl::StatusOr<std::unique_ptr<Planner>> CreatePlanner(const uavrecon::v1::PlannerSpec& spec,
                                                        const Eigen::Vector3d& start_position_m,
                                                        double start_yaw_rad, double start_time_s,
-                                                       const PlannerCamera& camera) {
+                                                       const PlannerCamera& camera,
+                                                       const KnownModelTour* known_tour) {
   switch (spec.strategy()) {
     case uavrecon::v1::HELIX:
     case uavrecon::v1::DOUBLE_HELIX:
@@ -16,6 +18,15 @@ absl::StatusOr<std::unique_ptr<Planner>> CreatePlanner(const uavrecon::v1::Plann
     case uavrecon::v1::DENSITY_NBV_PLUS:
     case uavrecon::v1::COVERAGE_NBV: {
       auto planner = CoveragePlanner::Create(spec, start_position_m, start_yaw_rad, start_time_s, camera);
+      if (!planner.ok()) return planner.status();
+      return std::unique_ptr<Planner>(std::move(*planner));
+    }
+    case uavrecon::v1::KNOWN_MODEL_COVERAGE: {
+      if (known_tour == nullptr) {
+        return absl::InvalidArgumentError(
+            "planner.strategy KNOWN_MODEL_COVERAGE needs the tour planned from the object's model (the mission plans it)");
+      }
+      auto planner = KnownModelPlanner::Create(spec, start_position_m, start_yaw_rad, start_time_s, *known_tour);
       if (!planner.ok()) return planner.status();
       return std::unique_ptr<Planner>(std::move(*planner));
     }

@@ -56,6 +56,8 @@ struct PlannerCamera {
   double close_range_m = 4.4;
 };
 
+struct KnownModelTour;  // known_model_planner.h
+
 class Planner {
  public:
   virtual ~Planner() = default;
@@ -84,12 +86,15 @@ class Planner {
 
 // The planner of spec.strategy(), starting at rest at the start pose at start_time_s.
 // INVALID_ARGUMENT for a spec it cannot fly (every problem named). HELIX, DOUBLE_HELIX,
-// DENSITY_NBV, DENSITY_NBV_PLUS and COVERAGE_NBV are CoveragePlanner's.
+// DENSITY_NBV, DENSITY_NBV_PLUS and COVERAGE_NBV are CoveragePlanner's; KNOWN_MODEL_COVERAGE is
+// KnownModelPlanner's and needs `known_tour`, the tour sim/known_model planned from the true
+// mesh (copied; ignored by the other strategies).
 absl::StatusOr<std::unique_ptr<Planner>> CreatePlanner(const uavrecon::v1::PlannerSpec& spec,
                                                        const Eigen::Vector3d& start_position_m,
                                                        double start_yaw_rad,
                                                        double start_time_s = 0.0,
-                                                       const PlannerCamera& camera = {});
+                                                       const PlannerCamera& camera = {},
+                                                       const KnownModelTour* known_tour = nullptr);
 
 }  // namespace uavrecon::planner
 

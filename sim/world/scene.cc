@@ -210,6 +210,30 @@ double Scene::DistanceToSurface_m(const Eigen::Vector3d& point_m) const {
   return state.best_distance;
 }
 
+bool Scene::SegmentBlocked(const Eigen::Vector3d& from_m, const Eigen::Vector3d& to_m, double end_clearance_m) const {
+  const Eigen::Vector3d delta = to_m - from_m;
+  const double length_m = delta.norm();
+  if (!(length_m > end_clearance_m)) return false;
+  const Eigen::Vector3d direction = delta / length_m;
+  RTCRay ray;
+  ray.org_x = static_cast<float>(from_m.x());
+  ray.org_y = static_cast<float>(from_m.y());
+  ray.org_z = static_cast<float>(from_m.z());
+  ray.dir_x = static_cast<float>(direction.x());
+  ray.dir_y = static_cast<float>(direction.y());
+  ray.dir_z = static_cast<float>(direction.z());
+  ray.tnear = 0.0f;
+  ray.tfar = static_cast<float>(length_m - end_clearance_m);
+  ray.time = 0.0f;
+  ray.mask = 0xFFFFFFFFu;
+  ray.id = 0;
+  ray.flags = 0;
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  rtcOccluded1(embree_scene_, &context, &ray);
+  return ray.tfar < 0.0f;  // Embree marks an occluded ray with tfar = -inf
+}
+
 SurfaceSamples Scene::SampleSurface(double density_per_m2, uint64_t seed,
                                     const std::function<bool()>& cancelled) const {
   return SampleMeshSurface(mesh_, density_per_m2, seed, cancelled);

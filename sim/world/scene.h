@@ -69,6 +69,10 @@ class Scene {
   // shapes, closest point on the triangles (Embree point query) for meshes.
   double DistanceToSurface_m(const Eigen::Vector3d& point_m) const;
 
+  // True when the object's triangles cross the segment from `from_m` towards `to_m`, short of
+  // its last `end_clearance_m` (so a point on the surface does not hide itself). Hits decided
+  // as embree_scene()'s (the known-model baseline's visibility, issue 24).
+  bool SegmentBlocked(const Eigen::Vector3d& from_m, const Eigen::Vector3d& to_m, double end_clearance_m) const;
   // Uniform area samples of the visible surface (see ground_truth.h).
   SurfaceSamples SampleSurface(double density_per_m2, uint64_t seed,
                                const std::function<bool()>& cancelled = nullptr) const;

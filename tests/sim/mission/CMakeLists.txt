@@ -29,3 +29,9 @@ uavrecon_test(uavrecon_sim_mission_coverage_test
   SOURCES coverage_mission_test.cc
   DEPS uavrecon_sim_mission uavrecon_sim_spec
   LABELS mission)
+
+# Issue 24: a whole KNOWN_MODEL_COVERAGE mission on the reference cylinder.
+uavrecon_test(uavrecon_sim_mission_known_model_test
+  SOURCES known_model_mission_test.cc
+  DEPS uavrecon_sim_mission uavrecon_sim_spec
+  LABELS mission)

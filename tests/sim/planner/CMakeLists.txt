@@ -10,5 +10,6 @@ uavrecon_test(uavrecon_sim_planner_test
     planner_spec_test.cc
     first_flight_test.cc
     coverage_views_test.cc
+    known_model_planner_test.cc
     takeoff_return_test.cc
   DEPS uavrecon_sim_planner uavrecon_sim_spec)

@@ -1,0 +1,3 @@
+uavrecon_test(uavrecon_sim_known_model_test
+  SOURCES sample_visibility_test.cc known_model_plan_test.cc
+  DEPS uavrecon_sim_known_model uavrecon_sim_mission uavrecon_sim_world uavrecon_sim_spec)
