@@ -66,6 +66,8 @@ constexpr Strategy kCoverageStrategies[] = {
     {"density-nbv-dense", "thesis method on the dense model", v1::DENSITY_NBV, v1::DENSE},
     {"nbv-plus", "NBV+", v1::DENSITY_NBV_PLUS},
     {"coverage", "coverage NBV (issue 19)", v1::COVERAGE_NBV},
+    // Issue 24: not autonomous, it is given the true mesh; the bar the others are divided by.
+    {"known-model", "known-model baseline (knows the object)", v1::KNOWN_MODEL_COVERAGE},
 };
 
 
@@ -208,7 +210,8 @@ int RunExperiment(const ExperimentArgs& args) {
     }
     runs.push_back(job.run);
   }
-  const std::string table = ExperimentTableMarkdown(runs);
+  std::string table = ExperimentTableMarkdown(runs);
+  if (const std::string ratios = KnownModelRatioMarkdown(runs); !ratios.empty()) absl::StrAppend(&table, "\n", ratios);
   const fs::path out(args.out_dir);
   for (const auto& [name, bytes] : {std::pair<const char*, std::string>{"table.md", table},
                                     {"runs.csv", RunsCsv(jobs)},
@@ -234,8 +237,9 @@ void AddExperimentCommand(CLI::App& app, int* exit_code) {
   CLI::App* thesis = experiment->add_subcommand(
       "thesis", "Helix baseline, the thesis's density-NBV method and NBV+ over N seeds (all with the thesis's initial helix), with tables and a plot");
   CLI::App* coverage = experiment->add_subcommand(
-      "coverage", "Helix, the thesis's method (sparse and dense map), NBV+ and COVERAGE_NBV over N seeds with the "
-                  "spec's first flight, scored on the dense model (time to 90/95/99% dense recall)");
+      "coverage", "Helix, the thesis's method (sparse and dense map), NBV+, COVERAGE_NBV and the known-model baseline "
+                  "over N seeds with the spec's first flight, scored on the dense model (time to 90/95/99% dense "
+                  "recall, and as multiples of the baseline's)");
   for (CLI::App* command : {thesis, coverage}) {
     command->add_option("--out", args->out_dir, "Output folder")->required();
     command->add_option("--spec", args->spec_path, "Base spec (default: the default spec, thesis Table 5.3)");

@@ -126,6 +126,53 @@ std::string ExperimentTableMarkdown(const std::vector<ExperimentRun>& runs) {
   return table;
 }
 
+std::string KnownModelRatioMarkdown(const std::vector<ExperimentRun>& runs) {
+  std::map<uint64_t, const ExperimentRun*> baseline;  // by seed
+  for (const ExperimentRun& run : runs) {
+    if (run.summary.planner_knew_object() && run.state == v1::Mission::SUCCEEDED) baseline.emplace(run.seed, &run);
+  }
+  if (baseline.empty()) return "";
+  struct Column {
+    const char* header;
+    double (*value)(const ExperimentRun&);
+  };
+  static const Column kColumns[] = {
+      {"time to 90% dense recall", [](const ExperimentRun& r) { return TimeToDenseRecall_s(r, 0.90); }},
+      {"time to 95% dense recall", [](const ExperimentRun& r) { return TimeToDenseRecall_s(r, 0.95); }},
+      {"time to 99% dense recall", [](const ExperimentRun& r) { return TimeToDenseRecall_s(r, 0.99); }},
+      {"path", [](const ExperimentRun& r) { return r.summary.path_length_m(); }},
+  };
+  std::string table = "| strategy, as a multiple of the known-model baseline (same seed) | seeds |";
+  std::string rule = "|---|---|";
+  for (const Column& column : kColumns) {
+    absl::StrAppend(&table, " ", column.header, " |");
+    absl::StrAppend(&rule, "---|");
+  }
+  absl::StrAppend(&table, "\n", rule, "\n");
+  for (const std::string& strategy : StrategiesInOrder(runs)) {
+    std::vector<std::vector<double>> ratios(std::size(kColumns));
+    int seeds = 0;
+    for (const ExperimentRun& run : runs) {
+      const auto known = baseline.find(run.seed);
+      if (run.strategy != strategy || known == baseline.end() || run.state != v1::Mission::SUCCEEDED) continue;
+      ++seeds;
+      for (size_t c = 0; c < std::size(kColumns); ++c) {
+        const double value = kColumns[c].value(run);
+        const double reference = kColumns[c].value(*known->second);
+        // A level the run never reached is left out (and counted in "k/n").
+        ratios[c].push_back(value >= 0 && reference > 0 ? value / reference : -1.0);
+      }
+    }
+    if (seeds == 0) continue;
+    absl::StrAppend(&table, "| ", strategy, " | ", seeds, " |");
+    for (const std::vector<double>& column : ratios) {
+      absl::StrAppend(&table, " ", FormatMeanStd(MeanStdOfNonNegative(column), 2, seeds), " |");
+    }
+    absl::StrAppend(&table, "\n");
+  }
+  return table;
+}
+
 std::string ExperimentPlotSvg(const std::vector<ExperimentRun>& runs) {
   static const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e",
                                    "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};

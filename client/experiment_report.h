@@ -43,6 +43,12 @@ double TimeToDenseRecall_s(const ExperimentRun& run, double recall);
 // The Markdown table, one row per strategy in first-appearance order.
 std::string ExperimentTableMarkdown(const std::vector<ExperimentRun>& runs);
 
+// Issue 24: when `runs` hold the known-model baseline's (MissionSummary.planner_knew_object),
+// one row per strategy (the baseline's own included, all 1) of its times to 90/95/99% dense
+// recall and its path, each divided by the baseline's of the same seed: mean ± std over the
+// seeds both flew, "(k/n)" when only k of them reached the level. Empty without a baseline run.
+std::string KnownModelRatioMarkdown(const std::vector<ExperimentRun>& runs);
+
 // An SVG of two panels (map points, recall) against sim time, one colour per strategy, one
 // line per run.
 std::string ExperimentPlotSvg(const std::vector<ExperimentRun>& runs);

@@ -122,7 +122,7 @@ void AddExportCommand(CLI::App& app, int* exit_code) {
       "export-sequence", "Fly a spec and write its stereo frames, calibration and true trajectory (EuRoC layout)");
   command->add_option("--spec", args->spec_path, "Mission spec JSON (- for stdin)")->required();
   command->add_option("--out", args->out_dir, "Output folder (mav0/ is created in it)")->required();
-  command->add_option("--planner", args->planner, "Override the strategy: helix, double-helix, nbv, nbv-plus, coverage");
+  command->add_option("--planner", args->planner, "Override the strategy: helix, double-helix, nbv, nbv-plus, coverage, known-model (the baseline given the true mesh)");
   command->add_option("--max-sim-time", args->max_sim_time_s, "Stop after this many sim seconds");
   command->callback([exit_code, args] { *exit_code = Export(*args); });
 }

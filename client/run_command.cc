@@ -103,7 +103,7 @@ void AddRunCommand(CLI::App& app, int* exit_code) {
   CLI::App* run = app.add_subcommand("run", "Run one mission embedded and write its result files");
   run->add_option("--spec", args->spec_path, "Mission spec JSON (- for stdin)")->required();
   run->add_option("--out", args->out_dir, "Result folder")->required();
-  run->add_option("--planner", args->planner, "Override the strategy: helix, double-helix, nbv, nbv-plus, coverage");
+  run->add_option("--planner", args->planner, "Override the strategy: helix, double-helix, nbv, nbv-plus, coverage, known-model (the baseline given the true mesh)");
   run->add_option("--seed", args->seed, "Override the seed");
   run->add_flag("--json", args->json, "Print the summary as JSON on stdout");
   run->add_option("--threads", args->threads,

@@ -29,7 +29,7 @@ absl::StatusOr<uavrecon::v1::MissionSpec> LoadAndValidateSpec(const std::string&
 
 // Command-line overrides shared by the commands that fly a spec.
 struct SpecOverrides {
-  std::string planner;          // helix, double-helix, nbv, nbv-plus; empty keeps the spec's
+  std::string planner;          // helix, double-helix, nbv, nbv-plus, coverage, known-model; empty keeps the spec's
   int64_t seed = -1;            // negative keeps the spec's
   double max_sim_time_s = -1;   // non-positive keeps the spec's
   // The spec runs on a server: files it names are the server's (or uploads), so they are not

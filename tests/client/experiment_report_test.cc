@@ -87,5 +87,30 @@ TEST(ExperimentReportTest, PlotHasTwoPanelsWithALinePerRun) {
   EXPECT_EQ(lines, 4u);  // 2 runs x 2 panels
 }
 
+// Issue 24: each strategy's times and path divided by the known-model baseline's of the same seed.
+TEST(ExperimentReportTest, RatiosToTheKnownModelBaselineArePerSeed) {
+  auto dense_run = [](const std::string& strategy, uint64_t seed, std::vector<double> dense_recall, double path_m) {
+    ExperimentRun run = MakeRun(strategy, 3, 100, -1);
+    run.seed = seed;
+    run.summary.set_dense_keyframes(40);
+    run.summary.set_path_length_m(path_m);
+    for (int i = 0; i < 3; ++i) run.metrics[i].set_dense_recall(dense_recall[i]);
+    return run;
+  };
+  EXPECT_EQ(KnownModelRatioMarkdown({dense_run("coverage", 1, {0.5, 0.96, 1.0}, 80)}), "");  // no baseline
+  ExperimentRun known1 = dense_run("known", 1, {0.96, 0.99, 1.0}, 40);  // 95% at 1 s, 99% at 2 s
+  ExperimentRun known2 = dense_run("known", 2, {0.5, 0.96, 0.99}, 50);  // 95% at 2 s, 99% at 3 s
+  known1.summary.set_planner_knew_object(true);
+  known2.summary.set_planner_knew_object(true);
+  const std::string table = KnownModelRatioMarkdown({
+      known1, known2,
+      dense_run("coverage", 1, {0.5, 0.96, 1.0}, 80),   // 95% at 2 s: 2x; 99% at 3 s: 1.5x; path 2x
+      dense_run("coverage", 2, {0.5, 0.5, 0.96}, 100),  // 95% at 3 s: 1.5x; never 99%; path 2x
+  });
+  EXPECT_THAT(table, HasSubstr("| known | 2 | 1.00 ± 0.00 | 1.00 ± 0.00 | 1.00 ± 0.00 | 1.00 ± 0.00 |"));
+  EXPECT_THAT(table, HasSubstr("| coverage | 2 |"));
+  EXPECT_THAT(table, HasSubstr("| 1.75 ± 0.35 | 1.50 ± 0.00 (1/2) | 2.00 ± 0.00 |"));
+}
+
 }  // namespace
 }  // namespace uavrecon::client

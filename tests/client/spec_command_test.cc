@@ -185,7 +185,23 @@ TEST(RunCommandTest, PlannerCoverageIsAStrategyAndUnknownNamesListTheChoices) {
   const Result bad = RunShell(kCli + " spec default | " + kCli + " run --spec - --planner frontier --out " + out +
                               " 2>&1 >/dev/null");
   EXPECT_EQ(bad.exit_code, 2);
-  EXPECT_THAT(bad.out, HasSubstr("--planner must be helix, double-helix, nbv, nbv-plus or coverage, got \"frontier\""));
+  EXPECT_THAT(bad.out, HasSubstr("--planner must be helix, double-helix, nbv, nbv-plus, coverage or known-model, got \"frontier\""));
+}
+
+// Issue 24: `--planner known-model` flies the baseline that is given the true mesh, and its
+// summary says so.
+TEST(RunCommandTest, PlannerKnownModelIsLabelledInTheSummary) {
+  const std::string out = ::testing::TempDir() + "/run_known_model_out";
+  const Result ran = RunShell("echo '{\"camera\": {\"width_px\": 160, \"height_px\": 120}, "
+                              "\"limits\": {\"max_sim_time_s\": 2}}' | " +
+                              kCli + " run --spec - --planner known-model --threads 1 --json --out " + out + " 2>/dev/null");
+  ASSERT_EQ(ran.exit_code, 0) << ran.out;
+  std::ifstream spec_file(out + "/spec.json");
+  EXPECT_EQ(nlohmann::json::parse(spec_file)["planner"].value("strategy", ""), "KNOWN_MODEL_COVERAGE");
+  std::ifstream summary_file(out + "/summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(summary_file);
+  EXPECT_TRUE(summary.value("planner_knew_object", false));
+  EXPECT_GE(summary.value("planned_coverage", 0.0), 0.9);
 }
 
 }  // namespace

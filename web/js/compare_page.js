@@ -3,7 +3,7 @@
 import {
   listMissions, getMission, compareMissions, missionId, artifactUrl, cloudUrl, fetchBinary, fetchText,
 } from './api.js';
-import { h, showError, clearError, fixed } from './ui.js';
+import { h, showError, clearError, fixed, strategyLabel } from './ui.js';
 import { parsePly } from './ply.js';
 import { parseCsv } from './tables.js';
 import { Track } from './track.js';
@@ -16,7 +16,7 @@ const COLOUR = { a: '#4dabf7', b: '#ff9f43' };
 
 async function fillChoices() {
   const page = await listMissions({ pageSize: 200, filter: 'state=SUCCEEDED' });
-  const ids = (page.missions || []).map((m) => [missionId(m.name), m.spec?.display_name || m.spec?.planner?.strategy || '']);
+  const ids = (page.missions || []).map((m) => [missionId(m.name), m.spec?.display_name || strategyLabel(m.spec)]);
   const params = new URLSearchParams(location.search);
   for (const key of ['a', 'b']) {
     const wanted = params.get(key);
@@ -29,7 +29,7 @@ async function fillChoices() {
 
 async function loadOne(key, id) {
   const mission = await getMission(id);
-  $(`title-${key}`).textContent = `${id} · ${mission.spec?.planner?.strategy || ''}`;
+  $(`title-${key}`).textContent = `${id} · ${strategyLabel(mission.spec)}`;
   views[key].setObject(mission.spec?.scene?.object);
   const [ply, csv] = await Promise.all([fetchBinary(cloudUrl(id)), fetchText(artifactUrl(id, 'metrics.csv'))]);
   views[key].setCloud(parsePly(ply));

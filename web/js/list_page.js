@@ -1,6 +1,6 @@
 // Missions list: a table of missions (newest first), a state filter, paging, and the form.
 import { listMissions, missionId } from './api.js';
-import { h, showError, clearError, num, percent, fixed, stateBadge, missionLink } from './ui.js';
+import { h, showError, clearError, num, percent, fixed, stateBadge, missionLink, strategyLabel } from './ui.js';
 import { setUpSubmitForm } from './submit_form.js';
 
 const body = document.querySelector('#missions tbody');
@@ -24,7 +24,7 @@ function row(mission) {
   return h('tr', { 'data-id': id },
     h('td', {}, missionLink(id), spec.display_name ? h('div', { class: 'muted' }, spec.display_name) : null),
     h('td', {}, stateBadge(mission.state), mission.error ? h('div', { class: 'error-text' }, mission.error) : null),
-    h('td', {}, spec.planner?.strategy ?? '–'),
+    h('td', {}, strategyLabel(spec)),
     h('td', {}, spec.scene?.object?.shape ?? '–'),
     h('td', {}, spec.scene?.texture?.kind ?? '–'),
     h('td', { class: 'num points' }, summary ? num(summary.map_points).toLocaleString('en') : '–'),

@@ -5,7 +5,7 @@ import {
   getMission, cancelMission, deleteMission, missionId, artifactUrl, cloudUrl, liveCloudUrl,
   fetchBinary, fetchText, ENDED_STATES, token,
 } from './api.js';
-import { h, showError, num, fixed, percent, stateBadge } from './ui.js';
+import { h, showError, num, fixed, percent, stateBadge, strategyLabel } from './ui.js';
 import { parsePly } from './ply.js';
 import { parseTum, parseCsv, nbvsFromCsv } from './tables.js';
 import { ReconView } from './recon_view.js';
@@ -67,7 +67,7 @@ function showMission(m) {
   $('title').textContent = spec.display_name ? `${missionId(m.name)} · ${spec.display_name}` : missionId(m.name);
   document.title = `uavrecon · ${missionId(m.name)}`;
   $('state').replaceChildren(stateBadge(m.state));
-  $('subtitle').textContent = `${spec.planner?.strategy || '?'} on a ${object.toLowerCase()} with ` +
+  $('subtitle').textContent = `${strategyLabel(spec)} on a ${object.toLowerCase()} with ` +
     `${(spec.scene?.texture?.kind || '?').toLowerCase()} texture · seed ${spec.seed ?? 0} · created ` +
     `${m.create_time ? new Date(m.create_time).toLocaleString() : '?'}` + (m.error ? ` · error: ${m.error}` : '');
   $('compare-link').href = `compare.html?a=${encodeURIComponent(missionId(m.name))}`;

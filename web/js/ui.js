@@ -76,3 +76,11 @@ if (typeof document !== 'undefined') {
   if (document.readyState === 'loading') document.addEventListener('DOMContentLoaded', installSignIn);
   else installSignIn();
 }
+
+// The strategy of a spec as the viewer shows it: KNOWN_MODEL_COVERAGE is a baseline that is
+// given the true mesh (issue 24), never to be read as an autonomous result.
+export function strategyLabel(spec) {
+  const strategy = spec?.planner?.strategy;
+  if (!strategy) return '–';
+  return strategy === 'KNOWN_MODEL_COVERAGE' ? 'KNOWN_MODEL_COVERAGE (baseline: knows the object)' : strategy;
+}
