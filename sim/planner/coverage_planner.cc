@@ -72,12 +72,7 @@ CoveragePlanner::CoveragePlanner(const PlannerSpec& spec, const Eigen::Vector3d&
       flight_top_z_m_(spec.initial_height_m() + spec.helix_height_m() +
                       std::max(spec.nbv_z_offset_m(), 0.0)),
       limits_(LimitsForRadius(spec, spec.polar_radius_m())),
-      trajectory_([&] {
-        geometry::PoseSetpoint hold;
-        hold.position_m = start_position_m;
-        hold.yaw_rad = geometry::WrapToPi(start_yaw_rad);
-        return hold;
-      }()),
+      trajectory_(RestAt(start_position_m, start_yaw_rad)),
       growth_(spec.termination().points_growth_threshold(), spec.termination().growth_window_s()),
       camera_(camera) {
   // Thesis Algorithm 1, U_INIT (takeoff_return.h).
@@ -99,10 +94,7 @@ int CoveragePlanner::pending_nbvs() const {
 }
 
 bool CoveragePlanner::PhaseFinished(const PlannerInput& input) const {
-  const double end_s = trajectory_.end_time_s();
-  if (input.sim_time_s < end_s) return false;
-  const double miss_m = (input.vehicle_position_m - trajectory_.EndSetpoint().position_m).norm();
-  return miss_m <= kArrivalTolerance_m || input.sim_time_s >= end_s + kArrivalTimeout_s;
+  return TrajectoryFlown(trajectory_, input.sim_time_s, input.vehicle_position_m);
 }
 
 void CoveragePlanner::Update(const PlannerInput& input) {

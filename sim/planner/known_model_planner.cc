@@ -107,10 +107,7 @@ int KnownModelPlanner::pending_nbvs() const {
 }
 
 bool KnownModelPlanner::Arrived(const PlannerInput& input) const {
-  const double end_s = trajectory_.end_time_s();
-  if (input.sim_time_s < end_s) return false;
-  const double miss_m = (input.vehicle_position_m - trajectory_.EndSetpoint().position_m).norm();
-  return miss_m <= kArrivalTolerance_m || input.sim_time_s >= end_s + kArrivalTimeout_s;
+  return TrajectoryFlown(trajectory_, input.sim_time_s, input.vehicle_position_m);
 }
 
 void KnownModelPlanner::Update(const PlannerInput& input) {

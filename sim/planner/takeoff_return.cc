@@ -6,6 +6,7 @@
 #include "sim/geometry/angles.h"
 #include "sim/geometry/pose.h"
 #include "sim/planner/nbv_ordering.h"
+#include "sim/planner/planner_spec.h"
 
 namespace uavrecon::planner {
 namespace {
@@ -24,6 +25,20 @@ void AddLineWaypoint(std::vector<LineWaypoint>& waypoints, const LineWaypoint& w
 }
 
 }  // namespace
+
+geometry::PoseSetpoint RestAt(const Eigen::Vector3d& position_m, double yaw_rad) {
+  geometry::PoseSetpoint hold;
+  hold.position_m = position_m;
+  hold.yaw_rad = geometry::WrapToPi(yaw_rad);
+  return hold;
+}
+
+bool TrajectoryFlown(const Trajectory& trajectory, double sim_time_s, const Eigen::Vector3d& vehicle_position_m) {
+  const double end_s = trajectory.end_time_s();
+  if (sim_time_s < end_s) return false;
+  const double miss_m = (vehicle_position_m - trajectory.EndSetpoint().position_m).norm();
+  return miss_m <= kArrivalTolerance_m || sim_time_s >= end_s + kArrivalTimeout_s;
+}
 
 double BearingAbout(const Eigen::Vector3d& position_m, double fallback_rad) {
   return position_m.head<2>().norm() > 1e-9 ? std::atan2(position_m.y(), position_m.x()) : fallback_rad;

@@ -1,4 +1,4 @@
-// The first and last legs every strategy flies (thesis Algorithm 1): the take-off U_INIT from
+// The first and last legs every strategy flies, and when a flown phase is over (thesis Algorithm 1): the take-off U_INIT from
 // the start pose onto the polar cylinder, and the return U_REST from the cylinder to the start.
 // Shared by CoveragePlanner and KnownModelPlanner. Pure functions; thread-safe.
 #ifndef UAVRECON_SIM_PLANNER_TAKEOFF_RETURN_H_
@@ -12,6 +12,14 @@
 #include "sim/planner/polar_trajectory.h"
 
 namespace uavrecon::planner {
+
+// At rest at `position_m` facing `yaw_rad` (wrapped): where a planner holds before its first path.
+geometry::PoseSetpoint RestAt(const Eigen::Vector3d& position_m, double yaw_rad);
+
+// Whether the phase flying `trajectory` is over at `sim_time_s`: its last path has ended and the
+// vehicle (at `vehicle_position_m`, SLAM's estimate) is within kArrivalTolerance_m of its end,
+// or kArrivalTimeout_s have passed since (planner_spec.h).
+bool TrajectoryFlown(const Trajectory& trajectory, double sim_time_s, const Eigen::Vector3d& vehicle_position_m);
 
 // Bearing of a position about the z axis; `fallback_rad` on the axis.
 double BearingAbout(const Eigen::Vector3d& position_m, double fallback_rad);
