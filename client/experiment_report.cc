@@ -69,6 +69,14 @@ double TimeToDenseRecall_s(const ExperimentRun& run, double recall) {
   return -1;
 }
 
+double PathToDenseRecall_m(const ExperimentRun& run, double recall) {
+  if (run.summary.dense_keyframes() <= 0) return -1;
+  for (const v1::MetricsSample& sample : run.metrics) {
+    if (sample.dense_recall() >= recall) return sample.path_length_m();
+  }
+  return -1;
+}
+
 std::string ExperimentTableMarkdown(const std::vector<ExperimentRun>& runs) {
   struct Column {
     const char* header;
@@ -95,6 +103,9 @@ std::string ExperimentTableMarkdown(const std::vector<ExperimentRun>& runs) {
       {"time to 90% dense recall [s]", 0, [](const ExperimentRun& r) { return TimeToDenseRecall_s(r, 0.90); }},
       {"time to 95% dense recall [s]", 0, [](const ExperimentRun& r) { return TimeToDenseRecall_s(r, 0.95); }},
       {"time to 99% dense recall [s]", 0, [](const ExperimentRun& r) { return TimeToDenseRecall_s(r, 0.99); }},
+      // Issue 24: the path flown by then.
+      {"path to 95% dense recall [m]", 0, [](const ExperimentRun& r) { return PathToDenseRecall_m(r, 0.95); }},
+      {"path to 99% dense recall [m]", 0, [](const ExperimentRun& r) { return PathToDenseRecall_m(r, 0.99); }},
       {"path [m]", 0, [](const ExperimentRun& r) { return r.summary.path_length_m(); }},
       {"ATE [cm]", 1, [](const ExperimentRun& r) { return 100 * r.summary.ate_rmse_m(); }},
       {"NBVs", 0, [](const ExperimentRun& r) { return static_cast<double>(r.summary.nbv_count()); }},
@@ -140,6 +151,8 @@ std::string KnownModelRatioMarkdown(const std::vector<ExperimentRun>& runs) {
       {"time to 90% dense recall", [](const ExperimentRun& r) { return TimeToDenseRecall_s(r, 0.90); }},
       {"time to 95% dense recall", [](const ExperimentRun& r) { return TimeToDenseRecall_s(r, 0.95); }},
       {"time to 99% dense recall", [](const ExperimentRun& r) { return TimeToDenseRecall_s(r, 0.99); }},
+      {"path to 95% dense recall", [](const ExperimentRun& r) { return PathToDenseRecall_m(r, 0.95); }},
+      {"path to 99% dense recall", [](const ExperimentRun& r) { return PathToDenseRecall_m(r, 0.99); }},
       {"path", [](const ExperimentRun& r) { return r.summary.path_length_m(); }},
   };
   std::string table = "| strategy, as a multiple of the known-model baseline (same seed) | seeds |";

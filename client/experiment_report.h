@@ -40,12 +40,16 @@ double TimeToRecall_s(const std::vector<uavrecon::v1::MetricsSample>& metrics, d
 // or discarded after SLAM_LOST) or when never reached.
 double TimeToDenseRecall_s(const ExperimentRun& run, double recall);
 
+// The path length flown when the dense model first reached `recall` (issue 24); negative as
+// TimeToDenseRecall_s is.
+double PathToDenseRecall_m(const ExperimentRun& run, double recall);
+
 // The Markdown table, one row per strategy in first-appearance order.
 std::string ExperimentTableMarkdown(const std::vector<ExperimentRun>& runs);
 
 // Issue 24: when `runs` hold the known-model baseline's (MissionSummary.planner_knew_object),
 // one row per strategy (the baseline's own included, all 1) of its times to 90/95/99% dense
-// recall and its path, each divided by the baseline's of the same seed: mean ± std over the
+// recall, its paths to 95/99% and its whole path, each divided by the baseline's of the same seed: mean ± std over the
 // seeds both flew, "(k/n)" when only k of them reached the level. Empty without a baseline run.
 std::string KnownModelRatioMarkdown(const std::vector<ExperimentRun>& runs);
 

@@ -3,10 +3,13 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <sstream>
+#include <utility>
 
 #include <Eigen/Geometry>
 
@@ -306,16 +309,25 @@ absl::StatusOr<uavrecon::v1::MissionSummary> ParseSummaryJson(const std::string&
 std::vector<v1::MetricsSample> ParseMetricsCsv(const std::string& text) {
   std::vector<v1::MetricsSample> metrics;
   bool header = true;
-  // The dense columns by name: files written before the dense model have none.
-  int dense_points_column = -1, dense_recall_column = -1, dense_precision_column = -1;
+  // Columns read by name: files written before the dense model have no dense ones.
+  using DoubleSetter = void (v1::MetricsSample::*)(double);
+  const std::pair<const char*, DoubleSetter> kByName[] = {
+      {"dense_recall", &v1::MetricsSample::set_dense_recall},
+      {"dense_precision", &v1::MetricsSample::set_dense_precision},
+      {"path_length_m", &v1::MetricsSample::set_path_length_m},
+  };
+  int columns[std::size(kByName)];
+  std::fill(std::begin(columns), std::end(columns), -1);
+  int dense_points_column = -1;
   for (absl::string_view line : absl::StrSplit(text, '\n', absl::SkipEmpty())) {
     const std::vector<std::string> cells = absl::StrSplit(line, ',');
     if (header) {
       header = false;
       for (int i = 0; i < static_cast<int>(cells.size()); ++i) {
         if (cells[i] == "dense_points") dense_points_column = i;
-        if (cells[i] == "dense_recall") dense_recall_column = i;
-        if (cells[i] == "dense_precision") dense_precision_column = i;
+        for (size_t k = 0; k < std::size(kByName); ++k) {
+          if (cells[i] == kByName[k].first) columns[k] = i;
+        }
       }
       continue;
     }
@@ -330,19 +342,16 @@ std::vector<v1::MetricsSample> ParseMetricsCsv(const std::string& text) {
     sample.set_map_points(points);
     sample.set_recall(recall);
     sample.set_precision(precision);
-    double value = 0;
     int64_t count = 0;
     if (dense_points_column >= 0 && dense_points_column < static_cast<int>(cells.size()) &&
         absl::SimpleAtoi(cells[dense_points_column], &count)) {
       sample.set_dense_points(count);
     }
-    if (dense_recall_column >= 0 && dense_recall_column < static_cast<int>(cells.size()) &&
-        absl::SimpleAtod(cells[dense_recall_column], &value)) {
-      sample.set_dense_recall(value);
-    }
-    if (dense_precision_column >= 0 && dense_precision_column < static_cast<int>(cells.size()) &&
-        absl::SimpleAtod(cells[dense_precision_column], &value)) {
-      sample.set_dense_precision(value);
+    for (size_t k = 0; k < std::size(kByName); ++k) {
+      double value = 0;
+      if (columns[k] >= 0 && columns[k] < static_cast<int>(cells.size()) && absl::SimpleAtod(cells[columns[k]], &value)) {
+        (sample.*kByName[k].second)(value);
+      }
     }
     metrics.push_back(sample);
   }

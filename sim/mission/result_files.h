@@ -65,7 +65,8 @@ absl::StatusOr<uavrecon::v1::MissionSummary> ReadSummaryJson(const std::filesyst
 absl::StatusOr<uavrecon::v1::MissionSummary> ParseSummaryJson(const std::string& text, const std::string& name);
 
 // The sim time, map points, recall and precision columns of a metrics.csv written by
-// MetricsCsvBytes (the other columns are left at zero); rows that do not parse are skipped.
+// MetricsCsvBytes, and by name the path length and the dense columns (absent in older files);
+// the other columns are left at zero; rows that do not parse are skipped.
 std::vector<uavrecon::v1::MetricsSample> ParseMetricsCsv(const std::string& text);
 
 // How a mission that ended for `reason` is recorded (the rule RunMission applies): COLLISION,

@@ -94,7 +94,10 @@ TEST(ExperimentReportTest, RatiosToTheKnownModelBaselineArePerSeed) {
     run.seed = seed;
     run.summary.set_dense_keyframes(40);
     run.summary.set_path_length_m(path_m);
-    for (int i = 0; i < 3; ++i) run.metrics[i].set_dense_recall(dense_recall[i]);
+    for (int i = 0; i < 3; ++i) {
+      run.metrics[i].set_dense_recall(dense_recall[i]);
+      run.metrics[i].set_path_length_m(path_m * (i + 1) / 3.0);
+    }
     return run;
   };
   EXPECT_EQ(KnownModelRatioMarkdown({dense_run("coverage", 1, {0.5, 0.96, 1.0}, 80)}), "");  // no baseline
@@ -107,9 +110,10 @@ TEST(ExperimentReportTest, RatiosToTheKnownModelBaselineArePerSeed) {
       dense_run("coverage", 1, {0.5, 0.96, 1.0}, 80),   // 95% at 2 s: 2x; 99% at 3 s: 1.5x; path 2x
       dense_run("coverage", 2, {0.5, 0.5, 0.96}, 100),  // 95% at 3 s: 1.5x; never 99%; path 2x
   });
-  EXPECT_THAT(table, HasSubstr("| known | 2 | 1.00 ± 0.00 | 1.00 ± 0.00 | 1.00 ± 0.00 | 1.00 ± 0.00 |"));
-  EXPECT_THAT(table, HasSubstr("| coverage | 2 |"));
-  EXPECT_THAT(table, HasSubstr("| 1.75 ± 0.35 | 1.50 ± 0.00 (1/2) | 2.00 ± 0.00 |"));
+  EXPECT_THAT(table, HasSubstr("| known | 2 | 1.00 ± 0.00 | 1.00 ± 0.00 | 1.00 ± 0.00 | 1.00 ± 0.00 | 1.00 ± 0.00 | 1.00 ± 0.00 |"));
+  // Times 2x and 1.5x at 95%, 1.5x and never at 99%; paths to 95% (80 x 2/3) / (40 x 1/3) = 4 and
+  // (100 x 3/3) / (50 x 2/3) = 3, to 99% (80 x 3/3) / (40 x 2/3) = 3 and never; whole paths 2x.
+  EXPECT_THAT(table, HasSubstr("| coverage | 2 | 1.75 ± 0.35 | 1.75 ± 0.35 | 1.50 ± 0.00 (1/2) | 3.50 ± 0.71 | 3.00 ± 0.00 (1/2) | 2.00 ± 0.00 |"));
 }
 
 }  // namespace

@@ -72,6 +72,7 @@ TEST(ResultFilesTest, MetricsCsvParsesBackTheColumnsReportsUse) {
     samples[i].set_dense_points(1000 * i);
     samples[i].set_dense_recall(0.3 * i);
     samples[i].set_dense_precision(0.9);
+    samples[i].set_path_length_m(2.5 * i);
   }
   const std::vector<v1::MetricsSample> parsed = ParseMetricsCsv(MetricsCsvBytes(samples) + "garbage,row\n");
   ASSERT_EQ(parsed.size(), 3u);
@@ -83,6 +84,7 @@ TEST(ResultFilesTest, MetricsCsvParsesBackTheColumnsReportsUse) {
   EXPECT_EQ(parsed[2].dense_points(), 2000);
   EXPECT_NEAR(parsed[2].dense_recall(), 0.6, 1e-6);
   EXPECT_NEAR(parsed[1].dense_precision(), 0.9, 1e-6);
+  EXPECT_NEAR(parsed[2].path_length_m(), 5.0, 1e-6);  // issue 24's path to a dense recall
   // A file from before the dense model has no such columns: they read as 0.
   const std::vector<v1::MetricsSample> old = ParseMetricsCsv("sim_time_s,map_points,recall,precision\n1,10,0.5,0.9\n");
   ASSERT_EQ(old.size(), 1u);
