@@ -69,12 +69,14 @@ planner::CoverageView TakeOffEnd(const uavrecon::v1::PlannerSpec& planner, doubl
 
 
 // Every candidate of `placement`, each with the samples it sees (CoverageView.visible); fills
-// `plan`'s candidates, samples, stride and coverable.
+// `plan`'s candidates, samples, stride and coverable. Stops early (the rest unscored) once
+// `cancelled` returns true.
 std::vector<planner::CoverageView> SeenSamples(const uavrecon::v1::MissionSpec& spec, const world::Scene& scene,
                                                std::span<const Eigen::Vector3f> samples_m,
                                                std::span<const Eigen::Vector3f> normals,
                                                const planner::PlannerCamera& camera,
-                                               const planner::CoverageCandidateOptions& placement, KnownModelPlan* plan);
+                                               const planner::CoverageCandidateOptions& placement,
+                                               const std::function<bool()>& cancelled, KnownModelPlan* plan);
 
 // The tour of `order` (candidate indices), each view with the samples it adds to those before it
 // in flight order and their centroid.
@@ -199,7 +201,8 @@ absl::StatusOr<KnownModelPlan> PlanKnownModelCoverage(const uavrecon::v1::Missio
                                                       std::span<const Eigen::Vector3f> samples_m,
                                                       std::span<const Eigen::Vector3f> normals,
                                                       const planner::PlannerCamera& camera,
-                                                      const Eigen::Vector3d& start_position_m, double start_yaw_rad) {
+                                                      const Eigen::Vector3d& start_position_m, double start_yaw_rad,
+                                                      const std::function<bool()>& cancelled) {
   const uavrecon::v1::PlannerSpec& planner = spec.planner();
   if (planner.strategy() != uavrecon::v1::KNOWN_MODEL_COVERAGE) {
     return absl::InvalidArgumentError(absl::StrCat("the known-model plan is KNOWN_MODEL_COVERAGE's, got planner.strategy ",
@@ -216,7 +219,9 @@ absl::StatusOr<KnownModelPlan> PlanKnownModelCoverage(const uavrecon::v1::Missio
   const planner::CoverageCandidateOptions placement =
       CandidatesAround(planner, scene.object_footprint_radius_m(), TopOf(samples_m));
   KnownModelPlan plan;
-  std::vector<planner::CoverageView> candidates = SeenSamples(spec, scene, samples_m, normals, camera, placement, &plan);
+  std::vector<planner::CoverageView> candidates =
+      SeenSamples(spec, scene, samples_m, normals, camera, placement, cancelled, &plan);
+  if (cancelled && cancelled()) return absl::CancelledError("the known-model plan was cancelled while ray casting");
   const uavrecon::v1::KnownModelSpec& known = planner.known_model();
   const int target = static_cast<int>(std::ceil(known.target_coverage() * plan.samples - 1e-9));
   std::vector<std::vector<int>> visible;
@@ -264,7 +269,8 @@ std::vector<planner::CoverageView> SeenSamples(const uavrecon::v1::MissionSpec& 
                                                std::span<const Eigen::Vector3f> samples_m,
                                                std::span<const Eigen::Vector3f> normals,
                                                const planner::PlannerCamera& camera,
-                                               const planner::CoverageCandidateOptions& placement, KnownModelPlan* plan) {
+                                               const planner::CoverageCandidateOptions& placement,
+                                               const std::function<bool()>& cancelled, KnownModelPlan* plan) {
   std::vector<planner::CoverageView> candidates = planner::CandidateViewPoses(placement);
   plan->candidates = static_cast<int>(candidates.size());
   plan->sample_stride = std::max(1, static_cast<int>(std::ceil(static_cast<double>(candidates.size()) *
@@ -279,6 +285,7 @@ std::vector<planner::CoverageView> SeenSamples(const uavrecon::v1::MissionSpec& 
   const SampleVisibilityOptions visibility = VisibilityOptionsOf(spec);
   std::vector<char> coverable(points.size(), 0);
   for (planner::CoverageView& candidate : candidates) {
+    if (cancelled && cancelled()) break;  // the caller returns CANCELLED
     candidate.visible = VisibleSamples(scene, points, point_normals, camera.model,
                                        planner::CameraPoseOfView(candidate.view, camera), visibility);
     for (const int i : candidate.visible) coverable[i] = 1;

@@ -19,6 +19,7 @@
 #ifndef UAVRECON_SIM_KNOWN_MODEL_KNOWN_MODEL_PLAN_H_
 #define UAVRECON_SIM_KNOWN_MODEL_KNOWN_MODEL_PLAN_H_
 
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -66,12 +67,15 @@ struct KnownModelPlan {
 // Plans the baseline's tour for `spec` around `scene`'s object. `samples_m` and `normals` are
 // the ground-truth samples the mission is scored on, inside the evaluation crop box; the
 // start pose is the vehicle's. INVALID_ARGUMENT when the strategy is not KNOWN_MODEL_COVERAGE,
-// there are no samples, or no candidate sees min_gain_samples (naming the cause).
+// there are no samples, or no candidate sees min_gain_samples (naming the cause). `cancelled`,
+// when given, is polled before each candidate's ray casting (the costly part, seconds near
+// kMaxVisibilityTests): once it returns true the plan stops with CANCELLED.
 absl::StatusOr<KnownModelPlan> PlanKnownModelCoverage(const uavrecon::v1::MissionSpec& spec, const world::Scene& scene,
                                                       std::span<const Eigen::Vector3f> samples_m,
                                                       std::span<const Eigen::Vector3f> normals,
                                                       const planner::PlannerCamera& camera,
-                                                      const Eigen::Vector3d& start_position_m, double start_yaw_rad);
+                                                      const Eigen::Vector3d& start_position_m, double start_yaw_rad,
+                                                      const std::function<bool()>& cancelled = nullptr);
 
 // The visibility rules of `spec` (dense depth range and StereoBM's bands, coverage's distance
 // and incidence).

@@ -171,7 +171,7 @@ absl::Status MissionLoop::Build(const CancelToken* cancel) {
     // ground truth the mission is scored on, before the planner exists.
     world::SurfaceSamples truth = MissionGroundTruth(spec_, *scene_, cancel);
     if (absl::Status s = CancelledAfter(cancel, "sampling the ground truth"); !s.ok()) return s;
-    if (absl::Status planned = PlanKnownModelTour(truth, planner_camera, start.position_m, start_yaw_rad);
+    if (absl::Status planned = PlanKnownModelTour(truth, planner_camera, start.position_m, start_yaw_rad, cancel);
         !planned.ok()) {
       return planned;
     }
@@ -196,7 +196,8 @@ absl::Status MissionLoop::Build(const CancelToken* cancel) {
 
 absl::Status MissionLoop::PlanKnownModelTour(const world::SurfaceSamples& truth,
                                               const planner::PlannerCamera& camera,
-                                              const Eigen::Vector3d& start_position_m, double start_yaw_rad) {
+                                              const Eigen::Vector3d& start_position_m, double start_yaw_rad,
+                                              const CancelToken* cancel) {
   std::vector<Eigen::Vector3f> points_m;
   std::vector<Eigen::Vector3f> normals;
   for (size_t i = 0; i < truth.points_m.size(); ++i) {
@@ -204,8 +205,13 @@ absl::Status MissionLoop::PlanKnownModelTour(const world::SurfaceSamples& truth,
     points_m.push_back(truth.points_m[i]);
     normals.push_back(truth.normals[i]);
   }
+  std::function<bool()> cancelled;
+  if (cancel != nullptr) cancelled = [cancel] { return cancel->cancelled(); };
   auto plan = known_model::PlanKnownModelCoverage(spec_, *scene_, points_m, normals, camera, start_position_m,
-                                                  start_yaw_rad);
+                                                  start_yaw_rad, cancelled);
+  if (plan.status().code() == absl::StatusCode::kCancelled) {
+    return absl::CancelledError("cancelled during set-up, while planning the known-model tour");
+  }
   if (!plan.ok()) return plan.status();
   known_plan_ = std::move(*plan);
   return absl::OkStatus();

@@ -103,9 +103,10 @@ class MissionLoop {
   // dense_planner_map_ when planner.dense_map_period_s has passed since the last time.
   void RefreshDensePlannerMap();
   // KNOWN_MODEL_COVERAGE (issue 24): the set cover of the ground-truth samples inside the crop
-  // box, into known_plan_.
+  // box, into known_plan_; CANCELLED (naming the stage) once `cancel` fires while it ray casts.
   absl::Status PlanKnownModelTour(const world::SurfaceSamples& truth, const planner::PlannerCamera& camera,
-                                  const Eigen::Vector3d& start_position_m, double start_yaw_rad);
+                                  const Eigen::Vector3d& start_position_m, double start_yaw_rad,
+                                  const CancelToken* cancel);
   // The scores of the last metrics sample (zero before the first): a cancelled mission's
   // summary, which is not scored again (against a dense ground truth that takes seconds, and a
   // cancel must not wait for it).

@@ -172,5 +172,24 @@ TEST(KnownModelPlanTest, RefusesAnotherStrategyAndAnEmptySurface) {
   EXPECT_NE(empty.status().message().find("planner.crop_box"), std::string::npos);
 }
 
+TEST(KnownModelPlanTest, ACancelStopsTheRayCasting) {
+  v1::MissionSpec spec = KnownModelSpec();
+  auto scene = world::Scene::Create(spec.scene(), 1).value();
+  planner::PlannerCamera camera;
+  camera.model.width_px = 640;
+  camera.model.height_px = 480;
+  camera.model.fx_px = camera.model.fy_px = 381.0;
+  camera.model.cx_px = 319.5;
+  camera.model.cy_px = 239.5;
+  camera.model.baseline_m = 0.11;
+  const std::vector<Eigen::Vector3f> points = {{1.0f, 0.0f, 1.0f}};
+  const std::vector<Eigen::Vector3f> normals = {{1.0f, 0.0f, 0.0f}};
+  int polls = 0;
+  auto cancelled = PlanKnownModelCoverage(spec, *scene, points, normals, camera, Eigen::Vector3d(4, 0, 0), M_PI,
+                                          [&polls] { return ++polls > 3; });
+  EXPECT_EQ(cancelled.status().code(), absl::StatusCode::kCancelled);
+  EXPECT_EQ(polls, 5);  // the fourth candidate's poll stopped it, and one more after the loop
+}
+
 }  // namespace
 }  // namespace uavrecon::known_model
