@@ -10,6 +10,7 @@ uavrecon_library(uavrecon_sim_planner
     first_flight.cc
     coverage_views.cc
     takeoff_return.cc
+    plan_proto.cc
     known_model_planner.cc
     termination.cc
     planner_spec.cc

@@ -9,6 +9,7 @@
 #include "sim/geometry/pose.h"
 #include "sim/planner/coverage_views.h"
 #include "sim/planner/nbv_ordering.h"
+#include "sim/planner/plan_proto.h"
 #include "sim/planner/takeoff_return.h"
 #include "sim/occupancy/frontier.h"
 #include "sim/spec/validate.h"
@@ -23,14 +24,6 @@ using uavrecon::v1::PlannerSpec;
 // NBV+ (d): points this close to the ground plane (z = 0, where the vehicle took off) are not
 // used to measure the object's extent: stereo depth noise on the ground reaches them.
 constexpr double kGroundBand_m = 0.25;
-
-uavrecon::v1::Vector3 ToProto(const Eigen::Vector3d& v) {
-  uavrecon::v1::Vector3 out;
-  out.set_x(v.x());
-  out.set_y(v.y());
-  out.set_z(v.z());
-  return out;
-}
 
 // The occupancy voxel of a voxel centre, as a key that does not depend on the snapshot's box.
 VoxelKey OccupancyKey(const Eigen::Vector3d& centre_m, double resolution_m) {
@@ -365,12 +358,7 @@ void CoveragePlanner::StartTour(double now_s, std::vector<NbvCandidate> nbvs,
   for (size_t k = 0; k < order.size(); ++k) {
     const NbvCandidate& nbv = nbvs[order[k]];
     tour_.push_back({nbv.key, start_s + path.ArrivalTime_s(static_cast<int>(k) + 1)});
-    auto* view = plan.add_views();
-    *view->mutable_position_m() = ToProto(nbv.view.position_m);
-    view->set_yaw_deg(geometry::RadToDeg(nbv.view.yaw_rad));
-    view->set_pitch_deg(geometry::RadToDeg(nbv.view.pitch_rad));
-    *view->mutable_voxel_centroid_m() = ToProto(nbv.voxel_centroid_m);
-    view->set_voxel_points(nbv.voxel_points);
+    AddPlannedView(nbv.view, nbv.voxel_centroid_m, nbv.voxel_points, &plan);
   }
   trajectory_.Append(std::move(path), now_s);
   new_plan_ = std::move(plan);
@@ -484,12 +472,7 @@ void CoveragePlanner::StartCoverageTour(double now_s, const std::vector<Coverage
       keys.push_back(OccupancyKey(frontier[index].centre_m, resolution_m));
       centroid += frontier[index].centre_m;
     }
-    auto* view = plan.add_views();
-    *view->mutable_position_m() = ToProto(tour[k].view.position_m);
-    view->set_yaw_deg(geometry::RadToDeg(tour[k].view.yaw_rad));
-    view->set_pitch_deg(geometry::RadToDeg(tour[k].view.pitch_rad));
-    *view->mutable_voxel_centroid_m() = ToProto(centroid / std::max<size_t>(1, tour[k].visible.size()));
-    view->set_voxel_points(gains[k]);
+    AddPlannedView(tour[k].view, centroid / std::max<size_t>(1, tour[k].visible.size()), gains[k], &plan);
   }
   for (const Trajectory::Path& path : flight.paths) trajectory_.Append(path, now_s);
   new_plan_ = std::move(plan);

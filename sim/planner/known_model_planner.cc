@@ -6,20 +6,13 @@
 
 #include "absl/strings/str_format.h"
 #include "sim/geometry/angles.h"
+#include "sim/planner/plan_proto.h"
 #include "sim/planner/planner_spec.h"
 #include "sim/planner/takeoff_return.h"
 #include "sim/spec/validate.h"
 
 namespace uavrecon::planner {
 namespace {
-
-uavrecon::v1::Vector3 ToProto(const Eigen::Vector3d& v) {
-  uavrecon::v1::Vector3 out;
-  out.set_x(v.x());
-  out.set_y(v.y());
-  out.set_z(v.z());
-  return out;
-}
 
 absl::Status ValidateTour(const KnownModelTour& tour) {
   if (!(std::isfinite(tour.polar_radius_m) && tour.polar_radius_m > 0.0)) {
@@ -152,13 +145,7 @@ uavrecon::v1::NbvPlan KnownModelPlanner::MakePlan() const {
   plan.set_round(1);
   plan.set_map_points(0);  // planned from the true mesh, not from a map
   for (size_t k = 0; k < tour_.views.size(); ++k) {
-    const ViewPose& pose = tour_.views[k].view;
-    auto* view = plan.add_views();
-    *view->mutable_position_m() = ToProto(pose.position_m);
-    view->set_yaw_deg(geometry::RadToDeg(pose.yaw_rad));
-    view->set_pitch_deg(geometry::RadToDeg(pose.pitch_rad));
-    *view->mutable_voxel_centroid_m() = ToProto(tour_.new_sample_centroids_m[k]);
-    view->set_voxel_points(tour_.new_samples[k]);
+    AddPlannedView(tour_.views[k].view, tour_.new_sample_centroids_m[k], tour_.new_samples[k], &plan);
   }
   return plan;
 }
