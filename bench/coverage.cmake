@@ -6,4 +6,4 @@ uavrecon_benchmark(coverage_bench SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/coverage_b
 
 # The known-model baseline (issue 24): its whole plan before take-off on the reference cylinder.
 uavrecon_benchmark(known_model_bench SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/known_model_bench.cc
-  DEPS uavrecon_sim_known_model uavrecon_sim_planner uavrecon_sim_camera uavrecon_sim_world uavrecon_sim_spec)
+  DEPS uavrecon_sim_known_model uavrecon_sim_mission uavrecon_sim_planner uavrecon_sim_camera uavrecon_sim_world uavrecon_sim_spec)

@@ -11,6 +11,7 @@
 
 #include "sim/camera/renderer.h"
 #include "sim/known_model/known_model_plan.h"
+#include "sim/mission/cloud_evaluation.h"
 #include "sim/spec/defaults.h"
 #include "sim/world/scene.h"
 
@@ -25,21 +26,11 @@ void BM_KnownModelPlan(benchmark::State& state) {
   planner::PlannerCamera camera;
   camera.model = renderer->intrinsics();
   camera.T_body_camera = renderer->T_body_camera();
-  // The crop box the mission scores (mission::InsideEvaluationCrop).
-  const world::SurfaceSamples truth = scene->SampleSurface(spec.eval().ground_truth_density_per_m2(), spec.seed());
-  const auto& planner = spec.planner();
-  const double crop_radius_m = planner.polar_radius_m() - planner.crop_box().radial_margin_m();
-  std::vector<Eigen::Vector3f> points_m;
-  std::vector<Eigen::Vector3f> normals;
-  for (size_t i = 0; i < truth.points_m.size(); ++i) {
-    const Eigen::Vector3f& p = truth.points_m[i];
-    if (std::hypot(p.x(), p.y()) >= crop_radius_m || p.z() <= planner.crop_box().min_z_m() ||
-        p.z() >= planner.crop_box().max_z_m()) {
-      continue;
-    }
-    points_m.push_back(p);
-    normals.push_back(truth.normals[i]);
-  }
+  // The samples the mission scores and plans on.
+  const world::SurfaceSamples inside =
+      mission::CropSamplesForEvaluation(mission::MissionGroundTruth(spec, *scene), spec.planner());
+  const std::vector<Eigen::Vector3f>& points_m = inside.points_m;
+  const std::vector<Eigen::Vector3f>& normals = inside.normals;
   KnownModelPlan plan;
   for (auto _ : state) {
     plan = PlanKnownModelCoverage(spec, *scene, points_m, normals, camera, Eigen::Vector3d(4.0, 0.0, 0.0), M_PI).value();

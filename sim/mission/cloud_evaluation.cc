@@ -4,10 +4,20 @@ namespace uavrecon::mission {
 
 world::SurfaceSamples MissionGroundTruth(const uavrecon::v1::MissionSpec& spec, const world::Scene& scene,
                                          const CancelToken* cancel) {
-  std::function<bool()> cancelled;
-  if (cancel != nullptr) cancelled = [cancel] { return cancel->cancelled(); };
   // A seed of its own, so the samples do not repeat the scene's texture or noise streams.
-  return scene.SampleSurface(spec.eval().ground_truth_density_per_m2(), spec.seed() ^ 0x5a5a5a5aull, cancelled);
+  return scene.SampleSurface(spec.eval().ground_truth_density_per_m2(), spec.seed() ^ 0x5a5a5a5aull,
+                             CancelPoll(cancel));
+}
+
+world::SurfaceSamples CropSamplesForEvaluation(const world::SurfaceSamples& samples,
+                                               const uavrecon::v1::PlannerSpec& planner) {
+  world::SurfaceSamples inside;
+  for (size_t i = 0; i < samples.points_m.size(); ++i) {
+    if (!InsideEvaluationCrop(samples.points_m[i], planner)) continue;
+    inside.points_m.push_back(samples.points_m[i]);
+    inside.normals.push_back(samples.normals[i]);
+  }
+  return inside;
 }
 
 std::unique_ptr<eval::SurfaceMetrics> MissionSurfaceMetrics(const uavrecon::v1::MissionSpec& spec,

@@ -44,6 +44,12 @@ void CropForEvaluation(const Points& points, const uavrecon::v1::PlannerSpec& pl
 world::SurfaceSamples MissionGroundTruth(const uavrecon::v1::MissionSpec& spec, const world::Scene& scene,
                                          const CancelToken* cancel = nullptr);
 
+// The samples of `samples` (points with their normals) inside the crop box of `planner`
+// (InsideEvaluationCrop), in order: what dense recall is scored on, and what the known-model
+// baseline covers.
+world::SurfaceSamples CropSamplesForEvaluation(const world::SurfaceSamples& samples,
+                                               const uavrecon::v1::PlannerSpec& planner);
+
 // The metrics a mission of `spec` reports, over `samples` (MissionGroundTruth's points) with
 // the exact distance to `scene`'s surface and the spec's thresholds. `scene` must outlive it.
 std::unique_ptr<eval::SurfaceMetrics> MissionSurfaceMetrics(const uavrecon::v1::MissionSpec& spec,

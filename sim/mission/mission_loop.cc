@@ -120,9 +120,10 @@ MissionLoop::MissionLoop(const v1::MissionSpec& spec, const RunOptions& options,
     : spec_(spec), options_(options), observer_(observer), events_(observer) {}
 
 absl::Status MissionLoop::Build(const CancelToken* cancel) {
-  // The costly stages are the scene (mesh load, BVH) and the ground truth (sampling); a cancel
-  // is honoured between stages, whose cost admission bounds (sim/spec/cost.h), and while the
-  // ground truth is sampled (seconds at the sample limit).
+  // The costly stages are the scene (mesh load, BVH), the ground truth (sampling) and the
+  // known-model baseline's plan (ray casting); a cancel is honoured between stages, whose cost
+  // admission bounds (sim/spec/cost.h), while the ground truth is sampled (seconds at the
+  // sample limit) and while the plan ray casts.
   if (absl::Status s = CancelledAfter(cancel, "none of its stages"); !s.ok()) return s;
   auto scene = world::Scene::Create(spec_.scene(), spec_.seed(), options_.base_dir);
   if (!scene.ok()) return scene.status();
@@ -166,26 +167,22 @@ absl::Status MissionLoop::Build(const CancelToken* cancel) {
   planner_camera.T_body_camera = renderer_->T_body_camera();
   planner_camera.close_range_m = spec_.slam().max_depth_baselines() * spec_.camera().baseline_m();
   const double start_yaw_rad = geometry::DegToRad(spec_.vehicle().start_pose().yaw_deg());
+  // The ground truth before the planner: the known-model baseline (issue 24) plans its tour
+  // from it, the samples the mission is scored on.
+  world::SurfaceSamples truth = MissionGroundTruth(spec_, *scene_, cancel);
+  if (absl::Status s = CancelledAfter(cancel, "sampling the ground truth"); !s.ok()) return s;
   if (spec_.planner().strategy() == v1::KNOWN_MODEL_COVERAGE) {
-    // The baseline that is given the true mesh (issue 24): its tour is planned here, from the
-    // ground truth the mission is scored on, before the planner exists.
-    world::SurfaceSamples truth = MissionGroundTruth(spec_, *scene_, cancel);
-    if (absl::Status s = CancelledAfter(cancel, "sampling the ground truth"); !s.ok()) return s;
     if (absl::Status planned = PlanKnownModelTour(truth, planner_camera, start.position_m, start_yaw_rad, cancel);
         !planned.ok()) {
       return planned;
     }
-    metrics_ = MissionSurfaceMetrics(spec_, *scene_, std::move(truth.points_m));
   }
   auto planner = planner::CreatePlanner(spec_.planner(), start.position_m, start_yaw_rad, 0.0, planner_camera,
                                         known_plan_.has_value() ? &known_plan_->tour : nullptr);
   if (!planner.ok()) return planner.status();
   planner_ = std::move(*planner);
   if (absl::Status s = CancelledAfter(cancel, "making the vehicle, camera, SLAM and planner"); !s.ok()) return s;
-  if (metrics_ == nullptr) {
-    metrics_ = MissionSurfaceMetrics(spec_, *scene_, MissionGroundTruth(spec_, *scene_, cancel).points_m);
-    if (absl::Status s = CancelledAfter(cancel, "sampling the ground truth"); !s.ok()) return s;
-  }
+  metrics_ = MissionSurfaceMetrics(spec_, *scene_, std::move(truth.points_m));
   if (!spec_.eval().reference_cloud_path().empty()) {
     auto reference = ReadPlyCloud(spec::ResolveSpecPath(options_.base_dir, spec_.eval().reference_cloud_path()));
     if (!reference.ok()) return reference.status();
@@ -198,17 +195,9 @@ absl::Status MissionLoop::PlanKnownModelTour(const world::SurfaceSamples& truth,
                                               const planner::PlannerCamera& camera,
                                               const Eigen::Vector3d& start_position_m, double start_yaw_rad,
                                               const CancelToken* cancel) {
-  std::vector<Eigen::Vector3f> points_m;
-  std::vector<Eigen::Vector3f> normals;
-  for (size_t i = 0; i < truth.points_m.size(); ++i) {
-    if (!InsideEvaluationCrop(truth.points_m[i], spec_.planner())) continue;
-    points_m.push_back(truth.points_m[i]);
-    normals.push_back(truth.normals[i]);
-  }
-  std::function<bool()> cancelled;
-  if (cancel != nullptr) cancelled = [cancel] { return cancel->cancelled(); };
-  auto plan = known_model::PlanKnownModelCoverage(spec_, *scene_, points_m, normals, camera, start_position_m,
-                                                  start_yaw_rad, cancelled);
+  const world::SurfaceSamples inside = CropSamplesForEvaluation(truth, spec_.planner());
+  auto plan = known_model::PlanKnownModelCoverage(spec_, *scene_, inside.points_m, inside.normals, camera,
+                                                  start_position_m, start_yaw_rad, CancelPoll(cancel));
   if (plan.status().code() == absl::StatusCode::kCancelled) {
     return absl::CancelledError("cancelled during set-up, while planning the known-model tour");
   }

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <functional>
+
 #include <Eigen/Geometry>
 
 #include "sim/dense/tsdf_model.h"
@@ -23,6 +25,12 @@ class CancelToken {
  private:
   std::atomic<bool> cancelled_{false};
 };
+
+// `cancel` as the poll the long set-up stages take (empty when `cancel` is null).
+inline std::function<bool()> CancelPoll(const CancelToken* cancel) {
+  if (cancel == nullptr) return nullptr;
+  return [cancel] { return cancel->cancelled(); };
+}
 
 struct CloudPoint {
   Eigen::Vector3f position_m;

@@ -45,19 +45,24 @@ struct Planned {
   KnownModelPlan plan;
 };
 
+// The camera as the mission hands it to the planner (model and mount).
+planner::PlannerCamera CameraOf(const v1::MissionSpec& spec, const world::Scene& scene) {
+  auto renderer = camera::StereoRenderer::Create(spec.camera(), &scene, spec.seed()).value();
+  planner::PlannerCamera camera;
+  camera.model = renderer->intrinsics();
+  camera.T_body_camera = renderer->T_body_camera();
+  return camera;
+}
+
 // The plan a mission of `spec` makes (as sim/mission/mission_loop.cc does).
 Planned PlanFor(const v1::MissionSpec& spec, const std::filesystem::path& base_dir = {}) {
   Planned out;
   out.scene = std::move(world::Scene::Create(spec.scene(), spec.seed(), base_dir).value());
-  const world::SurfaceSamples truth = mission::MissionGroundTruth(spec, *out.scene);
-  for (size_t i = 0; i < truth.points_m.size(); ++i) {
-    if (!mission::InsideEvaluationCrop(truth.points_m[i], spec.planner())) continue;
-    out.points_m.push_back(truth.points_m[i]);
-    out.normals.push_back(truth.normals[i]);
-  }
-  auto renderer = camera::StereoRenderer::Create(spec.camera(), out.scene.get(), spec.seed()).value();
-  out.camera.model = renderer->intrinsics();
-  out.camera.T_body_camera = renderer->T_body_camera();
+  world::SurfaceSamples inside =
+      mission::CropSamplesForEvaluation(mission::MissionGroundTruth(spec, *out.scene), spec.planner());
+  out.points_m = std::move(inside.points_m);
+  out.normals = std::move(inside.normals);
+  out.camera = CameraOf(spec, *out.scene);
   const auto& start = spec.vehicle().start_pose();
   auto plan = PlanKnownModelCoverage(spec, *out.scene, out.points_m, out.normals, out.camera,
                                      Eigen::Vector3d(start.position_m().x(), start.position_m().y(), start.position_m().z()),
@@ -175,13 +180,7 @@ TEST(KnownModelPlanTest, RefusesAnotherStrategyAndAnEmptySurface) {
 TEST(KnownModelPlanTest, ACancelStopsTheRayCasting) {
   v1::MissionSpec spec = KnownModelSpec();
   auto scene = world::Scene::Create(spec.scene(), 1).value();
-  planner::PlannerCamera camera;
-  camera.model.width_px = 640;
-  camera.model.height_px = 480;
-  camera.model.fx_px = camera.model.fy_px = 381.0;
-  camera.model.cx_px = 319.5;
-  camera.model.cy_px = 239.5;
-  camera.model.baseline_m = 0.11;
+  const planner::PlannerCamera camera = CameraOf(spec, *scene);
   const std::vector<Eigen::Vector3f> points = {{1.0f, 0.0f, 1.0f}};
   const std::vector<Eigen::Vector3f> normals = {{1.0f, 0.0f, 0.0f}};
   int polls = 0;
