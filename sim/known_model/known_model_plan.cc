@@ -99,26 +99,38 @@ SampleVisibilityOptions VisibilityOptionsOf(const uavrecon::v1::MissionSpec& spe
   return options;
 }
 
-SetCover GreedySetCover(std::span<const std::vector<int>> visible, int samples, int target_items, int min_gain,
-                        int max_picks, std::span<const int> already_picked) {
+namespace {
+
+// Marks the samples `view` sees in `seen`; returns how many were not seen before.
+int MarkSeen(const planner::CoverageView& view, std::vector<char>& seen) {
+  int added = 0;
+  for (const int item : view.visible) {
+    added += seen[item] ? 0 : 1;
+    seen[item] = 1;
+  }
+  return added;
+}
+
+}  // namespace
+
+SetCover GreedySetCover(std::span<const planner::CoverageView> candidates, int samples, int target_items,
+                        int min_gain, int max_picks, std::span<const int> already_picked) {
   SetCover cover;
   std::vector<char> seen(samples, 0);
-  std::vector<char> picked(visible.size(), 0);
+  std::vector<char> picked(candidates.size(), 0);
   int covered = 0;
   for (const int c : already_picked) {
     picked[c] = 1;
-    for (const int item : visible[c]) {
-      covered += seen[item] ? 0 : 1;
-      seen[item] = 1;
-    }
+    covered += MarkSeen(candidates[c], seen);
   }
   while (covered < target_items && static_cast<int>(cover.picked.size()) < max_picks) {
     int best = -1;
     int best_gain = 0;
-    for (size_t i = 0; i < visible.size(); ++i) {
-      if (picked[i] || static_cast<int>(visible[i].size()) <= best_gain) continue;  // cannot beat the best
+    for (size_t i = 0; i < candidates.size(); ++i) {
+      const std::vector<int>& visible = candidates[i].visible;
+      if (picked[i] || static_cast<int>(visible.size()) <= best_gain) continue;  // cannot beat the best
       int gain = 0;
-      for (const int item : visible[i]) gain += seen[item] ? 0 : 1;
+      for (const int item : visible) gain += seen[item] ? 0 : 1;
       if (gain > best_gain) {
         best = static_cast<int>(i);
         best_gain = gain;
@@ -126,8 +138,7 @@ SetCover GreedySetCover(std::span<const std::vector<int>> visible, int samples, 
     }
     if (best < 0 || best_gain < min_gain) break;
     picked[best] = 1;
-    for (const int item : visible[best]) seen[item] = 1;
-    covered += best_gain;
+    covered += MarkSeen(candidates[best], seen);
     cover.picked.push_back(best);
     cover.new_gain.push_back(best_gain);
     cover.covered_after.push_back(covered);
@@ -138,20 +149,22 @@ SetCover GreedySetCover(std::span<const std::vector<int>> visible, int samples, 
 namespace {
 
 // The shortest prefix of `picks` (candidate indices) whose views together see `share` of the
-// samples; all of them when they never do.
-std::vector<int> PrefixReaching(std::span<const planner::CoverageView> candidates, std::span<const int> picks,
-                                int samples, double share) {
+// samples (all of them when they never do), and whether it does.
+struct Prefix {
+  std::vector<int> picks;
+  bool reaches_share = false;
+};
+Prefix PrefixReaching(std::span<const planner::CoverageView> candidates, std::span<const int> picks, int samples,
+                      double share) {
   std::vector<char> seen(samples, 0);
   int covered = 0;
-  std::vector<int> prefix;
+  Prefix prefix;
   for (const int c : picks) {
-    if (!prefix.empty() && covered >= share * samples) break;
-    prefix.push_back(c);
-    for (const int item : candidates[c].visible) {
-      covered += seen[item] ? 0 : 1;
-      seen[item] = 1;
-    }
+    if (covered >= share * samples) break;
+    prefix.picks.push_back(c);
+    covered += MarkSeen(candidates[c], seen);
   }
+  prefix.reaches_share = covered >= share * samples;
   return prefix;
 }
 
@@ -165,36 +178,36 @@ std::vector<int> ShortTour(std::span<const planner::CoverageView> candidates, st
   return tour;
 }
 
+// The prefix of `picks` reaching `share`, as a first tour of `rule` in a short order.
+FirstTour ShortFirstTour(FirstTour::Rule rule, std::span<const planner::CoverageView> candidates,
+                         std::span<const int> picks, int samples, double share, const planner::CoverageView& from,
+                         const planner::CoverageSelectionOptions& legs, bool* reaches_share) {
+  const Prefix prefix = PrefixReaching(candidates, picks, samples, share);
+  FirstTour tour;
+  tour.rule = rule;
+  tour.views = ShortTour(candidates, prefix.picks, from, legs);
+  tour.time_s = planner::CoverageTourTime_s(candidates, tour.views, from, legs);
+  *reaches_share = prefix.reaches_share;
+  return tour;
+}
+
 }  // namespace
 
 FirstTour PlanFirstTour(std::span<const planner::CoverageView> candidates, std::span<const int> cover_picks,
                         int samples, double share, const planner::CoverageView& from,
                         const planner::CoverageSelectionOptions& gain_over_time) {
-  // (a) The set cover's prefix: the fewest views, in a short order.
-  FirstTour tour;
-  tour.rule = FirstTour::kSetCover;
-  tour.views = ShortTour(candidates, PrefixReaching(candidates, cover_picks, samples, share), from, gain_over_time);
-  tour.time_s = planner::CoverageTourTime_s(candidates, tour.views, from, gain_over_time);
-  // (b) Greedy new gain over (flight time + cost offset) from the take-off, as COVERAGE_NBV picks
-  // (Bircher et al. 2016's ratio): more views, nearer each other; then shortened the same way.
-  const planner::CoverageSelection by_rate = planner::SelectCoverageViews(candidates, samples, from, gain_over_time);
-  FirstTour rate;
-  rate.rule = FirstTour::kGainOverTime;
-  rate.views = ShortTour(candidates, PrefixReaching(candidates, by_rate.order, samples, share), from, gain_over_time);
-  rate.time_s = planner::CoverageTourTime_s(candidates, rate.views, from, gain_over_time);
-  auto reaches = [&](const FirstTour& t) {
-    std::vector<char> seen(samples, 0);
-    int covered = 0;
-    for (const int c : t.views) {
-      for (const int item : candidates[c].visible) {
-        covered += seen[item] ? 0 : 1;
-        seen[item] = 1;
-      }
-    }
-    return covered >= share * samples;
-  };
-  if (reaches(rate) && (!reaches(tour) || rate.time_s < tour.time_s)) return rate;
-  return tour;
+  // (a) The set cover's prefix: the fewest views. (b) Greedy new gain over (flight time + cost
+  // offset) from the take-off, as COVERAGE_NBV picks (Bircher et al. 2016's ratio): more views,
+  // nearer each other. Each in a short order.
+  bool cover_reaches = false;
+  bool rate_reaches = false;
+  FirstTour cover = ShortFirstTour(FirstTour::kSetCover, candidates, cover_picks, samples, share, from,
+                                   gain_over_time, &cover_reaches);
+  FirstTour rate = ShortFirstTour(FirstTour::kGainOverTime, candidates,
+                                  planner::SelectCoverageViews(candidates, samples, from, gain_over_time).order,
+                                  samples, share, from, gain_over_time, &rate_reaches);
+  if (rate_reaches && (!cover_reaches || rate.time_s < cover.time_s)) return rate;
+  return cover;
 }
 
 absl::StatusOr<KnownModelPlan> PlanKnownModelCoverage(const uavrecon::v1::MissionSpec& spec, const world::Scene& scene,
@@ -224,9 +237,7 @@ absl::StatusOr<KnownModelPlan> PlanKnownModelCoverage(const uavrecon::v1::Missio
   if (cancelled && cancelled()) return absl::CancelledError("the known-model plan was cancelled while ray casting");
   const uavrecon::v1::KnownModelSpec& known = planner.known_model();
   const int target = static_cast<int>(std::ceil(known.target_coverage() * plan.samples - 1e-9));
-  std::vector<std::vector<int>> visible;
-  for (const planner::CoverageView& c : candidates) visible.push_back(c.visible);
-  const SetCover cover = GreedySetCover(visible, plan.samples, target, known.min_gain_samples(), known.max_views());
+  const SetCover cover = GreedySetCover(candidates, plan.samples, target, known.min_gain_samples(), known.max_views());
   if (cover.picked.empty()) {
     return absl::InvalidArgumentError(absl::StrCat(
         "known-model plan: no candidate view sees planner.known_model.min_gain_samples (",
@@ -250,7 +261,7 @@ absl::StatusOr<KnownModelPlan> PlanKnownModelCoverage(const uavrecon::v1::Missio
   const planner::CoverageView from = TakeOffEnd(planner, placement.polar_radius_m, start_position_m, start_yaw_rad);
   // Two short tours: to first_tour_coverage, then the set cover of the rest from there.
   const FirstTour first = PlanFirstTour(candidates, cover.picked, plan.samples, known.first_tour_coverage(), from, legs);
-  const SetCover rest = GreedySetCover(visible, plan.samples, target, known.min_gain_samples(),
+  const SetCover rest = GreedySetCover(candidates, plan.samples, target, known.min_gain_samples(),
                                        known.max_views() - static_cast<int>(first.views.size()), first.views);
   std::vector<int> order = first.views;
   const planner::CoverageView& first_end = first.views.empty() ? from : candidates[first.views.back()];

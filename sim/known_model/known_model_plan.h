@@ -87,12 +87,12 @@ struct SetCover {
   std::vector<int> covered_after;  // samples seen after each pick (counting already_picked's)
 };
 
-// Greedy set cover of `samples` items by `visible` (per candidate, ascending item indices):
-// after the candidates `already_picked` (not picked again, their items seen), repeatedly the
-// candidate adding the most unseen items (ties to the lower index) until `target_items` are
-// seen, no candidate adds min_gain, or max_picks more are picked.
-SetCover GreedySetCover(std::span<const std::vector<int>> visible, int samples, int target_items, int min_gain,
-                        int max_picks, std::span<const int> already_picked = {});
+// Greedy set cover of `samples` items by `candidates` (each's `visible`: the items it sees,
+// indices below `samples`): after the candidates `already_picked` (not picked again, their
+// items seen), repeatedly the candidate adding the most unseen items (ties to the lower index)
+// until `target_items` are seen, no candidate adds min_gain, or max_picks more are picked.
+SetCover GreedySetCover(std::span<const planner::CoverageView> candidates, int samples, int target_items,
+                        int min_gain, int max_picks, std::span<const int> already_picked = {});
 
 // Of two ways to reach `share`, the one with the shorter estimated flight (ties to the first):
 // (a) the prefix of the set cover `cover_picks` that reaches it; (b) the prefix of greedy new

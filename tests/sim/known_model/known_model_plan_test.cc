@@ -25,7 +25,12 @@ namespace v1 = ::uavrecon::v1;
 
 TEST(GreedySetCoverTest, PicksTheLargestNewGainFirstAndStopsAtTheTarget) {
   // Items 0..9. Candidate 1 holds most; 2 then adds the most unseen; 0 is dominated.
-  const std::vector<std::vector<int>> visible = {{0, 1}, {0, 1, 2, 3, 4, 5}, {5, 6, 7, 8}, {8, 9}};
+  auto seeing = [](std::vector<std::vector<int>> items) {
+    std::vector<planner::CoverageView> views(items.size());
+    for (size_t i = 0; i < items.size(); ++i) views[i].visible = std::move(items[i]);
+    return views;
+  };
+  const std::vector<planner::CoverageView> visible = seeing({{0, 1}, {0, 1, 2, 3, 4, 5}, {5, 6, 7, 8}, {8, 9}});
   const SetCover all = GreedySetCover(visible, 10, 10, 1, 10);
   EXPECT_EQ(all.picked, (std::vector<int>{1, 2, 3}));
   EXPECT_EQ(all.new_gain, (std::vector<int>{6, 3, 1}));
@@ -34,7 +39,11 @@ TEST(GreedySetCoverTest, PicksTheLargestNewGainFirstAndStopsAtTheTarget) {
   EXPECT_EQ(GreedySetCover(visible, 10, 10, 2, 10).picked, (std::vector<int>{1, 2}));  // 3 adds only 1
   EXPECT_EQ(GreedySetCover(visible, 10, 10, 1, 1).picked, (std::vector<int>{1}));     // max picks
   // Ties go to the lower index.
-  EXPECT_EQ(GreedySetCover(std::vector<std::vector<int>>{{0}, {1}}, 2, 1, 1, 5).picked, (std::vector<int>{0}));
+  EXPECT_EQ(GreedySetCover(seeing({{0}, {1}}), 2, 1, 1, 5).picked, (std::vector<int>{0}));
+  // After candidates already flown: their items count as seen.
+  const SetCover rest = GreedySetCover(visible, 10, 10, 1, 10, std::vector<int>{2});
+  EXPECT_EQ(rest.picked, (std::vector<int>{1, 3}));
+  EXPECT_EQ(rest.covered_after, (std::vector<int>{9, 10}));
 }
 
 struct Planned {
@@ -137,6 +146,12 @@ TEST(KnownModelPlanTest, TheReferenceCylinderIsCoveredBeforeFlight) {
   const double closest_m = ClosestApproach_m(planned, spec);
   std::printf("closest approach %.2f m\n", closest_m);
   EXPECT_GE(closest_m, spec.vehicle().collision_radius_m() + 0.5);
+  // first_tour_coverage 0: no first tour, all views ordered as one.
+  v1::MissionSpec one_tour = spec;
+  one_tour.mutable_planner()->mutable_known_model()->set_first_tour_coverage(0.0);
+  const Planned single = PlanFor(one_tour);
+  EXPECT_EQ(single.plan.first_tour_views, 0);
+  EXPECT_GE(single.plan.tour.planned_coverage, 0.99);
 }
 
 TEST(KnownModelPlanTest, AMeshObjectIsCoveredAndItsTourKeepsClear) {
