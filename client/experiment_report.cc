@@ -77,6 +77,22 @@ double PathToDenseRecall_m(const ExperimentRun& run, double recall) {
   return -1;
 }
 
+namespace {
+
+// A Markdown table's header and rule: `lead` (two cells), then each column's header.
+template <typename Columns>
+std::string TableHead(const char* lead, const Columns& columns) {
+  std::string head = lead;
+  std::string rule = "|---|---|";
+  for (const auto& column : columns) {
+    absl::StrAppend(&head, " ", column.header, " |");
+    absl::StrAppend(&rule, "---|");
+  }
+  return absl::StrCat(head, "\n", rule, "\n");
+}
+
+}  // namespace
+
 std::string ExperimentTableMarkdown(const std::vector<ExperimentRun>& runs) {
   struct Column {
     const char* header;
@@ -110,13 +126,7 @@ std::string ExperimentTableMarkdown(const std::vector<ExperimentRun>& runs) {
       {"ATE [cm]", 1, [](const ExperimentRun& r) { return 100 * r.summary.ate_rmse_m(); }},
       {"NBVs", 0, [](const ExperimentRun& r) { return static_cast<double>(r.summary.nbv_count()); }},
   };
-  std::string table = "| strategy | runs |";
-  std::string rule = "|---|---|";
-  for (const Column& column : kColumns) {
-    absl::StrAppend(&table, " ", column.header, " |");
-    absl::StrAppend(&rule, "---|");
-  }
-  absl::StrAppend(&table, "\n", rule, "\n");
+  std::string table = TableHead("| strategy | runs |", kColumns);
   for (const std::string& strategy : StrategiesInOrder(runs)) {
     std::vector<const ExperimentRun*> rows;
     int succeeded = 0;
@@ -155,13 +165,7 @@ std::string KnownModelRatioMarkdown(const std::vector<ExperimentRun>& runs) {
       {"path to 99% dense recall", [](const ExperimentRun& r) { return PathToDenseRecall_m(r, 0.99); }},
       {"path", [](const ExperimentRun& r) { return r.summary.path_length_m(); }},
   };
-  std::string table = "| strategy, as a multiple of the known-model baseline (same seed) | seeds |";
-  std::string rule = "|---|---|";
-  for (const Column& column : kColumns) {
-    absl::StrAppend(&table, " ", column.header, " |");
-    absl::StrAppend(&rule, "---|");
-  }
-  absl::StrAppend(&table, "\n", rule, "\n");
+  std::string table = TableHead("| strategy, as a multiple of the known-model baseline (same seed) | seeds |", kColumns);
   for (const std::string& strategy : StrategiesInOrder(runs)) {
     std::vector<std::vector<double>> ratios(std::size(kColumns));
     int seeds = 0;
