@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "sim/geometry/pose.h"
+#include "tests/sim/planner/view_helpers.h"
 
 namespace uavrecon::planner {
 namespace {
@@ -15,11 +16,7 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 
 CoverageView CylinderView(double theta_rad, double z_m, std::vector<int> visible, double radius_m = 4.0) {
-  CoverageView view;
-  view.view.position_m = Eigen::Vector3d(radius_m * std::cos(theta_rad), radius_m * std::sin(theta_rad), z_m);
-  view.view.yaw_rad = geometry::YawFacingAxis(view.view.position_m);
-  view.visible = std::move(visible);
-  return view;
+  return test_views::ViewOn(radius_m, theta_rad, z_m, 0.0, false, std::move(visible));
 }
 
 std::vector<int> Range(int begin, int end) {

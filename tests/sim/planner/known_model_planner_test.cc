@@ -7,6 +7,7 @@
 
 #include "sim/geometry/pose.h"
 #include "sim/spec/defaults.h"
+#include "tests/sim/planner/view_helpers.h"
 
 namespace uavrecon::planner {
 namespace {
@@ -18,14 +19,7 @@ v1::PlannerSpec Spec() {
   return spec;
 }
 
-CoverageView ViewAt(double radius_m, double theta_rad, double z_m, double pitch_rad, bool on_ring) {
-  CoverageView view;
-  view.view.position_m = Eigen::Vector3d(radius_m * std::cos(theta_rad), radius_m * std::sin(theta_rad), z_m);
-  view.view.yaw_rad = geometry::YawFacingAxis(view.view.position_m);
-  view.view.pitch_rad = pitch_rad;
-  view.on_ring = on_ring;
-  return view;
-}
+using test_views::ViewOn;
 
 // Three wall views and one from the ring above a 4.5 m top.
 KnownModelTour Tour() {
@@ -33,8 +27,8 @@ KnownModelTour Tour() {
   tour.polar_radius_m = 4.0;
   tour.ring_radius_m = 1.75;
   tour.ring_z_m = 5.5;
-  tour.views = {ViewAt(4.0, 0.5, 1.0, 0.0, false), ViewAt(4.0, 2.0, 2.5, 0.2, false),
-                ViewAt(1.75, 2.0, 5.5, 0.436, true), ViewAt(4.0, 3.5, 3.5, 0.2, false)};
+  tour.views = {ViewOn(4.0, 0.5, 1.0, 0.0, false), ViewOn(4.0, 2.0, 2.5, 0.2, false),
+                ViewOn(1.75, 2.0, 5.5, 0.436, true), ViewOn(4.0, 3.5, 3.5, 0.2, false)};
   tour.new_samples = {400, 300, 200, 100};
   tour.new_sample_centroids_m.assign(4, Eigen::Vector3d(0.5, 0.0, 2.0));
   tour.planned_coverage = 0.99;
