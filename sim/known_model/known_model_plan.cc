@@ -324,6 +324,7 @@ void FillTour(std::span<const planner::CoverageView> candidates, std::span<const
     }
     covered += added;
     tour->views.push_back(candidates[c]);
+    tour->views.back().visible.clear();  // the flight needs only the pose; the samples stay here
     tour->new_samples.push_back(added);
     tour->new_sample_centroids_m.push_back(sum / std::max(added, 1));
   }

@@ -24,7 +24,8 @@
 namespace uavrecon::planner {
 
 // A tour planned with the object's model: its views in flight order, on the polar cylinder of
-// polar_radius_m or (on_ring) on the ring of ring_radius_m at ring_z_m.
+// polar_radius_m or (on_ring) on the ring of ring_radius_m at ring_z_m (their `visible` is not
+// read: what each view was planned for is in new_samples and new_sample_centroids_m).
 struct KnownModelTour {
   double polar_radius_m = 0.0;
   double ring_radius_m = 0.0;  // 0: no ring views
