@@ -4,7 +4,7 @@ set(proto_dir ${CMAKE_CURRENT_SOURCE_DIR})
 set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/gen)
 file(MAKE_DIRECTORY ${gen_dir})
 
-set(proto_names mission service)
+set(proto_names mission service planner)
 set(generated_sources)
 foreach(proto_name ${proto_names})
   set(proto_file ${proto_dir}/uavrecon/v1/${proto_name}.proto)

@@ -234,6 +234,21 @@ void FillPlanner(uavrecon::v1::PlannerSpec* planner) {
   // rows (from 0.4 m above it, 3-5 m away: dense recall 0.87 -> 0.97 in that view,
   // docs/planner.md). 85 deg, not 90: nothing seen edge-on is counted.
   known_model->set_max_slant_across_rows_deg(85.0);
+  // EXTERNAL (issue 21): a planner process gets a minute to start (a Python interpreter with
+  // grpc and numpy starts in about a second) and 30 s per answer; the reference mission's
+  // sparse map peaks at ~20000 points (240 kB of floats per observation). The standoff is the
+  // vehicle's default collision radius (0.5 m) plus SLAM's point noise at 4 m and a margin;
+  // the envelope holds the reference scene's crop box and the polar cylinder with room.
+  auto* external = planner->mutable_external();
+  external->set_connect_timeout_s(60.0);
+  external->set_answer_timeout_s(30.0);
+  external->set_max_map_points(20000);
+  external->set_min_standoff_m(1.0);
+  external->set_min_z_m(0.3);
+  external->set_max_z_m(10.0);
+  external->set_max_horizontal_distance_m(10.0);
+  external->set_max_views_per_answer(100);
+  external->set_max_dwell_s(30.0);
 }
 
 void FillEval(uavrecon::v1::EvalSpec* eval) {

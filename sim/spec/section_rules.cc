@@ -220,6 +220,22 @@ void CheckCoverage(Checker& check, const uavrecon::v1::PlannerSpec& planner) {
   }
 }
 
+void CheckExternal(Checker& check, const uavrecon::v1::ExternalPlannerSpec& external) {
+  check.AboveUpTo("planner.external.connect_timeout_s", external.connect_timeout_s(), 0.0, 3600.0);
+  check.AboveUpTo("planner.external.answer_timeout_s", external.answer_timeout_s(), 0.0, 3600.0);
+  check.IntInRange("planner.external.max_map_points", external.max_map_points(), 0, 1000000);
+  check.AboveUpTo("planner.external.min_standoff_m", external.min_standoff_m(), 0.0, 100.0);
+  const bool min_z = check.InRange("planner.external.min_z_m", external.min_z_m(), 0.0, 500.0);
+  const bool max_z = check.AboveUpTo("planner.external.max_z_m", external.max_z_m(), 0.0, 500.0);
+  if (min_z && max_z && external.min_z_m() >= external.max_z_m()) {
+    check.Add("planner.external.max_z_m", absl::StrCat("must exceed planner.external.min_z_m ", external.min_z_m(),
+                                                       ", got ", external.max_z_m()));
+  }
+  check.AboveUpTo("planner.external.max_horizontal_distance_m", external.max_horizontal_distance_m(), 0.0, 1000.0);
+  check.IntInRange("planner.external.max_views_per_answer", external.max_views_per_answer(), 1, 10000);
+  check.InRange("planner.external.max_dwell_s", external.max_dwell_s(), 0.0, 3600.0);
+}
+
 void CheckPlanner(Checker& check, const uavrecon::v1::PlannerSpec& planner) {
   check.EnumSet("planner.strategy", planner.strategy(), uavrecon::v1::PlannerStrategy_IsValid,
                 [](int v) { return uavrecon::v1::PlannerStrategy_Name(v); });
@@ -287,6 +303,7 @@ void CheckPlanner(Checker& check, const uavrecon::v1::PlannerSpec& planner) {
     check.InRange("planner.known_model.first_tour_coverage", known.first_tour_coverage(), 0.0, 1.0);
     check.AboveUpTo("planner.known_model.max_slant_across_rows_deg", known.max_slant_across_rows_deg(), 0.0, 90.0);
   }
+  if (planner.strategy() == uavrecon::v1::EXTERNAL) CheckExternal(check, planner.external());
 }
 
 }  // namespace uavrecon::spec::internal

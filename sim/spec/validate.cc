@@ -263,6 +263,12 @@ std::vector<SpecProblem> FindSpecProblems(const MissionSpec& spec,
   if (spec.planner().strategy() == uavrecon::v1::KNOWN_MODEL_COVERAGE && !spec.dense().enabled()) {
     check.Add("planner.strategy", "KNOWN_MODEL_COVERAGE is scored on the dense model: dense.enabled is false");
   }
+  if (spec.planner().strategy() == uavrecon::v1::EXTERNAL &&
+      !(spec.planner().external().min_standoff_m() > spec.vehicle().collision_radius_m())) {
+    check.Add("planner.external.min_standoff_m",
+              absl::StrCat("must exceed vehicle.collision_radius_m ", Num(spec.vehicle().collision_radius_m()),
+                           ", got ", Num(spec.planner().external().min_standoff_m())));
+  }
   CheckEval(check, options, spec.eval());
   CheckLimits(check, spec.limits());
   // Costs are products of fields: only worth estimating once every field is in range.
