@@ -12,6 +12,8 @@ uavrecon_library(uavrecon_sim_planner
     takeoff_return.cc
     plan_proto.cc
     known_model_planner.cc
+    external_safety.cc
+    external_planner.cc
     termination.cc
     planner_spec.cc
     coverage_planner.cc

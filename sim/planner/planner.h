@@ -21,6 +21,7 @@
 #include <memory>
 #include <optional>
 #include <span>
+#include <string>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -42,6 +43,8 @@ struct PlannerInput {
   // COVERAGE_NBV's view of space: the dense depth maps cast into occupancy at SLAM's poses
   // (sim/occupancy). Null for the other strategies; COVERAGE_NBV without it sees no frontier.
   const occupancy::OccupancyMap* occupancy = nullptr;
+  // SLAM's tracking state after the last applied frame (EXTERNAL's observation reports it).
+  uavrecon::v1::TrackingState tracking = uavrecon::v1::TRACKING_STATE_UNSPECIFIED;
 };
 
 // What a planner knows of the camera it plans views for.
@@ -57,6 +60,8 @@ struct PlannerCamera {
 };
 
 struct KnownModelTour;  // known_model_planner.h
+struct ExternalSessionInfo;  // external_planner.h
+class ExternalPlannerLink;
 
 class Planner {
  public:
@@ -82,19 +87,25 @@ class Planner {
   virtual uavrecon::v1::TerminationReason termination_reason() const = 0;
   // Planned views not yet reached (for progress reports).
   virtual int pending_nbvs() const = 0;
+  // With termination reason PLANNER_FAILED: why the planner failed (the mission ends FAILED
+  // with this as its error); "" otherwise. Only EXTERNAL's planner fails.
+  virtual std::string failure() const { return ""; }
 };
 
 // The planner of spec.strategy(), starting at rest at the start pose at start_time_s.
 // INVALID_ARGUMENT for a spec it cannot fly (every problem named). HELIX, DOUBLE_HELIX,
 // DENSITY_NBV, DENSITY_NBV_PLUS and COVERAGE_NBV are CoveragePlanner's; KNOWN_MODEL_COVERAGE is
 // KnownModelPlanner's and needs `known_tour`, the tour sim/known_model planned from the true
-// mesh (copied; ignored by the other strategies).
+// mesh (copied; ignored by the other strategies). EXTERNAL is ExternalPlanner's and needs
+// `external_link` (not owned, must outlive the planner) and `external_session` (copied).
 absl::StatusOr<std::unique_ptr<Planner>> CreatePlanner(const uavrecon::v1::PlannerSpec& spec,
                                                        const Eigen::Vector3d& start_position_m,
                                                        double start_yaw_rad,
                                                        double start_time_s = 0.0,
                                                        const PlannerCamera& camera = {},
-                                                       const KnownModelTour* known_tour = nullptr);
+                                                       const KnownModelTour* known_tour = nullptr,
+                                                       ExternalPlannerLink* external_link = nullptr,
+                                                       const ExternalSessionInfo* external_session = nullptr);
 
 }  // namespace uavrecon::planner
 

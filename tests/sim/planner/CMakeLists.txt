@@ -12,4 +12,6 @@ uavrecon_test(uavrecon_sim_planner_test
     coverage_views_test.cc
     known_model_planner_test.cc
     takeoff_return_test.cc
+    external_safety_test.cc
+    external_planner_test.cc
   DEPS uavrecon_sim_planner uavrecon_sim_spec)
