@@ -14,6 +14,7 @@
 #include "sim/mission/cloud_evaluation.h"
 #include "sim/mission/result_files.h"
 #include "sim/numerics/numerics_report.h"
+#include "sim/planner/external_planner.h"
 #include "sim/spec/validate.h"
 
 namespace uavrecon::mission::internal {
@@ -177,8 +178,11 @@ absl::Status MissionLoop::Build(const CancelToken* cancel) {
       return planned;
     }
   }
+  const planner::ExternalSessionInfo external_session{options_.mission_name, spec_.seed(), spec_.camera(),
+                                                      spec_.vehicle().collision_radius_m()};
   auto planner = planner::CreatePlanner(spec_.planner(), start.position_m, start_yaw_rad, 0.0, planner_camera,
-                                        known_plan_.has_value() ? &known_plan_->tour : nullptr);
+                                        known_plan_.has_value() ? &known_plan_->tour : nullptr,
+                                        options_.external_planner, &external_session);
   if (!planner.ok()) return planner.status();
   planner_ = std::move(*planner);
   if (absl::Status s = CancelledAfter(cancel, "making the vehicle, camera, SLAM and planner"); !s.ok()) return s;
@@ -260,10 +264,10 @@ bool MissionLoop::OnPlannerTick() {
   if (spec_.planner().map_source() == v1::DENSE) {
     RefreshDensePlannerMap();
     const Clock::time_point planning = Clock::now();
-    planner_->Update({t_s_, dense_planner_map_, estimated_body_position_m_, occupancy_.get()});
+    planner_->Update({t_s_, dense_planner_map_, estimated_body_position_m_, occupancy_.get(), tracked_.state});
     result_.stage_times.planner_s += SecondsSince(planning);
   } else {
-    planner_->Update({t_s_, planner_map_, estimated_body_position_m_, occupancy_.get()});
+    planner_->Update({t_s_, planner_map_, estimated_body_position_m_, occupancy_.get(), tracked_.state});
     result_.stage_times.planner_s += SecondsSince(start);
   }
   if (auto plan = planner_->TakeNewPlan()) {
@@ -276,7 +280,11 @@ bool MissionLoop::OnPlannerTick() {
     events_.State(t_s_, v1::Mission::RUNNING, phase_, absl::StrCat("phase ", v1::FlightPhase_Name(phase_)));
   }
   if (!planner_->done()) return true;
-  End(v1::Mission::SUCCEEDED, planner_->termination_reason(), "");
+  if (planner_->termination_reason() == v1::PLANNER_FAILED) {
+    End(v1::Mission::FAILED, v1::PLANNER_FAILED, planner_->failure());
+  } else {
+    End(v1::Mission::SUCCEEDED, planner_->termination_reason(), "");
+  }
   return false;
 }
 
@@ -545,6 +553,10 @@ MissionResult MissionLoop::Summarise() {
   if (known_plan_.has_value()) {
     summary.set_planner_knew_object(true);
     summary.set_planned_coverage(known_plan_->tour.planned_coverage);
+  }
+  if (const auto* external = dynamic_cast<const planner::ExternalPlanner*>(planner_.get())) {
+    summary.set_external_planner_name(external->planner_name());
+    summary.set_planner_done_reason(external->done_reason());
   }
   summary.set_ate_rmse_m(ate.rmse_raw_m);
   summary.set_ate_rmse_aligned_m(ate.rmse_aligned_m);

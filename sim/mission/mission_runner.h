@@ -20,10 +20,12 @@
 
 #include <filesystem>
 #include <functional>
+#include <string>
 
 #include "absl/status/statusor.h"
 #include "sim/camera/renderer.h"
 #include "sim/mission/mission_result.h"
+#include "sim/planner/planner.h"
 #include "sim/spec/cost.h"
 #include "sim/vehicle/hexarotor.h"
 #include "uavrecon/v1/mission.pb.h"
@@ -49,6 +51,11 @@ struct RunOptions {
   int threads = 1;
   // Specs estimated to cost more are refused with INVALID_ARGUMENT (sim/spec/cost.h).
   spec::CostLimits cost_limits;
+  // planner.strategy EXTERNAL: the link to the planner process (not owned; must outlive the
+  // run; server/planner_link), and the name the planner is told ("missions/ID", or the local
+  // run's). Without a link an EXTERNAL spec is INVALID_ARGUMENT.
+  planner::ExternalPlannerLink* external_planner = nullptr;
+  std::string mission_name;
 };
 
 // Runs the mission to its end. Returns INVALID_ARGUMENT (every problem of the spec) or
