@@ -1,10 +1,11 @@
 add_subdirectory(auth)
+add_subdirectory(planner_link)
 
 uavrecon_library(uavrecon_server
   SOURCES asset_policy.cc event_hub.cc watch_queue.cc replay_buffer.cc mission_worker_pool.cc server_log.cc
           mission_executor.cc mission_service.cc stream_reactors.cc recon_service.cc recon_server.cc
           result_import.cc host_port.cc
-  DEPS uavrecon_storage uavrecon_sim_mission uavrecon_proto uavrecon_server_auth gRPC::grpc++ absl::status absl::time
+  DEPS uavrecon_storage uavrecon_sim_mission uavrecon_proto uavrecon_server_auth uavrecon_planner_link gRPC::grpc++ absl::status absl::time
   PRIVATE_DEPS uavrecon_sim_spec uavrecon_sim_world uavrecon_sim_eval absl::strings absl::str_format)
 # The reflection plugin registers itself from a static initialiser in its shared library;
 # --no-as-needed keeps the library linked although no symbol of it is referenced directly.

@@ -114,7 +114,24 @@ void MissionExecutor::Run(const std::string& mission_id, const mission::CancelTo
     mission::RunOptions run_options;
     run_options.threads = mission_threads_;
     run_options.cost_limits = cost_limits_;
+    run_options.mission_name = mission->name();
+    // EXTERNAL: the mission offers a slot its planner attaches to (server/planner_link).
+    std::shared_ptr<PlannerSlot> slot;
+    if (resolved->planner().strategy() == v1::EXTERNAL && planner_links_ != nullptr) {
+      slot = std::make_shared<PlannerSlot>(mission_id, resolved->planner().external(),
+                                           [&cancel] { return cancel.cancelled(); });
+      planner_links_->Add(slot);
+      run_options.external_planner = slot.get();
+    }
     absl::StatusOr<mission::MissionResult> result = mission::RunMission(*resolved, run_options, &observer, &cancel);
+    if (slot != nullptr) {
+      v1::PlannerClosing closing;
+      closing.set_state(result.ok() ? result->state : v1::Mission::FAILED);
+      closing.set_termination_reason(result.ok() ? result->summary.termination_reason() : v1::INTERNAL_ERROR);
+      closing.set_error(result.ok() ? result->error : std::string(result.status().message()));
+      slot->Close(closing);
+      planner_links_->Remove(mission_id);
+    }
     if (!result.ok()) {
       error = absl::StrCat("cannot start: ", result.status().message());
       summary.set_termination_reason(v1::INTERNAL_ERROR);

@@ -14,6 +14,7 @@
 #include "server/asset_policy.h"
 #include "server/event_hub.h"
 #include "server/live_clouds.h"
+#include "server/planner_link/planner_link_service.h"
 #include "sim/mission/mission_result.h"
 #include "sim/spec/cost.h"
 #include "storage/mission_repository.h"
@@ -49,6 +50,10 @@ class MissionExecutor {
   // Missions cancelled from now on are recorded as stopped by the server's shutdown.
   void set_shutting_down() { shutting_down_.store(true); }
 
+  // Where EXTERNAL missions offer their planner slot (not owned; null: such missions fail
+  // for want of a planner link).
+  void set_planner_links(PlannerLinkService* planner_links) { planner_links_ = planner_links; }
+
  private:
   storage::MissionRepository* repository_;
   EventHub* hub_;
@@ -57,6 +62,7 @@ class MissionExecutor {
   int mission_threads_;
   spec::CostLimits cost_limits_;  // the same the service admitted the mission with
   std::atomic<bool> shutting_down_{false};
+  PlannerLinkService* planner_links_ = nullptr;
 };
 
 }  // namespace uavrecon::server

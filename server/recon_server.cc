@@ -18,6 +18,37 @@ namespace v1 = ::uavrecon::v1;
 
 namespace {
 
+// PlannerLink on the server: a `full` token (it drives a mission, as CreateMission does), and
+// an attach to a queued or starting EXTERNAL mission waits for its slot.
+std::unique_ptr<PlannerLinkService> MakePlannerLinks(storage::MissionRepository* repository,
+                                                     std::shared_ptr<const auth::TokenTable> tokens) {
+  auto authorize = [tokens](const grpc::ServerContext& context) -> absl::Status {
+    if (tokens == nullptr) return absl::OkStatus();
+    const auto& metadata = context.client_metadata();
+    const auto found = metadata.find("authorization");
+    const absl::string_view credential = found == metadata.end()
+                                             ? absl::string_view()
+                                             : absl::string_view(found->second.data(), found->second.size());
+    return tokens->Authorize(credential, auth::Access::kFull);
+  };
+  auto check_waiting = [repository](const std::string& mission_id) -> absl::Status {
+    absl::StatusOr<v1::Mission> mission = repository->GetMission(mission_id);
+    if (!mission.ok()) return mission.status();
+    if (mission->spec().planner().strategy() != v1::EXTERNAL) {
+      return absl::FailedPreconditionError(absl::StrCat("mission ", mission_id, "'s planner.strategy is ",
+                                                        v1::PlannerStrategy_Name(mission->spec().planner().strategy()),
+                                                        ", not EXTERNAL"));
+    }
+    if (mission->state() != v1::Mission::PENDING && mission->state() != v1::Mission::RUNNING) {
+      return absl::FailedPreconditionError(
+          absl::StrCat("mission ", mission_id, " has ended (", v1::Mission::State_Name(mission->state()), ")"));
+    }
+    return absl::OkStatus();
+  };
+  return std::make_unique<PlannerLinkService>(std::move(authorize), std::move(check_waiting));
+}
+
+
 constexpr int64_t kMaxUploadBytesLimit = int64_t{1} << 30;  // gRPC's message size is an int
 
 // TLS with the certificate and key of `tls` when enabled, else plaintext.
@@ -99,6 +130,8 @@ absl::StatusOr<std::unique_ptr<ReconServer>> ReconServer::Start(const ServerOpti
   server->executor_ = std::make_unique<MissionExecutor>(server->repository_.get(), &server->hub_, server->assets_.get(),
                                                         &server->live_clouds_, options.mission_threads,
                                                         options.limits.cost);
+  server->planner_links_ = MakePlannerLinks(server->repository_.get(), options.tokens);
+  server->executor_->set_planner_links(server->planner_links_.get());
   MissionExecutor* executor = server->executor_.get();
   absl::StatusOr<std::unique_ptr<MissionWorkerPool>> pool = MissionWorkerPool::Create(
       options.workers, options.queue_capacity,
@@ -116,6 +149,7 @@ absl::StatusOr<std::unique_ptr<ReconServer>> ReconServer::Start(const ServerOpti
   grpc::ServerBuilder builder;
   builder.AddListeningPort(options.grpc_address, *credentials, &server->port_);
   builder.RegisterService(server->grpc_service_.get());
+  builder.RegisterService(server->planner_links_.get());
   // gRPC sets SO_REUSEPORT by default, so a second server on a taken port would start and
   // split the traffic with the first; refuse the port instead.
   builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);

@@ -17,6 +17,7 @@
 #include "server/event_hub.h"
 #include "server/mission_executor.h"
 #include "server/mission_worker_pool.h"
+#include "server/planner_link/planner_link_service.h"
 #include "server/recon_service.h"
 #include "storage/mission_repository.h"
 
@@ -84,6 +85,8 @@ class ReconServer {
   std::unique_ptr<AssetPolicy> assets_;
   EventHub hub_;
   LiveClouds live_clouds_;
+  // EXTERNAL missions' planner slots (issue 21); outlives the executor and the gRPC server.
+  std::unique_ptr<PlannerLinkService> planner_links_;
   std::unique_ptr<MissionExecutor> executor_;
   std::unique_ptr<MissionWorkerPool> pool_;
   std::unique_ptr<MissionService> service_;

@@ -17,4 +17,5 @@ target_compile_definitions(uavrecon_server_process_test PRIVATE
 add_dependencies(uavrecon_server_process_test uavrecon-server)
 
 add_subdirectory(auth)
+add_subdirectory(planner_link)
 add_subdirectory(http)
