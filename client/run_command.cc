@@ -27,6 +27,7 @@ struct RunArgs {
   int64_t seed = -1;
   bool json = false;
   int threads = DefaultMissionThreads();
+  ExternalPlannerArgs external;
 };
 
 int Run(const RunArgs& args) {
@@ -37,7 +38,7 @@ int Run(const RunArgs& args) {
   }
   PrintSpecWarnings(*spec, args.spec_path, std::cerr);
   return RunMissionIntoFolder(*spec, SpecBaseDir(args.spec_path), args.out_dir, args.json, {},
-                              args.threads);
+                              args.threads, args.external);
 }
 
 }  // namespace
@@ -46,12 +47,31 @@ int DefaultMissionThreads() { return std::thread::hardware_concurrency() >= 2 ? 
 
 int RunMissionIntoFolder(const v1::MissionSpec& spec, const std::filesystem::path& base_dir,
                          const std::filesystem::path& out_dir, bool json,
-                         const std::map<std::string, std::string>& labels, int threads) {
+                         const std::map<std::string, std::string>& labels, int threads,
+                         const ExternalPlannerArgs& external) {
   ProgressPrinter progress;
   mission::RunOptions options;
   options.base_dir = base_dir;
   options.threads = threads;
+  std::unique_ptr<ExternalPlannerHost> host;
+  if (spec.planner().strategy() == v1::EXTERNAL) {
+    absl::StatusOr<std::unique_ptr<ExternalPlannerHost>> started = ExternalPlannerHost::Start(spec.planner().external(), external);
+    if (!started.ok()) {
+      std::cerr << started.status().message() << "\n";
+      return kExitBadInput;
+    }
+    host = *std::move(started);
+    options.external_planner = host->link();
+    options.mission_name = "missions/local";
+  }
   auto result = mission::RunMission(spec, options, &progress, nullptr);
+  if (host != nullptr) {
+    v1::PlannerClosing closing;
+    closing.set_state(result.ok() ? result->state : v1::Mission::FAILED);
+    closing.set_termination_reason(result.ok() ? result->summary.termination_reason() : v1::INTERNAL_ERROR);
+    closing.set_error(result.ok() ? result->error : std::string(result.status().message()));
+    host->Finish(closing);
+  }
   progress.Finish();
   if (!result.ok()) {
     std::cerr << result.status().message() << "\n";
@@ -103,7 +123,11 @@ void AddRunCommand(CLI::App& app, int* exit_code) {
   CLI::App* run = app.add_subcommand("run", "Run one mission embedded and write its result files");
   run->add_option("--spec", args->spec_path, "Mission spec JSON (- for stdin)")->required();
   run->add_option("--out", args->out_dir, "Result folder")->required();
-  run->add_option("--planner", args->planner, "Override the strategy: helix, double-helix, nbv, nbv-plus, coverage, known-model (the baseline given the true mesh)");
+  run->add_option("--planner", args->planner, "Override the strategy: helix, double-helix, nbv, nbv-plus, coverage, known-model (the baseline given the true mesh), external (your planner: docs/planner-api.md)");
+  run->add_option("--planner-command", args->external.command,
+                  "EXTERNAL: the planner to start for the run (/bin/sh -c CMD; it finds the run in UAVRECON_PLANNER_*)");
+  run->add_option("--planner-listen", args->external.listen,
+                  "EXTERNAL: wait for a planner you start yourself on this loopback address (127.0.0.1:PORT)");
   run->add_option("--seed", args->seed, "Override the seed");
   run->add_flag("--json", args->json, "Print the summary as JSON on stdout");
   run->add_option("--threads", args->threads,

@@ -64,14 +64,15 @@ absl::StatusOr<uavrecon::v1::MissionSpec> LoadSpecWithOverrides(const std::strin
       {"nbv", uavrecon::v1::DENSITY_NBV},
       {"nbv-plus", uavrecon::v1::DENSITY_NBV_PLUS},
       {"coverage", uavrecon::v1::COVERAGE_NBV},
-      {"known-model", uavrecon::v1::KNOWN_MODEL_COVERAGE}};
+      {"known-model", uavrecon::v1::KNOWN_MODEL_COVERAGE},
+      {"external", uavrecon::v1::EXTERNAL}};
   auto spec = spec::LoadMissionSpecFile(path);
   if (!spec.ok()) return spec.status();
   if (!overrides.planner.empty()) {
     const auto it = kPlanners.find(overrides.planner);
     if (it == kPlanners.end()) {
       return absl::InvalidArgumentError(
-          absl::StrCat("--planner must be helix, double-helix, nbv, nbv-plus, coverage or known-model, got \"", overrides.planner, "\""));
+          absl::StrCat("--planner must be helix, double-helix, nbv, nbv-plus, coverage, known-model or external, got \"", overrides.planner, "\""));
     }
     spec->mutable_planner()->set_strategy(it->second);
   }

@@ -185,7 +185,7 @@ TEST(RunCommandTest, PlannerCoverageIsAStrategyAndUnknownNamesListTheChoices) {
   const Result bad = RunShell(kCli + " spec default | " + kCli + " run --spec - --planner frontier --out " + out +
                               " 2>&1 >/dev/null");
   EXPECT_EQ(bad.exit_code, 2);
-  EXPECT_THAT(bad.out, HasSubstr("--planner must be helix, double-helix, nbv, nbv-plus, coverage or known-model, got \"frontier\""));
+  EXPECT_THAT(bad.out, HasSubstr("--planner must be helix, double-helix, nbv, nbv-plus, coverage, known-model or external, got \"frontier\""));
 }
 
 // Issue 24: `--planner known-model` flies the baseline that is given the true mesh, and its
