@@ -79,6 +79,9 @@ uavrecon_add_module(sim/mission)
 uavrecon_add_module(storage)
 uavrecon_add_module(server)
 uavrecon_add_module(client)
+# The Python client and planner package (issue 21): sources copied and stubs generated into
+# build/python.
+add_subdirectory(clients/python)
 
 if(UAVRECON_BUILD_TESTS)
   enable_testing()

@@ -40,6 +40,9 @@ dev_packages=(
   chromium
   # the Kubernetes manifest test (tests/deploy) reads YAML with Debian's python3
   python3-yaml
+  # the Python client and planner package (clients/python, issue 21): its stubs are generated
+  # with protobuf-compiler-grpc's grpc_python_plugin, its tests run with pytest
+  python3-grpcio python3-protobuf python3-numpy python3-pytest
   # `make fuzz`: clang with libFuzzer and the sanitizer runtimes
   clang libclang-rt-14-dev
 )
