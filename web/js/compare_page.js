@@ -16,7 +16,7 @@ const COLOUR = { a: '#4dabf7', b: '#ff9f43' };
 
 async function fillChoices() {
   const page = await listMissions({ pageSize: 200, filter: 'state=SUCCEEDED' });
-  const ids = (page.missions || []).map((m) => [missionId(m.name), m.spec?.display_name || strategyLabel(m.spec)]);
+  const ids = (page.missions || []).map((m) => [missionId(m.name), m.spec?.display_name || strategyLabel(m.spec, m.summary)]);
   const params = new URLSearchParams(location.search);
   for (const key of ['a', 'b']) {
     const wanted = params.get(key);
@@ -29,7 +29,7 @@ async function fillChoices() {
 
 async function loadOne(key, id) {
   const mission = await getMission(id);
-  $(`title-${key}`).textContent = `${id} · ${strategyLabel(mission.spec)}`;
+  $(`title-${key}`).textContent = `${id} · ${strategyLabel(mission.spec, mission.summary)}`;
   views[key].setObject(mission.spec?.scene?.object);
   const [ply, csv] = await Promise.all([fetchBinary(cloudUrl(id)), fetchText(artifactUrl(id, 'metrics.csv'))]);
   views[key].setCloud(parsePly(ply));

@@ -24,7 +24,7 @@ function row(mission) {
   return h('tr', { 'data-id': id },
     h('td', {}, missionLink(id), spec.display_name ? h('div', { class: 'muted' }, spec.display_name) : null),
     h('td', {}, stateBadge(mission.state), mission.error ? h('div', { class: 'error-text' }, mission.error) : null),
-    h('td', {}, strategyLabel(spec)),
+    h('td', {}, strategyLabel(spec, summary)),
     h('td', {}, spec.scene?.object?.shape ?? '–'),
     h('td', {}, spec.scene?.texture?.kind ?? '–'),
     h('td', { class: 'num points' }, summary ? num(summary.map_points).toLocaleString('en') : '–'),

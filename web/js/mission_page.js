@@ -67,7 +67,7 @@ function showMission(m) {
   $('title').textContent = spec.display_name ? `${missionId(m.name)} · ${spec.display_name}` : missionId(m.name);
   document.title = `uavrecon · ${missionId(m.name)}`;
   $('state').replaceChildren(stateBadge(m.state));
-  $('subtitle').textContent = `${strategyLabel(spec)} on a ${object.toLowerCase()} with ` +
+  $('subtitle').textContent = `${strategyLabel(spec, m.summary)} on a ${object.toLowerCase()} with ` +
     `${(spec.scene?.texture?.kind || '?').toLowerCase()} texture · seed ${spec.seed ?? 0} · created ` +
     `${m.create_time ? new Date(m.create_time).toLocaleString() : '?'}` + (m.error ? ` · error: ${m.error}` : '');
   $('compare-link').href = `compare.html?a=${encodeURIComponent(missionId(m.name))}`;

@@ -79,8 +79,14 @@ if (typeof document !== 'undefined') {
 
 // The strategy of a spec as the viewer shows it: KNOWN_MODEL_COVERAGE is a baseline that is
 // given the true mesh (issue 24), never to be read as an autonomous result.
-export function strategyLabel(spec) {
+// The strategy as the list, mission and compare pages show it: the known-model baseline says
+// it was given the mesh, an external planner (issue 21) names itself once it has attached.
+export function strategyLabel(spec, summary) {
   const strategy = spec?.planner?.strategy;
   if (!strategy) return '–';
-  return strategy === 'KNOWN_MODEL_COVERAGE' ? 'KNOWN_MODEL_COVERAGE (baseline: knows the object)' : strategy;
+  if (strategy === 'KNOWN_MODEL_COVERAGE') return 'KNOWN_MODEL_COVERAGE (baseline: knows the object)';
+  if (strategy === 'EXTERNAL') {
+    return summary?.external_planner_name ? `EXTERNAL (planner: ${summary.external_planner_name})` : 'EXTERNAL';
+  }
+  return strategy;
 }
