@@ -80,7 +80,7 @@ clean:
 # `make test` runs the same targets briefly and deterministically without libFuzzer.
 FUZZ_BUILD_DIR ?= build-fuzz
 FUZZ_SECONDS ?= 120
-FUZZERS := spec_json_fuzzer http_input_fuzzer result_import_fuzzer
+FUZZERS := spec_json_fuzzer http_input_fuzzer result_import_fuzzer planner_answer_fuzzer
 fuzz: deps
 	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	  -DUAVRECON_LIBFUZZER=ON -DUAVRECON_BUILD_TESTS=OFF -DUAVRECON_BUILD_BENCH=OFF $(CMAKE_FLAGS)

@@ -1,3 +1,4 @@
-# Header-only: UAVRECON_CHECK (check.h), the preconditions every build type checks.
+# Header-only: UAVRECON_CHECK (check.h), the preconditions every build type checks, and
+# TruncateUtf8 (utf8.h), cutting client text without breaking a character.
 add_library(uavrecon_base INTERFACE)
 target_include_directories(uavrecon_base INTERFACE ${PROJECT_SOURCE_DIR})

@@ -3,4 +3,4 @@
 uavrecon_library(uavrecon_planner_link
   SOURCES planner_slot.cc planner_link_service.cc
   DEPS uavrecon_sim_planner uavrecon_proto gRPC::grpc++ absl::status absl::statusor
-  PRIVATE_DEPS absl::strings absl::str_format)
+  PRIVATE_DEPS uavrecon_base absl::strings absl::str_format)

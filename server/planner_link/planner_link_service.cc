@@ -5,6 +5,7 @@
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "base/utf8.h"
 
 namespace uavrecon::server {
 namespace v1 = ::uavrecon::v1;
@@ -79,7 +80,7 @@ grpc::Status PlannerLinkService::Connect(grpc::ServerContext* context,
   if (!id.ok()) return ToGrpc(id.status());
   absl::StatusOr<std::shared_ptr<PlannerSlot>> slot = FindSlot(*id, context);
   if (!slot.ok()) return ToGrpc(slot.status());
-  const std::string name = first.attach().planner_name().substr(0, kMaxPlannerNameBytes);
+  const std::string name = base::TruncateUtf8(first.attach().planner_name(), kMaxPlannerNameBytes);
   if (absl::Status attached = (*slot)->Attach(name.empty() ? "unnamed" : name, context); !attached.ok()) {
     return ToGrpc(attached);
   }

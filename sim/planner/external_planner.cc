@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "base/utf8.h"
 #include "absl/strings/str_format.h"
 #include "sim/geometry/angles.h"
 #include "sim/planner/external_safety.h"
@@ -197,7 +198,7 @@ bool ExternalPlanner::Apply(const v1::PlannerAnswer& answer, const PlannerInput&
     case v1::PlannerAnswer::kReturnToStart:
       return ApplyReturn(answer.tick(), input.sim_time_s);
     case v1::PlannerAnswer::kDone:
-      done_reason_ = answer.done().reason().substr(0, kMaxReasonBytes);
+      done_reason_ = base::TruncateUtf8(answer.done().reason(), kMaxReasonBytes);
       phase_ = v1::DONE;
       termination_reason_ = v1::PLANNER_DONE;
       return true;

@@ -32,6 +32,9 @@ std::optional<std::string> RefuseView(const Eigen::Vector3d& from_m, const uavre
       !std::isfinite(view.dwell_s())) {
     return "position_m, yaw_deg, pitch_deg and dwell_s must be finite";
   }
+  if (std::abs(view.yaw_deg()) > 360.0) {
+    return absl::StrFormat("yaw_deg %g is outside [-360, 360]", view.yaw_deg());
+  }
   if (std::abs(view.pitch_deg()) > 45.0) {
     return absl::StrFormat("pitch_deg %g is outside [-45, 45] (the helix pitch's range)", view.pitch_deg());
   }

@@ -51,6 +51,9 @@ TEST(ExternalSafetyTest, TheEnvelopeDwellPitchAndFinitenessAreChecked) {
   bad = View(4, 0, 1);
   bad.set_pitch_deg(60);
   EXPECT_THAT(*RefuseView({4, 0, 1}, bad, {}, Rules()), HasSubstr("pitch_deg 60"));
+  bad = View(4, 0, 1);
+  bad.set_yaw_deg(1e300);
+  EXPECT_THAT(*RefuseView({4, 0, 1}, bad, {}, Rules()), HasSubstr("yaw_deg"));
   bad = View(std::nan(""), 0, 1);
   EXPECT_THAT(*RefuseView({4, 0, 1}, bad, {}, Rules()), HasSubstr("finite"));
 }
