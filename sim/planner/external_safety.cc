@@ -12,8 +12,13 @@ namespace uavrecon::planner {
 std::vector<Eigen::Vector3d> StandoffPoints(std::span<const MapPoint> map, const uavrecon::v1::PlannerSpec& spec) {
   const PolarCropBox box{spec.polar_radius_m() - spec.crop_box().radial_margin_m(), spec.crop_box().min_z_m(),
                          spec.crop_box().max_z_m()};
+  const int min_observations = spec.map_source() == uavrecon::v1::DENSE ? 0 : spec.external().min_observations();
+  std::vector<MapPoint> confirmed;
+  for (const MapPoint& p : map) {
+    if (p.observations >= min_observations) confirmed.push_back(p);
+  }
   std::vector<Eigen::Vector3d> points;
-  for (const Eigen::Vector3f& p : CropToPolarBox(map, box)) points.push_back(p.cast<double>());
+  for (const Eigen::Vector3f& p : CropToPolarBox(confirmed, box)) points.push_back(p.cast<double>());
   return points;
 }
 

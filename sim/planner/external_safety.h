@@ -23,7 +23,8 @@ namespace uavrecon::planner {
 
 // The map points a leg is checked against: those of `map` inside the planner's crop box (the
 // object's region: what the built-in planners plan on; the ground below crop_box.min_z_m is
-// kept away by the envelope's min_z_m instead).
+// kept away by the envelope's min_z_m instead) and, for a sparse map, observed by at least
+// planner.external.min_observations keyframes (SLAM's unconfirmed points do not block).
 std::vector<Eigen::Vector3d> StandoffPoints(std::span<const MapPoint> map, const uavrecon::v1::PlannerSpec& spec);
 
 // Why the straight leg from `from_m` to `view` may not be flown, or nullopt when it may. The

@@ -249,6 +249,10 @@ void FillPlanner(uavrecon::v1::PlannerSpec* planner) {
   external->set_max_horizontal_distance_m(10.0);
   external->set_max_views_per_answer(100);
   external->set_max_dwell_s(30.0);
+  // At the reference helix's top (seed 1, tick 41) 40 unconfirmed points (one keyframe each)
+  // sat 0.5-1 m from the vehicle, 2 m outside the object, and refused every view; the object's
+  // points are seen by 2 or more keyframes (all but 12 of 4700).
+  external->set_min_observations(2);
 }
 
 void FillEval(uavrecon::v1::EvalSpec* eval) {

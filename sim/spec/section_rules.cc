@@ -234,6 +234,7 @@ void CheckExternal(Checker& check, const uavrecon::v1::ExternalPlannerSpec& exte
   check.AboveUpTo("planner.external.max_horizontal_distance_m", external.max_horizontal_distance_m(), 0.0, 1000.0);
   check.IntInRange("planner.external.max_views_per_answer", external.max_views_per_answer(), 1, 10000);
   check.InRange("planner.external.max_dwell_s", external.max_dwell_s(), 0.0, 3600.0);
+  check.IntInRange("planner.external.min_observations", external.min_observations(), 1, 1000);
 }
 
 void CheckPlanner(Checker& check, const uavrecon::v1::PlannerSpec& planner) {

@@ -191,7 +191,7 @@ TEST(ExternalPlannerTest, RefusedViewsAreReportedWithTheRuleAndTheRestFlown) {
   };
   auto planner = Make(&link);
   std::vector<MapPoint> object;  // a post of points at the axis
-  for (int i = 0; i < 20; ++i) object.push_back({Eigen::Vector3f(0.0f, 0.0f, 0.1f * i + 0.1f), 3});
+  for (int i = 0; i < 20; ++i) object.push_back({Eigen::Vector3f(0.0f, 0.0f, 0.1f * i + 0.1f), 3});  // confirmed
   Fly(*planner, 40.0, object);
   std::vector<v1::PlannerViewOutcome> refused;
   for (const auto& o : link.observations) {

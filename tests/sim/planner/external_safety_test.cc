@@ -58,14 +58,17 @@ TEST(ExternalSafetyTest, TheEnvelopeDwellPitchAndFinitenessAreChecked) {
   EXPECT_THAT(*RefuseView({4, 0, 1}, bad, {}, Rules()), HasSubstr("finite"));
 }
 
-TEST(ExternalSafetyTest, OnlyPointsInsideTheCropBoxCount) {
+TEST(ExternalSafetyTest, OnlyConfirmedPointsInsideTheCropBoxCount) {
   v1::PlannerSpec spec = spec::DefaultMissionSpec().planner();
   const std::vector<MapPoint> map = {{Eigen::Vector3f(0, 0, 1), 2},      // the object
                                      {Eigen::Vector3f(1, 0, 0.01f), 2},  // the ground
-                                     {Eigen::Vector3f(8, 0, 1), 2}};     // beyond the cylinder
+                                     {Eigen::Vector3f(8, 0, 1), 2},      // beyond the cylinder
+                                     {Eigen::Vector3f(3, 0, 4), 1}};     // seen by one keyframe
   const std::vector<Eigen::Vector3d> points = StandoffPoints(map, spec);
   ASSERT_EQ(points.size(), 1u);
   EXPECT_EQ(points[0], Eigen::Vector3d(0, 0, 1));
+  spec.set_map_source(v1::DENSE);  // dense points carry no keyframe count: every one is kept
+  EXPECT_EQ(StandoffPoints(map, spec).size(), 2u);
 }
 
 }  // namespace
