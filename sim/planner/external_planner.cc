@@ -226,13 +226,15 @@ bool ExternalPlanner::ApplyTour(const v1::PlannerAnswer& answer, const PlannerIn
   const std::vector<Eigen::Vector3d> standoff_points = StandoffPoints(input.map, spec_);
   v1::NbvPlan plan;
   double earliest_s = NextStart_s(now_s);
-  for (int i = 0; i < answer.tour().views_size(); ++i) {
+  const int views = answer.tour().views_size();
+  if (views > rules.max_views_per_answer()) {  // one outcome for them all: the next observation stays small
+    Refuse(answer.tick(), rules.max_views_per_answer(),
+           absl::StrCat("views ", rules.max_views_per_answer(), " to ", views - 1,
+                        " are beyond planner.external.max_views_per_answer ", rules.max_views_per_answer()),
+           now_s);
+  }
+  for (int i = 0; i < std::min(views, rules.max_views_per_answer()); ++i) {
     const v1::PlannerView& view = answer.tour().views(i);
-    if (i >= rules.max_views_per_answer()) {
-      Refuse(answer.tick(), i, absl::StrCat("beyond planner.external.max_views_per_answer ", rules.max_views_per_answer()),
-             now_s);
-      continue;
-    }
     const geometry::PoseSetpoint from = trajectory_.EndSetpoint();
     if (std::optional<std::string> reason = RefuseView(from.position_m, view, standoff_points, rules)) {
       Refuse(answer.tick(), i, *std::move(reason), now_s);

@@ -8,6 +8,11 @@
 #include "sim/planner/voxel_density.h"
 
 namespace uavrecon::planner {
+namespace {
+
+constexpr double kMaxYaw_deg = 1e6;
+
+}  // namespace
 
 std::vector<Eigen::Vector3d> StandoffPoints(std::span<const MapPoint> map, const uavrecon::v1::PlannerSpec& spec) {
   const PolarCropBox box{spec.polar_radius_m() - spec.crop_box().radial_margin_m(), spec.crop_box().min_z_m(),
@@ -37,8 +42,10 @@ std::optional<std::string> RefuseView(const Eigen::Vector3d& from_m, const uavre
       !std::isfinite(view.dwell_s())) {
     return "position_m, yaw_deg, pitch_deg and dwell_s must be finite";
   }
-  if (std::abs(view.yaw_deg()) > 360.0) {
-    return absl::StrFormat("yaw_deg %g is outside [-360, 360]", view.yaw_deg());
+  // Any heading may be given as any multiple of a turn away (the path turns the shorter way),
+  // but not so far out that degrees lose their fraction.
+  if (std::abs(view.yaw_deg()) > kMaxYaw_deg) {
+    return absl::StrFormat("yaw_deg %g is outside [-%g, %g]", view.yaw_deg(), kMaxYaw_deg, kMaxYaw_deg);
   }
   if (std::abs(view.pitch_deg()) > 45.0) {
     return absl::StrFormat("pitch_deg %g is outside [-45, 45] (the helix pitch's range)", view.pitch_deg());

@@ -28,7 +28,7 @@ namespace uavrecon::planner {
 std::vector<Eigen::Vector3d> StandoffPoints(std::span<const MapPoint> map, const uavrecon::v1::PlannerSpec& spec);
 
 // Why the straight leg from `from_m` to `view` may not be flown, or nullopt when it may. The
-// reasons name the rule and the values: a non-finite field, a yaw outside [-360, 360] deg, a
+// reasons name the rule and the values: a non-finite field, a yaw outside [-1e6, 1e6] deg, a
 // pitch outside [-45, 45] deg, a dwell outside [0, max_dwell_s],
 // a height outside [min_z_m, max_z_m], a horizontal distance from the axis above
 // max_horizontal_distance_m, or a leg passing closer than min_standoff_m to a point of

@@ -209,6 +209,33 @@ TEST(ExternalPlannerTest, RefusedViewsAreReportedWithTheRuleAndTheRestFlown) {
   EXPECT_NEAR(planner->SetpointAt(1000.0).position_m.y(), 4.0, 1e-9);
 }
 
+TEST(ExternalPlannerTest, ViewsBeyondTheLimitAreRefusedInOneOutcome) {
+  v1::PlannerSpec spec = Spec();
+  spec.mutable_external()->set_max_views_per_answer(2);
+  FakeLink link;
+  bool sent = false;
+  link.respond = [&sent](const v1::PlannerObservation& o) {
+    v1::PlannerAnswer answer;
+    if (o.phase() == v1::WAIT && !sent) {
+      sent = true;
+      for (int i = 0; i < 1000; ++i) *answer.mutable_tour()->add_views() = View(4.0, 0.0, 1.0 + 0.001 * i, 180.0);
+    }
+    return answer;
+  };
+  auto planner = Make(&link, spec);
+  Fly(*planner, 30.0);
+  std::vector<v1::PlannerViewOutcome> refused;
+  for (const auto& o : link.observations) {
+    for (const auto& outcome : o.view_outcomes()) {
+      if (outcome.kind() == v1::PlannerViewOutcome::REFUSED) refused.push_back(outcome);
+    }
+  }
+  ASSERT_EQ(refused.size(), 1u);
+  EXPECT_EQ(refused[0].index(), 2);
+  EXPECT_THAT(refused[0].reason(), HasSubstr("views 2 to 999 are beyond planner.external.max_views_per_answer 2"));
+  EXPECT_NEAR(planner->SetpointAt(1000.0).position_m.z(), 1.001, 1e-9);
+}
+
 TEST(ExternalPlannerTest, AHelixOffThePolarCylinderIsRefused) {
   FakeLink link;
   int step = 0;

@@ -54,6 +54,9 @@ TEST(ExternalSafetyTest, TheEnvelopeDwellPitchAndFinitenessAreChecked) {
   bad = View(4, 0, 1);
   bad.set_yaw_deg(1e300);
   EXPECT_THAT(*RefuseView({4, 0, 1}, bad, {}, Rules()), HasSubstr("yaw_deg"));
+  v1::PlannerView unwrapped = View(4, 0, 1);
+  unwrapped.set_yaw_deg(-540.0);  // a heading a turn and a half away is still a heading
+  EXPECT_EQ(RefuseView({4, 0, 1}, unwrapped, {}, Rules()), std::nullopt);
   bad = View(std::nan(""), 0, 1);
   EXPECT_THAT(*RefuseView({4, 0, 1}, bad, {}, Rules()), HasSubstr("finite"));
 }
