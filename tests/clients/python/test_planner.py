@@ -2,8 +2,13 @@
 (issue 21): the Python helix against the built-in one, and the documented outcome of each
 kind of bad planner."""
 import json
+import os
+import re
+import socket
+import subprocess
+import sys
 
-from conftest import EXAMPLES, python_command, run_embedded, short_spec
+from conftest import CLI, EXAMPLES, python_command, run_embedded, short_spec
 
 SCRIPTED = __import__("pathlib").Path(__file__).parent / "planners" / "scripted_planner.py"
 
@@ -100,3 +105,41 @@ def test_the_random_views_example_flies_and_comes_home(tmp_path):
     assert summary["termination_reason"] == "PLANNER_DONE"
     assert summary["external_planner_name"] == "python-random-views"
     assert summary["nbv_count"] >= 2
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_a_run_can_wait_for_a_planner_started_by_hand(tmp_path):
+    spec_path = tmp_path / "spec.json"
+    spec_path.write_text(json.dumps(short_spec()))
+    run = subprocess.Popen([CLI, "run", "--spec", str(spec_path), "--out", str(tmp_path / "out"), "--threads", "1",
+                            "--planner", "external", "--planner-listen", f"127.0.0.1:{free_port()}", "--json"],
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    seen = []
+    for line in run.stderr:  # the spec's warnings, then the line saying how to attach
+        seen.append(line)
+        if line.startswith("waiting for a planner"):
+            break
+    found = dict(re.findall(r"(UAVRECON_PLANNER_\w+)=(\S+)", seen[-1]))
+    assert set(found) == {"UAVRECON_PLANNER_ADDRESS", "UAVRECON_PLANNER_MISSION", "UAVRECON_PLANNER_TOKEN"}, seen
+    # Without the run's token the attach is refused; with it the helix flies.
+    wrong = subprocess.run([sys.executable, str(EXAMPLES / "helix_planner.py")], capture_output=True, text=True,
+                           env={**os.environ, **found, "UAVRECON_PLANNER_TOKEN": "not-the-token"})
+    assert wrong.returncode != 0 and "UNAUTHENTICATED" in wrong.stderr
+    planner = subprocess.run([sys.executable, str(EXAMPLES / "helix_planner.py")], capture_output=True, text=True,
+                             env={**os.environ, **found}, timeout=300)
+    assert planner.returncode == 0, planner.stderr
+    out, err = run.communicate(timeout=300)
+    assert run.returncode == 0, err
+    assert json.loads(out)["external_planner_name"] == "python-helix"
+
+
+def test_a_listen_address_off_loopback_is_refused(tmp_path):
+    code, _, err = run_embedded(tmp_path, short_spec(), "exposed", planner="external",
+                                extra=["--planner-listen", "0.0.0.0:5"])
+    assert code == 2
+    assert "--planner-listen must be a loopback address" in err
