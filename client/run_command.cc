@@ -7,6 +7,7 @@
 #include <string>
 #include <thread>
 
+#include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "client/exit_codes.h"
 #include "client/progress_printer.h"
@@ -101,6 +102,11 @@ int RunMissionIntoFolder(const v1::MissionSpec& spec, const std::filesystem::pat
         v1::Mission::State_Name(result->state), s.message(), s.sim_time_s(), s.wall_time_s(), s.real_time_factor(),
         s.map_points(), 100 * s.recall(), 100 * s.precision(), s.f_score(), s.ate_rmse_m(), s.path_length_m(),
         s.nbv_count(), out_dir.string());
+    if (!s.external_planner_name().empty()) {
+      std::cerr << "external planner: " << s.external_planner_name()
+                << (s.planner_done_reason().empty() ? "" : absl::StrCat(" (done: ", s.planner_done_reason(), ")"))
+                << "\n";
+    }
     if (s.dense_keyframes() > 0) {
       std::cerr << absl::StrFormat(
           "dense model: %d keyframes, %d points, %d triangles, recall %.1f%%, precision %.1f%%, F %.3f\n",
