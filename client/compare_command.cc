@@ -5,11 +5,13 @@
 #include <iostream>
 #include <memory>
 
+#include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "client/exit_codes.h"
 #include "client/remote_connection.h"
 #include "sim/eval/icp_fitness.h"
 #include "sim/mission/result_files.h"
+#include "sim/spec/json.h"
 
 namespace uavrecon::client {
 namespace {
@@ -23,20 +25,43 @@ struct CompareArgs {
   RemoteOptions remote;
 };
 
+// What flew a mission, as the viewer says it: the strategy, the external planner's name, the
+// known-model baseline's label.
+std::string StrategyLabel(v1::PlannerStrategy strategy, const v1::MissionSummary& summary) {
+  if (strategy == v1::PLANNER_STRATEGY_UNSPECIFIED) return "?";
+  if (strategy == v1::EXTERNAL && !summary.external_planner_name().empty()) {
+    return absl::StrCat("EXTERNAL: ", summary.external_planner_name());
+  }
+  if (summary.planner_knew_object()) return "KNOWN_MODEL (knew it)";
+  return v1::PlannerStrategy_Name(strategy);
+}
+
+// The strategy of a result folder's spec.json; unspecified when it has none.
+v1::PlannerStrategy FolderStrategy(const std::filesystem::path& folder) {
+  absl::StatusOr<v1::MissionSpec> spec = spec::LoadMissionSpecFile((folder / "spec.json").string());
+  return spec.ok() ? spec->planner().strategy() : v1::PLANNER_STRATEGY_UNSPECIFIED;
+}
+
 // Both summaries side by side, then the ICP figures of A against B.
-void PrintComparison(const v1::MissionSummary& a, const v1::MissionSummary& b, double max_correspondence_m,
-                     double fitness, bool converged, double mean_squared_distance_m2) {
+void PrintComparison(const v1::MissionSummary& a, const v1::MissionSummary& b, v1::PlannerStrategy strategy_a,
+                     v1::PlannerStrategy strategy_b, double max_correspondence_m, double fitness, bool converged,
+                     double mean_squared_distance_m2) {
   auto row = [](const char* name, const std::string& x, const std::string& y) {
-    std::cout << absl::StrFormat("%-24s %18s %18s\n", name, x, y);
+    std::cout << absl::StrFormat("%-24s %30s %30s\n", name, x, y);
   };
   auto num = [](double v, const char* format) { return absl::StrFormat(format, v); };
   row("", "A", "B (reference)");
+  row("strategy", StrategyLabel(strategy_a, a), StrategyLabel(strategy_b, b));
   row("ended", v1::TerminationReason_Name(a.termination_reason()), v1::TerminationReason_Name(b.termination_reason()));
   row("sim time [s]", num(a.sim_time_s(), "%.1f"), num(b.sim_time_s(), "%.1f"));
   row("map points", num(a.map_points(), "%.0f"), num(b.map_points(), "%.0f"));
   row("recall@tau", num(a.recall(), "%.4f"), num(b.recall(), "%.4f"));
   row("precision@tau", num(a.precision(), "%.4f"), num(b.precision(), "%.4f"));
   row("F-score", num(a.f_score(), "%.4f"), num(b.f_score(), "%.4f"));
+  if (a.dense_keyframes() > 0 || b.dense_keyframes() > 0) {
+    row("dense recall@tau", num(a.dense_recall(), "%.4f"), num(b.dense_recall(), "%.4f"));
+    row("dense precision@tau", num(a.dense_precision(), "%.4f"), num(b.dense_precision(), "%.4f"));
+  }
   row("time to 95% recall [s]", num(a.time_to_recall_95_s(), "%.1f"), num(b.time_to_recall_95_s(), "%.1f"));
   row("ATE RMSE [m]", num(a.ate_rmse_m(), "%.4f"), num(b.ate_rmse_m(), "%.4f"));
   row("path length [m]", num(a.path_length_m(), "%.1f"), num(b.path_length_m(), "%.1f"));
@@ -71,8 +96,8 @@ int CompareLocal(const CompareArgs& args) {
                                  icp->fitness, icp->pcl_mean_squared_distance_m2, icp->converged ? "true" : "false");
     return kExitOk;
   }
-  PrintComparison(*summary_a, *summary_b, args.max_correspondence_m, icp->fitness, icp->converged,
-                  icp->pcl_mean_squared_distance_m2);
+  PrintComparison(*summary_a, *summary_b, FolderStrategy(args.a), FolderStrategy(args.b), args.max_correspondence_m,
+                  icp->fitness, icp->converged, icp->pcl_mean_squared_distance_m2);
   return kExitOk;
 }
 
@@ -102,7 +127,8 @@ int CompareRemote(const CompareArgs& args) {
   }
   const double d_max = args.max_correspondence_m > 0 ? args.max_correspondence_m
                                                      : missions[1].spec().eval().icp_max_correspondence_m();
-  PrintComparison(missions[0].summary(), missions[1].summary(), d_max, response.icp_fitness(), response.converged(),
+  PrintComparison(missions[0].summary(), missions[1].summary(), missions[0].spec().planner().strategy(),
+                  missions[1].spec().planner().strategy(), d_max, response.icp_fitness(), response.converged(),
                   response.pcl_mean_squared_distance_m2());
   return kExitOk;
 }

@@ -28,6 +28,11 @@ def test_the_python_helix_flies_the_same_bytes_as_the_built_in_helix(tmp_path):
     assert external["termination_reason"] == "PLANNER_DONE"
     assert external["external_planner_name"] == "python-helix"
     assert external["planner_done_reason"] == "helix flown"
+    # `uavrecon compare` sets them side by side, naming what flew each.
+    compared = subprocess.run([CLI, "compare", str(tmp_path / "python"), str(tmp_path / "cpp")],
+                              capture_output=True, text=True, check=True).stdout
+    assert re.search(r"strategy +EXTERNAL: python-helix +HELIX", compared), compared
+    assert "ICP fitness of A against B (thesis 2.4, d_max 0.10 m): 1.0000" in compared
     # The lockstep reads the map where the built-in planners do: two mission threads too.
     code_2, _, err_2 = run_embedded(tmp_path, spec, "python2", planner="external", threads=2,
                                     command=python_command(EXAMPLES / "helix_planner.py"))
