@@ -6,6 +6,7 @@
 #include <pcl/registration/icp.h>
 
 #include "absl/strings/str_cat.h"
+#include "sim/eval/near_points.h"
 
 namespace uavrecon::eval {
 namespace {
@@ -40,7 +41,16 @@ double OverlapOfPcl(const pcl::PointCloud<pcl::PointXYZ>::Ptr& source,
 
 double OverlapFraction(std::span<const Eigen::Vector3f> source, std::span<const Eigen::Vector3f> reference,
                        double max_correspondence_m, const std::function<bool()>& cancelled) {
-  return OverlapOfPcl(ToPcl(source), ToPcl(reference), max_correspondence_m, cancelled);
+  constexpr size_t kPointsPerPoll = 4096;
+  if (source.empty() || reference.empty()) return 0.0;
+  if (!(max_correspondence_m > 0)) return OverlapOfPcl(ToPcl(source), ToPcl(reference), max_correspondence_m, cancelled);
+  const NearPointIndex index(source, max_correspondence_m);
+  int64_t matched = 0;
+  for (size_t i = 0; i < reference.size(); ++i) {
+    if (cancelled && i % kPointsPerPoll == 0 && cancelled()) break;
+    if (index.AnyWithin(reference[i])) ++matched;
+  }
+  return static_cast<double>(matched) / reference.size();
 }
 
 absl::StatusOr<IcpComparison> CompareClouds(std::span<const Eigen::Vector3f> source,

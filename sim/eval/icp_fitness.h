@@ -29,7 +29,8 @@ absl::StatusOr<IcpComparison> CompareClouds(std::span<const Eigen::Vector3f> sou
                                             std::span<const Eigen::Vector3f> reference,
                                             double max_correspondence_m);
 
-// The thesis's fitness without alignment: reference points with a source point within d_max.
+// The thesis's fitness without alignment: reference points with a source point within d_max
+// (near_points.h: the same answer as PCL's kd-tree nearest search, found on a grid).
 // `cancelled`, when given, is polled every 4096 reference points (a few million ground-truth
 // samples take seconds); once it returns true the search stops and the result means nothing.
 double OverlapFraction(std::span<const Eigen::Vector3f> source,

@@ -1,3 +1,3 @@
 uavrecon_test(uavrecon_sim_eval_test
-  SOURCES surface_metrics_test.cc icp_fitness_test.cc trajectory_metrics_test.cc region_recall_test.cc
+  SOURCES near_points_test.cc surface_metrics_test.cc icp_fitness_test.cc trajectory_metrics_test.cc region_recall_test.cc
   DEPS uavrecon_sim_eval uavrecon_sim_world uavrecon_sim_spec)
