@@ -25,7 +25,8 @@ constexpr char kMissionId[] = "local";
 
 // 32 characters of RFC 6750's token alphabet from the kernel's random source.
 absl::StatusOr<std::string> MakeToken() {
-  static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-_";
+  static constexpr char kAlphabet[] =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-_";
   std::ifstream random("/dev/urandom", std::ios::binary);
   unsigned char bytes[32];
   if (!random.read(reinterpret_cast<char*>(bytes), sizeof(bytes))) {
@@ -44,18 +45,19 @@ std::string DescribeExit(int status) {
 
 }  // namespace
 
-absl::StatusOr<std::unique_ptr<ExternalPlannerHost>> ExternalPlannerHost::Start(const v1::ExternalPlannerSpec& rules,
-                                                                                const ExternalPlannerArgs& args) {
+absl::StatusOr<std::unique_ptr<ExternalPlannerHost>> ExternalPlannerHost::Start(
+    const v1::ExternalPlannerSpec& rules, const ExternalPlannerArgs& args) {
   if (args.command.empty() && args.listen.empty()) {
     return absl::InvalidArgumentError(
-        "planner.strategy EXTERNAL needs a planner: --planner-command CMD (started for the run) or --planner-listen "
+        "planner.strategy EXTERNAL needs a planner: --planner-command CMD (started for the run) or "
+        "--planner-listen "
         "127.0.0.1:PORT (started by you)");
   }
   const std::string listen = args.listen.empty() ? "127.0.0.1:0" : args.listen;
   if (!absl::StartsWith(listen, "127.0.0.1:") && !absl::StartsWith(listen, "[::1]:") &&
       !absl::StartsWith(listen, "localhost:")) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("--planner-listen must be a loopback address (127.0.0.1:PORT), got \"", listen, "\""));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--planner-listen must be a loopback address (127.0.0.1:PORT), got \"", listen, "\""));
   }
   std::unique_ptr<ExternalPlannerHost> host(new ExternalPlannerHost());
   absl::StatusOr<std::string> token = MakeToken();
@@ -66,8 +68,10 @@ absl::StatusOr<std::unique_ptr<ExternalPlannerHost>> ExternalPlannerHost::Start(
   auto authorize = [expected](const grpc::ServerContext& context) -> absl::Status {
     const auto& metadata = context.client_metadata();
     const auto found = metadata.find("authorization");
-    if (found == metadata.end() || std::string(found->second.data(), found->second.size()) != expected) {
-      return absl::UnauthenticatedError("this run's planner token is missing or wrong (UAVRECON_PLANNER_TOKEN)");
+    if (found == metadata.end() ||
+        std::string(found->second.data(), found->second.size()) != expected) {
+      return absl::UnauthenticatedError(
+          "this run's planner token is missing or wrong (UAVRECON_PLANNER_TOKEN)");
     }
     return absl::OkStatus();
   };
@@ -79,22 +83,25 @@ absl::StatusOr<std::unique_ptr<ExternalPlannerHost>> ExternalPlannerHost::Start(
   builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
   builder.RegisterService(host->service_.get());
   host->server_ = builder.BuildAndStart();
-  if (host->server_ == nullptr || port == 0) return absl::UnavailableError(absl::StrCat("cannot listen on ", listen));
+  if (host->server_ == nullptr || port == 0)
+    return absl::UnavailableError(absl::StrCat("cannot listen on ", listen));
   host->address_ = absl::StrCat(listen.substr(0, listen.rfind(':')), ":", port);
   if (!args.command.empty()) {
     if (absl::Status started = host->StartChild(args.command); !started.ok()) return started;
   } else {
     std::cerr << "waiting for a planner: UAVRECON_PLANNER_ADDRESS=" << host->address_
-              << " UAVRECON_PLANNER_MISSION=missions/" << kMissionId << " UAVRECON_PLANNER_TOKEN=" << host->token_
+              << " UAVRECON_PLANNER_MISSION=missions/" << kMissionId
+              << " UAVRECON_PLANNER_TOKEN=" << host->token_
               << " (planner.external.connect_timeout_s " << rules.connect_timeout_s() << " s)\n";
   }
   return host;
 }
 
 absl::Status ExternalPlannerHost::StartChild(const std::string& command) {
-  std::vector<std::string> variables = {absl::StrCat("UAVRECON_PLANNER_ADDRESS=", address_),
-                                        absl::StrCat("UAVRECON_PLANNER_MISSION=missions/", kMissionId),
-                                        absl::StrCat("UAVRECON_PLANNER_TOKEN=", token_)};
+  std::vector<std::string> variables = {
+      absl::StrCat("UAVRECON_PLANNER_ADDRESS=", address_),
+      absl::StrCat("UAVRECON_PLANNER_MISSION=missions/", kMissionId),
+      absl::StrCat("UAVRECON_PLANNER_TOKEN=", token_)};
   std::vector<char*> environment;
   for (char** e = environ; *e != nullptr; ++e) {
     if (!absl::StartsWith(*e, "UAVRECON_PLANNER_")) environment.push_back(*e);
@@ -109,7 +116,8 @@ absl::Status ExternalPlannerHost::StartChild(const std::string& command) {
   pid_t pid = -1;
   const int error = posix_spawn(&pid, "/bin/sh", &actions, nullptr, argv, environment.data());
   posix_spawn_file_actions_destroy(&actions);
-  if (error != 0) return absl::InternalError(absl::StrCat("cannot start the planner command: error ", error));
+  if (error != 0)
+    return absl::InternalError(absl::StrCat("cannot start the planner command: error ", error));
   child_ = pid;
   std::shared_ptr<server::PlannerSlot> slot = slot_;
   child_watch_ = std::thread([pid, slot, exited = child_exited_] {
@@ -128,7 +136,8 @@ void ExternalPlannerHost::Finish(const v1::PlannerClosing& closing) {
   slot_->Close(closing);
   if (child_ > 0) {
     // The child's watcher ends when the child does; it gets 10 s after the closing.
-    for (int i = 0; i < 100 && !child_exited_->load(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    for (int i = 0; i < 100 && !child_exited_->load(); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
     if (!child_exited_->load()) {
       std::cerr << "the planner command did not exit within 10 s of the mission's end: killed\n";
       kill(child_, SIGKILL);

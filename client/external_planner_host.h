@@ -9,14 +9,13 @@
 #ifndef UAVRECON_CLIENT_EXTERNAL_PLANNER_HOST_H_
 #define UAVRECON_CLIENT_EXTERNAL_PLANNER_HOST_H_
 
+#include <grpcpp/grpcpp.h>
 #include <sys/types.h>
 
 #include <atomic>
 #include <memory>
 #include <string>
 #include <thread>
-
-#include <grpcpp/grpcpp.h>
 
 #include "absl/status/statusor.h"
 #include "server/planner_link/planner_link_service.h"
@@ -36,8 +35,8 @@ class ExternalPlannerHost {
   // neither a command nor a listen address or the address is not loopback; UNAVAILABLE when
   // the port cannot be bound; INTERNAL when the command cannot be started. Without a command
   // it prints on stderr how to start a planner against it.
-  static absl::StatusOr<std::unique_ptr<ExternalPlannerHost>> Start(const uavrecon::v1::ExternalPlannerSpec& rules,
-                                                                    const ExternalPlannerArgs& args);
+  static absl::StatusOr<std::unique_ptr<ExternalPlannerHost>> Start(
+      const uavrecon::v1::ExternalPlannerSpec& rules, const ExternalPlannerArgs& args);
   ~ExternalPlannerHost();
 
   planner::ExternalPlannerLink* link() { return slot_.get(); }

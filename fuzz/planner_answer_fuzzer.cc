@@ -19,7 +19,9 @@ namespace v1 = ::uavrecon::v1;
 class ReplayLink : public uavrecon::planner::ExternalPlannerLink {
  public:
   explicit ReplayLink(const v1::PlannerAnswer& answer) : answer_(answer) {}
-  absl::StatusOr<std::string> Open(const v1::PlannerSession&) override { return std::string("fuzz"); }
+  absl::StatusOr<std::string> Open(const v1::PlannerSession&) override {
+    return std::string("fuzz");
+  }
   absl::StatusOr<v1::PlannerAnswer> Exchange(const v1::PlannerObservation& observation) override {
     v1::PlannerAnswer answer;
     if (observation.tick() == 2 || observation.phase() == v1::WAIT) {
@@ -44,11 +46,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   v1::PlannerSpec spec = defaults.planner();
   spec.set_strategy(v1::EXTERNAL);
   ReplayLink link(answer);
-  auto planner = uavrecon::planner::ExternalPlanner::Create(spec, Eigen::Vector3d(6, 0, 0), M_PI, 0.0,
-                                                            {"missions/fuzz", 1, defaults.camera(), 0.4}, &link);
+  auto planner = uavrecon::planner::ExternalPlanner::Create(
+      spec, Eigen::Vector3d(6, 0, 0), M_PI, 0.0, {"missions/fuzz", 1, defaults.camera(), 0.4},
+      &link);
   UAVRECON_CHECK(planner.ok());
   std::vector<uavrecon::planner::MapPoint> map;
-  for (int i = 0; i < 30; ++i) map.push_back({Eigen::Vector3f(0.5f * std::cos(i), 0.5f * std::sin(i), 0.1f * i), 2});
+  for (int i = 0; i < 30; ++i)
+    map.push_back({Eigen::Vector3f(0.5f * std::cos(i), 0.5f * std::sin(i), 0.1f * i), 2});
   for (double t = 1.0; t <= 120.0 && !(*planner)->done(); t += 1.0) {
     (*planner)->Update({t, map, (*planner)->SetpointAt(t).position_m, nullptr, v1::OK});
     (void)(*planner)->TakeNewPlan();

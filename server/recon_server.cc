@@ -48,7 +48,6 @@ std::unique_ptr<PlannerLinkService> MakePlannerLinks(storage::MissionRepository*
   return std::make_unique<PlannerLinkService>(std::move(authorize), std::move(check_waiting));
 }
 
-
 constexpr int64_t kMaxUploadBytesLimit = int64_t{1} << 30;  // gRPC's message size is an int
 
 // TLS with the certificate and key of `tls` when enabled, else plaintext.

@@ -23,8 +23,9 @@ grpc::Status ToGrpc(const absl::Status& status) {
 
 }  // namespace
 
-PlannerLinkService::PlannerLinkService(std::function<absl::Status(const grpc::ServerContext&)> authorize,
-                                       std::function<absl::Status(const std::string&)> check_waiting)
+PlannerLinkService::PlannerLinkService(
+    std::function<absl::Status(const grpc::ServerContext&)> authorize,
+    std::function<absl::Status(const std::string&)> check_waiting)
     : authorize_(std::move(authorize)), check_waiting_(std::move(check_waiting)) {}
 
 void PlannerLinkService::Add(std::shared_ptr<PlannerSlot> slot) {
@@ -40,39 +41,44 @@ void PlannerLinkService::Remove(const std::string& mission_id) {
 absl::StatusOr<std::string> PlannerLinkService::MissionIdOf(const std::string& name) {
   const std::string id = absl::StartsWith(name, "missions/") ? name.substr(9) : name;
   if (id.empty() || id.size() > 128 || id.find('/') != std::string::npos) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("attach.mission must be \"missions/ID\" or \"ID\", got \"", name.substr(0, 140), "\""));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "attach.mission must be \"missions/ID\" or \"ID\", got \"", name.substr(0, 140), "\""));
   }
   return id;
 }
 
-absl::StatusOr<std::shared_ptr<PlannerSlot>> PlannerLinkService::FindSlot(const std::string& mission_id,
-                                                                          grpc::ServerContext* context) {
+absl::StatusOr<std::shared_ptr<PlannerSlot>> PlannerLinkService::FindSlot(
+    const std::string& mission_id, grpc::ServerContext* context) {
   const auto give_up = std::chrono::steady_clock::now() + kMaxAttachWait;
   for (;;) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (auto found = slots_.find(mission_id); found != slots_.end()) return found->second;
     }
-    absl::Status waiting = check_waiting_ ? check_waiting_(mission_id)
-                                          : absl::NotFoundError(absl::StrCat("no EXTERNAL mission ", mission_id,
-                                                                             " is waiting for a planner"));
+    absl::Status waiting =
+        check_waiting_ ? check_waiting_(mission_id)
+                       : absl::NotFoundError(absl::StrCat("no EXTERNAL mission ", mission_id,
+                                                          " is waiting for a planner"));
     if (!waiting.ok()) return waiting;
-    if (context->IsCancelled()) return absl::CancelledError("the planner left while its mission was queued");
+    if (context->IsCancelled())
+      return absl::CancelledError("the planner left while its mission was queued");
     if (std::chrono::steady_clock::now() >= give_up) {
-      return absl::DeadlineExceededError(absl::StrCat("mission ", mission_id, " did not start within 30 minutes"));
+      return absl::DeadlineExceededError(
+          absl::StrCat("mission ", mission_id, " did not start within 30 minutes"));
     }
     std::this_thread::sleep_for(kAttachPoll);
   }
 }
 
-grpc::Status PlannerLinkService::Connect(grpc::ServerContext* context,
-                                         grpc::ServerReaderWriter<v1::MissionMessage, v1::PlannerMessage>* stream) {
+grpc::Status PlannerLinkService::Connect(
+    grpc::ServerContext* context,
+    grpc::ServerReaderWriter<v1::MissionMessage, v1::PlannerMessage>* stream) {
   if (authorize_) {
     if (absl::Status allowed = authorize_(*context); !allowed.ok()) return ToGrpc(allowed);
   }
   v1::PlannerMessage first;
-  if (!stream->Read(&first)) return grpc::Status(grpc::StatusCode::CANCELLED, "the planner sent nothing");
+  if (!stream->Read(&first))
+    return grpc::Status(grpc::StatusCode::CANCELLED, "the planner sent nothing");
   if (!first.has_attach()) {
     return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "the first message must be attach");
   }
@@ -81,20 +87,23 @@ grpc::Status PlannerLinkService::Connect(grpc::ServerContext* context,
   absl::StatusOr<std::shared_ptr<PlannerSlot>> slot = FindSlot(*id, context);
   if (!slot.ok()) return ToGrpc(slot.status());
   const std::string name = base::TruncateUtf8(first.attach().planner_name(), kMaxPlannerNameBytes);
-  if (absl::Status attached = (*slot)->Attach(name.empty() ? "unnamed" : name, context); !attached.ok()) {
+  if (absl::Status attached = (*slot)->Attach(name.empty() ? "unnamed" : name, context);
+      !attached.ok()) {
     return ToGrpc(attached);
   }
   Carry(**slot, context, stream);
   return grpc::Status::OK;
 }
 
-void PlannerLinkService::Carry(PlannerSlot& slot, grpc::ServerContext* context,
-                               grpc::ServerReaderWriter<v1::MissionMessage, v1::PlannerMessage>* stream) {
+void PlannerLinkService::Carry(
+    PlannerSlot& slot, grpc::ServerContext* context,
+    grpc::ServerReaderWriter<v1::MissionMessage, v1::PlannerMessage>* stream) {
   const auto cancelled = [context] { return context->IsCancelled(); };
   for (;;) {
     std::optional<v1::MissionMessage> message = slot.NextForPlanner(cancelled);
     if (!message.has_value()) {
-      slot.Detach(context->IsCancelled() ? "the planner's stream was cancelled" : "the mission ended");
+      slot.Detach(context->IsCancelled() ? "the planner's stream was cancelled"
+                                         : "the mission ended");
       return;
     }
     if (!stream->Write(*message)) {

@@ -35,18 +35,20 @@ class PlannerLinkService final : public uavrecon::v1::PlannerLink::Service {
   void Remove(const std::string& mission_id);
 
   grpc::Status Connect(grpc::ServerContext* context,
-                       grpc::ServerReaderWriter<uavrecon::v1::MissionMessage, uavrecon::v1::PlannerMessage>* stream)
-      override;
+                       grpc::ServerReaderWriter<uavrecon::v1::MissionMessage,
+                                                uavrecon::v1::PlannerMessage>* stream) override;
 
   // "missions/ID" or "ID" -> "ID"; INVALID_ARGUMENT for an empty or malformed name.
   static absl::StatusOr<std::string> MissionIdOf(const std::string& name);
 
  private:
   // The slot of `mission_id`, waiting while check_waiting says one will open.
-  absl::StatusOr<std::shared_ptr<PlannerSlot>> FindSlot(const std::string& mission_id, grpc::ServerContext* context);
+  absl::StatusOr<std::shared_ptr<PlannerSlot>> FindSlot(const std::string& mission_id,
+                                                        grpc::ServerContext* context);
   // Carries messages until the mission closes the slot or the stream ends.
-  void Carry(PlannerSlot& slot, grpc::ServerContext* context,
-             grpc::ServerReaderWriter<uavrecon::v1::MissionMessage, uavrecon::v1::PlannerMessage>* stream);
+  void Carry(
+      PlannerSlot& slot, grpc::ServerContext* context,
+      grpc::ServerReaderWriter<uavrecon::v1::MissionMessage, uavrecon::v1::PlannerMessage>* stream);
 
   const std::function<absl::Status(const grpc::ServerContext&)> authorize_;
   const std::function<absl::Status(const std::string&)> check_waiting_;

@@ -13,20 +13,23 @@ constexpr std::chrono::milliseconds kPollInterval(50);
 
 }  // namespace
 
-PlannerSlot::PlannerSlot(std::string mission_id, const v1::ExternalPlannerSpec& rules, std::function<bool()> cancelled)
+PlannerSlot::PlannerSlot(std::string mission_id, const v1::ExternalPlannerSpec& rules,
+                         std::function<bool()> cancelled)
     : mission_id_(std::move(mission_id)),
       connect_timeout_s_(rules.connect_timeout_s()),
       answer_timeout_s_(rules.answer_timeout_s()),
       cancelled_(std::move(cancelled)) {}
 
-absl::Status PlannerSlot::WaitFor(std::unique_lock<std::mutex>& lock, const std::function<bool()>& ready,
-                                  double timeout_s, const char* what) {
-  const auto deadline =
-      std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                             std::chrono::duration<double>(timeout_s));
+absl::Status PlannerSlot::WaitFor(std::unique_lock<std::mutex>& lock,
+                                  const std::function<bool()>& ready, double timeout_s,
+                                  const char* what) {
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                            std::chrono::duration<double>(timeout_s));
   while (!ready()) {
     if (detached_) return absl::UnavailableError(detach_reason_);
-    if (cancelled_ && cancelled_()) return absl::CancelledError(absl::StrCat("cancelled while waiting for ", what));
+    if (cancelled_ && cancelled_())
+      return absl::CancelledError(absl::StrCat("cancelled while waiting for ", what));
     if (std::chrono::steady_clock::now() >= deadline) {
       return absl::DeadlineExceededError(absl::StrFormat("no %s within %g s", what, timeout_s));
     }
@@ -79,10 +82,12 @@ void PlannerSlot::Close(const v1::PlannerClosing& closing) {
 
 absl::Status PlannerSlot::Attach(const std::string& planner_name, grpc::ServerContext* context) {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (closed_) return absl::FailedPreconditionError(absl::StrCat("mission ", mission_id_, " has ended"));
+  if (closed_)
+    return absl::FailedPreconditionError(absl::StrCat("mission ", mission_id_, " has ended"));
   if (attached_) {
-    return absl::AlreadyExistsError(
-        absl::StrCat("mission ", mission_id_, " already has a planner (", planner_name_, "); one may attach, once"));
+    return absl::AlreadyExistsError(absl::StrCat("mission ", mission_id_,
+                                                 " already has a planner (", planner_name_,
+                                                 "); one may attach, once"));
   }
   attached_ = true;
   planner_name_ = planner_name;
@@ -91,7 +96,8 @@ absl::Status PlannerSlot::Attach(const std::string& planner_name, grpc::ServerCo
   return absl::OkStatus();
 }
 
-std::optional<v1::MissionMessage> PlannerSlot::NextForPlanner(const std::function<bool()>& stream_cancelled) {
+std::optional<v1::MissionMessage> PlannerSlot::NextForPlanner(
+    const std::function<bool()>& stream_cancelled) {
   std::unique_lock<std::mutex> lock(mutex_);
   while (outbox_.empty()) {
     if (closed_ || detached_ || (stream_cancelled && stream_cancelled())) return std::nullopt;

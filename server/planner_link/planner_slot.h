@@ -6,14 +6,14 @@
 #ifndef UAVRECON_SERVER_PLANNER_LINK_PLANNER_SLOT_H_
 #define UAVRECON_SERVER_PLANNER_LINK_PLANNER_SLOT_H_
 
+#include <grpcpp/server_context.h>
+
 #include <condition_variable>
 #include <deque>
 #include <functional>
 #include <mutex>
 #include <optional>
 #include <string>
-
-#include <grpcpp/server_context.h>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
@@ -34,7 +34,8 @@ class PlannerSlot final : public planner::ExternalPlannerLink {
 
   // Mission side (planner::ExternalPlannerLink).
   absl::StatusOr<std::string> Open(const uavrecon::v1::PlannerSession& session) override;
-  absl::StatusOr<uavrecon::v1::PlannerAnswer> Exchange(const uavrecon::v1::PlannerObservation& observation) override;
+  absl::StatusOr<uavrecon::v1::PlannerAnswer> Exchange(
+      const uavrecon::v1::PlannerObservation& observation) override;
   // The mission ended: `closing` is the last message the planner gets, and the stream ends
   // (a handler waiting for an answer is cancelled). Later attaches are FAILED_PRECONDITION.
   void Close(const uavrecon::v1::PlannerClosing& closing);
@@ -45,7 +46,8 @@ class PlannerSlot final : public planner::ExternalPlannerLink {
   absl::Status Attach(const std::string& planner_name, grpc::ServerContext* context);
   // The next message for the planner, blocking; nullopt once the slot is closed and drained
   // or `stream_cancelled()` (polled).
-  std::optional<uavrecon::v1::MissionMessage> NextForPlanner(const std::function<bool()>& stream_cancelled);
+  std::optional<uavrecon::v1::MissionMessage> NextForPlanner(
+      const std::function<bool()>& stream_cancelled);
   // The planner's answer to the observation last taken by NextForPlanner.
   void Answer(uavrecon::v1::PlannerAnswer answer);
   // The stream ended or broke: the mission's waits fail UNAVAILABLE with `why`.
@@ -53,8 +55,8 @@ class PlannerSlot final : public planner::ExternalPlannerLink {
 
  private:
   // Waits on `ready` until it holds, the deadline passes or the mission is cancelled.
-  absl::Status WaitFor(std::unique_lock<std::mutex>& lock, const std::function<bool()>& ready, double timeout_s,
-                       const char* what);
+  absl::Status WaitFor(std::unique_lock<std::mutex>& lock, const std::function<bool()>& ready,
+                       double timeout_s, const char* what);
 
   const std::string mission_id_;
   const double connect_timeout_s_;

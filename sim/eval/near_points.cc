@@ -57,7 +57,8 @@ NearPointIndex::NearPointIndex(std::span<const Eigen::Vector3f> points, double r
   std::vector<std::pair<CellKey, uint32_t>> keyed(finite.size());
   for (size_t i = 0; i < finite.size(); ++i) {
     const Eigen::Vector3d c = (finite[i].cast<double>() - origin_m_) / cell_m_;
-    keyed[i] = {KeyOf(CellIndex(c.x()), CellIndex(c.y()), CellIndex(c.z())), static_cast<uint32_t>(i)};
+    keyed[i] = {KeyOf(CellIndex(c.x()), CellIndex(c.y()), CellIndex(c.z())),
+                static_cast<uint32_t>(i)};
   }
   std::sort(keyed.begin(), keyed.end());
   points_.reserve(finite.size());

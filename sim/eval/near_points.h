@@ -12,11 +12,10 @@
 #ifndef UAVRECON_SIM_EVAL_NEAR_POINTS_H_
 #define UAVRECON_SIM_EVAL_NEAR_POINTS_H_
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <span>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "absl/container/flat_hash_map.h"
 

@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
-#include "base/utf8.h"
 #include "absl/strings/str_format.h"
+#include "base/utf8.h"
 #include "sim/geometry/angles.h"
 #include "sim/planner/external_safety.h"
 #include "sim/planner/plan_proto.h"
@@ -38,26 +38,27 @@ void SetPose(const geometry::PoseSetpoint& pose, v1::PoseSetting* out) {
 
 }  // namespace
 
-absl::StatusOr<std::unique_ptr<ExternalPlanner>> ExternalPlanner::Create(const v1::PlannerSpec& spec,
-                                                                         const Eigen::Vector3d& start_position_m,
-                                                                         double start_yaw_rad, double start_time_s,
-                                                                         ExternalSessionInfo session,
-                                                                         ExternalPlannerLink* link) {
+absl::StatusOr<std::unique_ptr<ExternalPlanner>> ExternalPlanner::Create(
+    const v1::PlannerSpec& spec, const Eigen::Vector3d& start_position_m, double start_yaw_rad,
+    double start_time_s, ExternalSessionInfo session, ExternalPlannerLink* link) {
   if (absl::Status status = spec::ValidatePlannerSpec(spec); !status.ok()) return status;
   if (spec.strategy() != v1::EXTERNAL) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("planner.strategy must be EXTERNAL, got ", v1::PlannerStrategy_Name(spec.strategy())));
+    return absl::InvalidArgumentError(absl::StrCat("planner.strategy must be EXTERNAL, got ",
+                                                   v1::PlannerStrategy_Name(spec.strategy())));
   }
-  if (!start_position_m.allFinite() || !std::isfinite(start_yaw_rad) || !std::isfinite(start_time_s)) {
+  if (!start_position_m.allFinite() || !std::isfinite(start_yaw_rad) ||
+      !std::isfinite(start_time_s)) {
     return absl::InvalidArgumentError("planner start pose and time must be finite");
   }
-  if (link == nullptr) return absl::InvalidArgumentError("planner.strategy EXTERNAL needs a planner link");
-  return std::unique_ptr<ExternalPlanner>(
-      new ExternalPlanner(spec, start_position_m, start_yaw_rad, start_time_s, std::move(session), link));
+  if (link == nullptr)
+    return absl::InvalidArgumentError("planner.strategy EXTERNAL needs a planner link");
+  return std::unique_ptr<ExternalPlanner>(new ExternalPlanner(
+      spec, start_position_m, start_yaw_rad, start_time_s, std::move(session), link));
 }
 
-ExternalPlanner::ExternalPlanner(const v1::PlannerSpec& spec, const Eigen::Vector3d& start_position_m,
-                                 double start_yaw_rad, double start_time_s, ExternalSessionInfo session,
+ExternalPlanner::ExternalPlanner(const v1::PlannerSpec& spec,
+                                 const Eigen::Vector3d& start_position_m, double start_yaw_rad,
+                                 double start_time_s, ExternalSessionInfo session,
                                  ExternalPlannerLink* link)
     : spec_(spec),
       start_position_m_(start_position_m),
@@ -67,9 +68,10 @@ ExternalPlanner::ExternalPlanner(const v1::PlannerSpec& spec, const Eigen::Vecto
       limits_(LimitsForRadius(spec, spec.polar_radius_m())),
       trajectory_(RestAt(start_position_m, start_yaw_rad)) {
   // The take-off every strategy flies (thesis Algorithm 1, U_INIT), as CoveragePlanner's.
-  trajectory_.Append(TakeOffPath(start_position_m, start_yaw_rad, spec.initial_height_m(), spec.polar_radius_m(),
-                                 geometry::DegToRad(spec.helix_pitch_deg()), limits_),
-                     start_time_s);
+  trajectory_.Append(
+      TakeOffPath(start_position_m, start_yaw_rad, spec.initial_height_m(), spec.polar_radius_m(),
+                  geometry::DegToRad(spec.helix_pitch_deg()), limits_),
+      start_time_s);
   schedule_.push_back({start_time_s, v1::TAKEOFF});
 }
 
@@ -80,8 +82,9 @@ std::optional<v1::NbvPlan> ExternalPlanner::TakeNewPlan() {
 }
 
 int ExternalPlanner::pending_nbvs() const {
-  return static_cast<int>(
-      std::count_if(views_.begin(), views_.end(), [this](const FlownView& v) { return v.arrival_s > last_update_s_; }));
+  return static_cast<int>(std::count_if(views_.begin(), views_.end(), [this](const FlownView& v) {
+    return v.arrival_s > last_update_s_;
+  }));
 }
 
 void ExternalPlanner::Fail(std::string why) {
@@ -121,19 +124,21 @@ void ExternalPlanner::Update(const PlannerInput& input) {
   if (!answer.ok()) {
     if (!absl::IsCancelled(answer.status())) {
       Fail(absl::StrCat("the external planner failed at tick ", observation.tick(), " (sim time ",
-                        absl::StrFormat("%.1f", input.sim_time_s), " s): ", answer.status().message()));
+                        absl::StrFormat("%.1f", input.sim_time_s),
+                        " s): ", answer.status().message()));
     }
     return;
   }
   if (answer->tick() != observation.tick()) {
-    Fail(absl::StrCat("the external planner answered tick ", answer->tick(), " to the observation of tick ",
-                      observation.tick()));
+    Fail(absl::StrCat("the external planner answered tick ", answer->tick(),
+                      " to the observation of tick ", observation.tick()));
     return;
   }
   const bool planned = Apply(*answer, input);
   if (phase_ == v1::DONE || planned || phase_ == v1::WAIT) return;
   // Algorithm 1: a flown phase ends in U_WAIT, where the planner is asked again.
-  if (input.sim_time_s >= hold_until_s_ && TrajectoryFlown(trajectory_, input.sim_time_s, input.vehicle_position_m)) {
+  if (input.sim_time_s >= hold_until_s_ &&
+      TrajectoryFlown(trajectory_, input.sim_time_s, input.vehicle_position_m)) {
     phase_ = v1::WAIT;
   }
 }
@@ -179,7 +184,8 @@ v1::PlannerObservation ExternalPlanner::Observe(const PlannerInput& input) {
       observation.add_map_observations(p.observations);
     }
   }
-  for (v1::PlannerViewOutcome& outcome : outcomes_) *observation.add_view_outcomes() = std::move(outcome);
+  for (v1::PlannerViewOutcome& outcome : outcomes_)
+    *observation.add_view_outcomes() = std::move(outcome);
   outcomes_.clear();
   observation.set_planned_until_s(std::max(trajectory_.end_time_s(), hold_until_s_));
   SetPose(trajectory_.EndSetpoint(), observation.mutable_planned_end());
@@ -227,22 +233,27 @@ bool ExternalPlanner::ApplyTour(const v1::PlannerAnswer& answer, const PlannerIn
   v1::NbvPlan plan;
   double earliest_s = NextStart_s(now_s);
   const int views = answer.tour().views_size();
-  if (views > rules.max_views_per_answer()) {  // one outcome for them all: the next observation stays small
+  if (views >
+      rules.max_views_per_answer()) {  // one outcome for them all: the next observation stays small
     Refuse(answer.tick(), rules.max_views_per_answer(),
            absl::StrCat("views ", rules.max_views_per_answer(), " to ", views - 1,
-                        " are beyond planner.external.max_views_per_answer ", rules.max_views_per_answer()),
+                        " are beyond planner.external.max_views_per_answer ",
+                        rules.max_views_per_answer()),
            now_s);
   }
   for (int i = 0; i < std::min(views, rules.max_views_per_answer()); ++i) {
     const v1::PlannerView& view = answer.tour().views(i);
     const geometry::PoseSetpoint from = trajectory_.EndSetpoint();
-    if (std::optional<std::string> reason = RefuseView(from.position_m, view, standoff_points, rules)) {
+    if (std::optional<std::string> reason =
+            RefuseView(from.position_m, view, standoff_points, rules)) {
       Refuse(answer.tick(), i, *std::move(reason), now_s);
       continue;
     }
     const Eigen::Vector3d to_m(view.position_m().x(), view.position_m().y(), view.position_m().z());
-    const LineWaypoint to{to_m, geometry::DegToRad(view.yaw_deg()), geometry::DegToRad(view.pitch_deg())};
-    const LinePath path = LinePath::Through({{from.position_m, from.yaw_rad, from.pitch_rad}, to}, limits_);
+    const LineWaypoint to{to_m, geometry::DegToRad(view.yaw_deg()),
+                          geometry::DegToRad(view.pitch_deg())};
+    const LinePath path =
+        LinePath::Through({{from.position_m, from.yaw_rad, from.pitch_rad}, to}, limits_);
     const double start_s = trajectory_.Append(path, earliest_s);
     const double arrival_s = start_s + path.duration_s();
     views_.push_back({answer.tick(), i, arrival_s});
@@ -261,14 +272,16 @@ bool ExternalPlanner::ApplyTour(const v1::PlannerAnswer& answer, const PlannerIn
 
 bool ExternalPlanner::EndsOnPolarCylinder() const {
   const Eigen::Vector3d& end_m = trajectory_.EndSetpoint().position_m;
-  return std::abs(std::hypot(end_m.x(), end_m.y()) - spec_.polar_radius_m()) <= kOnCylinderTolerance_m;
+  return std::abs(std::hypot(end_m.x(), end_m.y()) - spec_.polar_radius_m()) <=
+         kOnCylinderTolerance_m;
 }
 
 std::optional<std::string> ExternalPlanner::RefuseOffCylinder(const char* what) const {
   if (EndsOnPolarCylinder()) return std::nullopt;
   const Eigen::Vector3d& end_m = trajectory_.EndSetpoint().position_m;
-  return absl::StrFormat("%s: the planned path ends %.3f m from the axis, not on the polar cylinder (radius %g m)",
-                         what, std::hypot(end_m.x(), end_m.y()), spec_.polar_radius_m());
+  return absl::StrFormat(
+      "%s: the planned path ends %.3f m from the axis, not on the polar cylinder (radius %g m)",
+      what, std::hypot(end_m.x(), end_m.y()), spec_.polar_radius_m());
 }
 
 bool ExternalPlanner::ApplyHelix(const v1::HelixMotion& helix, int64_t tick, double now_s) {
@@ -279,19 +292,22 @@ bool ExternalPlanner::ApplyHelix(const v1::HelixMotion& helix, int64_t tick, dou
   if (!(helix.rotations() > 0.0 && helix.rotations() <= 100.0)) {
     reason = absl::StrFormat("helix: rotations %g is outside (0, 100]", helix.rotations());
   } else if (!std::isfinite(helix.height_m()) || !(std::abs(helix.pitch_deg()) <= 45.0)) {
-    reason = absl::StrFormat("helix: height_m %g must be finite and pitch_deg %g in [-45, 45]", helix.height_m(),
-                             helix.pitch_deg());
+    reason = absl::StrFormat("helix: height_m %g must be finite and pitch_deg %g in [-45, 45]",
+                             helix.height_m(), helix.pitch_deg());
   } else if (!reason.has_value() && (top_z_m < rules.min_z_m() || top_z_m > rules.max_z_m())) {
-    reason = absl::StrFormat("helix: it ends at z %.3f m, outside the envelope [planner.external.min_z_m %g, max_z_m %g]",
-                             top_z_m, rules.min_z_m(), rules.max_z_m());
+    reason = absl::StrFormat(
+        "helix: it ends at z %.3f m, outside the envelope [planner.external.min_z_m %g, max_z_m "
+        "%g]",
+        top_z_m, rules.min_z_m(), rules.max_z_m());
   }
   if (reason.has_value()) {
     Refuse(tick, -1, *std::move(reason), now_s);
     return false;
   }
   const double start_s = trajectory_.Append(
-      CylinderPath::Helix(spec_.polar_radius_m(), BearingAbout(from.position_m, 0.0), from.position_m.z(),
-                          helix.rotations(), helix.height_m(), geometry::DegToRad(helix.pitch_deg()), limits_),
+      CylinderPath::Helix(spec_.polar_radius_m(), BearingAbout(from.position_m, 0.0),
+                          from.position_m.z(), helix.rotations(), helix.height_m(),
+                          geometry::DegToRad(helix.pitch_deg()), limits_),
       NextStart_s(now_s));
   schedule_.push_back({start_s, helix.height_m() >= 0.0 ? v1::HELIX_UP : v1::HELIX_DOWN});
   phase_ = ScheduledPhase(now_s);
@@ -305,8 +321,9 @@ bool ExternalPlanner::ApplyReturn(int64_t tick, double now_s) {
   }
   double earliest_s = NextStart_s(now_s);
   bool first = true;
-  for (Trajectory::Path& path : ReturnPaths(trajectory_.EndSetpoint(), start_position_m_, start_yaw_rad_,
-                                            spec_.initial_height_m(), spec_.polar_radius_m(), limits_)) {
+  for (Trajectory::Path& path :
+       ReturnPaths(trajectory_.EndSetpoint(), start_position_m_, start_yaw_rad_,
+                   spec_.initial_height_m(), spec_.polar_radius_m(), limits_)) {
     const double start_s = trajectory_.Append(std::move(path), earliest_s);
     if (first) schedule_.push_back({start_s, v1::RETURN});
     first = false;

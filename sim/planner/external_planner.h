@@ -9,12 +9,11 @@
 #ifndef UAVRECON_SIM_PLANNER_EXTERNAL_PLANNER_H_
 #define UAVRECON_SIM_PLANNER_EXTERNAL_PLANNER_H_
 
+#include <Eigen/Core>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
@@ -37,7 +36,8 @@ class ExternalPlannerLink {
   // Sends `observation` and waits for the next answer (up to answer_timeout_s): the answer as
   // received (not checked), UNAVAILABLE when the planner disconnected, DEADLINE_EXCEEDED when
   // it did not answer in time, CANCELLED when the mission was cancelled meanwhile.
-  virtual absl::StatusOr<uavrecon::v1::PlannerAnswer> Exchange(const uavrecon::v1::PlannerObservation& observation) = 0;
+  virtual absl::StatusOr<uavrecon::v1::PlannerAnswer> Exchange(
+      const uavrecon::v1::PlannerObservation& observation) = 0;
 };
 
 // What the planner may know, beyond the planner section: the camera and the vehicle's size.
@@ -53,12 +53,14 @@ class ExternalPlanner : public Planner {
   // Validates `spec` (its strategy must be EXTERNAL) and the start; `link` is not owned and
   // must outlive the planner. INVALID_ARGUMENT naming the problem. Plans the take-off at once
   // (takeoff_return.h, as every built-in strategy flies it).
-  static absl::StatusOr<std::unique_ptr<ExternalPlanner>> Create(const uavrecon::v1::PlannerSpec& spec,
-                                                                 const Eigen::Vector3d& start_position_m,
-                                                                 double start_yaw_rad, double start_time_s,
-                                                                 ExternalSessionInfo session, ExternalPlannerLink* link);
+  static absl::StatusOr<std::unique_ptr<ExternalPlanner>> Create(
+      const uavrecon::v1::PlannerSpec& spec, const Eigen::Vector3d& start_position_m,
+      double start_yaw_rad, double start_time_s, ExternalSessionInfo session,
+      ExternalPlannerLink* link);
 
-  geometry::PoseSetpoint SetpointAt(double sim_time_s) const override { return trajectory_.At(sim_time_s); }
+  geometry::PoseSetpoint SetpointAt(double sim_time_s) const override {
+    return trajectory_.At(sim_time_s);
+  }
   // One exchange: the observation (phase as of the previous tick, SLAM's position, the map,
   // the outcomes of views since the last one, where the plan ends) out, the answer in and
   // applied; then, if nothing new was planned, a flown motion turns the phase to WAIT (so a
@@ -68,7 +70,9 @@ class ExternalPlanner : public Planner {
   void Update(const PlannerInput& input) override;
   std::optional<uavrecon::v1::NbvPlan> TakeNewPlan() override;
   uavrecon::v1::FlightPhase phase() const override { return phase_; }
-  uavrecon::v1::TerminationReason termination_reason() const override { return termination_reason_; }
+  uavrecon::v1::TerminationReason termination_reason() const override {
+    return termination_reason_;
+  }
   int pending_nbvs() const override;
   std::string failure() const override { return failure_; }
 
@@ -89,7 +93,8 @@ class ExternalPlanner : public Planner {
   };
 
   ExternalPlanner(const uavrecon::v1::PlannerSpec& spec, const Eigen::Vector3d& start_position_m,
-                  double start_yaw_rad, double start_time_s, ExternalSessionInfo session, ExternalPlannerLink* link);
+                  double start_yaw_rad, double start_time_s, ExternalSessionInfo session,
+                  ExternalPlannerLink* link);
   // Sends the session; false when the planner did not attach (failed, or cancelled).
   bool Open();
   // The phase of the motion flown at `now_s` (the last one started by then).
@@ -119,7 +124,8 @@ class ExternalPlanner : public Planner {
   Trajectory trajectory_;
   double hold_until_s_ = 0.0;  // the last view's dwell ends (the trajectory's end does not hold it)
   uavrecon::v1::FlightPhase phase_ = uavrecon::v1::TAKEOFF;
-  uavrecon::v1::TerminationReason termination_reason_ = uavrecon::v1::TERMINATION_REASON_UNSPECIFIED;
+  uavrecon::v1::TerminationReason termination_reason_ =
+      uavrecon::v1::TERMINATION_REASON_UNSPECIFIED;
   std::string failure_;
   std::string planner_name_;
   std::string done_reason_;
@@ -127,7 +133,7 @@ class ExternalPlanner : public Planner {
   int64_t tick_ = 0;
   double last_update_s_ = 0.0;
   std::vector<PhaseStart> schedule_;  // when each motion starts, in order
-  int rounds_ = 0;                     // tours published
+  int rounds_ = 0;                    // tours published
   std::vector<FlownView> views_;
   std::vector<uavrecon::v1::PlannerViewOutcome> outcomes_;  // since the last observation
   std::optional<uavrecon::v1::NbvPlan> new_plan_;

@@ -1,9 +1,8 @@
 #include "server/planner_link/planner_link_service.h"
 
 #include <gmock/gmock.h>
-#include <gtest/gtest.h>
-
 #include <grpcpp/grpcpp.h>
+#include <gtest/gtest.h>
 
 #include <thread>
 
@@ -38,8 +37,8 @@ class PlannerLinkServiceTest : public ::testing::Test {
     builder.RegisterService(service_.get());
     server_ = builder.BuildAndStart();
     ASSERT_NE(port_, 0);
-    stub_ = v1::PlannerLink::NewStub(
-        grpc::CreateChannel("127.0.0.1:" + std::to_string(port_), grpc::InsecureChannelCredentials()));
+    stub_ = v1::PlannerLink::NewStub(grpc::CreateChannel("127.0.0.1:" + std::to_string(port_),
+                                                         grpc::InsecureChannelCredentials()));
   }
   void TearDown() override {
     slot_->Close({});

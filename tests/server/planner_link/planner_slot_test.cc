@@ -23,7 +23,8 @@ TEST(PlannerSlotTest, OpenWaitsForTheAttachAndTimesOutNamingTheSetting) {
   PlannerSlot slot("m", Timeouts(0.2, 1.0), nullptr);
   absl::StatusOr<std::string> opened = slot.Open({});
   EXPECT_EQ(opened.status().code(), absl::StatusCode::kDeadlineExceeded);
-  EXPECT_THAT(std::string(opened.status().message()), HasSubstr("planner.external.connect_timeout_s"));
+  EXPECT_THAT(std::string(opened.status().message()),
+              HasSubstr("planner.external.connect_timeout_s"));
 }
 
 TEST(PlannerSlotTest, AnObservationIsCarriedOutAndItsAnswerBack) {

@@ -12,7 +12,8 @@ namespace uavrecon::eval {
 namespace {
 
 // The definition: some point within r by FLANN's float L2_Simple, by brute force.
-bool BruteForceWithin(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3f& q, double r) {
+bool BruteForceWithin(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3f& q,
+                      double r) {
   const float r2 = static_cast<float>(r * r);
   for (const Eigen::Vector3f& p : points) {
     float d = 0.0f;
@@ -62,7 +63,8 @@ TEST(NearPointIndexTest, FarOutliersEmptyAndNonFiniteInputsAreAnswered) {
 
 TEST(NearPointIndexTest, OverlapFractionCountsTheReferencePointsWithinReach) {
   const std::vector<Eigen::Vector3f> source = {{0, 0, 0}, {1, 0, 0}};
-  const std::vector<Eigen::Vector3f> reference = {{0.05f, 0, 0}, {1.0f, 0.09f, 0}, {0.5f, 0, 0}, {3, 3, 3}};
+  const std::vector<Eigen::Vector3f> reference = {
+      {0.05f, 0, 0}, {1.0f, 0.09f, 0}, {0.5f, 0, 0}, {3, 3, 3}};
   EXPECT_DOUBLE_EQ(OverlapFraction(source, reference, 0.1), 0.5);
 }
 

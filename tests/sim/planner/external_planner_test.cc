@@ -28,8 +28,8 @@ class FakeLink : public ExternalPlannerLink {
     observations.push_back(observation);
     if (!exchange_status.ok()) return exchange_status;
     v1::PlannerAnswer answer = respond ? respond(observation) : v1::PlannerAnswer();
-    if (!answer.has_tour() && !answer.has_helix() && !answer.has_done() && !answer.has_return_to_start() &&
-        !leave_action_unset) {
+    if (!answer.has_tour() && !answer.has_helix() && !answer.has_done() &&
+        !answer.has_return_to_start() && !leave_action_unset) {
       answer.mutable_keep_going();
     }
     if (!keep_tick) answer.set_tick(observation.tick());
@@ -182,16 +182,17 @@ TEST(ExternalPlannerTest, RefusedViewsAreReportedWithTheRuleAndTheRestFlown) {
     v1::PlannerAnswer answer;
     if (o.phase() == v1::WAIT && !sent) {
       sent = true;
-      *answer.mutable_tour()->add_views() = View(0.0, 0.0, 1.0, 0.0);    // through the mapped object
-      *answer.mutable_tour()->add_views() = View(4.0, 0.0, 25.0, 180.0); // above the envelope
+      *answer.mutable_tour()->add_views() = View(0.0, 0.0, 1.0, 0.0);  // through the mapped object
+      *answer.mutable_tour()->add_views() = View(4.0, 0.0, 25.0, 180.0);  // above the envelope
       *answer.mutable_tour()->add_views() = View(0.0, 4.0, 1.0, -90.0, 500.0);  // dwells too long
-      *answer.mutable_tour()->add_views() = View(0.0, 4.0, 1.0, -90.0);  // fine
+      *answer.mutable_tour()->add_views() = View(0.0, 4.0, 1.0, -90.0);         // fine
     }
     return answer;
   };
   auto planner = Make(&link);
   std::vector<MapPoint> object;  // a post of points at the axis
-  for (int i = 0; i < 20; ++i) object.push_back({Eigen::Vector3f(0.0f, 0.0f, 0.1f * i + 0.1f), 3});  // confirmed
+  for (int i = 0; i < 20; ++i)
+    object.push_back({Eigen::Vector3f(0.0f, 0.0f, 0.1f * i + 0.1f), 3});  // confirmed
   Fly(*planner, 40.0, object);
   std::vector<v1::PlannerViewOutcome> refused;
   for (const auto& o : link.observations) {
@@ -218,7 +219,8 @@ TEST(ExternalPlannerTest, ViewsBeyondTheLimitAreRefusedInOneOutcome) {
     v1::PlannerAnswer answer;
     if (o.phase() == v1::WAIT && !sent) {
       sent = true;
-      for (int i = 0; i < 1000; ++i) *answer.mutable_tour()->add_views() = View(4.0, 0.0, 1.0 + 0.001 * i, 180.0);
+      for (int i = 0; i < 1000; ++i)
+        *answer.mutable_tour()->add_views() = View(4.0, 0.0, 1.0 + 0.001 * i, 180.0);
     }
     return answer;
   };
@@ -232,7 +234,8 @@ TEST(ExternalPlannerTest, ViewsBeyondTheLimitAreRefusedInOneOutcome) {
   }
   ASSERT_EQ(refused.size(), 1u);
   EXPECT_EQ(refused[0].index(), 2);
-  EXPECT_THAT(refused[0].reason(), HasSubstr("views 2 to 999 are beyond planner.external.max_views_per_answer 2"));
+  EXPECT_THAT(refused[0].reason(),
+              HasSubstr("views 2 to 999 are beyond planner.external.max_views_per_answer 2"));
   EXPECT_NEAR(planner->SetpointAt(1000.0).position_m.z(), 1.001, 1e-9);
 }
 
@@ -338,10 +341,12 @@ TEST(ExternalPlannerTest, CreateRefusesOtherStrategiesAndAMissingLink) {
   v1::PlannerSpec helix = Spec();
   helix.set_strategy(v1::HELIX);
   FakeLink link;
-  EXPECT_THAT(std::string(ExternalPlanner::Create(helix, kStart, 0.0, 0.0, {}, &link).status().message()),
-              HasSubstr("must be EXTERNAL, got HELIX"));
+  EXPECT_THAT(
+      std::string(ExternalPlanner::Create(helix, kStart, 0.0, 0.0, {}, &link).status().message()),
+      HasSubstr("must be EXTERNAL, got HELIX"));
   EXPECT_FALSE(ExternalPlanner::Create(Spec(), kStart, 0.0, 0.0, {}, nullptr).ok());
-  EXPECT_THAT(std::string(CreatePlanner(Spec(), kStart, 0.0).status().message()), HasSubstr("needs a planner link"));
+  EXPECT_THAT(std::string(CreatePlanner(Spec(), kStart, 0.0).status().message()),
+              HasSubstr("needs a planner link"));
 }
 
 }  // namespace

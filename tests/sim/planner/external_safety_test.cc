@@ -44,7 +44,8 @@ TEST(ExternalSafetyTest, ALegPassingTheMapWithinTheStandoffIsRefusedNamingThePoi
 
 TEST(ExternalSafetyTest, TheEnvelopeDwellPitchAndFinitenessAreChecked) {
   EXPECT_THAT(*RefuseView({4, 0, 1}, View(4, 0, 0.1), {}, Rules()), HasSubstr("min_z_m"));
-  EXPECT_THAT(*RefuseView({4, 0, 1}, View(11, 0, 1), {}, Rules()), HasSubstr("max_horizontal_distance_m"));
+  EXPECT_THAT(*RefuseView({4, 0, 1}, View(11, 0, 1), {}, Rules()),
+              HasSubstr("max_horizontal_distance_m"));
   v1::PlannerView bad = View(4, 0, 1);
   bad.set_dwell_s(-1);
   EXPECT_THAT(*RefuseView({4, 0, 1}, bad, {}, Rules()), HasSubstr("dwell_s -1"));
