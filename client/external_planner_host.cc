@@ -64,18 +64,12 @@ absl::StatusOr<std::unique_ptr<ExternalPlannerHost>> ExternalPlannerHost::Start(
   if (!token.ok()) return token.status();
   host->token_ = *token;
   host->slot_ = std::make_shared<server::PlannerSlot>(kMissionId, rules, nullptr);
-  const std::string expected = absl::StrCat("Bearer ", host->token_);
-  auto authorize = [expected](const grpc::ServerContext& context) -> absl::Status {
-    const auto& metadata = context.client_metadata();
-    const auto found = metadata.find("authorization");
-    if (found == metadata.end() ||
-        std::string(found->second.data(), found->second.size()) != expected) {
-      return absl::UnauthenticatedError(
-          "this run's planner token is missing or wrong (UAVRECON_PLANNER_TOKEN)");
-    }
-    return absl::OkStatus();
-  };
-  host->service_ = std::make_unique<server::PlannerLinkService>(std::move(authorize), nullptr);
+  // The run's one token, checked as the server checks its own (digest, constant time).
+  absl::StatusOr<server::auth::TokenTable> tokens =
+      server::auth::TokenTable::Parse(absl::StrCat(host->token_, " full\n"), "the run's planner token");
+  if (!tokens.ok()) return tokens.status();
+  host->service_ = std::make_unique<server::PlannerLinkService>(
+      std::make_shared<const server::auth::TokenTable>(*std::move(tokens)), nullptr);
   host->service_->Add(host->slot_);
   grpc::ServerBuilder builder;
   int port = 0;

@@ -18,19 +18,10 @@ namespace v1 = ::uavrecon::v1;
 
 namespace {
 
-// PlannerLink on the server: a `full` token (it drives a mission, as CreateMission does), and
-// an attach to a queued or starting EXTERNAL mission waits for its slot.
+// PlannerLink on the server: the server's tokens, and an attach to a queued or starting
+// EXTERNAL mission waits for its slot.
 std::unique_ptr<PlannerLinkService> MakePlannerLinks(storage::MissionRepository* repository,
                                                      std::shared_ptr<const auth::TokenTable> tokens) {
-  auto authorize = [tokens](const grpc::ServerContext& context) -> absl::Status {
-    if (tokens == nullptr) return absl::OkStatus();
-    const auto& metadata = context.client_metadata();
-    const auto found = metadata.find("authorization");
-    const absl::string_view credential = found == metadata.end()
-                                             ? absl::string_view()
-                                             : absl::string_view(found->second.data(), found->second.size());
-    return tokens->Authorize(credential, auth::Access::kFull);
-  };
   auto check_waiting = [repository](const std::string& mission_id) -> absl::Status {
     absl::StatusOr<v1::Mission> mission = repository->GetMission(mission_id);
     if (!mission.ok()) return mission.status();
@@ -45,7 +36,7 @@ std::unique_ptr<PlannerLinkService> MakePlannerLinks(storage::MissionRepository*
     }
     return absl::OkStatus();
   };
-  return std::make_unique<PlannerLinkService>(std::move(authorize), std::move(check_waiting));
+  return std::make_unique<PlannerLinkService>(std::move(tokens), std::move(check_waiting));
 }
 
 constexpr int64_t kMaxUploadBytesLimit = int64_t{1} << 30;  // gRPC's message size is an int

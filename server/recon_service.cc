@@ -1,6 +1,7 @@
 #include "server/recon_service.h"
 
 #include "absl/strings/str_cat.h"
+#include "server/auth/call_authorization.h"
 #include "server/server_log.h"
 #include "server/stream_reactors.h"
 
@@ -38,13 +39,7 @@ absl::Status Take(absl::StatusOr<T> result, T* response) {
 
 absl::Status ReconServiceImpl::Authorize(const grpc::CallbackServerContext* context,
                                          auth::Access needed) const {
-  if (tokens_ == nullptr) return absl::OkStatus();
-  const auto& metadata = context->client_metadata();
-  const auto found = metadata.find("authorization");
-  const absl::string_view credential =
-      found == metadata.end() ? absl::string_view()
-                              : absl::string_view(found->second.data(), found->second.size());
-  return tokens_->Authorize(credential, needed);
+  return auth::AuthorizeCall(tokens_.get(), *context, needed);
 }
 
 grpc::ServerUnaryReactor* ReconServiceImpl::CreateMission(grpc::CallbackServerContext* context,

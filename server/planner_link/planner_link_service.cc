@@ -1,11 +1,11 @@
 #include "server/planner_link/planner_link_service.h"
 
 #include <chrono>
-#include <thread>
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "base/utf8.h"
+#include "server/auth/call_authorization.h"
 
 namespace uavrecon::server {
 namespace v1 = ::uavrecon::v1;
@@ -13,7 +13,9 @@ namespace {
 
 // How long an attach waits for a queued mission to start.
 constexpr std::chrono::minutes kMaxAttachWait(30);
-constexpr std::chrono::milliseconds kAttachPoll(100);
+// A waiting attach is woken by Add; between, it asks check_waiting (the store) this often
+// whether the mission is still queued, and looks whether the planner left.
+constexpr std::chrono::seconds kAttachRecheck(1);
 constexpr size_t kMaxPlannerNameBytes = 100;
 
 grpc::Status ToGrpc(const absl::Status& status) {
@@ -24,13 +26,14 @@ grpc::Status ToGrpc(const absl::Status& status) {
 }  // namespace
 
 PlannerLinkService::PlannerLinkService(
-    std::function<absl::Status(const grpc::ServerContext&)> authorize,
+    std::shared_ptr<const auth::TokenTable> tokens,
     std::function<absl::Status(const std::string&)> check_waiting)
-    : authorize_(std::move(authorize)), check_waiting_(std::move(check_waiting)) {}
+    : tokens_(std::move(tokens)), check_waiting_(std::move(check_waiting)) {}
 
 void PlannerLinkService::Add(std::shared_ptr<PlannerSlot> slot) {
   std::lock_guard<std::mutex> lock(mutex_);
   slots_[slot->mission_id()] = std::move(slot);
+  slot_added_.notify_all();
 }
 
 void PlannerLinkService::Remove(const std::string& mission_id) {
@@ -50,10 +53,11 @@ absl::StatusOr<std::string> PlannerLinkService::MissionIdOf(const std::string& n
 absl::StatusOr<std::shared_ptr<PlannerSlot>> PlannerLinkService::FindSlot(
     const std::string& mission_id, grpc::ServerContext* context) {
   const auto give_up = std::chrono::steady_clock::now() + kMaxAttachWait;
+  const auto offered = [&] { return slots_.count(mission_id) > 0; };
   for (;;) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      if (auto found = slots_.find(mission_id); found != slots_.end()) return found->second;
+      if (offered()) return slots_.at(mission_id);
     }
     absl::Status waiting =
         check_waiting_ ? check_waiting_(mission_id)
@@ -66,15 +70,17 @@ absl::StatusOr<std::shared_ptr<PlannerSlot>> PlannerLinkService::FindSlot(
       return absl::DeadlineExceededError(
           absl::StrCat("mission ", mission_id, " did not start within 30 minutes"));
     }
-    std::this_thread::sleep_for(kAttachPoll);
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (slot_added_.wait_for(lock, kAttachRecheck, offered)) return slots_.at(mission_id);
   }
 }
 
 grpc::Status PlannerLinkService::Connect(
     grpc::ServerContext* context,
     grpc::ServerReaderWriter<v1::MissionMessage, v1::PlannerMessage>* stream) {
-  if (authorize_) {
-    if (absl::Status allowed = authorize_(*context); !allowed.ok()) return ToGrpc(allowed);
+  if (absl::Status allowed = auth::AuthorizeCall(tokens_.get(), *context, auth::Access::kFull);
+      !allowed.ok()) {
+    return ToGrpc(allowed);
   }
   v1::PlannerMessage first;
   if (!stream->Read(&first))

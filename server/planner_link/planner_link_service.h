@@ -9,6 +9,7 @@
 #ifndef UAVRECON_SERVER_PLANNER_LINK_PLANNER_LINK_SERVICE_H_
 #define UAVRECON_SERVER_PLANNER_LINK_PLANNER_LINK_SERVICE_H_
 
+#include <condition_variable>
 #include <functional>
 #include <map>
 #include <memory>
@@ -16,6 +17,7 @@
 #include <string>
 
 #include "absl/status/status.h"
+#include "server/auth/token_table.h"
 #include "server/planner_link/planner_slot.h"
 #include "uavrecon/v1/planner.grpc.pb.h"
 
@@ -23,11 +25,11 @@ namespace uavrecon::server {
 
 class PlannerLinkService final : public uavrecon::v1::PlannerLink::Service {
  public:
-  // `authorize`: OK when the call may drive a mission (empty: every call may).
-  // `check_waiting`: for a mission with no slot yet, OK when it will open one (a queued
-  // EXTERNAL mission: the attach waits for it), else the error the attach gets (empty:
-  // NOT_FOUND at once).
-  PlannerLinkService(std::function<absl::Status(const grpc::ServerContext&)> authorize,
+  // `tokens`: a call needs a `full` token of them, as CreateMission does (null: every call
+  // may drive a mission). `check_waiting`: for a mission with no slot yet, OK when it will
+  // open one (a queued EXTERNAL mission: the attach waits for it), else the error the attach
+  // gets (empty: NOT_FOUND at once).
+  PlannerLinkService(std::shared_ptr<const auth::TokenTable> tokens,
                      std::function<absl::Status(const std::string& mission_id)> check_waiting);
 
   // A mission starts and stops offering its slot (keyed by mission_id()).
@@ -50,9 +52,10 @@ class PlannerLinkService final : public uavrecon::v1::PlannerLink::Service {
       PlannerSlot& slot, grpc::ServerContext* context,
       grpc::ServerReaderWriter<uavrecon::v1::MissionMessage, uavrecon::v1::PlannerMessage>* stream);
 
-  const std::function<absl::Status(const grpc::ServerContext&)> authorize_;
+  const std::shared_ptr<const auth::TokenTable> tokens_;
   const std::function<absl::Status(const std::string&)> check_waiting_;
   std::mutex mutex_;
+  std::condition_variable slot_added_;
   std::map<std::string, std::shared_ptr<PlannerSlot>> slots_;
 };
 

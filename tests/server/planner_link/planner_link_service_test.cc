@@ -12,7 +12,10 @@ namespace {
 namespace v1 = ::uavrecon::v1;
 using ::testing::HasSubstr;
 
-// PlannerLinkService on a loopback port, with one mission slot "m" and token "secret".
+constexpr char kFullToken[] = "full-token-0123456789";
+constexpr char kReadToken[] = "read-token-0123456789";
+
+// PlannerLinkService on a loopback port, with one mission slot "m", a full and a read token.
 class PlannerLinkServiceTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -20,14 +23,11 @@ class PlannerLinkServiceTest : public ::testing::Test {
     rules.set_connect_timeout_s(10.0);
     rules.set_answer_timeout_s(10.0);
     slot_ = std::make_shared<PlannerSlot>("m", rules, nullptr);
+    auto tokens = auth::TokenTable::Parse(
+        std::string(kFullToken) + " full\n" + kReadToken + " read\n", "test");
+    ASSERT_TRUE(tokens.ok()) << tokens.status();
     service_ = std::make_unique<PlannerLinkService>(
-        [](const grpc::ServerContext& context) -> absl::Status {
-          const auto found = context.client_metadata().find("authorization");
-          if (found == context.client_metadata().end() || found->second != "Bearer secret") {
-            return absl::UnauthenticatedError("no token");
-          }
-          return absl::OkStatus();
-        },
+        std::make_shared<const auth::TokenTable>(*std::move(tokens)),
         [](const std::string& id) -> absl::Status {
           return absl::NotFoundError("no EXTERNAL mission " + id);
         });
@@ -47,8 +47,8 @@ class PlannerLinkServiceTest : public ::testing::Test {
 
   // Opens Connect, sends the attach for `mission`, and returns the stream.
   std::unique_ptr<grpc::ClientReaderWriter<v1::PlannerMessage, v1::MissionMessage>> Attach(
-      grpc::ClientContext* context, const std::string& mission, bool with_token = true) {
-    if (with_token) context->AddMetadata("authorization", "Bearer secret");
+      grpc::ClientContext* context, const std::string& mission, const char* token = kFullToken) {
+    if (token != nullptr) context->AddMetadata("authorization", std::string("Bearer ") + token);
     auto stream = stub_->Connect(context);
     v1::PlannerMessage attach;
     attach.mutable_attach()->set_mission(mission);
@@ -104,10 +104,17 @@ TEST_F(PlannerLinkServiceTest, AMissionAndItsPlannerRunInLockstepOverTheStream) 
 TEST_F(PlannerLinkServiceTest, AttachRefusalsCarryTheirCodes) {
   {
     grpc::ClientContext context;
-    auto stream = Attach(&context, "m", /*with_token=*/false);
+    auto stream = Attach(&context, "m", /*token=*/nullptr);
     v1::MissionMessage message;
     EXPECT_FALSE(stream->Read(&message));
     EXPECT_EQ(stream->Finish().error_code(), grpc::StatusCode::UNAUTHENTICATED);
+  }
+  {
+    grpc::ClientContext context;  // a planner drives a mission: a read token may not
+    auto stream = Attach(&context, "m", kReadToken);
+    v1::MissionMessage message;
+    EXPECT_FALSE(stream->Read(&message));
+    EXPECT_EQ(stream->Finish().error_code(), grpc::StatusCode::PERMISSION_DENIED);
   }
   {
     grpc::ClientContext context;
