@@ -67,11 +67,7 @@ int RunMissionIntoFolder(const v1::MissionSpec& spec, const std::filesystem::pat
   }
   auto result = mission::RunMission(spec, options, &progress, nullptr);
   if (host != nullptr) {
-    v1::PlannerClosing closing;
-    closing.set_state(result.ok() ? result->state : v1::Mission::FAILED);
-    closing.set_termination_reason(result.ok() ? result->summary.termination_reason() : v1::INTERNAL_ERROR);
-    closing.set_error(result.ok() ? result->error : std::string(result.status().message()));
-    host->Finish(closing);
+    host->Finish(mission::PlannerClosingOf(result));
   }
   progress.Finish();
   if (!result.ok()) {

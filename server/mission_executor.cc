@@ -125,11 +125,7 @@ void MissionExecutor::Run(const std::string& mission_id, const mission::CancelTo
     }
     absl::StatusOr<mission::MissionResult> result = mission::RunMission(*resolved, run_options, &observer, &cancel);
     if (slot != nullptr) {
-      v1::PlannerClosing closing;
-      closing.set_state(result.ok() ? result->state : v1::Mission::FAILED);
-      closing.set_termination_reason(result.ok() ? result->summary.termination_reason() : v1::INTERNAL_ERROR);
-      closing.set_error(result.ok() ? result->error : std::string(result.status().message()));
-      slot->Close(closing);
+      slot->Close(mission::PlannerClosingOf(result));
       planner_links_->Remove(mission_id);
     }
     if (!result.ok()) {

@@ -30,4 +30,18 @@ absl::StatusOr<MissionResult> RunMission(const uavrecon::v1::MissionSpec& spec, 
   return (*loop)->Run(cancel);
 }
 
+uavrecon::v1::PlannerClosing PlannerClosingOf(const absl::StatusOr<MissionResult>& result) {
+  uavrecon::v1::PlannerClosing closing;
+  if (!result.ok()) {
+    closing.set_state(uavrecon::v1::Mission::FAILED);
+    closing.set_termination_reason(uavrecon::v1::INTERNAL_ERROR);
+    closing.set_error(std::string(result.status().message()));
+    return closing;
+  }
+  closing.set_state(result->state);
+  closing.set_termination_reason(result->summary.termination_reason());
+  closing.set_error(result->error);
+  return closing;
+}
+
 }  // namespace uavrecon::mission

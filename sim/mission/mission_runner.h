@@ -29,6 +29,7 @@
 #include "sim/spec/cost.h"
 #include "sim/vehicle/hexarotor.h"
 #include "uavrecon/v1/mission.pb.h"
+#include "uavrecon/v1/planner.pb.h"
 
 namespace uavrecon::mission {
 
@@ -66,6 +67,11 @@ struct RunOptions {
 absl::StatusOr<MissionResult> RunMission(const uavrecon::v1::MissionSpec& spec,
                                          const RunOptions& options, MissionObserver* observer,
                                          const CancelToken* cancel);
+
+// What an external planner is told when its mission ends (planner.proto's PlannerClosing): the
+// result's state, termination reason and error, or FAILED with INTERNAL_ERROR and the status's
+// message when the mission could not start.
+uavrecon::v1::PlannerClosing PlannerClosingOf(const absl::StatusOr<MissionResult>& result);
 
 }  // namespace uavrecon::mission
 
