@@ -24,12 +24,6 @@ constexpr double kOnCylinderTolerance_m = 0.05;
 // The reason a planner gave with "done" is kept to this many bytes.
 constexpr size_t kMaxReasonBytes = 200;
 
-void SetVector(const Eigen::Vector3d& v, v1::Vector3* out) {
-  out->set_x(v.x());
-  out->set_y(v.y());
-  out->set_z(v.z());
-}
-
 void SetPose(const geometry::PoseSetpoint& pose, v1::PoseSetting* out) {
   SetVector(pose.position_m, out->mutable_position_m());
   out->set_yaw_deg(geometry::RadToDeg(pose.yaw_rad));
@@ -175,7 +169,10 @@ v1::PlannerObservation ExternalPlanner::Observe(const PlannerInput& input) {
   observation.set_map_points_total(total);
   if (limit > 0 && total > 0) {
     const int stride = (total + limit - 1) / limit;
+    const int sent = (total + stride - 1) / stride;
     observation.set_map_stride(stride);
+    observation.mutable_map_xyz_m()->Reserve(3 * sent);
+    observation.mutable_map_observations()->Reserve(sent);
     for (int i = 0; i < total; i += stride) {
       const MapPoint& p = input.map[i];
       observation.add_map_xyz_m(p.position_m.x());

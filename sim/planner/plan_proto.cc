@@ -3,15 +3,12 @@
 #include "sim/geometry/angles.h"
 
 namespace uavrecon::planner {
-namespace {
 
 void SetVector(const Eigen::Vector3d& v, uavrecon::v1::Vector3* out) {
   out->set_x(v.x());
   out->set_y(v.y());
   out->set_z(v.z());
 }
-
-}  // namespace
 
 void AddPlannedView(const ViewPose& pose, const Eigen::Vector3d& target_m, int target_count,
                     uavrecon::v1::NbvPlan* plan) {

@@ -10,6 +10,9 @@
 
 namespace uavrecon::planner {
 
+// `v` as a proto vector (the planner library's one conversion: plans, external observations).
+void SetVector(const Eigen::Vector3d& v, uavrecon::v1::Vector3* out);
+
 // Appends to `plan` the view `pose` (angles in degrees) looking at `target_m` (a voxel centroid,
 // the centroid of frontier voxels or of ground-truth samples), with `target_count` (its points,
 // voxels or samples: what the view was planned for).
