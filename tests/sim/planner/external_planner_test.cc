@@ -45,6 +45,22 @@ class FakeLink : public ExternalPlannerLink {
   v1::PlannerSession session_;
 };
 
+// Every outcome the planner reported, in order, and those refused.
+std::vector<v1::PlannerViewOutcome> Outcomes(const FakeLink& link) {
+  std::vector<v1::PlannerViewOutcome> outcomes;
+  for (const auto& o : link.observations)
+    outcomes.insert(outcomes.end(), o.view_outcomes().begin(), o.view_outcomes().end());
+  return outcomes;
+}
+
+std::vector<v1::PlannerViewOutcome> Refused(const FakeLink& link) {
+  std::vector<v1::PlannerViewOutcome> refused;
+  for (const auto& outcome : Outcomes(link)) {
+    if (outcome.kind() == v1::PlannerViewOutcome::REFUSED) refused.push_back(outcome);
+  }
+  return refused;
+}
+
 v1::PlannerSpec Spec() {
   v1::PlannerSpec spec = spec::DefaultMissionSpec().planner();
   spec.set_strategy(v1::EXTERNAL);
@@ -162,14 +178,9 @@ TEST(ExternalPlannerTest, ATourIsFlownAndEachViewReportedReachedOnce) {
   ASSERT_TRUE(plan.has_value());
   ASSERT_EQ(plan->views_size(), 2);
   EXPECT_DOUBLE_EQ(plan->views(0).position_m().y(), 4.0);
-  int reached = 0;
-  for (const auto& o : link.observations) {
-    for (const auto& outcome : o.view_outcomes()) {
-      EXPECT_EQ(outcome.kind(), v1::PlannerViewOutcome::REACHED);
-      ++reached;
-    }
-  }
-  EXPECT_EQ(reached, 2);
+  const std::vector<v1::PlannerViewOutcome> outcomes = Outcomes(link);
+  ASSERT_EQ(outcomes.size(), 2u);
+  for (const auto& outcome : outcomes) EXPECT_EQ(outcome.kind(), v1::PlannerViewOutcome::REACHED);
   const geometry::PoseSetpoint end = planner->SetpointAt(1000.0);
   EXPECT_NEAR(end.position_m.x(), -4.0, 1e-9);
   EXPECT_NEAR(end.position_m.z(), 2.0, 1e-9);
@@ -194,12 +205,7 @@ TEST(ExternalPlannerTest, RefusedViewsAreReportedWithTheRuleAndTheRestFlown) {
   for (int i = 0; i < 20; ++i)
     object.push_back({Eigen::Vector3f(0.0f, 0.0f, 0.1f * i + 0.1f), 3});  // confirmed
   Fly(*planner, 40.0, object);
-  std::vector<v1::PlannerViewOutcome> refused;
-  for (const auto& o : link.observations) {
-    for (const auto& outcome : o.view_outcomes()) {
-      if (outcome.kind() == v1::PlannerViewOutcome::REFUSED) refused.push_back(outcome);
-    }
-  }
+  const std::vector<v1::PlannerViewOutcome> refused = Refused(link);
   ASSERT_EQ(refused.size(), 3u);
   EXPECT_EQ(refused[0].index(), 0);
   EXPECT_THAT(refused[0].reason(), HasSubstr("planner.external.min_standoff_m"));
@@ -226,12 +232,7 @@ TEST(ExternalPlannerTest, ViewsBeyondTheLimitAreRefusedInOneOutcome) {
   };
   auto planner = Make(&link, spec);
   Fly(*planner, 30.0);
-  std::vector<v1::PlannerViewOutcome> refused;
-  for (const auto& o : link.observations) {
-    for (const auto& outcome : o.view_outcomes()) {
-      if (outcome.kind() == v1::PlannerViewOutcome::REFUSED) refused.push_back(outcome);
-    }
-  }
+  const std::vector<v1::PlannerViewOutcome> refused = Refused(link);
   ASSERT_EQ(refused.size(), 1u);
   EXPECT_EQ(refused[0].index(), 2);
   EXPECT_THAT(refused[0].reason(),
@@ -254,17 +255,12 @@ TEST(ExternalPlannerTest, AHelixOffThePolarCylinderIsRefused) {
   };
   auto planner = Make(&link);
   Fly(*planner, 60.0);
-  bool refused = false;
-  for (const auto& o : link.observations) {
-    for (const auto& outcome : o.view_outcomes()) {
-      if (outcome.kind() == v1::PlannerViewOutcome::REFUSED) {
-        refused = true;
-        EXPECT_EQ(outcome.index(), -1);
-        EXPECT_THAT(outcome.reason(), HasSubstr("not on the polar cylinder"));
-      }
-    }
+  const std::vector<v1::PlannerViewOutcome> refused = Refused(link);
+  ASSERT_FALSE(refused.empty());
+  for (const auto& outcome : refused) {
+    EXPECT_EQ(outcome.index(), -1);
+    EXPECT_THAT(outcome.reason(), HasSubstr("not on the polar cylinder"));
   }
-  EXPECT_TRUE(refused);
 }
 
 TEST(ExternalPlannerTest, TheMapIsSentEveryKthPointWithinTheLimit) {
