@@ -234,11 +234,12 @@ void FillPlanner(uavrecon::v1::PlannerSpec* planner) {
   // rows (from 0.4 m above it, 3-5 m away: dense recall 0.87 -> 0.97 in that view,
   // docs/planner.md). 85 deg, not 90: nothing seen edge-on is counted.
   known_model->set_max_slant_across_rows_deg(85.0);
-  // EXTERNAL (issue 21): a planner process gets a minute to start (a Python interpreter with
-  // grpc and numpy starts in about a second) and 30 s per answer; the reference mission's
-  // sparse map peaks at ~20000 points (240 kB of floats per observation). The standoff is the
-  // vehicle's default collision radius (0.5 m) plus SLAM's point noise at 4 m and a margin;
-  // the envelope holds the reference scene's crop box and the polar cylinder with room.
+  // EXTERNAL (issue 21): a planner process gets a minute to start (Debian's python3 imports
+  // the package, grpc and numpy in 0.2 s here; a loaded machine or a big planner takes more)
+  // and 30 s per answer. The reference helix's sparse map peaks at 16249 points (211 kB per
+  // observation, docs/experiments.md), below the cap. The standoff is the vehicle's default
+  // collision radius (0.4 m) with 0.6 m to spare (ours); the envelope holds the reference
+  // scene's crop box and the polar cylinder with room.
   auto* external = planner->mutable_external();
   external->set_connect_timeout_s(60.0);
   external->set_answer_timeout_s(30.0);
@@ -249,9 +250,9 @@ void FillPlanner(uavrecon::v1::PlannerSpec* planner) {
   external->set_max_horizontal_distance_m(10.0);
   external->set_max_views_per_answer(100);
   external->set_max_dwell_s(30.0);
-  // At the reference helix's top (seed 1, tick 41) 40 unconfirmed points (one keyframe each)
-  // sat 0.5-1 m from the vehicle, 2 m outside the object, and refused every view; the object's
-  // points are seen by 2 or more keyframes (all but 12 of 4700).
+  // At the reference helix's top (seed 1, tick 41) 26 unconfirmed points (one keyframe each)
+  // sat 0.5-1.2 m from the vehicle, 2 m outside the object, and refused every view; of the
+  // object's 4720 points then, 4649 were seen by 2 or more keyframes.
   external->set_min_observations(2);
 }
 
