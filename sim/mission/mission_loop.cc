@@ -222,6 +222,7 @@ MissionResult MissionLoop::Run(const CancelToken* cancel) {
   T_camera_body_ = renderer_->T_body_camera().inverse();
   pipeline_ = std::make_unique<FramePipeline>(renderer_.get(), slam_.get(), options_.threads,
                                               options_.frame_sink, &result_.stage_times);
+  dense_lane_ = std::make_unique<JobLane>(options_.threads == 2 && dense_ != nullptr);
   events_.State(0, v1::Mission::RUNNING, phase_, "mission started");
   for (int64_t step = 0;; ++step) {
     t_s_ = step * dt_s_;
@@ -261,6 +262,7 @@ bool MissionLoop::OnCameraFrame(int64_t step, const CancelToken* cancel) {
 bool MissionLoop::OnPlannerTick() {
   const Clock::time_point start = Clock::now();
   planner_map_ = map_for_planner_;
+  if (occupancy_ != nullptr) DrainDense();  // COVERAGE_NBV reads it at every tick
   if (spec_.planner().map_source() == v1::DENSE) {
     RefreshDensePlannerMap();
     const Clock::time_point planning = Clock::now();
@@ -414,23 +416,36 @@ bool MissionLoop::ApplyFrame(const TrackedFrame& frame) {
 bool MissionLoop::Settle() { return pipeline_->Settle(apply_frame_); }
 
 void MissionLoop::FuseKeyFrame(const TrackedFrame& frame) {
-  const Clock::time_point start = Clock::now();
-  // The pair is the camera's own CV_8UC1 size and the pose is SLAM's valid estimate, the only
-  // things AddKeyFrame refuses.
-  (void)dense_->AddKeyFrame(frame.slam.timestamp_s, frame.images->left, frame.images->right,
-                            frame.slam.T_world_camera, occupancy_ != nullptr ? &keyframe_depth_m_ : nullptr);
-  // The depth map is the camera's size with depths >= 0 and the pose SLAM's valid estimate:
-  // nothing InsertDepth refuses.
-  if (occupancy_ != nullptr && !keyframe_depth_m_.empty()) {
-    (void)occupancy_->InsertDepth(keyframe_depth_m_, frame.slam.T_world_camera);
-  }
-  result_.stage_times.dense_s += SecondsSince(start);
+  const bool copy = dense_lane_->own_thread();
+  cv::Mat left = copy ? frame.images->left.clone() : frame.images->left;
+  cv::Mat right = copy ? frame.images->right.clone() : frame.images->right;
+  dense_lane_->Submit([this, timestamp_s = frame.slam.timestamp_s, left = std::move(left), right = std::move(right),
+                       T_world_camera = frame.slam.T_world_camera] {
+    const Clock::time_point start = Clock::now();
+    // The pair is the camera's own CV_8UC1 size and the pose is SLAM's valid estimate, the only
+    // things AddKeyFrame refuses.
+    (void)dense_->AddKeyFrame(timestamp_s, left, right, T_world_camera,
+                              occupancy_ != nullptr ? &keyframe_depth_m_ : nullptr);
+    // The depth map is the camera's size with depths >= 0 and the pose SLAM's valid estimate:
+    // nothing InsertDepth refuses.
+    if (occupancy_ != nullptr && !keyframe_depth_m_.empty()) {
+      (void)occupancy_->InsertDepth(keyframe_depth_m_, T_world_camera);
+    }
+    dense_fusion_s_ += SecondsSince(start);
+  });
+}
+
+void MissionLoop::DrainDense() {
+  if (dense_lane_ != nullptr) dense_lane_->Drain();
+  result_.stage_times.dense_s += dense_fusion_s_;
+  dense_fusion_s_ = 0;
 }
 
 // The final dense model: fused again from the keyframes' final poses (by timestamp), then
 // extracted and scored like the sparse map.
 void MissionLoop::FinishDense() {
   if (dense_ == nullptr) return;
+  DrainDense();
   if (reason_ == v1::SLAM_LOST) {
     // SLAM lost the vehicle, so the poses its keyframes were fused at are not to be trusted
     // (on glass they were 0.3-0.5 m off before it said so, and the model's precision was
@@ -480,6 +495,7 @@ void MissionLoop::UpdateDenseScores(const std::function<bool()>& cancelled) {
   const Clock::time_point start = Clock::now();
   const double period_s = spec_.dense().metrics_period_s();
   while (next_dense_scores_s_ <= t_s_) next_dense_scores_s_ += period_s;
+  DrainDense();
   const eval::SurfaceScores scores = ScoreDenseCloud(dense_->ExtractCloud(), cancelled);
   if (!cancelled || !cancelled()) dense_scores_ = scores;  // incomplete scores are not kept
   result_.stage_times.dense_s += SecondsSince(start);
@@ -489,6 +505,7 @@ void MissionLoop::RefreshDensePlannerMap() {
   if (t_s_ < next_dense_planner_map_s_) return;
   const Clock::time_point start = Clock::now();
   while (next_dense_planner_map_s_ <= t_s_) next_dense_planner_map_s_ += spec_.planner().dense_map_period_s();
+  DrainDense();
   const dense::DenseCloud cloud = dense_->ExtractCloud();
   dense_planner_map_.clear();
   dense_planner_map_.reserve(cloud.points_m.size());

@@ -32,6 +32,7 @@
 #include "sim/eval/surface_metrics.h"
 #include "sim/known_model/known_model_plan.h"
 #include "sim/mission/frame_pipeline.h"
+#include "sim/mission/job_lane.h"
 #include "sim/occupancy/occupancy_map.h"
 #include "sim/mission/mission_result.h"
 #include "sim/mission/mission_runner.h"
@@ -89,8 +90,13 @@ class MissionLoop {
   bool ApplyFrame(const TrackedFrame& frame);
   // Waits for the frame in flight and applies it; false when that ended the mission.
   bool Settle();
-  // A new keyframe's stereo depth into the dense model, at SLAM's pose of the frame.
+  // A new keyframe's stereo depth into the dense model (and COVERAGE_NBV's occupancy map), at
+  // SLAM's pose of the frame, through dense_lane_: at once with one thread, beside the frame
+  // pipeline with two (the pair copied, as the pipeline renders into its buffer again).
   void FuseKeyFrame(const TrackedFrame& frame);
+  // Waits until every keyframe given to FuseKeyFrame is in the dense model and the occupancy
+  // map, and books the fusion time: before anything reads either.
+  void DrainDense();
   // The dense model's final fusion, extraction and scores into result_ (Summarise).
   void FinishDense();
   // The dense model's points inside the crop box scored like the sparse map; `cancelled`
@@ -131,6 +137,10 @@ class MissionLoop {
   // COVERAGE_NBV's occupancy map, fed with each fused keyframe's depth; null otherwise.
   std::unique_ptr<occupancy::OccupancyMap> occupancy_;
   cv::Mat keyframe_depth_m_;  // the last fused keyframe's whole depth map (reused buffer)
+  // Runs FuseKeyFrame's jobs, on a thread of its own with RunOptions::threads = 2; after
+  // dense_, occupancy_ and keyframe_depth_m_, which its jobs write: destroyed before them.
+  std::unique_ptr<JobLane> dense_lane_;
+  double dense_fusion_s_ = 0;  // fusion time not yet booked (written by dense_lane_'s jobs)
   // KNOWN_MODEL_COVERAGE's plan, made from the true mesh before the planner; empty otherwise.
   std::optional<known_model::KnownModelPlan> known_plan_;
   std::unique_ptr<planner::Planner> planner_;

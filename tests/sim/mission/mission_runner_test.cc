@@ -269,6 +269,11 @@ TEST_F(MissionRunnerTest, TwoThreadsGiveTheSameBytesAsOne) {
   EXPECT_EQ(TumBytes(pipelined->estimated_trajectory), TumBytes(result_->estimated_trajectory));
   EXPECT_EQ(MetricsCsvBytes(pipelined->metrics), MetricsCsvBytes(result_->metrics));
   EXPECT_EQ(NbvsCsvBytes(pipelined->nbv_plans), NbvsCsvBytes(result_->nbv_plans));
+  // The dense model, fused beside the pipeline with two threads (dense_lane_), in order.
+  ASSERT_GT(result_->summary.dense_keyframes(), 0);
+  EXPECT_EQ(pipelined->summary.dense_keyframes(), result_->summary.dense_keyframes());
+  EXPECT_EQ(DenseCloudPlyBytes(pipelined->dense_cloud), DenseCloudPlyBytes(result_->dense_cloud));
+  EXPECT_EQ(MeshPlyBytes(pipelined->dense_mesh), MeshPlyBytes(result_->dense_mesh));
   EXPECT_EQ(pipelined->summary.sim_time_s(), result_->summary.sim_time_s());
   EXPECT_EQ(pipelined->summary.path_length_m(), result_->summary.path_length_m());
   EXPECT_EQ(pipelined->summary.energy_j(), result_->summary.energy_j());
