@@ -418,20 +418,29 @@ void StereoRenderer::AntiAliasEdges(const Eigen::Isometry3d& T_world_camera, int
 
 void StereoRenderer::RenderStereo(const Eigen::Isometry3d& T_world_body, double timestamp_s,
                                   int64_t frame_index, bool with_depth, StereoFrame* frame) const {
+  RenderStereoSide(T_world_body, timestamp_s, frame_index, Side::kLeft, with_depth, frame);
+  RenderStereoSide(T_world_body, timestamp_s, frame_index, Side::kRight, false, frame);
+}
+
+void StereoRenderer::RenderStereoSide(const Eigen::Isometry3d& T_world_body, double timestamp_s,
+                                      int64_t frame_index, Side side, bool with_depth, StereoFrame* frame) const {
   const Eigen::Isometry3d T_world_left = T_world_body * T_body_camera_;
-  Eigen::Isometry3d T_left_right = Eigen::Isometry3d::Identity();
-  T_left_right.translation().x() = intrinsics_.baseline_m;
-  RenderedView left, right;
-  left.image = frame->left;
-  right.image = frame->right;
-  left.depth_m = frame->left_depth_m;
-  RenderView(T_world_left, with_depth, 2 * static_cast<uint64_t>(frame_index), &left);
-  RenderView(T_world_left * T_left_right, false, 2 * static_cast<uint64_t>(frame_index) + 1, &right);
+  RenderedView view;
+  if (side == Side::kRight) {
+    Eigen::Isometry3d T_left_right = Eigen::Isometry3d::Identity();
+    T_left_right.translation().x() = intrinsics_.baseline_m;
+    view.image = frame->right;
+    RenderView(T_world_left * T_left_right, false, 2 * static_cast<uint64_t>(frame_index) + 1, &view);
+    frame->right = view.image;
+    return;
+  }
+  view.image = frame->left;
+  view.depth_m = frame->left_depth_m;
+  RenderView(T_world_left, with_depth, 2 * static_cast<uint64_t>(frame_index), &view);
   frame->timestamp_s = timestamp_s;
   frame->frame_index = frame_index;
-  frame->left = left.image;
-  frame->right = right.image;
-  frame->left_depth_m = with_depth ? left.depth_m : cv::Mat();
+  frame->left = view.image;
+  frame->left_depth_m = with_depth ? view.depth_m : cv::Mat();
 }
 
 }  // namespace uavrecon::camera

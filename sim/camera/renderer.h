@@ -71,6 +71,13 @@ class StereoRenderer {
   void RenderStereo(const Eigen::Isometry3d& T_world_body, double timestamp_s, int64_t frame_index,
                     bool with_depth, StereoFrame* frame) const;
 
+  // One image of the pair RenderStereo renders, the same bytes, so that two threads can render
+  // the two at once into one frame: kLeft writes `left`, `left_depth_m` (when `with_depth`),
+  // `timestamp_s` and `frame_index`; kRight writes `right` alone.
+  enum class Side { kLeft, kRight };
+  void RenderStereoSide(const Eigen::Isometry3d& T_world_body, double timestamp_s, int64_t frame_index, Side side,
+                        bool with_depth, StereoFrame* frame) const;
+
  private:
   StereoRenderer(const uavrecon::v1::CameraSpec& spec, const world::Scene* scene, uint64_t seed,
                  bool cast_round_objects_as_meshes);

@@ -1,6 +1,8 @@
 #include "sim/mission/frame_pipeline.h"
 
+#include <atomic>
 #include <chrono>
+#include <memory>
 #include <utility>
 
 
@@ -22,6 +24,23 @@ void AddSlamTimes(const slam::FrameResult& r, StageTimes* times) {
   times->bundle_adjustment_s += r.timings.bundle_adjustment_ms * 1e-3;
 }
 
+// The right image of one frame, rendered and its features extracted by whichever thread
+// claims it first.
+struct RightSide {
+  void Make(const camera::StereoRenderer& renderer, const slam::StereoSlam& slam, const Eigen::Isometry3d& T_world_body,
+            double t_s, int64_t index, camera::StereoFrame* frame) {
+    const Clock::time_point render_start = Clock::now();
+    renderer.RenderStereoSide(T_world_body, t_s, index, camera::StereoRenderer::Side::kRight, false, frame);
+    render_s = SecondsSince(render_start);
+    const Clock::time_point orb_start = Clock::now();
+    features = slam.ExtractFeatures(frame->right);
+    orb_s = SecondsSince(orb_start);
+  }
+  std::atomic<bool> claimed{false};
+  slam::OrbFeatures features;
+  double render_s = 0, orb_s = 0;
+};
+
 }  // namespace
 
 FramePipeline::FramePipeline(const camera::StereoRenderer* renderer, slam::StereoSlam* slam,
@@ -41,12 +60,12 @@ bool FramePipeline::Process(const vehicle::VehicleState& state, double t_s, int6
                             const ApplyTracking& apply, const SlamIdle& idle) {
   const Eigen::Isometry3d T_world_body = state.T_world_body();
   camera::StereoFrame& frame = frames_[buffer_];
-  const Clock::time_point render_start = Clock::now();
-  renderer_->RenderStereo(T_world_body, t_s, index, false, &frame);
-  times_->render_s += SecondsSince(render_start);
   const Eigen::Isometry3d T_world_camera_true = T_world_body * renderer_->T_body_camera();
 
   if (threads_ == 1) {
+    const Clock::time_point render_start = Clock::now();
+    renderer_->RenderStereo(T_world_body, t_s, index, false, &frame);
+    times_->render_s += SecondsSince(render_start);
     if (!Settle(apply)) return false;
     if (idle) idle();
     if (sink_) sink_(frame, state, T_world_camera_true);
@@ -57,22 +76,31 @@ bool FramePipeline::Process(const vehicle::VehicleState& state, double t_s, int6
     return true;
   }
 
-  // The right image's features on the helper (after the previous frame's tracking there), the
-  // left's here; then the previous frame is applied and this one handed to the helper.
-  auto right_features = helper_->Submit([this, &frame] {
-    const Clock::time_point start = Clock::now();
-    slam::OrbFeatures features = slam_->ExtractFeatures(frame.right);
-    return std::make_pair(std::move(features), SecondsSince(start));
+  // The right image, rendered and its features extracted, by whichever thread comes to it
+  // first: the helper after the previous frame's tracking, or this one after the left image
+  // when the helper is still mapping (local mapping comes in bursts at keyframes). Rendering
+  // and extraction are pure functions of the pose and the image, so either gives the same bytes.
+  auto right = std::make_shared<RightSide>();
+  std::future<void> helper_did_right = helper_->Submit([this, &frame, right, T_world_body, t_s, index] {
+    if (!right->claimed.exchange(true)) right->Make(*renderer_, *slam_, T_world_body, t_s, index, &frame);
   });
+  const Clock::time_point render_start = Clock::now();
+  renderer_->RenderStereoSide(T_world_body, t_s, index, camera::StereoRenderer::Side::kLeft, false, &frame);
+  times_->render_s += SecondsSince(render_start);
   const Clock::time_point orb_start = Clock::now();
   slam::OrbFeatures left_features = slam_->ExtractFeatures(frame.left);
   times_->orb_s += SecondsSince(orb_start);
-  auto [features, right_s] = right_features.get();
-  times_->orb_s += right_s;
+  if (!right->claimed.exchange(true)) {
+    right->Make(*renderer_, *slam_, T_world_body, t_s, index, &frame);
+  } else {
+    helper_did_right.get();
+  }
+  times_->render_s += right->render_s;
+  times_->orb_s += right->orb_s;
   if (!Settle(apply)) return false;
   if (idle) idle();
   if (sink_) sink_(frame, state, T_world_camera_true);
-  in_flight_ = InFlight{helper_->Submit([this, l = std::move(left_features), r = std::move(features), t_s]() mutable {
+  in_flight_ = InFlight{helper_->Submit([this, l = std::move(left_features), r = std::move(right->features), t_s]() mutable {
                           return slam_->TrackFeatures(std::move(l), std::move(r), t_s);
                         }),
                         T_world_camera_true, index, &frame};

@@ -5,9 +5,11 @@
 // before frame k+1 goes to SLAM, or by Settle: the autonomy stack acts on SLAM one camera
 // period late, as a real one would while the next image is processed.
 // threads = 1: each frame is rendered and tracked on the calling thread; its result waits.
-// threads = 2: frame k+1 is rendered, and its left image's features extracted, on the calling
+// threads = 2: frame k+1's left image is rendered and its features extracted on the calling
 // thread while one long-lived helper thread finishes tracking and mapping frame k and then
-// extracts frame k+1's right-image features.
+// renders frame k+1's right image and extracts its features; when the helper is still mapping
+// (a keyframe) once the left image is done, the calling thread does the right one itself.
+// (The dense model's fusion runs on a lane of its own, mission_loop.h.)
 // SLAM sees the same calls in the same order and results are applied at the same points either
 // way, so the results are the same bytes (docs/mission.md, "The pipeline"); nothing but the
 // endings of a mission waits for the helper.
