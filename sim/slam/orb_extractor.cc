@@ -23,17 +23,6 @@ double Gaussian(std::mt19937* rng) {
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
 }
 
-// Whether FAST at `threshold` can find a corner in `window` (a cell with FAST's 3 px ring):
-// a corner needs ring pixels brighter or darker than the centre by more than the threshold,
-// so a window whose grey levels span no more than it holds none. Background (sky, plain
-// ground) fills many fallback cells; skipping them saves half the fallback's FAST calls and
-// finds the same corners.
-bool CanHoldCorner(const cv::Mat& window, int threshold) {
-  double min_level = 0, max_level = 0;
-  cv::minMaxLoc(window, &min_level, &max_level);
-  return max_level - min_level > threshold;
-}
-
 }  // namespace
 
 PyramidScales MakePyramidScales(int levels, double scale_factor) {
@@ -153,7 +142,6 @@ OrbFeatures OrbExtractor::Extract(const cv::Mat& image) const {
         const int y1 = std::min((cy + 1) * kFastCell_px, level.rows - kEdge);
         if (x1 <= x0 || y1 <= y0) continue;
         const cv::Rect roi(x0 - 3, y0 - 3, x1 - x0 + 6, y1 - y0 + 6);
-        if (!CanHoldCorner(level(roi), options_.fast_threshold_min)) continue;
         cv::FAST(level(roi), weak, options_.fast_threshold_min, true);
         for (auto k : weak) {
           k.pt.x += static_cast<float>(roi.x);
