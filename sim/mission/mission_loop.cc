@@ -262,14 +262,14 @@ bool MissionLoop::OnCameraFrame(int64_t step, const CancelToken* cancel) {
 bool MissionLoop::OnPlannerTick() {
   const Clock::time_point start = Clock::now();
   planner_map_ = map_for_planner_;
-  if (occupancy_ != nullptr) DrainDense();  // COVERAGE_NBV reads it at every tick
+  const occupancy::OccupancyMap* fused_occupancy = FusedOccupancy();  // COVERAGE_NBV only
   if (spec_.planner().map_source() == v1::DENSE) {
     RefreshDensePlannerMap();
     const Clock::time_point planning = Clock::now();
-    planner_->Update({t_s_, dense_planner_map_, estimated_body_position_m_, occupancy_.get(), tracked_.state});
+    planner_->Update({t_s_, dense_planner_map_, estimated_body_position_m_, fused_occupancy, tracked_.state});
     result_.stage_times.planner_s += SecondsSince(planning);
   } else {
-    planner_->Update({t_s_, planner_map_, estimated_body_position_m_, occupancy_.get(), tracked_.state});
+    planner_->Update({t_s_, planner_map_, estimated_body_position_m_, fused_occupancy, tracked_.state});
     result_.stage_times.planner_s += SecondsSince(start);
   }
   if (auto plan = planner_->TakeNewPlan()) {
@@ -435,17 +435,24 @@ void MissionLoop::FuseKeyFrame(const TrackedFrame& frame) {
   });
 }
 
-void MissionLoop::DrainDense() {
+dense::DenseMapper& MissionLoop::FusedDense() {
   if (dense_lane_ != nullptr) dense_lane_->Drain();
   result_.stage_times.dense_s += dense_fusion_s_;
   dense_fusion_s_ = 0;
+  return *dense_;
+}
+
+const occupancy::OccupancyMap* MissionLoop::FusedOccupancy() {
+  if (occupancy_ == nullptr) return nullptr;
+  FusedDense();
+  return occupancy_.get();
 }
 
 // The final dense model: fused again from the keyframes' final poses (by timestamp), then
 // extracted and scored like the sparse map.
 void MissionLoop::FinishDense() {
   if (dense_ == nullptr) return;
-  DrainDense();
+  dense::DenseMapper& dense = FusedDense();
   if (reason_ == v1::SLAM_LOST) {
     // SLAM lost the vehicle, so the poses its keyframes were fused at are not to be trusted
     // (on glass they were 0.3-0.5 m off before it said so, and the model's precision was
@@ -453,7 +460,7 @@ void MissionLoop::FinishDense() {
     auto* log = events_.Begin(t_s_)->mutable_log();
     log->set_severity(v1::LogLine::WARNING);
     log->set_text(absl::StrFormat("dense model discarded (%d keyframes fused): SLAM lost track, its poses are "
-                                  "not trusted", dense_->keyframes()));
+                                  "not trusted", dense.keyframes()));
     events_.Send();
     return;
   }
@@ -461,19 +468,19 @@ void MissionLoop::FinishDense() {
   if (spec_.dense().refuse_at_end()) {
     std::map<double, Eigen::Isometry3d> final_poses;
     for (const auto& kf : slam_->KeyFrames()) final_poses[kf.timestamp_s] = kf.T_world_camera;
-    dense_->Refuse([&final_poses](double t_s) -> std::optional<Eigen::Isometry3d> {
+    dense.Refuse([&final_poses](double t_s) -> std::optional<Eigen::Isometry3d> {
       const auto it = final_poses.find(t_s);
       if (it == final_poses.end()) return std::nullopt;
       return it->second;
     });
   }
-  result_.dense_cloud = dense_->ExtractCloud();
-  result_.dense_mesh = dense_->ExtractMesh();
+  result_.dense_cloud = dense.ExtractCloud();
+  result_.dense_mesh = dense.ExtractMesh();
   result_.stage_times.dense_s += SecondsSince(start);
   v1::MissionSummary& summary = result_.summary;
   summary.set_dense_points(static_cast<int64_t>(result_.dense_cloud.points_m.size()));
   summary.set_mesh_triangles(static_cast<int64_t>(result_.dense_mesh.triangles.size()));
-  summary.set_dense_keyframes(dense_->keyframes());
+  summary.set_dense_keyframes(dense.keyframes());
   // A cancelled mission is not scored again, as the sparse map: its latest scores stand.
   const eval::SurfaceScores scores =
       final_state_ == v1::Mission::CANCELLED ? dense_scores_ : ScoreDenseCloud(result_.dense_cloud, {});
@@ -495,8 +502,7 @@ void MissionLoop::UpdateDenseScores(const std::function<bool()>& cancelled) {
   const Clock::time_point start = Clock::now();
   const double period_s = spec_.dense().metrics_period_s();
   while (next_dense_scores_s_ <= t_s_) next_dense_scores_s_ += period_s;
-  DrainDense();
-  const eval::SurfaceScores scores = ScoreDenseCloud(dense_->ExtractCloud(), cancelled);
+  const eval::SurfaceScores scores = ScoreDenseCloud(FusedDense().ExtractCloud(), cancelled);
   if (!cancelled || !cancelled()) dense_scores_ = scores;  // incomplete scores are not kept
   result_.stage_times.dense_s += SecondsSince(start);
 }
@@ -505,8 +511,7 @@ void MissionLoop::RefreshDensePlannerMap() {
   if (t_s_ < next_dense_planner_map_s_) return;
   const Clock::time_point start = Clock::now();
   while (next_dense_planner_map_s_ <= t_s_) next_dense_planner_map_s_ += spec_.planner().dense_map_period_s();
-  DrainDense();
-  const dense::DenseCloud cloud = dense_->ExtractCloud();
+  const dense::DenseCloud cloud = FusedDense().ExtractCloud();
   dense_planner_map_.clear();
   dense_planner_map_.reserve(cloud.points_m.size());
   // Each surface sample counts once: the density planners' NoP counts become surface area.

@@ -94,9 +94,11 @@ class MissionLoop {
   // SLAM's pose of the frame, through dense_lane_: at once with one thread, beside the frame
   // pipeline with two (the pair copied, as the pipeline renders into its buffer again).
   void FuseKeyFrame(const TrackedFrame& frame);
-  // Waits until every keyframe given to FuseKeyFrame is in the dense model and the occupancy
-  // map, and books the fusion time: before anything reads either.
-  void DrainDense();
+  // The dense model (spec.dense on) and COVERAGE_NBV's occupancy map (null otherwise) with
+  // every keyframe given to FuseKeyFrame in them: each waits for dense_lane_ and books the
+  // fusion time. Everything but the fusion jobs reads the two through these.
+  dense::DenseMapper& FusedDense();
+  const occupancy::OccupancyMap* FusedOccupancy();
   // The dense model's final fusion, extraction and scores into result_ (Summarise).
   void FinishDense();
   // The dense model's points inside the crop box scored like the sparse map; `cancelled`
@@ -133,9 +135,9 @@ class MissionLoop {
   std::unique_ptr<vehicle::Hexarotor> vehicle_;
   std::unique_ptr<camera::StereoRenderer> renderer_;
   std::unique_ptr<slam::StereoSlam> slam_;
-  std::unique_ptr<dense::DenseMapper> dense_;  // null when spec.dense is off
+  std::unique_ptr<dense::DenseMapper> dense_;  // null when spec.dense is off; read via FusedDense()
   // COVERAGE_NBV's occupancy map, fed with each fused keyframe's depth; null otherwise.
-  std::unique_ptr<occupancy::OccupancyMap> occupancy_;
+  std::unique_ptr<occupancy::OccupancyMap> occupancy_;  // read via FusedOccupancy()
   cv::Mat keyframe_depth_m_;  // the last fused keyframe's whole depth map (reused buffer)
   // Runs FuseKeyFrame's jobs, on a thread of its own with RunOptions::threads = 2; after
   // dense_, occupancy_ and keyframe_depth_m_, which its jobs write: destroyed before them.

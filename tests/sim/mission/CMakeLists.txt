@@ -14,6 +14,16 @@ uavrecon_test(uavrecon_sim_mission_shapes_test
   DEPS uavrecon_sim_mission uavrecon_sim_spec
   LABELS mission)
 
+uavrecon_test(uavrecon_sim_mission_job_lane_test
+  SOURCES job_lane_test.cc
+  DEPS uavrecon_sim_mission)
+
+# Two threads give the one-thread bytes where the dense model's lane is drained mid-mission.
+uavrecon_test(uavrecon_sim_mission_two_threads_test
+  SOURCES two_threads_test.cc
+  DEPS uavrecon_sim_mission uavrecon_sim_spec
+  LABELS mission)
+
 uavrecon_test(uavrecon_sim_mission_rules_test
   SOURCES section_rules_agree_test.cc
   DEPS uavrecon_sim_mission uavrecon_sim_spec)
