@@ -122,7 +122,8 @@ test-tsan: deps
 	cmake --build $(TSAN_BUILD_DIR) -j $(JOBS) --target $(TSAN_TARGETS)
 	@set -e; for t in $(TSAN_TARGETS); do \
 	  bin=$$(find $(TSAN_BUILD_DIR) -name $$t -type f -executable | head -1); echo "== $$bin"; \
-	  case $$t in uavrecon_sim_mission_test) filter=MissionRunnerPipelineTest.* ;; *) filter=* ;; esac; \
+	  case $$t in uavrecon_sim_mission_test) filter=MissionRunnerPipelineTest.* ;; \
+	    uavrecon_sim_mission_two_threads_test) filter=TwoThreadsTest.TheDensePlannerMap* ;; *) filter=* ;; esac; \
 	  TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$(CURDIR)/tests/tsan.supp" \
 	    $$bin --gtest_brief=1 --gtest_filter="$$filter"; \
 	done
