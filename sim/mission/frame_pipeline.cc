@@ -1,19 +1,13 @@
 #include "sim/mission/frame_pipeline.h"
 
 #include <atomic>
-#include <chrono>
 #include <memory>
 #include <utility>
 
+#include "sim/mission/stage_clock.h"
 
 namespace uavrecon::mission::internal {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double SecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 // SLAM's own stage timings of one frame (orb_ms is 0 for TrackFeatures: the pipeline timed it).
 void AddSlamTimes(const slam::FrameResult& r, StageTimes* times) {

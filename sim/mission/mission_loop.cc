@@ -13,6 +13,7 @@
 #include "sim/geometry/angles.h"
 #include "sim/mission/cloud_evaluation.h"
 #include "sim/mission/result_files.h"
+#include "sim/mission/stage_clock.h"
 #include "sim/numerics/numerics_report.h"
 #include "sim/planner/external_planner.h"
 #include "sim/spec/validate.h"
@@ -21,11 +22,6 @@ namespace uavrecon::mission::internal {
 namespace {
 
 namespace v1 = uavrecon::v1;
-using Clock = std::chrono::steady_clock;
-
-double SecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 void ToProto(const Eigen::Isometry3d& T, v1::Pose* pose) {
   const Eigen::Quaterniond q(T.linear());

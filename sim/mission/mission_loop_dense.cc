@@ -8,17 +8,11 @@
 #include "absl/strings/str_format.h"
 #include "sim/mission/cloud_evaluation.h"
 #include "sim/mission/mission_loop.h"
+#include "sim/mission/stage_clock.h"
 
 namespace uavrecon::mission::internal {
 namespace {
-
 namespace v1 = uavrecon::v1;
-using Clock = std::chrono::steady_clock;
-
-double SecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
 }  // namespace
 
 void MissionLoop::FuseKeyFrame(const TrackedFrame& frame) {
