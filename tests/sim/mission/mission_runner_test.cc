@@ -22,24 +22,13 @@
 #include "sim/mission/cloud_evaluation.h"
 #include "sim/mission/result_files.h"
 #include "sim/spec/defaults.h"
+#include "tests/sim/mission/short_mission.h"
 
 namespace uavrecon::mission {
 namespace {
 
 namespace v1 = uavrecon::v1;
 using ::testing::HasSubstr;
-
-v1::MissionSpec ShortMission() {
-  v1::MissionSpec spec = spec::DefaultMissionSpec();
-  spec.mutable_camera()->set_width_px(320);
-  spec.mutable_camera()->set_height_px(240);
-  auto* planner = spec.mutable_planner();
-  planner->set_helix_height_m(1.5);
-  planner->set_initial_helix_rotations(0.5);
-  planner->mutable_termination()->set_max_mission_time_s(45.0);
-  spec.mutable_limits()->set_max_sim_time_s(60.0);
-  return spec;
-}
 
 class RecordingObserver : public MissionObserver {
  public:
