@@ -2,7 +2,8 @@
 // caller's thread or on a helper thread of their own, with a Drain that returns when every job
 // given so far has run. Internal to sim/mission: the mission fuses keyframes into the dense
 // model through one (mission_loop.h), so that with two threads the fusion, which comes in
-// bursts of ~35 ms per keyframe, fills whichever core the render and SLAM sides leave idle.
+// bursts at keyframes (dense_bench: 18 ms a keyframe), fills whichever core the render and
+// SLAM sides leave idle.
 //
 // Either way the jobs see the same inputs in the same order, so what they build is the same
 // bytes; the caller must Drain before it reads what the jobs write.
@@ -27,10 +28,8 @@ class JobLane {
   // bounds the memory the queued jobs hold).
   explicit JobLane(bool own_thread, size_t max_queued = 16)
       : max_queued_(max_queued), worker_(own_thread ? std::make_unique<SerialWorker>() : nullptr) {}
-  // Waits for the jobs still queued (an exception of theirs is dropped).
-  ~JobLane() {
-    for (std::future<void>& job : queued_) job.wait();
-  }
+  // Destruction runs the jobs still queued (SerialWorker's destructor; an exception of theirs
+  // is dropped).
   JobLane(const JobLane&) = delete;
   JobLane& operator=(const JobLane&) = delete;
 
@@ -61,7 +60,7 @@ class JobLane {
 
   const size_t max_queued_;
   std::deque<std::future<void>> queued_;
-  std::unique_ptr<SerialWorker> worker_;  // last: its destructor joins before the rest goes
+  std::unique_ptr<SerialWorker> worker_;  // last: it runs the queued jobs and joins first
 };
 
 }  // namespace uavrecon::mission::internal

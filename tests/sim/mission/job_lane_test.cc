@@ -66,7 +66,7 @@ TEST(JobLaneTest, DrainRethrowsAJobsException) {
   EXPECT_TRUE(later_ran);
 }
 
-TEST(JobLaneTest, DestructionWaitsForTheQueuedJobs) {
+TEST(JobLaneTest, DestructionRunsTheQueuedJobs) {
   std::atomic<int> finished{0};
   {
     JobLane lane(/*own_thread=*/true);
