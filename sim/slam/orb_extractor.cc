@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <utility>
 
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
@@ -85,7 +86,14 @@ OrbExtractor::OrbExtractor(const OrbExtractorOptions& options)
 }
 
 OrbFeatures OrbExtractor::Extract(const cv::Mat& image) const {
-  OrbFeatures out;
+  OrbExtraction extraction = BeginExtraction(image);
+  for (int l = 0; l < options_.pyramid_levels; ++l) ExtractLevel(l, &extraction);
+  return FinishExtraction(std::move(extraction));
+}
+
+OrbExtraction OrbExtractor::BeginExtraction(const cv::Mat& image) const {
+  OrbExtraction extraction;
+  OrbFeatures& out = extraction.features;
   const int levels = options_.pyramid_levels;
   out.pyramid.resize(levels);
   out.pyramid[0] = image;
@@ -101,143 +109,171 @@ OrbFeatures OrbExtractor::Extract(const cv::Mat& image) const {
     out.ratio_x.push_back(static_cast<double>(image.cols) / out.pyramid[l].cols);
     out.ratio_y.push_back(static_cast<double>(image.rows) / out.pyramid[l].rows);
   }
+  extraction.level_keypoints.resize(levels);
+  extraction.level_descriptors.resize(levels);
+  return extraction;
+}
 
-  for (int l = 0; l < levels; ++l) {
-    const cv::Mat& level = out.pyramid[l];
-    if (level.cols <= 2 * kEdge + 4 || level.rows <= 2 * kEdge + 4) continue;
-    // FAST at the initial threshold over the level; in 30 px cells where it finds nothing, FAST
-    // again at the low threshold on that cell only (ORB-SLAM2's fallback).
-    // FAST only where keypoints may lie: the edge margin less FAST's 3 px ring and the 1 px
-    // of the non-maximum neighbours, so the corners found are those of the whole level.
-    std::vector<cv::KeyPoint> strong;
-    const int fast_margin = kEdge - 4;
-    const cv::Rect inner(fast_margin, fast_margin, level.cols - 2 * fast_margin,
-                         level.rows - 2 * fast_margin);
-    cv::FAST(level(inner), strong, options_.fast_threshold_initial, true);
-    for (auto& k : strong) {
-      k.pt.x += static_cast<float>(fast_margin);
-      k.pt.y += static_cast<float>(fast_margin);
-    }
-    const int fast_cols = (level.cols + kFastCell_px - 1) / kFastCell_px;
-    const int fast_rows = (level.rows + kFastCell_px - 1) / kFastCell_px;
-    std::vector<char> has_strong(fast_cols * fast_rows, 0);
-    auto inside = [&](const cv::KeyPoint& k) {
-      return k.pt.x >= kEdge && k.pt.y >= kEdge && k.pt.x < level.cols - kEdge &&
-             k.pt.y < level.rows - kEdge;
-    };
-    std::vector<cv::KeyPoint> candidates;
-    for (const auto& k : strong) {
-      if (!inside(k)) continue;
-      has_strong[static_cast<int>(k.pt.y) / kFastCell_px * fast_cols +
-                 static_cast<int>(k.pt.x) / kFastCell_px] = 1;
-      candidates.push_back(k);
-    }
-    std::vector<cv::KeyPoint> weak;
-    for (int cy = 0; cy < fast_rows; ++cy) {
-      for (int cx = 0; cx < fast_cols; ++cx) {
-        if (has_strong[cy * fast_cols + cx]) continue;
-        // The cell's part inside the edge margin, plus FAST's 3 px ring around it.
-        const int x0 = std::max(cx * kFastCell_px, kEdge), y0 = std::max(cy * kFastCell_px, kEdge);
-        const int x1 = std::min((cx + 1) * kFastCell_px, level.cols - kEdge);
-        const int y1 = std::min((cy + 1) * kFastCell_px, level.rows - kEdge);
-        if (x1 <= x0 || y1 <= y0) continue;
-        const cv::Rect roi(x0 - 3, y0 - 3, x1 - x0 + 6, y1 - y0 + 6);
-        cv::FAST(level(roi), weak, options_.fast_threshold_min, true);
-        for (auto k : weak) {
-          k.pt.x += static_cast<float>(roi.x);
-          k.pt.y += static_cast<float>(roi.y);
-          if (k.pt.x >= x0 && k.pt.x < x1 && k.pt.y >= y0 && k.pt.y < y1) candidates.push_back(k);
-        }
-      }
-    }
+void OrbExtractor::ExtractLevel(int l, OrbExtraction* extraction) const {
+  const cv::Mat& level = extraction->features.pyramid[l];
+  if (level.cols <= 2 * kEdge + 4 || level.rows <= 2 * kEdge + 4) return;
+  const int wanted = features_per_level_[l];
+  const std::vector<cv::KeyPoint> candidates = DetectCorners(level);
+  if (wanted <= 0 || candidates.empty()) return;
+  Describe(l, level, SpreadEvenly(level, candidates, wanted), extraction->features.ratio_x[l],
+           extraction->features.ratio_y[l], &extraction->level_keypoints[l], &extraction->level_descriptors[l]);
+}
 
-    // Even spread: distribution cells sized so there are about as many cells as wanted
-    // features; take every cell's best corner, then every cell's second best, and so on.
-    const int wanted = features_per_level_[l];
-    if (wanted <= 0 || candidates.empty()) continue;
-    const double area = static_cast<double>(level.cols - 2 * kEdge) * (level.rows - 2 * kEdge);
-    const int cell = std::max(8, static_cast<int>(std::sqrt(area / wanted)));
-    const int cols = (level.cols + cell - 1) / cell;
-    const int rows = (level.rows + cell - 1) / cell;
-    std::vector<std::vector<cv::KeyPoint>> cells(cols * rows);
-    for (const auto& k : candidates) {
-      cells[static_cast<int>(k.pt.y) / cell * cols + static_cast<int>(k.pt.x) / cell].push_back(k);
-    }
-    auto stronger = [](const cv::KeyPoint& a, const cv::KeyPoint& b) {
-      if (a.response != b.response) return a.response > b.response;
-      if (a.pt.y != b.pt.y) return a.pt.y < b.pt.y;
-      return a.pt.x < b.pt.x;
-    };
-    size_t max_rank = 0;
-    for (auto& c : cells) {
-      std::sort(c.begin(), c.end(), stronger);
-      max_rank = std::max(max_rank, c.size());
-    }
-    std::vector<cv::KeyPoint> kept;
-    for (size_t rank = 0; rank < max_rank && static_cast<int>(kept.size()) < wanted; ++rank) {
-      std::vector<cv::KeyPoint> round;
-      for (const auto& c : cells) {
-        if (rank < c.size()) round.push_back(c[rank]);
-      }
-      const int room = wanted - static_cast<int>(kept.size());
-      if (static_cast<int>(round.size()) > room) {
-        std::sort(round.begin(), round.end(), stronger);
-        round.resize(room);
-      }
-      kept.insert(kept.end(), round.begin(), round.end());
-    }
-
-    // Orientation by the intensity centroid of a circular patch (ORB, Rublee et al.).
-    cv::Mat blurred;
-    cv::GaussianBlur(level, blurred, cv::Size(7, 7), 2, 2, cv::BORDER_REFLECT_101);
-    const double scale = scales_.scale[l];
-    for (auto& k : kept) {
-      const int cx = static_cast<int>(std::lround(k.pt.x));
-      const int cy = static_cast<int>(std::lround(k.pt.y));
-      int m01 = 0, m10 = 0;
-      const uint8_t* centre = level.ptr<uint8_t>(cy) + cx;
-      for (int u = -kHalfPatch; u <= kHalfPatch; ++u) m10 += u * centre[u];
-      const int step = static_cast<int>(level.step1());
-      for (int v = 1; v <= kHalfPatch; ++v) {
-        int v_sum = 0;
-        const int d = umax_[v];
-        for (int u = -d; u <= d; ++u) {
-          const int plus = centre[u + v * step], minus = centre[u - v * step];
-          v_sum += plus - minus;
-          m10 += u * (plus + minus);
-        }
-        m01 += v * v_sum;
-      }
-      double angle_deg = std::atan2(static_cast<double>(m01), static_cast<double>(m10)) * 180.0 / M_PI;
-      if (angle_deg < 0) angle_deg += 360.0;
-      // Steered BRIEF on the smoothed level, with the pattern rotated in advance per degree.
-      const int bin = static_cast<int>(std::lround(angle_deg)) % 360;
-      const std::array<int8_t, 4>* rotated = &rotated_patterns_[bin * 256];
-      // Branch-free: the comparisons are coin flips, and a branch per bit mispredicted half
-      // the time (80% of this function's time before).
-      Descriptor desc{0, 0, 0, 0};
-      const uint8_t* bc = blurred.ptr<uint8_t>(cy) + cx;
-      const int bstep = static_cast<int>(blurred.step1());
-      for (int word = 0; word < 4; ++word) {
-        uint64_t bits = 0;
-        for (int bit = 0; bit < 64; ++bit) {
-          const auto& p = rotated[word * 64 + bit];
-          bits |= static_cast<uint64_t>(bc[p[1] * bstep + p[0]] < bc[p[3] * bstep + p[2]]) << bit;
-        }
-        desc[word] = bits;
-      }
-      cv::KeyPoint out_kp = k;
-      // cv::resize aligns pixel areas: level pixel x covers level-0 [x s, (x + 1) s).
-      out_kp.pt = cv::Point2f(static_cast<float>((k.pt.x + 0.5) * out.ratio_x[l] - 0.5),
-                              static_cast<float>((k.pt.y + 0.5) * out.ratio_y[l] - 0.5));
-      out_kp.octave = l;
-      out_kp.angle = static_cast<float>(angle_deg);
-      out_kp.size = static_cast<float>(31.0 * scale);
-      out.keypoints.push_back(out_kp);
-      out.descriptors.push_back(desc);
-    }
+OrbFeatures OrbExtractor::FinishExtraction(OrbExtraction extraction) const {
+  OrbFeatures out = std::move(extraction.features);
+  for (int l = 0; l < options_.pyramid_levels; ++l) {
+    out.keypoints.insert(out.keypoints.end(), extraction.level_keypoints[l].begin(),
+                         extraction.level_keypoints[l].end());
+    out.descriptors.insert(out.descriptors.end(), extraction.level_descriptors[l].begin(),
+                           extraction.level_descriptors[l].end());
   }
   return out;
+}
+
+std::vector<cv::KeyPoint> OrbExtractor::DetectCorners(const cv::Mat& level) const {
+  // FAST at the initial threshold over the level; in 30 px cells where it finds nothing, FAST
+  // again at the low threshold on that cell only (ORB-SLAM2's fallback).
+  // FAST only where keypoints may lie: the edge margin less FAST's 3 px ring and the 1 px
+  // of the non-maximum neighbours, so the corners found are those of the whole level.
+  std::vector<cv::KeyPoint> strong;
+  const int fast_margin = kEdge - 4;
+  const cv::Rect inner(fast_margin, fast_margin, level.cols - 2 * fast_margin,
+                       level.rows - 2 * fast_margin);
+  cv::FAST(level(inner), strong, options_.fast_threshold_initial, true);
+  for (auto& k : strong) {
+    k.pt.x += static_cast<float>(fast_margin);
+    k.pt.y += static_cast<float>(fast_margin);
+  }
+  const int fast_cols = (level.cols + kFastCell_px - 1) / kFastCell_px;
+  const int fast_rows = (level.rows + kFastCell_px - 1) / kFastCell_px;
+  std::vector<char> has_strong(fast_cols * fast_rows, 0);
+  auto inside = [&](const cv::KeyPoint& k) {
+    return k.pt.x >= kEdge && k.pt.y >= kEdge && k.pt.x < level.cols - kEdge &&
+           k.pt.y < level.rows - kEdge;
+  };
+  std::vector<cv::KeyPoint> candidates;
+  for (const auto& k : strong) {
+    if (!inside(k)) continue;
+    has_strong[static_cast<int>(k.pt.y) / kFastCell_px * fast_cols +
+               static_cast<int>(k.pt.x) / kFastCell_px] = 1;
+    candidates.push_back(k);
+  }
+  std::vector<cv::KeyPoint> weak;
+  for (int cy = 0; cy < fast_rows; ++cy) {
+    for (int cx = 0; cx < fast_cols; ++cx) {
+      if (has_strong[cy * fast_cols + cx]) continue;
+      // The cell's part inside the edge margin, plus FAST's 3 px ring around it.
+      const int x0 = std::max(cx * kFastCell_px, kEdge), y0 = std::max(cy * kFastCell_px, kEdge);
+      const int x1 = std::min((cx + 1) * kFastCell_px, level.cols - kEdge);
+      const int y1 = std::min((cy + 1) * kFastCell_px, level.rows - kEdge);
+      if (x1 <= x0 || y1 <= y0) continue;
+      const cv::Rect roi(x0 - 3, y0 - 3, x1 - x0 + 6, y1 - y0 + 6);
+      cv::FAST(level(roi), weak, options_.fast_threshold_min, true);
+      for (auto k : weak) {
+        k.pt.x += static_cast<float>(roi.x);
+        k.pt.y += static_cast<float>(roi.y);
+        if (k.pt.x >= x0 && k.pt.x < x1 && k.pt.y >= y0 && k.pt.y < y1) candidates.push_back(k);
+      }
+    }
+  }
+  return candidates;
+}
+
+std::vector<cv::KeyPoint> OrbExtractor::SpreadEvenly(const cv::Mat& level, const std::vector<cv::KeyPoint>& candidates,
+                                                     int wanted) const {
+  // Even spread: distribution cells sized so there are about as many cells as wanted
+  // features; take every cell's best corner, then every cell's second best, and so on.
+  const double area = static_cast<double>(level.cols - 2 * kEdge) * (level.rows - 2 * kEdge);
+  const int cell = std::max(8, static_cast<int>(std::sqrt(area / wanted)));
+  const int cols = (level.cols + cell - 1) / cell;
+  const int rows = (level.rows + cell - 1) / cell;
+  std::vector<std::vector<cv::KeyPoint>> cells(cols * rows);
+  for (const auto& k : candidates) {
+    cells[static_cast<int>(k.pt.y) / cell * cols + static_cast<int>(k.pt.x) / cell].push_back(k);
+  }
+  auto stronger = [](const cv::KeyPoint& a, const cv::KeyPoint& b) {
+    if (a.response != b.response) return a.response > b.response;
+    if (a.pt.y != b.pt.y) return a.pt.y < b.pt.y;
+    return a.pt.x < b.pt.x;
+  };
+  size_t max_rank = 0;
+  for (auto& c : cells) {
+    std::sort(c.begin(), c.end(), stronger);
+    max_rank = std::max(max_rank, c.size());
+  }
+  std::vector<cv::KeyPoint> kept;
+  for (size_t rank = 0; rank < max_rank && static_cast<int>(kept.size()) < wanted; ++rank) {
+    std::vector<cv::KeyPoint> round;
+    for (const auto& c : cells) {
+      if (rank < c.size()) round.push_back(c[rank]);
+    }
+    const int room = wanted - static_cast<int>(kept.size());
+    if (static_cast<int>(round.size()) > room) {
+      std::sort(round.begin(), round.end(), stronger);
+      round.resize(room);
+    }
+    kept.insert(kept.end(), round.begin(), round.end());
+  }
+  return kept;
+}
+
+void OrbExtractor::Describe(int l, const cv::Mat& level, const std::vector<cv::KeyPoint>& kept, double ratio_x,
+                            double ratio_y, std::vector<cv::KeyPoint>* keypoints,
+                            std::vector<Descriptor>* descriptors) const {
+  // Orientation by the intensity centroid of a circular patch (ORB, Rublee et al.).
+  cv::Mat blurred;
+  cv::GaussianBlur(level, blurred, cv::Size(7, 7), 2, 2, cv::BORDER_REFLECT_101);
+  const double scale = scales_.scale[l];
+  for (const auto& k : kept) {
+    const int cx = static_cast<int>(std::lround(k.pt.x));
+    const int cy = static_cast<int>(std::lround(k.pt.y));
+    int m01 = 0, m10 = 0;
+    const uint8_t* centre = level.ptr<uint8_t>(cy) + cx;
+    for (int u = -kHalfPatch; u <= kHalfPatch; ++u) m10 += u * centre[u];
+    const int step = static_cast<int>(level.step1());
+    for (int v = 1; v <= kHalfPatch; ++v) {
+      int v_sum = 0;
+      const int d = umax_[v];
+      for (int u = -d; u <= d; ++u) {
+        const int plus = centre[u + v * step], minus = centre[u - v * step];
+        v_sum += plus - minus;
+        m10 += u * (plus + minus);
+      }
+      m01 += v * v_sum;
+    }
+    double angle_deg = std::atan2(static_cast<double>(m01), static_cast<double>(m10)) * 180.0 / M_PI;
+    if (angle_deg < 0) angle_deg += 360.0;
+    // Steered BRIEF on the smoothed level, with the pattern rotated in advance per degree.
+    const int bin = static_cast<int>(std::lround(angle_deg)) % 360;
+    const std::array<int8_t, 4>* rotated = &rotated_patterns_[bin * 256];
+    // Branch-free: the comparisons are coin flips, and a branch per bit mispredicted half
+    // the time (80% of this function's time before).
+    Descriptor desc{0, 0, 0, 0};
+    const uint8_t* bc = blurred.ptr<uint8_t>(cy) + cx;
+    const int bstep = static_cast<int>(blurred.step1());
+    for (int word = 0; word < 4; ++word) {
+      uint64_t bits = 0;
+      for (int bit = 0; bit < 64; ++bit) {
+        const auto& p = rotated[word * 64 + bit];
+        bits |= static_cast<uint64_t>(bc[p[1] * bstep + p[0]] < bc[p[3] * bstep + p[2]]) << bit;
+      }
+      desc[word] = bits;
+    }
+    cv::KeyPoint out_kp = k;
+    // cv::resize aligns pixel areas: level pixel x covers level-0 [x s, (x + 1) s).
+    out_kp.pt = cv::Point2f(static_cast<float>((k.pt.x + 0.5) * ratio_x - 0.5),
+                            static_cast<float>((k.pt.y + 0.5) * ratio_y - 0.5));
+    out_kp.octave = l;
+    out_kp.angle = static_cast<float>(angle_deg);
+    out_kp.size = static_cast<float>(31.0 * scale);
+    keypoints->push_back(out_kp);
+    descriptors->push_back(desc);
+  }
 }
 
 }  // namespace uavrecon::slam

@@ -34,6 +34,14 @@ struct OrbFeatures {
   std::vector<double> ratio_x, ratio_y;
 };
 
+// One image's extraction in parts (OrbExtractor::BeginExtraction): the pyramid is built, and
+// each level's keypoints and descriptors fill their own slot.
+struct OrbExtraction {
+  OrbFeatures features;  // pyramid and ratios; keypoints and descriptors come with Finish
+  std::vector<std::vector<cv::KeyPoint>> level_keypoints;
+  std::vector<std::vector<Descriptor>> level_descriptors;
+};
+
 // Deterministic: the same image gives the same features, bit for bit. Const methods are
 // thread-safe (no mutable state).
 class OrbExtractor {
@@ -43,10 +51,31 @@ class OrbExtractor {
   // `image` is CV_8UC1. Returns at most about `num_features` keypoints.
   OrbFeatures Extract(const cv::Mat& image) const;
 
+  // Extract in parts, so that two threads can share one image (levels are independent once
+  // the pyramid is built; ORB-SLAM2 spreads and describes each level on its own):
+  // BeginExtraction builds the pyramid of `image` (CV_8UC1, which must stay unchanged until
+  // Finish: level 0 is the image itself); ExtractLevel then extracts level `level` in
+  // [0, pyramid_levels), each level exactly once, in any order and from any thread (calls for
+  // different levels write different slots and may run at the same time); FinishExtraction
+  // concatenates the levels in order. The result is Extract's, bit for bit.
+  OrbExtraction BeginExtraction(const cv::Mat& image) const;
+  void ExtractLevel(int level, OrbExtraction* extraction) const;
+  OrbFeatures FinishExtraction(OrbExtraction extraction) const;
+
   const PyramidScales& scales() const { return scales_; }
   const OrbExtractorOptions& options() const { return options_; }
 
  private:
+  // FAST corners of one level inside the edge margin: the initial threshold over the level,
+  // the low one in fallback cells where it found none.
+  std::vector<cv::KeyPoint> DetectCorners(const cv::Mat& level) const;
+  // At most `wanted` of `candidates`, round-robin over distribution cells, strongest first.
+  std::vector<cv::KeyPoint> SpreadEvenly(const cv::Mat& level, const std::vector<cv::KeyPoint>& candidates,
+                                         int wanted) const;
+  // Orientation and steered BRIEF of `kept` on level `l`, appended in level-0 coordinates.
+  void Describe(int l, const cv::Mat& level, const std::vector<cv::KeyPoint>& kept, double ratio_x, double ratio_y,
+                std::vector<cv::KeyPoint>* keypoints, std::vector<Descriptor>* descriptors) const;
+
   OrbExtractorOptions options_;
   PyramidScales scales_;
   std::vector<int> features_per_level_;

@@ -50,6 +50,8 @@ OrbFeatures StereoSlam::ExtractFeatures(const cv::Mat& image) const {
   return impl_->tracker.extractor().Extract(image);
 }
 
+const OrbExtractor& StereoSlam::extractor() const { return impl_->tracker.extractor(); }
+
 FrameResult StereoSlam::TrackFeatures(OrbFeatures left, OrbFeatures right, double timestamp_s) {
   return impl_->tracker.TrackFeatures(std::move(left), std::move(right), timestamp_s);
 }

@@ -9,9 +9,9 @@
 // The facade takes rectified CV_8UC1 stereo pairs with timestamps and the camera model; it
 // knows nothing of the world, the vehicle or ground truth.
 //
-// Threading: one StereoSlam is used from one thread at a time, except ExtractFeatures, which
-// is const and may run on other threads at any time (a caller can extract the next pair's
-// features while Track runs). Local mapping runs inside Track() (the spec's `mapping_thread`
+// Threading: one StereoSlam is used from one thread at a time, except ExtractFeatures and
+// extractor(), which are const and may be used on other threads at any time (a caller can
+// extract the next pair's features while Track runs, or one image's levels on two threads). Local mapping runs inside Track() (the spec's `mapping_thread`
 // must be false, which keeps the map bit-for-bit deterministic:
 // the same frames give the same map and poses; TrackFeatures of ExtractFeatures' output gives
 // exactly what Track gives). Stage timings are
@@ -132,6 +132,8 @@ class StereoSlam {
   // the pair's stereo matching, tracking and mapping. timings.orb_ms is 0 in the result of
   // TrackFeatures (the caller timed the extraction).
   OrbFeatures ExtractFeatures(const cv::Mat& image) const;
+  // The extractor ExtractFeatures uses, for extraction in parts (OrbExtractor::BeginExtraction).
+  const OrbExtractor& extractor() const;
   FrameResult TrackFeatures(OrbFeatures left, OrbFeatures right, double timestamp_s);
 
   // Snapshots of the current map, ordered by id.

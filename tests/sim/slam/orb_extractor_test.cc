@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <thread>
+#include <utility>
 
 #include <opencv2/core.hpp>
 
@@ -44,6 +46,36 @@ TEST(OrbExtractorTest, KeepsTheBudgetOnEveryLevelAndIsDeterministic) {
     EXPECT_EQ(a.keypoints[i].pt, b.keypoints[i].pt);
     EXPECT_EQ(a.descriptors[i], b.descriptors[i]);
   }
+}
+
+// In parts, levels in reverse order and on two threads: the same keypoints, descriptors and
+// pyramid as Extract, bit for bit (FramePipeline shares the right image's levels this way).
+TEST(OrbExtractorTest, ExtractionInPartsGivesExtractsBits) {
+  cv::Mat image;
+  ASSERT_NO_FATAL_FAILURE(RenderLeft(&image));
+  const OrbExtractor extractor(Defaults());
+  const OrbFeatures whole = extractor.Extract(image);
+  OrbExtraction extraction = extractor.BeginExtraction(image);
+  std::thread odd([&] {
+    for (int l = 7; l >= 1; l -= 2) extractor.ExtractLevel(l, &extraction);
+  });
+  for (int l = 6; l >= 0; l -= 2) extractor.ExtractLevel(l, &extraction);
+  odd.join();
+  const OrbFeatures parts = extractor.FinishExtraction(std::move(extraction));
+  ASSERT_EQ(parts.keypoints.size(), whole.keypoints.size());
+  for (size_t i = 0; i < whole.keypoints.size(); ++i) {
+    EXPECT_EQ(parts.keypoints[i].pt, whole.keypoints[i].pt) << i;
+    EXPECT_EQ(parts.keypoints[i].octave, whole.keypoints[i].octave) << i;
+    EXPECT_EQ(parts.keypoints[i].angle, whole.keypoints[i].angle) << i;
+    EXPECT_EQ(parts.keypoints[i].response, whole.keypoints[i].response) << i;
+    EXPECT_EQ(parts.descriptors[i], whole.descriptors[i]) << i;
+  }
+  ASSERT_EQ(parts.pyramid.size(), whole.pyramid.size());
+  for (size_t l = 0; l < whole.pyramid.size(); ++l) {
+    EXPECT_EQ(cv::norm(parts.pyramid[l], whole.pyramid[l], cv::NORM_INF), 0) << l;
+  }
+  EXPECT_EQ(parts.ratio_x, whole.ratio_x);
+  EXPECT_EQ(parts.ratio_y, whole.ratio_y);
 }
 
 // Even spread: level-0 keypoints cover most textured 40x40 cells, and no cell holds more than
