@@ -1,13 +1,17 @@
 #include "sim/mission/frame_pipeline.h"
 
-#include <atomic>
 #include <memory>
 #include <utility>
 
+#include "sim/mission/right_image_work.h"
 #include "sim/mission/stage_clock.h"
 
 namespace uavrecon::mission::internal {
 namespace {
+
+// The right image's pyramid levels are extracted in this many parts, so that the thread that
+// finishes its own work first can share the rest (4: ~1.2 ms each on the reference mission).
+constexpr int kRightImageChunks = 4;
 
 // SLAM's own stage timings of one frame (orb_ms is 0 for TrackFeatures: the pipeline timed it).
 void AddSlamTimes(const slam::FrameResult& r, StageTimes* times) {
@@ -18,23 +22,6 @@ void AddSlamTimes(const slam::FrameResult& r, StageTimes* times) {
   times->bundle_adjustment_s += r.timings.bundle_adjustment_ms * 1e-3;
 }
 
-// The right image of one frame, rendered and its features extracted by whichever thread
-// claims it first.
-struct RightSide {
-  void Make(const camera::StereoRenderer& renderer, const slam::StereoSlam& slam, const Eigen::Isometry3d& T_world_body,
-            double t_s, int64_t index, camera::StereoFrame* frame) {
-    const Clock::time_point render_start = Clock::now();
-    renderer.RenderStereoSide(T_world_body, t_s, index, camera::StereoRenderer::Side::kRight, false, frame);
-    render_s = SecondsSince(render_start);
-    const Clock::time_point orb_start = Clock::now();
-    features = slam.ExtractFeatures(frame->right);
-    orb_s = SecondsSince(orb_start);
-  }
-  std::atomic<bool> claimed{false};
-  slam::OrbFeatures features;
-  double render_s = 0, orb_s = 0;
-};
-
 }  // namespace
 
 FramePipeline::FramePipeline(const camera::StereoRenderer* renderer, slam::StereoSlam* slam,
@@ -44,7 +31,8 @@ FramePipeline::FramePipeline(const camera::StereoRenderer* renderer, slam::Stere
       threads_(threads),
       sink_(std::move(sink)),
       times_(times),
-      helper_(threads == 2 ? std::make_unique<SerialWorker>() : nullptr) {}
+      helper_(threads == 2 ? std::make_unique<SerialWorker>() : nullptr),
+      level_chunks_(LevelChunks(slam->extractor().scales().scale, kRightImageChunks)) {}
 
 FramePipeline::~FramePipeline() {
   if (in_flight_) in_flight_->result.wait();
@@ -70,31 +58,30 @@ bool FramePipeline::Process(const vehicle::VehicleState& state, double t_s, int6
     return true;
   }
 
-  // The right image, rendered and its features extracted, by whichever thread comes to it
-  // first: the helper after the previous frame's tracking, or this one after the left image
-  // when the helper is still mapping (local mapping comes in bursts at keyframes). Rendering
-  // and extraction are pure functions of the pose and the image, so either gives the same bytes.
-  auto right = std::make_shared<RightSide>();
-  std::future<void> helper_did_right = helper_->Submit([this, &frame, right, T_world_body, t_s, index] {
-    if (!right->claimed.exchange(true)) right->Make(*renderer_, *slam_, T_world_body, t_s, index, &frame);
-  });
+  // The right image, rendered and its levels extracted, by whichever thread comes to them
+  // first: the helper after the previous frame's tracking, this one after the left image
+  // (local mapping comes in bursts at keyframes, when this thread does it all). Rendering and
+  // extraction are pure functions of the pose and the image, so the bytes are the same.
+  auto right = std::make_shared<RightImageWork>(renderer_, &slam_->extractor(), T_world_body, t_s, index, &frame,
+                                                level_chunks_);
+  std::future<void> helper_helped = helper_->Submit([right] { right->Help(); });
   const Clock::time_point render_start = Clock::now();
   renderer_->RenderStereoSide(T_world_body, t_s, index, camera::StereoRenderer::Side::kLeft, false, &frame);
   times_->render_s += SecondsSince(render_start);
   const Clock::time_point orb_start = Clock::now();
   slam::OrbFeatures left_features = slam_->ExtractFeatures(frame.left);
   times_->orb_s += SecondsSince(orb_start);
-  if (!right->claimed.exchange(true)) {
-    right->Make(*renderer_, *slam_, T_world_body, t_s, index, &frame);
-  } else {
-    helper_did_right.get();
-  }
-  times_->render_s += right->render_s;
-  times_->orb_s += right->orb_s;
+  right->Help();
+  slam::OrbFeatures right_features = right->Finish();
+  // Rethrows the helper's failure. Waits at most for the helper to end frame k's tracking
+  // (when it had not started on this image), which Settle waits for anyway.
+  helper_helped.get();
+  times_->render_s += right->render_s();
+  times_->orb_s += right->orb_s();
   if (!Settle(apply)) return false;
   if (idle) idle();
   if (sink_) sink_(frame, state, T_world_camera_true);
-  in_flight_ = InFlight{helper_->Submit([this, l = std::move(left_features), r = std::move(right->features), t_s]() mutable {
+  in_flight_ = InFlight{helper_->Submit([this, l = std::move(left_features), r = std::move(right_features), t_s]() mutable {
                           return slam_->TrackFeatures(std::move(l), std::move(r), t_s);
                         }),
                         T_world_camera_true, index, &frame};

@@ -1,0 +1,128 @@
+#include "sim/mission/right_image_work.h"
+
+#include <memory>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+
+#include "sim/camera/renderer.h"
+#include "sim/slam/orb_extractor.h"
+#include "sim/spec/defaults.h"
+#include "sim/world/scene.h"
+
+namespace uavrecon::mission::internal {
+namespace {
+
+using Chunks = std::vector<std::pair<int, int>>;
+
+std::vector<double> Scales(int levels, double factor) {
+  std::vector<double> scales;
+  for (double s = 1; static_cast<int>(scales.size()) < levels; s *= factor) scales.push_back(s);
+  return scales;
+}
+
+TEST(LevelChunksTest, SplitsTheDefaultPyramidIntoRangesOfAboutEqualArea) {
+  // Area shares 0.31, 0.21, 0.15 + 0.10, 0.07 + 0.05 + 0.03 + 0.02.
+  EXPECT_EQ(LevelChunks(Scales(8, 1.2), 4), (Chunks{{0, 1}, {1, 2}, {2, 4}, {4, 8}}));
+  EXPECT_EQ(LevelChunks(Scales(8, 1.2), 1), (Chunks{{0, 8}}));
+}
+
+TEST(LevelChunksTest, NeverMoreRangesThanLevelsAndEveryLevelOnce) {
+  EXPECT_EQ(LevelChunks(Scales(1, 1.2), 4), (Chunks{{0, 1}}));
+  for (int levels = 1; levels <= 12; ++levels) {
+    for (int chunks = 1; chunks <= 6; ++chunks) {
+      const Chunks ranges = LevelChunks(Scales(levels, 1.2), chunks);
+      ASSERT_FALSE(ranges.empty());
+      EXPECT_LE(static_cast<int>(ranges.size()), std::min(levels, chunks));
+      EXPECT_EQ(ranges.front().first, 0);
+      EXPECT_EQ(ranges.back().second, levels);
+      for (size_t i = 0; i < ranges.size(); ++i) {
+        EXPECT_LT(ranges[i].first, ranges[i].second);
+        if (i > 0) {
+          EXPECT_EQ(ranges[i].first, ranges[i - 1].second);
+        }
+      }
+    }
+  }
+}
+
+class RightImageWorkTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const uavrecon::v1::MissionSpec spec = spec::DefaultMissionSpec();
+    auto scene = world::Scene::Create(spec.scene(), spec.seed());
+    ASSERT_TRUE(scene.ok()) << scene.status();
+    scene_ = std::move(*scene);
+    auto renderer = camera::StereoRenderer::Create(spec.camera(), scene_.get(), spec.seed());
+    ASSERT_TRUE(renderer.ok()) << renderer.status();
+    renderer_ = std::move(*renderer);
+    // Facing the cylinder from 4 m at 1.5 m height, as the first helix does.
+    T_world_body_ = Eigen::Translation3d(4, 0, 1.5) * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ());
+    renderer_->RenderStereo(T_world_body_, 0.5, 5, false, &reference_);
+    expected_ = extractor_.Extract(reference_.right);
+  }
+
+  // What the work gave against RenderStereo's right image and Extract's features.
+  void ExpectTheSameBytes(const camera::StereoFrame& frame, const slam::OrbFeatures& features) {
+    EXPECT_EQ(cv::norm(frame.right, reference_.right, cv::NORM_INF), 0);
+    ASSERT_EQ(features.keypoints.size(), expected_.keypoints.size());
+    for (size_t i = 0; i < expected_.keypoints.size(); ++i) {
+      EXPECT_EQ(features.keypoints[i].pt, expected_.keypoints[i].pt) << i;
+      EXPECT_EQ(features.keypoints[i].octave, expected_.keypoints[i].octave) << i;
+      EXPECT_EQ(features.descriptors[i], expected_.descriptors[i]) << i;
+    }
+  }
+
+  std::unique_ptr<world::Scene> scene_;
+  std::unique_ptr<camera::StereoRenderer> renderer_;
+  const slam::OrbExtractor extractor_{slam::OrbExtractorOptions{}};
+  Eigen::Isometry3d T_world_body_;
+  camera::StereoFrame reference_;
+  slam::OrbFeatures expected_;
+};
+
+TEST_F(RightImageWorkTest, OneThreadDoesEveryPart) {
+  camera::StereoFrame frame;
+  RightImageWork work(renderer_.get(), &extractor_, T_world_body_, 0.5, 5, &frame,
+                      LevelChunks(extractor_.scales().scale, 4));
+  work.Help();
+  const slam::OrbFeatures features = work.Finish();
+  ExpectTheSameBytes(frame, features);
+  EXPECT_GT(work.render_s(), 0);
+  EXPECT_GT(work.orb_s(), 0);
+}
+
+// Both threads help at once, many times over (which thread renders and which level goes
+// where changes from run to run): always the same bytes.
+TEST_F(RightImageWorkTest, TwoThreadsSharingThePartsGiveTheSameBytes) {
+  for (int run = 0; run < 20; ++run) {
+    camera::StereoFrame frame;
+    auto work = std::make_shared<RightImageWork>(renderer_.get(), &extractor_, T_world_body_, 0.5, 5, &frame,
+                                                 LevelChunks(extractor_.scales().scale, 8));
+    std::thread helper([work] { work->Help(); });
+    work->Help();
+    const slam::OrbFeatures features = work->Finish();
+    helper.join();
+    ASSERT_NO_FATAL_FAILURE(ExpectTheSameBytes(frame, features)) << "run " << run;
+  }
+}
+
+// A helper that comes after the work is done (it was still mapping) finds nothing to do.
+TEST_F(RightImageWorkTest, ALateHelperFindsNothingLeft) {
+  camera::StereoFrame frame;
+  RightImageWork work(renderer_.get(), &extractor_, T_world_body_, 0.5, 5, &frame,
+                      LevelChunks(extractor_.scales().scale, 4));
+  work.Help();
+  const slam::OrbFeatures features = work.Finish();
+  const cv::Mat rendered = frame.right.clone();
+  std::thread late([&] { work.Help(); });
+  late.join();
+  EXPECT_EQ(cv::norm(frame.right, rendered, cv::NORM_INF), 0);
+  ExpectTheSameBytes(frame, features);
+}
+
+}  // namespace
+}  // namespace uavrecon::mission::internal
