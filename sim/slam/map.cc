@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 
 namespace uavrecon::slam {
 
@@ -87,12 +88,22 @@ void Map::UpdatePoint(int64_t point_id, const PyramidScales& scales) {
     const Eigen::Vector3d ray = p.position_world - f.CameraCentre_world();
     normal += ray.normalized();
   }
+  // The distances are symmetric with a zero diagonal, so each pair is computed once, and the
+  // median is selected rather than sorted for (the same value: issue 20, the sorts were 1% of
+  // a helix mission).
   const int n = static_cast<int>(descriptors.size());
+  std::vector<int> pairwise(static_cast<size_t>(n) * n, 0);
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      pairwise[static_cast<size_t>(i) * n + j] = pairwise[static_cast<size_t>(j) * n + i] =
+          HammingDistance(*descriptors[i], *descriptors[j]);
+    }
+  }
   int best = 0, best_median = 1 << 30;
   std::vector<int> distances(n);
   for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) distances[j] = HammingDistance(*descriptors[i], *descriptors[j]);
-    std::sort(distances.begin(), distances.end());
+    std::copy_n(pairwise.begin() + static_cast<ptrdiff_t>(i) * n, n, distances.begin());
+    std::nth_element(distances.begin(), distances.begin() + (n - 1) / 2, distances.end());
     const int median = distances[(n - 1) / 2];
     if (median < best_median) {
       best_median = median;
