@@ -55,12 +55,12 @@ int LocalMapper::CullRecentPoints(int64_t keyframe_id) {
   int culled = 0;
   std::vector<int64_t> leave;
   for (int64_t pid : recent_points_) {
-    auto it = map_->points().find(pid);
-    if (it == map_->points().end()) {
+    const MapPoint* point = map_->FindPoint(pid);
+    if (point == nullptr) {
       leave.push_back(pid);
       continue;
     }
-    const MapPoint& p = it->second;
+    const MapPoint& p = *point;
     const double ratio = static_cast<double>(p.found) / p.visible;
     const int64_t age = keyframe_id - p.first_keyframe_id;
     if (ratio < 0.25 || (age >= 2 && p.observations.size() < 3)) {
@@ -89,15 +89,15 @@ int LocalMapper::CullRedundantKeyFrames(int64_t keyframe_id) {
     for (int i = 0; i < f.size(); ++i) {
       const int64_t pid = f.map_point_ids[i];
       if (pid < 0) continue;
-      auto it = map_->points().find(pid);
-      if (it == map_->points().end()) continue;
+      const MapPoint* point = map_->FindPoint(pid);
+      if (point == nullptr) continue;
       ++total;
-      if (it->second.observations.size() <= 3) continue;
+      if (point->observations.size() <= 3) continue;
       const int level = f.keypoints[i].octave;
       int seen = 0;
-      for (const auto& [other, index] : it->second.observations) {
+      for (const auto& [other, index] : point->observations) {
         if (other == kf_id) continue;
-        if (map_->keyframes().at(other).frame.keypoints[index].octave <= level + 1) ++seen;
+        if (map_->KeyFrameAt(other).frame.keypoints[index].octave <= level + 1) ++seen;
         if (seen >= 3) break;
       }
       if (seen >= 3) ++redundant;

@@ -3,12 +3,17 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <stdexcept>
+
+#include "absl/strings/str_cat.h"
 
 namespace uavrecon::slam {
 
 KeyFrame& Map::AddKeyFrame(const Frame& frame) {
   const int64_t id = next_keyframe_id_++;
   KeyFrame& kf = keyframes_[id];
+  keyframe_by_id_.resize(static_cast<size_t>(next_keyframe_id_), nullptr);
+  keyframe_by_id_[id] = &kf;
   kf.id = id;
   kf.frame = frame;
   return kf;
@@ -18,6 +23,8 @@ MapPoint& Map::AddMapPoint(const Eigen::Vector3d& position_world, int64_t keyfra
                            const PyramidScales& scales) {
   const int64_t id = next_point_id_++;
   MapPoint& p = points_[id];
+  point_by_id_.resize(static_cast<size_t>(next_point_id_), nullptr);
+  point_by_id_[id] = &p;
   p.id = id;
   p.position_world = position_world;
   p.first_keyframe_id = keyframe_id;
@@ -59,6 +66,7 @@ void Map::EraseMapPoint(int64_t point_id) {
       kf->second.frame.map_point_ids[index] = -1;
     }
   }
+  point_by_id_[point_id] = nullptr;
   points_.erase(it);
 }
 
@@ -73,6 +81,7 @@ void Map::EraseKeyFrame(int64_t keyframe_id) {
     auto o = keyframes_.find(other);
     if (o != keyframes_.end()) o->second.covisibility.erase(keyframe_id);
   }
+  keyframe_by_id_[keyframe_id] = nullptr;
   keyframes_.erase(keyframe_id);
 }
 
@@ -83,7 +92,7 @@ void Map::UpdatePoint(int64_t point_id, const PyramidScales& scales) {
   std::vector<const Descriptor*> descriptors;
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();
   for (const auto& [kf_id, index] : p.observations) {
-    const Frame& f = keyframes_.at(kf_id).frame;
+    const Frame& f = KeyFrameAt(kf_id).frame;
     descriptors.push_back(&f.descriptors[index]);
     const Eigen::Vector3d ray = p.position_world - f.CameraCentre_world();
     normal += ray.normalized();
@@ -112,7 +121,7 @@ void Map::UpdatePoint(int64_t point_id, const PyramidScales& scales) {
   }
   p.descriptor = *descriptors[best];
   p.normal = normal.normalized();
-  const Frame& ref = keyframes_.at(p.reference_keyframe_id).frame;
+  const Frame& ref = KeyFrameAt(p.reference_keyframe_id).frame;
   const int level = ref.keypoints[p.observations.at(p.reference_keyframe_id)].octave;
   const double distance = (p.position_world - ref.CameraCentre_world()).norm();
   p.max_distance_m = distance * scales.scale[level];
@@ -124,9 +133,9 @@ void Map::UpdateConnections(int64_t keyframe_id) {
   std::map<int64_t, int> counts;
   for (int64_t pid : kf.frame.map_point_ids) {
     if (pid < 0) continue;
-    auto it = points_.find(pid);
-    if (it == points_.end()) continue;
-    for (const auto& [other, index] : it->second.observations) {
+    const MapPoint* point = FindPoint(pid);
+    if (point == nullptr) continue;
+    for (const auto& [other, index] : point->observations) {
       if (other != keyframe_id) ++counts[other];
     }
   }
@@ -168,12 +177,16 @@ int Map::TrackedPoints(int64_t keyframe_id, int min_observations) const {
   int count = 0;
   for (int64_t pid : keyframes_.at(keyframe_id).frame.map_point_ids) {
     if (pid < 0) continue;
-    auto it = points_.find(pid);
-    if (it != points_.end() && static_cast<int>(it->second.observations.size()) >= min_observations) {
-      ++count;
-    }
+    const MapPoint* point = FindPoint(pid);
+    if (point != nullptr && static_cast<int>(point->observations.size()) >= min_observations) ++count;
   }
   return count;
+}
+
+const KeyFrame& Map::KeyFrameAt(int64_t keyframe_id) const {
+  const KeyFrame* keyframe = FindKeyFrame(keyframe_id);
+  if (keyframe == nullptr) throw std::out_of_range(absl::StrCat("no keyframe ", keyframe_id));
+  return *keyframe;
 }
 
 int PredictLevel(const MapPoint& point, double distance_m, const PyramidScales& scales) {

@@ -40,6 +40,16 @@ struct KeyFrame {
 
 class Map {
  public:
+  Map() = default;
+  // Not copyable (the id indexes point into the containers' nodes); moves keep the nodes.
+  Map(const Map&) = delete;
+  Map& operator=(const Map&) = delete;
+  Map(Map&&) = default;
+  Map& operator=(Map&&) = default;
+
+  // Ordered by id. Points and keyframes are added and erased only through the methods below
+  // (which keep the id indexes of FindPoint and FindKeyFrame); their fields may be changed
+  // through these references.
   std::map<int64_t, MapPoint>& points() { return points_; }
   const std::map<int64_t, MapPoint>& points() const { return points_; }
   std::map<int64_t, KeyFrame>& keyframes() { return keyframes_; }
@@ -68,8 +78,29 @@ class Map {
 
   int64_t next_point_id() const { return next_point_id_; }
 
+  // The point with id `point_id`, or nullptr when it was erased or never made (any id,
+  // negative ones too): one array read where points().find walks a tree of ~20k nodes
+  // (issue 20: those walks were ~5% of a mission's time).
+  const MapPoint* FindPoint(int64_t point_id) const {
+    return point_id >= 0 && point_id < static_cast<int64_t>(point_by_id_.size()) ? point_by_id_[point_id] : nullptr;
+  }
+  MapPoint* FindPoint(int64_t point_id) {
+    return point_id >= 0 && point_id < static_cast<int64_t>(point_by_id_.size()) ? point_by_id_[point_id] : nullptr;
+  }
+  // The same for keyframes; KeyFrameAt throws std::out_of_range for an id without one, as
+  // keyframes().at does.
+  const KeyFrame* FindKeyFrame(int64_t keyframe_id) const {
+    return keyframe_id >= 0 && keyframe_id < static_cast<int64_t>(keyframe_by_id_.size())
+               ? keyframe_by_id_[keyframe_id]
+               : nullptr;
+  }
+  const KeyFrame& KeyFrameAt(int64_t keyframe_id) const;
+
  private:
   std::map<int64_t, MapPoint> points_;
+  // Index = point id; the node of points_ (std::map nodes never move), nullptr once erased.
+  std::vector<MapPoint*> point_by_id_;
+  std::vector<KeyFrame*> keyframe_by_id_;  // likewise for keyframes_
   std::map<int64_t, KeyFrame> keyframes_;
   int64_t next_point_id_ = 0;
   int64_t next_keyframe_id_ = 0;

@@ -115,14 +115,14 @@ int OptimizePose(const Map& map, const StereoCameraModel& camera, const PyramidS
   for (int i = 0; i < frame->size(); ++i) {
     const int64_t pid = frame->map_point_ids[i];
     if (pid < 0) continue;
-    auto it = map.points().find(pid);
-    if (it == map.points().end()) {
+    const MapPoint* point = map.FindPoint(pid);
+    if (point == nullptr) {
       frame->map_point_ids[i] = -1;
       continue;
     }
     const auto& k = frame->keypoints[i];
     const double inv_sigma2 = scales.inv_sigma2[k.octave];
-    obs.push_back({i, it->second.position_world, k.pt.x, k.pt.y, frame->u_right[i],
+    obs.push_back({i, point->position_world, k.pt.x, k.pt.y, frame->u_right[i],
                    std::sqrt(inv_sigma2), inv_sigma2, frame->u_right[i] >= 0});
   }
   if (obs.size() < 3) {
@@ -168,11 +168,11 @@ double PoseTranslationStd_m(const Map& map, const StereoCameraModel& camera, con
   for (int i = 0; i < frame.size(); ++i) {
     const int64_t pid = frame.map_point_ids[i];
     if (pid < 0 || (i < static_cast<int>(frame.outlier.size()) && frame.outlier[i])) continue;
-    auto it = map.points().find(pid);
-    if (it == map.points().end()) continue;
+    const MapPoint* point = map.FindPoint(pid);
+    if (point == nullptr) continue;
     const auto& k = frame.keypoints[i];
     const double inv_sigma2 = scales.inv_sigma2[k.octave];
-    const Observation o{i, it->second.position_world, k.pt.x, k.pt.y, frame.u_right[i], std::sqrt(inv_sigma2),
+    const Observation o{i, point->position_world, k.pt.x, k.pt.y, frame.u_right[i], std::sqrt(inv_sigma2),
                         inv_sigma2, frame.u_right[i] >= 0};
     const int rows = Residual(camera, o, R, t, r, &J);
     for (int row = 0; row < rows; ++row) H.selfadjointView<Eigen::Upper>().rankUpdate(J.row(row).transpose());

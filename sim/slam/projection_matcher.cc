@@ -26,9 +26,9 @@ int SearchFromLastFrame(const Frame& last, const Map& map, const StereoCameraMod
   for (int i = 0; i < last.size(); ++i) {
     const int64_t pid = last.map_point_ids[i];
     if (pid < 0 || last.outlier[i] || already.count(pid)) continue;
-    auto it = map.points().find(pid);
-    if (it == map.points().end()) continue;
-    const Eigen::Vector3d pc = current->T_camera_world * it->second.position_world;
+    const MapPoint* point = map.FindPoint(pid);
+    if (point == nullptr) continue;
+    const Eigen::Vector3d pc = current->T_camera_world * point->position_world;
     double u, v;
     if (!ProjectToImage(pc, camera, &u, &v)) continue;
     const int level = last.keypoints[i].octave;
@@ -40,7 +40,7 @@ int SearchFromLastFrame(const Frame& last, const Map& map, const StereoCameraMod
     for (int j : candidates) {
       if (current->map_point_ids[j] >= 0) continue;
       if (current->u_right[j] >= 0 && std::abs(ur - current->u_right[j]) > radius) continue;
-      const int d = HammingDistance(it->second.descriptor, current->descriptors[j]);
+      const int d = HammingDistance(point->descriptor, current->descriptors[j]);
       if (d < best_distance) {
         best_distance = d;
         best = j;
@@ -67,9 +67,9 @@ int SearchLocalPoints(const std::vector<int64_t>& point_ids, const StereoCameraM
   int matches = 0;
   for (int64_t pid : point_ids) {
     if (already.count(pid)) continue;
-    auto it = map->points().find(pid);
-    if (it == map->points().end()) continue;
-    MapPoint& p = it->second;
+    MapPoint* point = map->FindPoint(pid);
+    if (point == nullptr) continue;
+    MapPoint& p = *point;
     const Eigen::Vector3d pc = frame->T_camera_world * p.position_world;
     double u, v;
     if (!ProjectToImage(pc, camera, &u, &v)) continue;

@@ -300,9 +300,9 @@ void Tracker::UpdateLocalMap(const Frame& frame) {
   for (int i = 0; i < frame.size(); ++i) {
     const int64_t pid = frame.map_point_ids[i];
     if (pid < 0) continue;
-    auto it = map_.points().find(pid);
-    if (it == map_.points().end()) continue;
-    for (const auto& [kf_id, index] : it->second.observations) ++count_of[kf_id];
+    const MapPoint* point = map_.FindPoint(pid);
+    if (point == nullptr) continue;
+    for (const auto& [kf_id, index] : point->observations) ++count_of[kf_id];
   }
   std::vector<std::pair<int64_t, int>> counts(count_of.begin(), count_of.end());
   std::sort(counts.begin(), counts.end());  // by keyframe id
@@ -359,7 +359,7 @@ void Tracker::UpdateLocalMap(const Frame& frame) {
   for (int64_t kf_id : local_keyframes_) {
     for (int64_t pid : map_.keyframes().at(kf_id).frame.map_point_ids) {
       if (pid < 0 || listed_in_update_[pid] == update) continue;
-      if (!map_.points().count(pid)) continue;
+      if (map_.FindPoint(pid) == nullptr) continue;
       listed_in_update_[pid] = update;
       local_points_.push_back(pid);
     }
@@ -372,8 +372,7 @@ int Tracker::TrackLocalMap(Frame* frame, double radius_factor) {
   for (int i = 0; i < frame->size(); ++i) {
     const int64_t pid = frame->map_point_ids[i];
     if (pid < 0) continue;
-    auto it = map_.points().find(pid);
-    if (it != map_.points().end()) ++it->second.visible;
+    if (MapPoint* point = map_.FindPoint(pid)) ++point->visible;
   }
   SearchLocalPoints(local_points_, camera_, extractor_.scales(), radius_factor, true, &map_, frame);
   const int inliers = OptimizePose(map_, camera_, extractor_.scales(), frame);
@@ -381,10 +380,9 @@ int Tracker::TrackLocalMap(Frame* frame, double radius_factor) {
   for (int i = 0; i < frame->size(); ++i) {
     const int64_t pid = frame->map_point_ids[i];
     if (pid < 0) continue;
-    auto it = map_.points().find(pid);
-    if (it != map_.points().end()) {
-      ++it->second.found;
-      it->second.last_seen_frame_id = frame->id;
+    if (MapPoint* point = map_.FindPoint(pid)) {
+      ++point->found;
+      point->last_seen_frame_id = frame->id;
     }
   }
   return inliers;
@@ -448,16 +446,16 @@ void Tracker::CreateKeyFrame(Frame* frame, FrameResult* result) {
   // Revisited: points first mapped by keyframes far older than the current window.
   std::set<int64_t> revisited_points;
   for (int64_t pid : local_points_) {
-    auto it = map_.points().find(pid);
-    if (it != map_.points().end() && it->second.first_keyframe_id < kf_id - kRevisitedKeyFrameAge) {
+    const MapPoint* point = map_.FindPoint(pid);
+    if (point != nullptr && point->first_keyframe_id < kf_id - kRevisitedKeyFrameAge) {
       revisited_points.insert(pid);
     }
   }
   for (int64_t pid : revisited_points) {
     if (matched.count(pid)) continue;
-    auto it = map_.points().find(pid);
-    if (it == map_.points().end()) continue;
-    const Eigen::Vector3d pc = frame->T_camera_world * it->second.position_world;
+    const MapPoint* point = map_.FindPoint(pid);
+    if (point == nullptr) continue;
+    const Eigen::Vector3d pc = frame->T_camera_world * point->position_world;
     double u, v;
     if (!ProjectToImage(pc, camera_, &u, &v)) continue;
     projected[{static_cast<int>(u / kCell_px), static_cast<int>(v / kCell_px)}].push_back(
