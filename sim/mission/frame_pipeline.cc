@@ -72,10 +72,11 @@ bool FramePipeline::Process(const vehicle::VehicleState& state, double t_s, int6
   slam::OrbFeatures left_features = slam_->ExtractFeatures(frame.left);
   times_->orb_s += SecondsSince(orb_start);
   right->Help();
-  slam::OrbFeatures right_features = right->Finish();
-  // Rethrows the helper's failure. Waits at most for the helper to end frame k's tracking
-  // (when it had not started on this image), which Settle waits for anyway.
+  // The helper's part is done (or it found nothing left), so every chunk is; rethrows the
+  // helper's own failure. When it had not begun this image this waits for it to end frame k's
+  // tracking, which Settle waits for anyway.
   helper_helped.get();
+  slam::OrbFeatures right_features = right->Finish();
   times_->render_s += right->render_s();
   times_->orb_s += right->orb_s();
   if (!Settle(apply)) return false;
