@@ -22,6 +22,7 @@
 #include "sim/mission/cloud_evaluation.h"
 #include "sim/mission/result_files.h"
 #include "sim/spec/defaults.h"
+#include "tests/sim/mission/expect_same_results.h"
 #include "tests/sim/mission/short_mission.h"
 
 namespace uavrecon::mission {
@@ -225,11 +226,7 @@ TEST_F(MissionRunnerTest, SameSpecGivesTheSameBytes) {
   ASSERT_NE(result_, nullptr);
   auto again = RunMission(ShortMission(), {}, nullptr, nullptr);
   ASSERT_TRUE(again.ok());
-  EXPECT_EQ(PlyBytes(again->cloud), PlyBytes(result_->cloud));
-  EXPECT_EQ(TumBytes(again->true_trajectory), TumBytes(result_->true_trajectory));
-  EXPECT_EQ(TumBytes(again->estimated_trajectory), TumBytes(result_->estimated_trajectory));
-  EXPECT_EQ(MetricsCsvBytes(again->metrics), MetricsCsvBytes(result_->metrics));
-  EXPECT_EQ(NbvsCsvBytes(again->nbv_plans), NbvsCsvBytes(result_->nbv_plans));
+  ExpectSameResultFiles(*result_, *again);
 }
 
 TEST_F(MissionRunnerTest, CloudEvaluationRescoresTheFinalCloudAsTheSummary) {
@@ -253,16 +250,10 @@ TEST_F(MissionRunnerTest, TwoThreadsGiveTheSameBytesAsOne) {
   options.threads = 2;
   auto pipelined = RunMission(ShortMission(), options, nullptr, nullptr);
   ASSERT_TRUE(pipelined.ok()) << pipelined.status();
-  EXPECT_EQ(PlyBytes(pipelined->cloud), PlyBytes(result_->cloud));
-  EXPECT_EQ(TumBytes(pipelined->true_trajectory), TumBytes(result_->true_trajectory));
-  EXPECT_EQ(TumBytes(pipelined->estimated_trajectory), TumBytes(result_->estimated_trajectory));
-  EXPECT_EQ(MetricsCsvBytes(pipelined->metrics), MetricsCsvBytes(result_->metrics));
-  EXPECT_EQ(NbvsCsvBytes(pipelined->nbv_plans), NbvsCsvBytes(result_->nbv_plans));
-  // The dense model, fused beside the pipeline with two threads (dense_lane_), in order.
+  // The dense model is fused beside the pipeline with two threads (dense_lane_), in order.
   ASSERT_GT(result_->summary.dense_keyframes(), 0);
   EXPECT_EQ(pipelined->summary.dense_keyframes(), result_->summary.dense_keyframes());
-  EXPECT_EQ(DenseCloudPlyBytes(pipelined->dense_cloud), DenseCloudPlyBytes(result_->dense_cloud));
-  EXPECT_EQ(MeshPlyBytes(pipelined->dense_mesh), MeshPlyBytes(result_->dense_mesh));
+  ExpectSameResultFiles(*result_, *pipelined);
   EXPECT_EQ(pipelined->summary.sim_time_s(), result_->summary.sim_time_s());
   EXPECT_EQ(pipelined->summary.path_length_m(), result_->summary.path_length_m());
   EXPECT_EQ(pipelined->summary.energy_j(), result_->summary.energy_j());

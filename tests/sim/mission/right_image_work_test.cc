@@ -76,6 +76,12 @@ class RightImageWorkTest : public ::testing::Test {
     }
   }
 
+  // The work on `frame` for the test's pose, the levels in `chunks` parts.
+  std::shared_ptr<RightImageWork> MakeWork(camera::StereoFrame* frame, int chunks) const {
+    return std::make_shared<RightImageWork>(renderer_.get(), &extractor_, T_world_body_, 0.5, 5, frame,
+                                            LevelChunks(extractor_.scales().scale, chunks));
+  }
+
   std::unique_ptr<world::Scene> scene_;
   std::unique_ptr<camera::StereoRenderer> renderer_;
   const slam::OrbExtractor extractor_{slam::OrbExtractorOptions{}};
@@ -86,13 +92,12 @@ class RightImageWorkTest : public ::testing::Test {
 
 TEST_F(RightImageWorkTest, OneThreadDoesEveryPart) {
   camera::StereoFrame frame;
-  RightImageWork work(renderer_.get(), &extractor_, T_world_body_, 0.5, 5, &frame,
-                      LevelChunks(extractor_.scales().scale, 4));
-  work.Help();
-  const slam::OrbFeatures features = work.Finish();
+  const auto work = MakeWork(&frame, 4);
+  work->Help();
+  const slam::OrbFeatures features = work->Finish();
   ExpectTheSameBytes(frame, features);
-  EXPECT_GT(work.render_s(), 0);
-  EXPECT_GT(work.orb_s(), 0);
+  EXPECT_GT(work->render_s(), 0);
+  EXPECT_GT(work->orb_s(), 0);
 }
 
 // Both threads help at once, many times over (which thread renders and which level goes
@@ -100,8 +105,7 @@ TEST_F(RightImageWorkTest, OneThreadDoesEveryPart) {
 TEST_F(RightImageWorkTest, TwoThreadsSharingThePartsGiveTheSameBytes) {
   for (int run = 0; run < 20; ++run) {
     camera::StereoFrame frame;
-    auto work = std::make_shared<RightImageWork>(renderer_.get(), &extractor_, T_world_body_, 0.5, 5, &frame,
-                                                 LevelChunks(extractor_.scales().scale, 8));
+    const auto work = MakeWork(&frame, 8);
     std::thread helper([work] { work->Help(); });
     work->Help();
     const slam::OrbFeatures features = work->Finish();
@@ -110,18 +114,21 @@ TEST_F(RightImageWorkTest, TwoThreadsSharingThePartsGiveTheSameBytes) {
   }
 }
 
-// A helper that comes after the work is done (it was still mapping) finds nothing to do.
+// A helper that comes after the work is done (it was still mapping) finds nothing to do: it
+// renders nothing into the frame (blanked after Finish) and extracts nothing (the extraction
+// was handed over by Finish).
 TEST_F(RightImageWorkTest, ALateHelperFindsNothingLeft) {
   camera::StereoFrame frame;
-  RightImageWork work(renderer_.get(), &extractor_, T_world_body_, 0.5, 5, &frame,
-                      LevelChunks(extractor_.scales().scale, 4));
-  work.Help();
-  const slam::OrbFeatures features = work.Finish();
-  const cv::Mat rendered = frame.right.clone();
-  std::thread late([&] { work.Help(); });
+  const auto work = MakeWork(&frame, 4);
+  work->Help();
+  const slam::OrbFeatures features = work->Finish();
+  camera::StereoFrame rendered;
+  rendered.right = frame.right.clone();
+  frame.right.setTo(cv::Scalar(0));
+  std::thread late([work] { work->Help(); });
   late.join();
-  EXPECT_EQ(cv::norm(frame.right, rendered, cv::NORM_INF), 0);
-  ExpectTheSameBytes(frame, features);
+  EXPECT_EQ(cv::countNonZero(frame.right), 0);
+  ExpectTheSameBytes(rendered, features);
 }
 
 }  // namespace

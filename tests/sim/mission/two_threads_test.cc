@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "sim/mission/mission_runner.h"
-#include "sim/mission/result_files.h"
+#include "tests/sim/mission/expect_same_results.h"
 #include "tests/sim/mission/short_mission.h"
 
 namespace uavrecon::mission {
@@ -24,13 +24,7 @@ void ExpectSameBytesWithOneAndTwoThreads(const v1::MissionSpec& spec) {
   ASSERT_GT(serial->summary.dense_keyframes(), 0);
   EXPECT_FALSE(serial->nbv_plans.empty());
   EXPECT_EQ(pipelined->summary.termination_reason(), serial->summary.termination_reason());
-  EXPECT_EQ(TumBytes(pipelined->estimated_trajectory), TumBytes(serial->estimated_trajectory));
-  EXPECT_EQ(TumBytes(pipelined->true_trajectory), TumBytes(serial->true_trajectory));
-  EXPECT_EQ(MetricsCsvBytes(pipelined->metrics), MetricsCsvBytes(serial->metrics));
-  EXPECT_EQ(NbvsCsvBytes(pipelined->nbv_plans), NbvsCsvBytes(serial->nbv_plans));
-  EXPECT_EQ(PlyBytes(pipelined->cloud), PlyBytes(serial->cloud));
-  EXPECT_EQ(DenseCloudPlyBytes(pipelined->dense_cloud), DenseCloudPlyBytes(serial->dense_cloud));
-  EXPECT_EQ(MeshPlyBytes(pipelined->dense_mesh), MeshPlyBytes(serial->dense_mesh));
+  ExpectSameResultFiles(*serial, *pipelined);
 }
 
 TEST(TwoThreadsTest, CoverageReadsTheOccupancyOfEveryKeyFrameFusedSoFar) {
