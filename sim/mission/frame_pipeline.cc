@@ -10,7 +10,8 @@ namespace uavrecon::mission::internal {
 namespace {
 
 // The right image's pyramid levels are extracted in this many parts, so that the thread that
-// finishes its own work first can share the rest (4: ~1.2 ms each on the reference mission).
+// finishes its own work first can share the rest (each about a quarter of an image's 4.7 ms
+// extraction on the reference mission).
 constexpr int kRightImageChunks = 4;
 
 // SLAM's own stage timings of one frame (orb_ms is 0 for TrackFeatures: the pipeline timed it).

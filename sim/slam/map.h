@@ -80,12 +80,12 @@ class Map {
 
   // The point with id `point_id`, or nullptr when it was erased or never made (any id,
   // negative ones too): one array read where points().find walks a tree of ~20k nodes
-  // (issue 20: those walks were ~5% of a mission's time).
+  // (issue 20: on a whole helix mission this took the frame from 34.4 to 32.2 ms).
   const MapPoint* FindPoint(int64_t point_id) const {
     return point_id >= 0 && point_id < static_cast<int64_t>(point_by_id_.size()) ? point_by_id_[point_id] : nullptr;
   }
   MapPoint* FindPoint(int64_t point_id) {
-    return point_id >= 0 && point_id < static_cast<int64_t>(point_by_id_.size()) ? point_by_id_[point_id] : nullptr;
+    return const_cast<MapPoint*>(static_cast<const Map*>(this)->FindPoint(point_id));
   }
   // The same for keyframes; KeyFrameAt throws std::out_of_range for an id without one, as
   // keyframes().at does.
