@@ -1,6 +1,7 @@
 # Stereo visual SLAM after ORB-SLAM2 (issue 5). Knows nothing of world, vehicle or ground truth.
 uavrecon_library(uavrecon_sim_slam
   SOURCES
+    fast_corners.cc
     orb_extractor.cc
     stereo_matcher.cc
     frame.cc
@@ -15,5 +16,5 @@ uavrecon_library(uavrecon_sim_slam
     tracking.cc
     stereo_slam.cc
   DEPS uavrecon_proto uavrecon_sim_geometry uavrecon_sim_spec absl::status absl::statusor Eigen3::Eigen opencv_core
-  PRIVATE_DEPS opencv_imgproc opencv_features2d opencv_calib3d absl::strings absl::flat_hash_map absl::flat_hash_set)
+  PRIVATE_DEPS uavrecon_base opencv_imgproc opencv_calib3d absl::strings absl::flat_hash_map absl::flat_hash_set)
 target_include_directories(uavrecon_sim_slam SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -6,8 +6,9 @@
 #include <random>
 #include <utility>
 
-#include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "sim/slam/fast_corners.h"
 
 namespace uavrecon::slam {
 namespace {
@@ -137,18 +138,16 @@ OrbFeatures OrbExtractor::FinishExtraction(OrbExtraction extraction) const {
 
 std::vector<cv::KeyPoint> OrbExtractor::DetectCorners(const cv::Mat& level) const {
   // FAST at the initial threshold over the level; in 30 px cells where it finds nothing, FAST
-  // again at the low threshold on that cell only (ORB-SLAM2's fallback).
-  // FAST only where keypoints may lie: the edge margin less FAST's 3 px ring and the 1 px
-  // of the non-maximum neighbours, so the corners found are those of the whole level.
+  // again at the low threshold on that cell only (ORB-SLAM2's fallback). One score image
+  // serves both (fast_corners.h): the corners are those of cv::FAST on the level, and on each
+  // fallback cell with its 3 px ring, bit for bit.
+  // Scores only where keypoints may lie: the edge margin less the 1 px of the non-maximum
+  // neighbours, so the corners found are those of the whole level.
+  const int score_margin = kEdge - 1;
+  const cv::Rect scored(score_margin, score_margin, level.cols - 2 * score_margin, level.rows - 2 * score_margin);
+  const FastScores scores(level, scored, std::min(options_.fast_threshold_min, options_.fast_threshold_initial));
   std::vector<cv::KeyPoint> strong;
-  const int fast_margin = kEdge - 4;
-  const cv::Rect inner(fast_margin, fast_margin, level.cols - 2 * fast_margin,
-                       level.rows - 2 * fast_margin);
-  cv::FAST(level(inner), strong, options_.fast_threshold_initial, true);
-  for (auto& k : strong) {
-    k.pt.x += static_cast<float>(fast_margin);
-    k.pt.y += static_cast<float>(fast_margin);
-  }
+  scores.AppendCorners(scored, options_.fast_threshold_initial, &strong);
   const int fast_cols = (level.cols + kFastCell_px - 1) / kFastCell_px;
   const int fast_rows = (level.rows + kFastCell_px - 1) / kFastCell_px;
   std::vector<char> has_strong(fast_cols * fast_rows, 0);
@@ -163,22 +162,15 @@ std::vector<cv::KeyPoint> OrbExtractor::DetectCorners(const cv::Mat& level) cons
                static_cast<int>(k.pt.x) / kFastCell_px] = 1;
     candidates.push_back(k);
   }
-  std::vector<cv::KeyPoint> weak;
   for (int cy = 0; cy < fast_rows; ++cy) {
     for (int cx = 0; cx < fast_cols; ++cx) {
       if (has_strong[cy * fast_cols + cx]) continue;
-      // The cell's part inside the edge margin, plus FAST's 3 px ring around it.
+      // The cell's part inside the edge margin; its suppression looks at the cell alone.
       const int x0 = std::max(cx * kFastCell_px, kEdge), y0 = std::max(cy * kFastCell_px, kEdge);
       const int x1 = std::min((cx + 1) * kFastCell_px, level.cols - kEdge);
       const int y1 = std::min((cy + 1) * kFastCell_px, level.rows - kEdge);
       if (x1 <= x0 || y1 <= y0) continue;
-      const cv::Rect roi(x0 - 3, y0 - 3, x1 - x0 + 6, y1 - y0 + 6);
-      cv::FAST(level(roi), weak, options_.fast_threshold_min, true);
-      for (auto k : weak) {
-        k.pt.x += static_cast<float>(roi.x);
-        k.pt.y += static_cast<float>(roi.y);
-        if (k.pt.x >= x0 && k.pt.x < x1 && k.pt.y >= y0 && k.pt.y < y1) candidates.push_back(k);
-      }
+      scores.AppendCorners(cv::Rect(x0, y0, x1 - x0, y1 - y0), options_.fast_threshold_min, &candidates);
     }
   }
   return candidates;

@@ -1,0 +1,121 @@
+// FastScores against cv::FAST itself: the same corners, scores and order on images built to
+// have many corners and many tied scores, over windows of every shape the ORB extractor uses
+// (whole levels, 30 px cells, slivers narrower than one 16-pixel block) and thresholds from 1
+// to 255.
+#include "sim/slam/fast_corners.h"
+
+#include <random>
+#include <string>
+#include <vector>
+
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "gtest/gtest.h"
+
+namespace uavrecon::slam {
+namespace {
+
+// Noise (every other pixel a corner at low thresholds), blurred noise (smooth corners, few
+// ties), and 4-level blocks with sparse spikes (flat areas and many tied scores).
+std::vector<cv::Mat> TestImages() {
+  std::mt19937 rng(7);
+  std::vector<cv::Mat> images;
+  cv::Mat noise(120, 150, CV_8UC1);
+  cv::randu(noise, 0, 256);
+  images.push_back(noise);
+  cv::Mat blurred;
+  cv::GaussianBlur(noise, blurred, cv::Size(5, 5), 1.2);
+  images.push_back(blurred);
+  cv::Mat blocks(97, 133, CV_8UC1);
+  std::uniform_int_distribution<int> spike(0, 40);
+  for (int y = 0; y < blocks.rows; ++y) {
+    for (int x = 0; x < blocks.cols; ++x) {
+      blocks.at<uint8_t>(y, x) = static_cast<uint8_t>(60 * (((x / 5) + (y / 7) * 3) % 4) + (spike(rng) == 0 ? 15 : 0));
+    }
+  }
+  images.push_back(blocks);
+  return images;
+}
+
+// What cv::FAST returns on image(window grown by 3 px), in image coordinates.
+std::vector<cv::KeyPoint> OpenCvCorners(const cv::Mat& image, const cv::Rect& window, int threshold) {
+  const cv::Rect roi(window.x - 3, window.y - 3, window.width + 6, window.height + 6);
+  std::vector<cv::KeyPoint> corners;
+  cv::FAST(image(roi), corners, threshold, true);
+  for (auto& k : corners) {
+    k.pt.x += static_cast<float>(roi.x);
+    k.pt.y += static_cast<float>(roi.y);
+  }
+  return corners;
+}
+
+void ExpectSameCorners(const std::vector<cv::KeyPoint>& expected, const std::vector<cv::KeyPoint>& actual,
+                       const std::string& where) {
+  ASSERT_EQ(expected.size(), actual.size()) << where;
+  for (size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_EQ(expected[i].pt, actual[i].pt) << where << " corner " << i;
+    EXPECT_EQ(expected[i].response, actual[i].response) << where << " corner " << i;
+    EXPECT_EQ(expected[i].size, actual[i].size) << where;
+    EXPECT_EQ(expected[i].angle, actual[i].angle) << where;
+    EXPECT_EQ(expected[i].octave, actual[i].octave) << where;
+    EXPECT_EQ(expected[i].class_id, actual[i].class_id) << where;
+  }
+}
+
+TEST(FastScoresTest, WholeAreaGivesOpenCvsCornersAtEveryThreshold) {
+  int images_with_corners = 0;
+  for (const cv::Mat& image : TestImages()) {
+    const cv::Rect area(3, 3, image.cols - 6, image.rows - 6);
+    const FastScores scores(image, area, 1);
+    for (const int threshold : {1, 2, 7, 20, 40, 100, 200, 254, 255}) {
+      std::vector<cv::KeyPoint> ours;
+      scores.AppendCorners(area, threshold, &ours);
+      ExpectSameCorners(OpenCvCorners(image, area, threshold), ours,
+                        "threshold " + std::to_string(threshold) + " image " + std::to_string(image.cols));
+      if (threshold == 20 && ours.size() >= 20) ++images_with_corners;
+    }
+  }
+  EXPECT_EQ(images_with_corners, 3);  // the comparison is not between empty lists
+}
+
+TEST(FastScoresTest, EveryWindowSuppressesOnlyWithinItself) {
+  std::mt19937 rng(11);
+  for (const cv::Mat& image : TestImages()) {
+    const cv::Rect area(3, 3, image.cols - 6, image.rows - 6);
+    const FastScores scores(image, area, 5);
+    std::uniform_int_distribution<int> x(area.x, area.x + area.width - 1), y(area.y, area.y + area.height - 1);
+    for (int trial = 0; trial < 300; ++trial) {
+      const int x0 = x(rng), y0 = y(rng);
+      std::uniform_int_distribution<int> width(1, area.x + area.width - x0), height(1, area.y + area.height - y0);
+      const cv::Rect window(x0, y0, width(rng), trial % 3 == 0 ? std::min(30, height(rng)) : height(rng));
+      const int threshold = 5 + trial % 30;
+      std::vector<cv::KeyPoint> ours;
+      scores.AppendCorners(window, threshold, &ours);
+      ExpectSameCorners(OpenCvCorners(image, window, threshold), ours,
+                        "window (" + std::to_string(window.x) + ", " + std::to_string(window.y) + ", " +
+                            std::to_string(window.width) + ", " + std::to_string(window.height) + ") threshold " +
+                            std::to_string(threshold));
+    }
+  }
+}
+
+// A narrow area has no 16-pixel block: the scalar scores must agree with the vector ones.
+TEST(FastScoresTest, NarrowAreasScoreLikeWideOnes) {
+  for (const cv::Mat& image : TestImages()) {
+    const cv::Rect wide(3, 3, image.cols - 6, image.rows - 6);
+    const FastScores all(image, wide, 1);
+    for (const int width : {1, 7, 15, 16, 17, 31}) {
+      const cv::Rect narrow(20, 4, width, image.rows - 8);
+      const FastScores part(image, narrow, 1);
+      for (int y = narrow.y; y < narrow.y + narrow.height; ++y) {
+        for (int x = narrow.x; x < narrow.x + narrow.width; ++x) {
+          ASSERT_EQ(part.At(x, y), all.At(x, y)) << "width " << width << " at (" << x << ", " << y << ")";
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace uavrecon::slam
