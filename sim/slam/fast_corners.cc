@@ -102,7 +102,7 @@ void Score16(const uint8_t* p, const std::array<int, kCircle>& steps, __m128i mi
 }  // namespace
 
 FastScores::FastScores(const cv::Mat& image, const cv::Rect& area, int min_threshold)
-    : area_(area), scores_(area.height, area.width, CV_8UC1) {
+    : area_(area), scores_(area.height + 2, area.width + 2, CV_8UC1, cv::Scalar(0)) {
   UAVRECON_CHECK(image.type() == CV_8UC1);
   UAVRECON_CHECK(area.x >= 3 && area.y >= 3 && area.x + area.width <= image.cols - 3 &&
                  area.y + area.height <= image.rows - 3);
@@ -110,7 +110,7 @@ FastScores::FastScores(const cv::Mat& image, const cv::Rect& area, int min_thres
   const std::array<int, kCircle> steps = CircleSteps(image.step);
   for (int r = 0; r < area.height; ++r) {
     const uint8_t* pixels = image.ptr<uint8_t>(area.y + r) + area.x;
-    uint8_t* out = scores_.ptr<uint8_t>(r);
+    uint8_t* out = scores_.ptr<uint8_t>(r + 1) + 1;
     int x = 0;
 #if defined(__SSE2__)
     const __m128i threshold = _mm_set1_epi8(static_cast<char>(min_threshold));
@@ -128,36 +128,59 @@ FastScores::FastScores(const cv::Mat& image, const cv::Rect& area, int min_thres
 
 void FastScores::AppendCorners(const cv::Rect& window, int threshold, std::vector<cv::KeyPoint>* corners) const {
   UAVRECON_CHECK((window & area_) == window);
-  const int x0 = window.x - area_.x, x1 = x0 + window.width;
-  const int y0 = window.y - area_.y, y1 = y0 + window.height;
+  UAVRECON_CHECK(threshold >= 1 && threshold <= 255);
+  // Window coordinates in scores_ (which has a 1 px frame).
+  const int x0 = window.x - area_.x + 1, x1 = x0 + window.width;
+  const int y0 = window.y - area_.y + 1, y1 = y0 + window.height;
+  auto emit = [&](int x, int y, uint8_t s) {
+    corners->emplace_back(static_cast<float>(x - 1 + area_.x), static_cast<float>(y - 1 + area_.y), 7.f, -1.f,
+                          static_cast<float>(s));
+  };
   for (int y = y0; y < y1; ++y) {
     const uint8_t* row = scores_.ptr<uint8_t>(y);
-    const uint8_t* above = y > y0 ? scores_.ptr<uint8_t>(y - 1) : nullptr;
-    const uint8_t* below = y + 1 < y1 ? scores_.ptr<uint8_t>(y + 1) : nullptr;
+    const uint8_t* above = scores_.ptr<uint8_t>(y - 1);
+    const uint8_t* below = scores_.ptr<uint8_t>(y + 1);
+    // The suppression within the window: neighbours outside it count as 0.
     auto consider = [&](int x) {
       const uint8_t s = row[x];
       if (s < threshold) return;
-      // Kept when it beats every neighbour inside the window (outside ones count as 0).
       const int left = std::max(x - 1, x0), right = std::min(x + 1, x1 - 1);
       for (int n = left; n <= right; ++n) {
-        if ((above != nullptr && above[n] >= s) || (below != nullptr && below[n] >= s) ||
-            (n != x && row[n] >= s)) {
-          return;
-        }
+        if ((y > y0 && above[n] >= s) || (y + 1 < y1 && below[n] >= s) || (n != x && row[n] >= s)) return;
       }
-      corners->emplace_back(static_cast<float>(x + area_.x), static_cast<float>(y + area_.y), 7.f, -1.f,
-                            static_cast<float>(s));
+      emit(x, y, s);
     };
     int x = x0;
 #if defined(__SSE2__)
-    // Skip 16 at a time where no score reaches the threshold.
+    // 16 at a time: lanes reaching the threshold, and whether each beats all 8 neighbours.
+    // Inside the window that is the answer; on its border, where some neighbours do not
+    // count, `consider` decides.
+    const bool border_row = y == y0 || y + 1 == y1;
     const __m128i t = _mm_set1_epi8(static_cast<char>(threshold));
+    auto load = [](const uint8_t* p) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p)); };
     for (; x + 16 <= x1; x += 16) {
-      const __m128i s = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + x));
-      unsigned mask = static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(_mm_max_epu8(s, t), s)));
-      while (mask != 0) {
-        consider(x + __builtin_ctz(mask));
-        mask &= mask - 1;
+      const __m128i s = load(row + x);
+      const unsigned candidates = static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(_mm_max_epu8(s, t), s)));
+      if (candidates == 0) continue;
+      unsigned on_border = 0xffffu;
+      unsigned beats = 0;
+      if (!border_row) {
+        __m128i neighbours = _mm_max_epu8(load(row + x - 1), load(row + x + 1));
+        for (const uint8_t* r : {above, below}) {
+          neighbours = _mm_max_epu8(neighbours, _mm_max_epu8(load(r + x - 1), load(r + x)));
+          neighbours = _mm_max_epu8(neighbours, load(r + x + 1));
+        }
+        const __m128i beaten = _mm_cmpeq_epi8(_mm_max_epu8(neighbours, s), neighbours);  // neighbour >= s
+        beats = ~static_cast<unsigned>(_mm_movemask_epi8(beaten)) & 0xffffu;
+        on_border = (x == x0 ? 1u : 0u) | (x + 16 == x1 ? 0x8000u : 0u);
+      }
+      for (unsigned todo = candidates & (beats | on_border); todo != 0; todo &= todo - 1) {
+        const int lane = __builtin_ctz(todo);
+        if ((on_border >> lane) & 1u) {
+          consider(x + lane);
+        } else {
+          emit(x + lane, y, row[x + lane]);
+        }
       }
     }
 #endif

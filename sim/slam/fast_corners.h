@@ -30,7 +30,7 @@ class FastScores {
   FastScores(const cv::Mat& image, const cv::Rect& area, int min_threshold);
 
   // The stored score of pixel (x, y) of the image, which must lie inside area().
-  int At(int x, int y) const { return scores_.at<uint8_t>(y - area_.y, x - area_.x); }
+  int At(int x, int y) const { return scores_.at<uint8_t>(y - area_.y + 1, x - area_.x + 1); }
   const cv::Rect& area() const { return area_; }
 
   // Appends the corners at `threshold` (>= the constructor's min_threshold, <= 255) whose
@@ -41,7 +41,9 @@ class FastScores {
 
  private:
   cv::Rect area_;
-  cv::Mat scores_;  // CV_8UC1, area_'s size
+  // CV_8UC1, area_'s size plus a 1 px frame of zeros, so that a pixel's 8 neighbours can be
+  // loaded 16 at a time anywhere in the area.
+  cv::Mat scores_;
 };
 
 }  // namespace uavrecon::slam
