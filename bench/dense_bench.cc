@@ -4,7 +4,8 @@
 // BM_StereoDepth: one pair's depth (StereoBM and our filters). BM_FuseKeyFrames: per iteration
 // a new model and all 48 keyframes (depth + crop + fusion), counter ms_per_keyframe.
 // BM_ExtractCloud / BM_ExtractMesh: the 48-view model as points with normals / marching cubes,
-// what a metrics period and the end of a mission pay.
+// what the end of a mission pays. BM_ExtractPoints: the same points without normals, what
+// each refresh of the planner's dense map and each periodic dense score pays.
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -101,6 +102,14 @@ void BM_ExtractCloud(benchmark::State& state) {
   state.counters["points"] = static_cast<double>(points);
 }
 BENCHMARK(BM_ExtractCloud)->Unit(benchmark::kMillisecond);
+
+void BM_ExtractPoints(benchmark::State& state) {
+  const std::unique_ptr<DenseMapper> model = FusedModel();
+  size_t points = 0;
+  for (auto _ : state) points = model->ExtractPoints().size();
+  state.counters["points"] = static_cast<double>(points);
+}
+BENCHMARK(BM_ExtractPoints)->Unit(benchmark::kMillisecond);
 
 void BM_ExtractMesh(benchmark::State& state) {
   const std::unique_ptr<DenseMapper> model = FusedModel();

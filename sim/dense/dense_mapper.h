@@ -69,6 +69,7 @@ class DenseMapper {
   void Refuse(const FinalPose& final_pose);
 
   DenseCloud ExtractCloud() const { return model_->ExtractCloud(); }
+  std::vector<Eigen::Vector3f> ExtractPoints() const { return model_->ExtractPoints(); }  // no normals
   DenseMesh ExtractMesh() const { return model_->ExtractMesh(); }
   int keyframes() const { return static_cast<int>(kept_.size()); }
 

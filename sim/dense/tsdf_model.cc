@@ -14,6 +14,7 @@
 #include <open3d/geometry/RGBDImage.h>
 #include <open3d/geometry/TriangleMesh.h>
 #include <open3d/pipelines/integration/ScalableTSDFVolume.h>
+#include <open3d/pipelines/integration/UniformTSDFVolume.h>
 
 #include "absl/strings/str_cat.h"
 
@@ -125,6 +126,62 @@ DenseCloud TsdfModel::ExtractCloud() const {
     cloud.normals.push_back(n.normalized().cast<float>());
   }
   return cloud;
+}
+
+// ScalableTSDFVolume::ExtractPointCloud's loop (Open3D 0.16) without GetNormalAt: for each
+// voxel of each volume unit, in the map's order, a point on each of its +x, +y, +z edges
+// where the TSDF changes sign between two observed voxels with |tsdf| < 0.98, interpolated
+// linearly, in the same double arithmetic (so the same bits; tests/sim/dense/tsdf_model_test).
+std::vector<Eigen::Vector3f> TsdfModel::ExtractPoints() const {
+  std::vector<Eigen::Vector3f> points;
+  if (integrated_frames_ == 0) return points;
+  const auto& tsdf = volume_->tsdf;
+  const double voxel_m = tsdf.voxel_length_, half_voxel_m = voxel_m * 0.5;
+  auto observed = [](const open3d::geometry::TSDFVoxel& v) {
+    return v.weight_ != 0.0f && v.tsdf_ < 0.98f && v.tsdf_ >= -0.98f;
+  };
+  for (const auto& entry : tsdf.volume_units_) {
+    const auto& unit = entry.second;
+    if (!unit.volume_) continue;
+    const auto& volume = *unit.volume_;
+    const int resolution = volume.resolution_;
+    const Eigen::Vector3d unit_origin_m = unit.index_.cast<double>() * tsdf.volume_unit_length_;
+    for (int x = 0; x < resolution; ++x) {
+      for (int y = 0; y < resolution; ++y) {
+        for (int z = 0; z < resolution; ++z) {
+          const Eigen::Vector3i idx0(x, y, z);
+          const open3d::geometry::TSDFVoxel& v0 = volume.voxels_[volume.IndexOf(idx0)];
+          if (!observed(v0)) continue;
+          const Eigen::Vector3d p0 =
+              Eigen::Vector3d(half_voxel_m + voxel_m * x, half_voxel_m + voxel_m * y, half_voxel_m + voxel_m * z) +
+              unit_origin_m;
+          for (int i = 0; i < 3; ++i) {
+            Eigen::Vector3i idx1 = idx0;
+            idx1(i) += 1;
+            const open3d::geometry::TSDFVoxel* v1 = nullptr;
+            if (idx1(i) < resolution) {
+              v1 = &volume.voxels_[volume.IndexOf(idx1)];
+            } else {
+              idx1(i) -= resolution;
+              Eigen::Vector3i index1 = unit.index_;
+              index1(i) += 1;
+              const auto neighbour = tsdf.volume_units_.find(index1);
+              if (neighbour != tsdf.volume_units_.end() && neighbour->second.volume_) {
+                v1 = &neighbour->second.volume_->voxels_[neighbour->second.volume_->IndexOf(idx1)];
+              }
+            }
+            if (v1 == nullptr || !observed(*v1) || !(v0.tsdf_ * v1->tsdf_ < 0)) continue;
+            const float r0 = std::fabs(v0.tsdf_), r1 = std::fabs(v1->tsdf_);
+            Eigen::Vector3d p = p0;
+            const double p1_i = p0(i) + voxel_m;
+            p(i) = (p0(i) * r1 + p1_i * r0) / (r0 + r1);
+            points.push_back(p.cast<float>());
+          }
+        }
+      }
+    }
+  }
+  return points;
 }
 
 DenseMesh TsdfModel::ExtractMesh() const {

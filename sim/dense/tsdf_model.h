@@ -63,6 +63,11 @@ class TsdfModel {
   // The surface as it stands (both are empty before the first integration).
   DenseCloud ExtractCloud() const;
   DenseMesh ExtractMesh() const;
+  // ExtractCloud().points_m, the same values in the same order, without the normals: Open3D
+  // estimates each normal from six trilinear TSDF lookups through its hash map of volume
+  // units, 80% of the extraction's time (bench/dense_bench.cc), which the readers that only
+  // count or score points (the planner's dense map, the periodic scores) do not need.
+  std::vector<Eigen::Vector3f> ExtractPoints() const;
 
   int64_t integrated_frames() const { return integrated_frames_; }
   const TsdfOptions& options() const { return options_; }

@@ -103,7 +103,8 @@ class MissionLoop {
   void FinishDense();
   // The dense model's points inside the crop box scored like the sparse map; `cancelled`
   // (may be empty) stops the scoring early (then the scores are incomplete).
-  eval::SurfaceScores ScoreDenseCloud(const dense::DenseCloud& cloud, const std::function<bool()>& cancelled);
+  eval::SurfaceScores ScoreDenseCloud(const std::vector<Eigen::Vector3f>& points_m,
+                                      const std::function<bool()>& cancelled);
   // Every dense.metrics_period_s (OnMetricsTick): the model extracted and scored into
   // dense_scores_, which the metrics samples carry until the next time.
   void UpdateDenseScores(const std::function<bool()>& cancelled);

@@ -83,16 +83,16 @@ void MissionLoop::FinishDense() {
   summary.set_dense_keyframes(dense.keyframes());
   // A cancelled mission is not scored again, as the sparse map: its latest scores stand.
   const eval::SurfaceScores scores =
-      final_state_ == v1::Mission::CANCELLED ? dense_scores_ : ScoreDenseCloud(result_.dense_cloud, {});
+      final_state_ == v1::Mission::CANCELLED ? dense_scores_ : ScoreDenseCloud(result_.dense_cloud.points_m, {});
   summary.set_dense_recall(scores.recall);
   summary.set_dense_precision(scores.precision);
   summary.set_dense_f_score(scores.f_score);
 }
 
-eval::SurfaceScores MissionLoop::ScoreDenseCloud(const dense::DenseCloud& cloud,
+eval::SurfaceScores MissionLoop::ScoreDenseCloud(const std::vector<Eigen::Vector3f>& points_m,
                                                  const std::function<bool()>& cancelled) {
   std::vector<Eigen::Vector3f> cropped;
-  for (const auto& p : cloud.points_m) {
+  for (const auto& p : points_m) {
     if (InsideEvaluationCrop(p, spec_.planner())) cropped.push_back(p);
   }
   return metrics_->Evaluate(cropped, cancelled);
@@ -103,7 +103,7 @@ void MissionLoop::UpdateDenseScores(const std::function<bool()>& cancelled) {
   const Clock::time_point start = Clock::now();
   const double period_s = spec_.dense().metrics_period_s();
   while (next_dense_scores_s_ <= t_s_) next_dense_scores_s_ += period_s;
-  const eval::SurfaceScores scores = ScoreDenseCloud(dense.ExtractCloud(), cancelled);
+  const eval::SurfaceScores scores = ScoreDenseCloud(dense.ExtractPoints(), cancelled);
   if (!cancelled || !cancelled()) dense_scores_ = scores;  // incomplete scores are not kept
   result_.stage_times.dense_s += SecondsSince(start);
 }
@@ -113,11 +113,11 @@ void MissionLoop::RefreshDensePlannerMap() {
   dense::DenseMapper& dense = FusedDense();  // before the clock: the fusion time is booked there
   const Clock::time_point start = Clock::now();
   while (next_dense_planner_map_s_ <= t_s_) next_dense_planner_map_s_ += spec_.planner().dense_map_period_s();
-  const dense::DenseCloud cloud = dense.ExtractCloud();
+  const std::vector<Eigen::Vector3f> points_m = dense.ExtractPoints();
   dense_planner_map_.clear();
-  dense_planner_map_.reserve(cloud.points_m.size());
+  dense_planner_map_.reserve(points_m.size());
   // Each surface sample counts once: the density planners' NoP counts become surface area.
-  for (const Eigen::Vector3f& p : cloud.points_m) dense_planner_map_.push_back({p, 1});
+  for (const Eigen::Vector3f& p : points_m) dense_planner_map_.push_back({p, 1});
   result_.stage_times.dense_s += SecondsSince(start);
 }
 

@@ -169,6 +169,23 @@ TEST(TsdfModelTest, SameDepthAndPosesGiveTheSameCloudBitForBit) {
   for (size_t i = 0; i < ca.points_m.size(); ++i) ASSERT_EQ(ca.points_m[i], cb.points_m[i]) << i;
 }
 
+// ExtractPoints is Open3D's extraction without the normals: the same points, bit for bit and
+// in order, after few views (a ragged surface, many volume-unit borders) and after all.
+TEST(TsdfModelTest, ExtractPointsGivesTheCloudsPointsBitForBit) {
+  const Views& views = RingViews();
+  auto model = TsdfModel::Create(TsdfOptions{}, views.camera).value();
+  EXPECT_TRUE(model->ExtractPoints().empty());
+  for (size_t i = 0; i < views.depth_m.size(); ++i) {
+    ASSERT_TRUE(model->Integrate(views.depth_m[i], views.T_world_camera[i]).ok());
+    if (i != 2 && i + 1 != views.depth_m.size()) continue;
+    const DenseCloud cloud = model->ExtractCloud();
+    const std::vector<Eigen::Vector3f> points = model->ExtractPoints();
+    ASSERT_GT(points.size(), 1000u) << "after view " << i;
+    ASSERT_EQ(points.size(), cloud.points_m.size()) << "after view " << i;
+    for (size_t k = 0; k < points.size(); ++k) ASSERT_EQ(points[k], cloud.points_m[k]) << "after view " << i << ", point " << k;
+  }
+}
+
 // Open3D sizes its OpenMP loops by EstimateMaxThreads(): after a fusion it must say one
 // thread on the fusing thread, so a mission keeps to its core.
 TEST(TsdfModelTest, OpenThreeDLoopsRunOnTheCallingThreadOnly) {
