@@ -256,11 +256,8 @@ void StereoRenderer::RenderView(const Eigen::Isometry3d& T_world_camera, bool wi
       rays.Direction(0.0f, b[y], &base[0], &base[1], &base[2]);
       internal::TraceRowToGround(shading_->shade, rays.origin, base, rays.column[0], a.data(), width, &row);
       if (round != nullptr && y >= rect_y0 && y < rect_y1) {
-        for (int x = rect_x0; x < rect_x1; ++x) {
-          const internal::RoundHit hit = internal::IntersectRoundObject(*round, rays.origin, row.dx[x], row.dy[x], row.dz[x]);
-          row_t[x] = hit.t;
-          if (hit.t < kInf) round_surface[x] = hit.surface;
-        }
+        internal::IntersectRoundObjectRow(*round, rays.origin, row.dx.data(), row.dy.data(), row.dz.data(), rect_x0,
+                                          rect_x1, row_t, round_surface.data());
       }
       int object_count = 0, ground_count = 0;
       for (int x = 0; x < width; ++x) {

@@ -52,6 +52,13 @@ struct RoundHit {
 RoundHit IntersectRoundObject(const RoundObject& object, const float origin[3], float dx, float dy,
                               float dz);
 
+// IntersectRoundObject for the rays x in [x0, x1) of one image row, bit for bit: t[x] (+inf
+// for a miss) and, where t[x] is finite, surface[x]. Two rays at a time in SSE2 doubles where
+// the build has SSE4.1: the ray is bound by its five to seven double divisions, which two
+// lanes share. `dx`, `dy`, `dz`, `t` and `surface` are indexed by x.
+void IntersectRoundObjectRow(const RoundObject& object, const float origin[3], const float* dx, const float* dy,
+                             const float* dz, int x0, int x1, float* t, ObjectSurface* surface);
+
 }  // namespace uavrecon::camera::internal
 
 #endif  // UAVRECON_SIM_CAMERA_ROUND_OBJECT_H_

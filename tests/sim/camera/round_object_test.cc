@@ -4,7 +4,11 @@
 #include "sim/camera/round_object.h"
 
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <numbers>
+#include <random>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -118,6 +122,55 @@ TEST(RoundObjectTest, RaysThatPassMissAndTheWallEndsAtItsHeight) {
   EXPECT_EQ(IntersectRoundObject(cylinder, above, -1.0f, 0.0f, 0.0f).t, kInf);
   const float behind[3] = {5.0f, 0.0f, 2.0f};
   EXPECT_EQ(IntersectRoundObject(cylinder, behind, 1.0f, 0.0f, 0.0f).t, kInf);  // t < 0 only
+}
+
+// The row form, two rays at a time, against the single ray, bit for bit: rows of rays that
+// fan across the object (wall, top, rim, grazing, misses, from outside, inside and above),
+// odd spans so the last ray goes alone, for the cylinder, the dome and a dome without wall.
+TEST(RoundObjectTest, TheRowGivesEachRaysBits) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> position(-6.0f, 6.0f), height(-0.5f, 7.0f), slope(-1.5f, 1.5f);
+  int wall = 0, top = 0, misses = 0;
+  for (const RoundObject& object : {Cylinder(1.0, 4.5), Dome(1.3, 2.0), Dome(0.8, 0.0), Cylinder(2.0, 0.5)}) {
+    for (int row = 0; row < 200; ++row) {
+      float origin[3] = {position(rng), position(rng), height(rng)};
+      if (row % 10 == 0) {  // sometimes inside the wall
+        origin[0] = 0.2f;
+        origin[1] = -0.1f;
+      }
+      const int width = 41 + row % 4;
+      std::vector<float> dx(width), dy(width), dz(width);
+      // Aim at the axis with a spread across the row, so the row crosses the silhouette.
+      const float aim_x = -origin[0], aim_y = -origin[1], aim_z = slope(rng);
+      for (int x = 0; x < width; ++x) {
+        const float across = (x - width / 2) * 0.03f;
+        dx[x] = aim_x - across * aim_y;
+        dy[x] = aim_y + across * aim_x;
+        dz[x] = x == 7 ? 0.0f : aim_z;  // a level ray too
+      }
+      const int x0 = row % 3, x1 = width - row % 2;
+      std::vector<float> t(width, -1.0f);
+      std::vector<ObjectSurface> surface(width);
+      IntersectRoundObjectRow(object, origin, dx.data(), dy.data(), dz.data(), x0, x1, t.data(), surface.data());
+      for (int x = x0; x < x1; ++x) {
+        const RoundHit expected = IntersectRoundObject(object, origin, dx[x], dy[x], dz[x]);
+        ASSERT_EQ(std::memcmp(&t[x], &expected.t, sizeof(float)), 0) << "row " << row << " x " << x;
+        if (expected.t == kInf) {
+          ++misses;
+          continue;
+        }
+        ++(expected.surface.normal[2] == 0.0f ? wall : top);
+        ASSERT_EQ(std::memcmp(&surface[x], &expected.surface, sizeof(ObjectSurface)), 0) << "row " << row << " x " << x;
+      }
+      if (x0 > 0) {
+        EXPECT_EQ(t[0], -1.0f);  // outside the span: untouched
+      }
+    }
+  }
+  printf("%d wall hits, %d on the top (disk or hemisphere), %d misses\n", wall, top, misses);
+  EXPECT_GT(wall, 3000);
+  EXPECT_GT(top, 1000);
+  EXPECT_GT(misses, 2000);
 }
 
 // Whole images: the analytic surface against Embree and the mesh, from near and far, level and
