@@ -215,7 +215,7 @@ void StereoRenderer::RenderView(const Eigen::Isometry3d& T_world_camera, bool wi
   std::vector<int> object_x(width + 4), ground_x(width + 4);
   internal::RowRays row(width);
   const internal::RoundObject* round = shading_->round ? &*shading_->round : nullptr;
-  std::vector<internal::ObjectSurface> round_surface(round != nullptr ? width : 0);
+  internal::RowSurfaces round_surface(round != nullptr ? width : 0);
   Packet packet;
   for (int ty = 0; ty < height; ty += kTile) {
     const int rows = std::min(kTile, height - ty);
@@ -257,7 +257,8 @@ void StereoRenderer::RenderView(const Eigen::Isometry3d& T_world_camera, bool wi
       internal::TraceRowToGround(shading_->shade, rays.origin, base, rays.column[0], a.data(), width, &row);
       if (round != nullptr && y >= rect_y0 && y < rect_y1) {
         internal::IntersectRoundObjectRow(*round, rays.origin, row.dx.data(), row.dy.data(), row.dz.data(), rect_x0,
-                                          rect_x1, row_t, round_surface.data());
+                                          rect_x1, row_t, &round_surface);
+        internal::PrepareSurfaceRow(shading_->shade, row, row_t, rect_x0, rect_x1, &round_surface);
       }
       int object_count = 0, ground_count = 0;
       for (int x = 0; x < width; ++x) {
@@ -270,8 +271,8 @@ void StereoRenderer::RenderView(const Eigen::Isometry3d& T_world_camera, bool wi
           depth = t;
           object_hits[object_count] =
               round != nullptr
-                  ? internal::PrepareSurface(shading_->shade, row.dx[x], row.dy[x], row.dz[x], row.inverse_norm[x], t,
-                                             round_surface[x])
+                  ? internal::TexturedHit{round_surface.u_m[x], round_surface.v_m[x], round_surface.lod[x],
+                                          round_surface.light[x]}
                   : internal::PrepareObject(shading_->shade, row.dx[x], row.dy[x], row.dz[x], row.inverse_norm[x], t,
                                             row_prim[x], row_u[x], row_v[x]);
           object_x[object_count++] = x;

@@ -247,7 +247,7 @@ TwoHits IntersectTwo(const RoundObject& object, __m128d ox, __m128d oy, __m128d 
 #endif
 
 void IntersectRoundObjectRow(const RoundObject& object, const float origin[3], const float* dx, const float* dy,
-                             const float* dz, int x0, int x1, float* t, ObjectSurface* surface) {
+                             const float* dz, int x0, int x1, float* t, RowSurfaces* surface) {
   int x = x0;
 #if defined(__SSE4_1__)
   const __m128d ox = _mm_set1_pd(origin[0]), oy = _mm_set1_pd(origin[1]), oz = _mm_set1_pd(origin[2]);
@@ -277,19 +277,19 @@ void IntersectRoundObjectRow(const RoundObject& object, const float origin[3], c
     }
     for (int lane = 0; lane < 2; ++lane) {
       if (((hit_lanes >> lane) & 1) == 0) continue;
-      ObjectSurface& s = surface[x + lane];
+      const int column = x + lane;
       if ((wall_lanes >> lane) & 1) {
-        s = {{static_cast<float>(x_over_r[lane]), static_cast<float>(y_over_r[lane]), 0.0f},
-             static_cast<float>(object.u_radius_m * angle[lane]),
-             static_cast<float>(pz[lane])};
+        surface->Set(column, {{static_cast<float>(x_over_r[lane]), static_cast<float>(y_over_r[lane]), 0.0f},
+                              static_cast<float>(object.u_radius_m * angle[lane]),
+                              static_cast<float>(pz[lane])});
       } else if ((hemisphere_lanes >> lane) & 1) {
         const double elevation = std::asin(std::clamp((pz[lane] - h) / r, -1.0, 1.0));
-        s = {{static_cast<float>(x_over_r[lane]), static_cast<float>(y_over_r[lane]),
-              static_cast<float>((pz[lane] - h) / r)},
-             static_cast<float>(object.u_radius_m * angle[lane]),
-             static_cast<float>(h + r * elevation)};
+        surface->Set(column, {{static_cast<float>(x_over_r[lane]), static_cast<float>(y_over_r[lane]),
+                               static_cast<float>((pz[lane] - h) / r)},
+                              static_cast<float>(object.u_radius_m * angle[lane]),
+                              static_cast<float>(h + r * elevation)});
       } else {
-        s = {{0.0f, 0.0f, 1.0f}, static_cast<float>(px[lane]), static_cast<float>(py[lane])};
+        surface->Set(column, {{0.0f, 0.0f, 1.0f}, static_cast<float>(px[lane]), static_cast<float>(py[lane])});
       }
     }
   }
@@ -297,7 +297,7 @@ void IntersectRoundObjectRow(const RoundObject& object, const float origin[3], c
   for (; x < x1; ++x) {
     const RoundHit hit = IntersectRoundObject(object, origin, dx[x], dy[x], dz[x]);
     t[x] = hit.t;
-    if (hit.t < kInf) surface[x] = hit.surface;
+    if (hit.t < kInf) surface->Set(x, hit.surface);
   }
 }
 

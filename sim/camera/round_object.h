@@ -53,11 +53,11 @@ RoundHit IntersectRoundObject(const RoundObject& object, const float origin[3], 
                               float dz);
 
 // IntersectRoundObject for the rays x in [x0, x1) of one image row, bit for bit: t[x] (+inf
-// for a miss) and, where t[x] is finite, surface[x]. Two rays at a time in SSE2 doubles where
-// the build has SSE4.1: the ray is bound by its five to seven double divisions, which two
-// lanes share. `dx`, `dy`, `dz`, `t` and `surface` are indexed by x.
+// for a miss) and, where t[x] is finite, column x of `surface`. Two rays at a time in SSE2
+// doubles where the build has SSE4.1: the ray is bound by its five to seven double
+// divisions, which two lanes share. `dx`, `dy`, `dz` and `t` are indexed by x.
 void IntersectRoundObjectRow(const RoundObject& object, const float origin[3], const float* dx, const float* dy,
-                             const float* dz, int x0, int x1, float* t, ObjectSurface* surface);
+                             const float* dz, int x0, int x1, float* t, RowSurfaces* surface);
 
 }  // namespace uavrecon::camera::internal
 

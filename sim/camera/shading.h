@@ -272,6 +272,58 @@ inline void TraceRowToGround(const ShadeParams& p, const float o[3], const float
   }
 }
 
+// A row's object surfaces, structure of arrays (index = column), and what PrepareSurfaceRow
+// makes of them; meaningful only where the row's object t is finite.
+struct RowSurfaces {
+  std::vector<float> normal_x, normal_y, normal_z, u_m, v_m;  // ObjectSurface
+  std::vector<float> lod, light;                              // TexturedHit
+
+  explicit RowSurfaces(int width)
+      : normal_x(width), normal_y(width), normal_z(width), u_m(width), v_m(width), lod(width), light(width) {}
+  ObjectSurface Surface(int x) const { return {{normal_x[x], normal_y[x], normal_z[x]}, u_m[x], v_m[x]}; }
+  void Set(int x, const ObjectSurface& s) {
+    normal_x[x] = s.normal[0], normal_y[x] = s.normal[1], normal_z[x] = s.normal[2];
+    u_m[x] = s.u_m, v_m[x] = s.v_m;
+  }
+};
+
+// PrepareSurface's lod and light for columns [x0, x1) of `row` at object distances t[x]: the
+// same arithmetic, four columns at a time where the build has SSE4.1, so the same bits. Columns
+// where t[x] is +inf get values that mean nothing.
+inline void PrepareSurfaceRow(const ShadeParams& p, const RowRays& row, const float* t, int x0, int x1,
+                              RowSurfaces* s) {
+  int x = x0;
+#if defined(__SSE4_1__)
+  const __m128 sign = _mm_set1_ps(-0.0f), one = _mm_set1_ps(1.0f), zero = _mm_setzero_ps();
+  const __m128 light0 = _mm_set1_ps(p.light[0]), light1 = _mm_set1_ps(p.light[1]), light2 = _mm_set1_ps(p.light[2]);
+  const __m128 ambient = _mm_set1_ps(p.ambient), lit = _mm_set1_ps(1.0f - p.ambient);
+  for (; x + 4 <= x1; x += 4) {
+    const __m128 nx = _mm_loadu_ps(&s->normal_x[x]), ny = _mm_loadu_ps(&s->normal_y[x]);
+    const __m128 nz = _mm_loadu_ps(&s->normal_z[x]);
+    const __m128 inverse_n = _mm_div_ps(
+        one, _mm_sqrt_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(nx, nx), _mm_mul_ps(ny, ny)), _mm_mul_ps(nz, nz))));
+    const __m128 n_dot_d = _mm_add_ps(_mm_add_ps(_mm_mul_ps(nx, _mm_loadu_ps(&row.dx[x])),
+                                                 _mm_mul_ps(ny, _mm_loadu_ps(&row.dy[x]))),
+                                      _mm_mul_ps(nz, _mm_loadu_ps(&row.dz[x])));
+    const __m128 cos_incidence =
+        _mm_mul_ps(_mm_andnot_ps(sign, n_dot_d), _mm_mul_ps(inverse_n, _mm_loadu_ps(&row.inverse_norm[x])));
+    const __m128 n_dot_l =
+        _mm_add_ps(_mm_add_ps(_mm_mul_ps(nx, light0), _mm_mul_ps(ny, light1)), _mm_mul_ps(nz, light2));
+    const __m128 diffuse = _mm_max_ps(_mm_mul_ps(n_dot_l, inverse_n), zero);  // std::max(0, .)
+    const __m128 tx = _mm_loadu_ps(t + x);
+    const __m128 footprint = _mm_div_ps(_mm_mul_ps(tx, tx), _mm_max_ps(_mm_set1_ps(0.05f), cos_incidence));
+    const __m128 lod = _mm_add_ps(_mm_mul_ps(_mm_set1_ps(0.5f), FastLog2x4(footprint)), _mm_set1_ps(p.object_lod_offset));
+    _mm_storeu_ps(&s->lod[x], lod);
+    _mm_storeu_ps(&s->light[x], _mm_add_ps(ambient, _mm_mul_ps(lit, diffuse)));
+  }
+#endif
+  for (; x < x1; ++x) {
+    const TexturedHit hit = PrepareSurface(p, row.dx[x], row.dy[x], row.dz[x], row.inverse_norm[x], t[x], s->Surface(x));
+    s->lod[x] = hit.lod;
+    s->light[x] = hit.light;
+  }
+}
+
 // For lanes i < n of a packet with valid[i] != 0, valid[i] = -1 when MayHitObject, else 0;
 // the other lanes become 0. `n` is a multiple of 4 or the lanes past it are ignored (0).
 inline void CullRays(const ObjectBound& b, const float o[3], const float* dx, const float* dy,

@@ -150,8 +150,8 @@ TEST(RoundObjectTest, TheRowGivesEachRaysBits) {
       }
       const int x0 = row % 3, x1 = width - row % 2;
       std::vector<float> t(width, -1.0f);
-      std::vector<ObjectSurface> surface(width);
-      IntersectRoundObjectRow(object, origin, dx.data(), dy.data(), dz.data(), x0, x1, t.data(), surface.data());
+      RowSurfaces surface(width);
+      IntersectRoundObjectRow(object, origin, dx.data(), dy.data(), dz.data(), x0, x1, t.data(), &surface);
       for (int x = x0; x < x1; ++x) {
         const RoundHit expected = IntersectRoundObject(object, origin, dx[x], dy[x], dz[x]);
         ASSERT_EQ(std::memcmp(&t[x], &expected.t, sizeof(float)), 0) << "row " << row << " x " << x;
@@ -160,7 +160,8 @@ TEST(RoundObjectTest, TheRowGivesEachRaysBits) {
           continue;
         }
         ++(expected.surface.normal[2] == 0.0f ? wall : top);
-        ASSERT_EQ(std::memcmp(&surface[x], &expected.surface, sizeof(ObjectSurface)), 0) << "row " << row << " x " << x;
+        const ObjectSurface got = surface.Surface(x);
+        ASSERT_EQ(std::memcmp(&got, &expected.surface, sizeof(ObjectSurface)), 0) << "row " << row << " x " << x;
       }
       if (x0 > 0) {
         EXPECT_EQ(t[0], -1.0f);  // outside the span: untouched

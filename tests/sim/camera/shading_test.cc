@@ -2,6 +2,9 @@
 #include "sim/camera/shading.h"
 
 #include <cmath>
+#include <cstring>
+#include <random>
+#include <vector>
 
 #include "gtest/gtest.h"
 
@@ -43,6 +46,39 @@ TEST(ShadingTest, CullingKeepsRaysThatReachTheBoundsAndMatchesTheScalarTest) {
     }
   }
   EXPECT_GT(checked, 2000);
+}
+
+// The row form of PrepareSurface, four columns at a time, against the single hit, bit for bit:
+// random directions, normals of any length (and zero light), grazing and near hits, a span
+// with a scalar tail.
+TEST(ShadingTest, PrepareSurfaceRowGivesEachHitsBits) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> unit(-1.0f, 1.0f), depth(0.05f, 30.0f);
+  ShadeParams p;
+  p.ambient = 0.3f;
+  p.light[0] = 0.48f, p.light[1] = -0.6f, p.light[2] = 0.64f;
+  p.object_lod_offset = -3.7f;
+  const int width = 203;
+  RowRays row(width);
+  RowSurfaces surfaces(width);
+  std::vector<float> t(width);
+  for (int trial = 0; trial < 50; ++trial) {
+    for (int x = 0; x < width; ++x) {
+      row.dx[x] = unit(rng), row.dy[x] = unit(rng), row.dz[x] = 1.0f;
+      row.inverse_norm[x] = 1.0f / std::sqrt(row.dx[x] * row.dx[x] + row.dy[x] * row.dy[x] + 1.0f);
+      const float scale = x % 7 == 0 ? 0.001f : 1.0f + 3.0f * (x % 3);
+      surfaces.Set(x, {{scale * unit(rng), scale * unit(rng), scale * unit(rng)}, unit(rng), unit(rng)});
+      t[x] = x % 11 == 0 ? 0.01f : depth(rng);
+    }
+    const int x0 = trial % 5, x1 = width - trial % 4;
+    PrepareSurfaceRow(p, row, t.data(), x0, x1, &surfaces);
+    for (int x = x0; x < x1; ++x) {
+      const TexturedHit expected =
+          PrepareSurface(p, row.dx[x], row.dy[x], row.dz[x], row.inverse_norm[x], t[x], surfaces.Surface(x));
+      ASSERT_EQ(std::memcmp(&surfaces.lod[x], &expected.lod, sizeof(float)), 0) << trial << " " << x;
+      ASSERT_EQ(std::memcmp(&surfaces.light[x], &expected.light, sizeof(float)), 0) << trial << " " << x;
+    }
+  }
 }
 
 }  // namespace
