@@ -18,20 +18,11 @@
 
 #include <optional>
 
+#include "sim/camera/round_object_types.h"
 #include "sim/camera/shading.h"
 #include "uavrecon/v1/mission.pb.h"
 
 namespace uavrecon::camera::internal {
-
-// A surface of revolution about world z standing on z = 0: a wall of `radius_m` from z = 0 to
-// `wall_height_m`, closed at the top by a flat disk (cylinder) or a hemisphere of the same
-// radius centred on the wall's top (dome). The bottom is open (it rests on the ground).
-struct RoundObject {
-  double radius_m = 0;
-  double wall_height_m = 0;
-  bool hemisphere_top = false;
-  double u_radius_m = 0;  // u = u_radius_m * angle about z in [0, 2 pi)
-};
 
 // The round object of `spec` (CYLINDER or DOME, as validated by sim/spec); nullopt for the
 // other shapes.
@@ -53,11 +44,14 @@ RoundHit IntersectRoundObject(const RoundObject& object, const float origin[3], 
                               float dz);
 
 // IntersectRoundObject for the rays x in [x0, x1) of one image row, bit for bit: t[x] (+inf
-// for a miss) and, where t[x] is finite, column x of `surface`. Two rays at a time in SSE2
-// doubles where the build has SSE4.1: the ray is bound by its five to seven double
-// divisions, which two lanes share. `dx`, `dy`, `dz` and `t` are indexed by x.
+// for a miss) and, where t[x] is finite, column x of `surface`. `dx`, `dy`, `dz` and `t` are
+// indexed by x. A ray is bound by its five to seven double divisions, which lanes share: four
+// rays at a time with AVX2 where the CPU has it (chosen at run time), else two with SSE4.1
+// (round_object_lanes.h); the same operations in the same order in every lane, so the same
+// bits on every CPU.
 void IntersectRoundObjectRow(const RoundObject& object, const float origin[3], const float* dx, const float* dy,
                              const float* dz, int x0, int x1, float* t, RowSurfaces* surface);
+// (The row kernels it chooses between are declared in round_object_types.h.)
 
 }  // namespace uavrecon::camera::internal
 

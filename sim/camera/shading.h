@@ -21,6 +21,7 @@
 #include <smmintrin.h>
 #endif
 
+#include "sim/camera/round_object_types.h"
 #include "sim/world/mesh.h"
 #include "sim/world/texture.h"
 
@@ -281,6 +282,7 @@ struct RowSurfaces {
   explicit RowSurfaces(int width)
       : normal_x(width), normal_y(width), normal_z(width), u_m(width), v_m(width), lod(width), light(width) {}
   ObjectSurface Surface(int x) const { return {{normal_x[x], normal_y[x], normal_z[x]}, u_m[x], v_m[x]}; }
+  SurfaceColumns Columns() { return {normal_x.data(), normal_y.data(), normal_z.data(), u_m.data(), v_m.data()}; }
   void Set(int x, const ObjectSurface& s) {
     normal_x[x] = s.normal[0], normal_y[x] = s.normal[1], normal_z[x] = s.normal[2];
     u_m[x] = s.u_m, v_m[x] = s.v_m;

@@ -124,10 +124,13 @@ TEST(RoundObjectTest, RaysThatPassMissAndTheWallEndsAtItsHeight) {
   EXPECT_EQ(IntersectRoundObject(cylinder, behind, 1.0f, 0.0f, 0.0f).t, kInf);  // t < 0 only
 }
 
-// The row form, two rays at a time, against the single ray, bit for bit: rows of rays that
-// fan across the object (wall, top, rim, grazing, misses, from outside, inside and above),
-// odd spans so the last ray goes alone, for the cylinder, the dome and a dome without wall.
-TEST(RoundObjectTest, TheRowGivesEachRaysBits) {
+// Rows of rays that fan across the object (wall, top, rim, grazing, misses, from outside,
+// inside and above), odd spans so that the last rays go alone, for the cylinder, the dome and
+// a dome without wall; `row_kernel` fills each row, and every ray must get the single ray's
+// bits (compared with memcmp).
+using RowKernel = void (*)(const RoundObject&, const float[3], const float*, const float*, const float*, int, int,
+                           float*, RowSurfaces*);
+void ExpectTheRowGivesEachRaysBits(RowKernel row_kernel) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<float> position(-6.0f, 6.0f), height(-0.5f, 7.0f), slope(-1.5f, 1.5f);
   int wall = 0, top = 0, misses = 0;
@@ -140,7 +143,7 @@ TEST(RoundObjectTest, TheRowGivesEachRaysBits) {
       }
       const int width = 41 + row % 4;
       std::vector<float> dx(width), dy(width), dz(width);
-      // Aim at the axis with a spread across the row, so the row crosses the silhouette.
+      // Aim at the axis with a spread across the row, so that the row crosses the silhouette.
       const float aim_x = -origin[0], aim_y = -origin[1], aim_z = slope(rng);
       for (int x = 0; x < width; ++x) {
         const float across = (x - width / 2) * 0.03f;
@@ -151,7 +154,7 @@ TEST(RoundObjectTest, TheRowGivesEachRaysBits) {
       const int x0 = row % 3, x1 = width - row % 2;
       std::vector<float> t(width, -1.0f);
       RowSurfaces surface(width);
-      IntersectRoundObjectRow(object, origin, dx.data(), dy.data(), dz.data(), x0, x1, t.data(), &surface);
+      row_kernel(object, origin, dx.data(), dy.data(), dz.data(), x0, x1, t.data(), &surface);
       for (int x = x0; x < x1; ++x) {
         const RoundHit expected = IntersectRoundObject(object, origin, dx[x], dy[x], dz[x]);
         ASSERT_EQ(std::memcmp(&t[x], &expected.t, sizeof(float)), 0) << "row " << row << " x " << x;
@@ -172,6 +175,29 @@ TEST(RoundObjectTest, TheRowGivesEachRaysBits) {
   EXPECT_GT(wall, 3000);
   EXPECT_GT(top, 1000);
   EXPECT_GT(misses, 2000);
+}
+
+// A kernel's lanes, and the scalar loop for what is left.
+template <int (*kKernel)(const RoundObject&, const float[3], const float*, const float*, const float*, int, int,
+                         float*, const SurfaceColumns&)>
+void KernelThenScalar(const RoundObject& object, const float origin[3], const float* dx, const float* dy,
+                      const float* dz, int x0, int x1, float* t, RowSurfaces* surface) {
+  for (int x = kKernel(object, origin, dx, dy, dz, x0, x1, t, surface->Columns()); x < x1; ++x) {
+    const RoundHit hit = IntersectRoundObject(object, origin, dx[x], dy[x], dz[x]);
+    t[x] = hit.t;
+    if (hit.t < kInf) surface->Set(x, hit.surface);
+  }
+}
+
+TEST(RoundObjectTest, TheRowGivesEachRaysBits) { ExpectTheRowGivesEachRaysBits(&IntersectRoundObjectRow); }
+
+TEST(RoundObjectTest, TheSse41KernelGivesEachRaysBits) {
+  ExpectTheRowGivesEachRaysBits(&KernelThenScalar<&IntersectRoundObjectRowSse41>);
+}
+
+TEST(RoundObjectTest, TheAvx2KernelGivesEachRaysBits) {
+  if (!CpuHasAvx2()) GTEST_SKIP() << "this CPU has no AVX2";
+  ExpectTheRowGivesEachRaysBits(&KernelThenScalar<&IntersectRoundObjectRowAvx2>);
 }
 
 // Whole images: the analytic surface against Embree and the mesh, from near and far, level and
