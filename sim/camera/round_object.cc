@@ -6,6 +6,7 @@
 #include <limits>
 #include <numbers>
 
+#include "base/cpu_features.h"
 #include "sim/camera/round_object_lanes.h"
 #include "sim/world/shapes.h"
 
@@ -159,19 +160,10 @@ int IntersectRoundObjectRowSse41(const RoundObject& object, const float origin[3
 #endif
 }
 
-bool CpuHasAvx2() {
-#if defined(__x86_64__)
-  static const bool has_avx2 = __builtin_cpu_supports("avx2");
-  return has_avx2;
-#else
-  return false;
-#endif
-}
-
 void IntersectRoundObjectRow(const RoundObject& object, const float origin[3], const float* dx, const float* dy,
                              const float* dz, int x0, int x1, float* t, RowSurfaces* surface) {
   const SurfaceColumns columns = surface->Columns();
-  int x = CpuHasAvx2() ? IntersectRoundObjectRowAvx2(object, origin, dx, dy, dz, x0, x1, t, columns)
+  int x = base::CpuHasAvx2() ? IntersectRoundObjectRowAvx2(object, origin, dx, dy, dz, x0, x1, t, columns)
                        : IntersectRoundObjectRowSse41(object, origin, dx, dy, dz, x0, x1, t, columns);
   for (; x < x1; ++x) {
     const RoundHit hit = IntersectRoundObject(object, origin, dx[x], dy[x], dz[x]);

@@ -28,12 +28,12 @@ struct SurfaceColumns {
 // The row kernels behind IntersectRoundObjectRow (round_object.h), for it and for tests: each
 // does the rays of [x0, x1) that fill whole groups of its lanes, as IntersectRoundObject
 // would, and returns the first x it left to the scalar loop. The AVX2 one requires
-// CpuHasAvx2(); a kernel the build cannot make (no SSE4.1, not x86) does nothing and returns x0.
+// base::CpuHasAvx2(); a kernel the build cannot make (no SSE4.1, not x86) does nothing and
+// returns x0.
 int IntersectRoundObjectRowSse41(const RoundObject& object, const float origin[3], const float* dx, const float* dy,
                                  const float* dz, int x0, int x1, float* t, const SurfaceColumns& surface);
 int IntersectRoundObjectRowAvx2(const RoundObject& object, const float origin[3], const float* dx, const float* dy,
                                 const float* dz, int x0, int x1, float* t, const SurfaceColumns& surface);
-bool CpuHasAvx2();
 
 }  // namespace uavrecon::camera::internal
 

@@ -9,6 +9,9 @@
 #endif
 
 #include "base/check.h"
+#include "base/cpu_features.h"
+#include "sim/slam/fast_corners_kernels.h"
+#include "sim/slam/fast_corners_lanes.h"
 
 namespace uavrecon::slam {
 namespace {
@@ -52,54 +55,27 @@ uint8_t ScorePixel(const uint8_t* p, const std::array<int, kCircle>& steps, int 
   return static_cast<uint8_t>(score >= min_threshold ? score : 0);
 }
 
-#if defined(__SSE2__)
-// max over the 16 arcs of 9 of the arc's minimum, per lane: minima of 2, 4, 8, then 9.
-__m128i BestArcMinimum(const __m128i (&d)[kCircle]) {
-  __m128i m2[kCircle], m4[kCircle];
-  for (int k = 0; k < kCircle; ++k) m2[k] = _mm_min_epu8(d[k], d[(k + 1) % kCircle]);
-  for (int k = 0; k < kCircle; ++k) m4[k] = _mm_min_epu8(m2[k], m2[(k + 2) % kCircle]);
-  __m128i best = _mm_setzero_si128();
-  for (int k = 0; k < kCircle; ++k) {
-    const __m128i m8 = _mm_min_epu8(m4[k], m4[(k + 4) % kCircle]);
-    best = _mm_max_epu8(best, _mm_min_epu8(m8, d[(k + 8) % kCircle]));
-  }
-  return best;
-}
-
-// ScorePixel for the 16 pixels from `p`, stored at `out`.
-void Score16(const uint8_t* p, const std::array<int, kCircle>& steps, __m128i min_threshold, uint8_t* out) {
-  const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
-  auto at = [&](int k) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + steps[k])); };
-  // Any arc of 9 holds two neighbouring compass points (0, 4, 8, 12): a corner at the lowest
-  // threshold has both beyond it on one side. Most blocks stop here.
-  const __m128i c0 = at(0), c4 = at(4), c8 = at(8), c12 = at(12);
-  auto pair_min = [&](__m128i a, __m128i b) {
-    const __m128i dark = _mm_min_epu8(_mm_subs_epu8(v, a), _mm_subs_epu8(v, b));
-    const __m128i bright = _mm_min_epu8(_mm_subs_epu8(a, v), _mm_subs_epu8(b, v));
-    return _mm_max_epu8(dark, bright);
-  };
-  const __m128i quick = _mm_max_epu8(_mm_max_epu8(pair_min(c0, c4), pair_min(c4, c8)),
-                                     _mm_max_epu8(pair_min(c8, c12), pair_min(c12, c0)));
-  // A corner at t needs differences of t + 1: quick > min_threshold.
-  const __m128i zero = _mm_setzero_si128();
-  if (_mm_movemask_epi8(_mm_cmpeq_epi8(_mm_subs_epu8(quick, min_threshold), zero)) == 0xffff) {
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(out), zero);
-    return;
-  }
-  __m128i darker[kCircle], brighter[kCircle];
-  for (int k = 0; k < kCircle; ++k) {
-    const __m128i x = at(k);
-    darker[k] = _mm_subs_epu8(v, x);
-    brighter[k] = _mm_subs_epu8(x, v);
-  }
-  const __m128i best = _mm_max_epu8(BestArcMinimum(darker), BestArcMinimum(brighter));
-  const __m128i score = _mm_subs_epu8(best, _mm_set1_epi8(1));
-  const __m128i kept = _mm_cmpeq_epi8(_mm_max_epu8(score, min_threshold), score);  // score >= min
-  _mm_storeu_si128(reinterpret_cast<__m128i*>(out), _mm_and_si128(score, kept));
-}
-#endif
-
 }  // namespace
+
+namespace internal {
+
+int ScoreFastRowScalar(const uint8_t* pixels, const int* steps, int width, int min_threshold, uint8_t* out) {
+  std::array<int, kCircle> circle;
+  std::copy(steps, steps + kCircle, circle.begin());
+  for (int x = 0; x < width; ++x) out[x] = ScorePixel(pixels + x, circle, min_threshold);
+  return width;
+}
+
+int ScoreFastRowSse2(const uint8_t* pixels, const int* steps, int width, int min_threshold, uint8_t* out) {
+#if defined(__SSE2__)
+  return ScoreRowLanes<Sse2Bytes>(pixels, steps, width, min_threshold, out);
+#else
+  (void)pixels, (void)steps, (void)width, (void)min_threshold, (void)out;
+  return 0;
+#endif
+}
+
+}  // namespace internal
 
 FastScores::FastScores(const cv::Mat& image, const cv::Rect& area, int min_threshold)
     : area_(area), scores_(area.height + 2, area.width + 2, CV_8UC1, cv::Scalar(0)) {
@@ -108,21 +84,19 @@ FastScores::FastScores(const cv::Mat& image, const cv::Rect& area, int min_thres
                  area.y + area.height <= image.rows - 3);
   UAVRECON_CHECK(min_threshold >= 1 && min_threshold <= 255);
   const std::array<int, kCircle> steps = CircleSteps(image.step);
+  const bool avx2 = base::CpuHasAvx2();
   for (int r = 0; r < area.height; ++r) {
     const uint8_t* pixels = image.ptr<uint8_t>(area.y + r) + area.x;
     uint8_t* out = scores_.ptr<uint8_t>(r + 1) + 1;
-    int x = 0;
-#if defined(__SSE2__)
-    const __m128i threshold = _mm_set1_epi8(static_cast<char>(min_threshold));
-    for (; x + 16 <= area.width; x += 16) Score16(pixels + x, steps, threshold, out + x);
-    // The row's tail: one more block ending at the row's end (it recomputes some pixels).
-    if (x < area.width && area.width >= 16) {
-      x = area.width - 16;
-      Score16(pixels + x, steps, threshold, out + x);
-      x = area.width;
+    const int width = area.width;
+    int x = avx2 ? internal::ScoreFastRowAvx2(pixels, steps.data(), width, min_threshold, out) : 0;
+    x += internal::ScoreFastRowSse2(pixels + x, steps.data(), width - x, min_threshold, out + x);
+    // The row's tail: one more 16-pixel block ending at the row's end (it recomputes some).
+    if (x < width && width >= 16 && internal::ScoreFastRowSse2(pixels + width - 16, steps.data(), 16, min_threshold,
+                                                               out + width - 16) == 16) {
+      x = width;
     }
-#endif
-    for (; x < area.width; ++x) out[x] = ScorePixel(pixels + x, steps, min_threshold);
+    x += internal::ScoreFastRowScalar(pixels + x, steps.data(), width - x, min_threshold, out + x);
   }
 }
 

@@ -3,5 +3,6 @@ uavrecon_test(uavrecon_sim_camera_test
   DEPS uavrecon_sim_camera uavrecon_sim_spec opencv_calib3d opencv_features2d opencv_imgproc)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   add_test(NAME uavrecon_sim_camera_avx2_file_exports_only_its_kernel
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/avx2_file_exports_only_its_kernel.sh $<TARGET_FILE:uavrecon_sim_camera>)
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/avx2_file_exports_only_its_kernel.sh $<TARGET_FILE:uavrecon_sim_camera>
+                   round_object_avx2.cc.o IntersectRoundObjectRowAvx2)
 endif()

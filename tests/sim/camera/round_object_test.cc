@@ -12,6 +12,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "base/cpu_features.h"
 #include "gtest/gtest.h"
 #include "sim/camera/renderer.h"
 #include "sim/geometry/angles.h"
@@ -196,7 +197,7 @@ TEST(RoundObjectTest, TheSse41KernelGivesEachRaysBits) {
 }
 
 TEST(RoundObjectTest, TheAvx2KernelGivesEachRaysBits) {
-  if (!CpuHasAvx2()) GTEST_SKIP() << "this CPU has no AVX2";
+  if (!base::CpuHasAvx2()) GTEST_SKIP() << "this CPU has no AVX2";
   ExpectTheRowGivesEachRaysBits(&KernelThenScalar<&IntersectRoundObjectRowAvx2>);
 }
 

@@ -6,12 +6,15 @@
 
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "base/cpu_features.h"
 #include "gtest/gtest.h"
+#include "sim/slam/fast_corners_kernels.h"
 
 namespace uavrecon::slam {
 namespace {
@@ -115,6 +118,38 @@ TEST(FastScoresTest, NarrowAreasScoreLikeWideOnes) {
       }
     }
   }
+}
+
+// Each vector kernel against the scalar score, byte for byte, on every row of every test image
+// (the circle's offsets as OpenCV's makeOffsets lays them out).
+TEST(FastScoresTest, VectorKernelsScoreLikeTheScalarOne) {
+  using Kernel = int (*)(const uint8_t*, const int*, int, int, uint8_t*);
+  std::vector<std::pair<std::string, Kernel>> kernels = {{"SSE2", &internal::ScoreFastRowSse2}};
+  if (base::CpuHasAvx2()) kernels.emplace_back("AVX2", &internal::ScoreFastRowAvx2);
+  const int circle[16][2] = {{0, 3}, {1, 3}, {2, 2}, {3, 1}, {3, 0}, {3, -1}, {2, -2}, {1, -3},
+                             {0, -3}, {-1, -3}, {-2, -2}, {-3, -1}, {-3, 0}, {-3, 1}, {-2, 2}, {-1, 3}};
+  int compared = 0;
+  for (const cv::Mat& image : TestImages()) {
+    int steps[16];
+    for (int k = 0; k < 16; ++k) steps[k] = circle[k][0] + circle[k][1] * static_cast<int>(image.step);
+    const int width = image.cols - 6;
+    for (const int min_threshold : {1, 7, 20}) {
+      for (int y = 3; y < image.rows - 3; ++y) {
+        const uint8_t* pixels = image.ptr<uint8_t>(y) + 3;
+        std::vector<uint8_t> expected(width), got(width);
+        ASSERT_EQ(internal::ScoreFastRowScalar(pixels, steps, width, min_threshold, expected.data()), width);
+        for (const auto& [name, kernel] : kernels) {
+          const int done = kernel(pixels, steps, width, min_threshold, got.data());
+          ASSERT_GE(done, width - 31) << name;
+          for (int x = 0; x < done; ++x) {
+            ASSERT_EQ(got[x], expected[x]) << name << " row " << y << " x " << x << " min " << min_threshold;
+          }
+          compared += done;
+        }
+      }
+    }
+  }
+  EXPECT_GT(compared, 80000);
 }
 
 }  // namespace

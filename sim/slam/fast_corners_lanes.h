@@ -1,0 +1,119 @@
+// FastScores' score kernel (fast_corners.h) written once over a lane type: SSE2's 16 bytes
+// (fast_corners.cc) and AVX2's 32 (fast_corners_avx2.cc, the one file built with -mavx2,
+// called only when the CPU has AVX2). Integer operations only, so every kernel gives the
+// scalar score's bits.
+//
+// Include only from those two files. Everything here has internal linkage (an unnamed
+// namespace) and the header includes nothing with inline code but the intrinsics: a function
+// compiled with -mavx2 that had external linkage could be the copy the linker keeps for every
+// caller, and crash a CPU without AVX2.
+#ifndef UAVRECON_SIM_SLAM_FAST_CORNERS_LANES_H_
+#define UAVRECON_SIM_SLAM_FAST_CORNERS_LANES_H_
+
+#include <stdint.h>
+
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
+
+namespace uavrecon::slam {
+namespace {  // internal linkage on purpose: see above
+
+constexpr int kLaneCircle = 16;  // pixels on the circle of radius 3, in OpenCV's order
+
+#if defined(__SSE2__)
+struct Sse2Bytes {
+  using V = __m128i;
+  static constexpr int kLanes = 16;
+  static V Load(const uint8_t* p) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p)); }
+  static void Store(uint8_t* p, V v) { _mm_storeu_si128(reinterpret_cast<__m128i*>(p), v); }
+  static V Set(int x) { return _mm_set1_epi8(static_cast<char>(x)); }
+  static V Zero() { return _mm_setzero_si128(); }
+  static V SubSat(V a, V b) { return _mm_subs_epu8(a, b); }
+  static V Min(V a, V b) { return _mm_min_epu8(a, b); }
+  static V Max(V a, V b) { return _mm_max_epu8(a, b); }
+  static V And(V a, V b) { return _mm_and_si128(a, b); }
+  static V Equal(V a, V b) { return _mm_cmpeq_epi8(a, b); }
+  static bool AllSet(V mask) { return _mm_movemask_epi8(mask) == 0xffff; }
+};
+#endif
+
+#if defined(__AVX2__)
+struct Avx2Bytes {
+  using V = __m256i;
+  static constexpr int kLanes = 32;
+  static V Load(const uint8_t* p) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)); }
+  static void Store(uint8_t* p, V v) { _mm256_storeu_si256(reinterpret_cast<__m256i*>(p), v); }
+  static V Set(int x) { return _mm256_set1_epi8(static_cast<char>(x)); }
+  static V Zero() { return _mm256_setzero_si256(); }
+  static V SubSat(V a, V b) { return _mm256_subs_epu8(a, b); }
+  static V Min(V a, V b) { return _mm256_min_epu8(a, b); }
+  static V Max(V a, V b) { return _mm256_max_epu8(a, b); }
+  static V And(V a, V b) { return _mm256_and_si256(a, b); }
+  static V Equal(V a, V b) { return _mm256_cmpeq_epi8(a, b); }
+  static bool AllSet(V mask) { return _mm256_movemask_epi8(mask) == -1; }
+};
+#endif
+
+// max over the 16 arcs of 9 of the arc's minimum, per lane: minima of 2, 4, 8, then 9.
+template <class L>
+typename L::V BestArcMinimum(const typename L::V (&d)[kLaneCircle]) {
+  using V = typename L::V;
+  V m2[kLaneCircle], m4[kLaneCircle];
+  for (int k = 0; k < kLaneCircle; ++k) m2[k] = L::Min(d[k], d[(k + 1) % kLaneCircle]);
+  for (int k = 0; k < kLaneCircle; ++k) m4[k] = L::Min(m2[k], m2[(k + 2) % kLaneCircle]);
+  V best = L::Zero();
+  for (int k = 0; k < kLaneCircle; ++k) {
+    const V m8 = L::Min(m4[k], m4[(k + 4) % kLaneCircle]);
+    best = L::Max(best, L::Min(m8, d[(k + 8) % kLaneCircle]));
+  }
+  return best;
+}
+
+// The stored scores (FastScores) of the L::kLanes pixels from `p`, written to `out`.
+template <class L>
+void ScoreLanes(const uint8_t* p, const int* steps, typename L::V min_threshold, uint8_t* out) {
+  using V = typename L::V;
+  const V v = L::Load(p);
+  // Any arc of 9 holds two neighbouring compass points (0, 4, 8, 12): a corner at the lowest
+  // threshold has both beyond it on one side. Many blocks stop here.
+  const V c0 = L::Load(p + steps[0]), c4 = L::Load(p + steps[4]);
+  const V c8 = L::Load(p + steps[8]), c12 = L::Load(p + steps[12]);
+  auto pair_min = [&](V a, V b) {
+    const V dark = L::Min(L::SubSat(v, a), L::SubSat(v, b));
+    const V bright = L::Min(L::SubSat(a, v), L::SubSat(b, v));
+    return L::Max(dark, bright);
+  };
+  const V quick = L::Max(L::Max(pair_min(c0, c4), pair_min(c4, c8)), L::Max(pair_min(c8, c12), pair_min(c12, c0)));
+  // A corner at t needs differences of t + 1: quick > min_threshold somewhere.
+  const V zero = L::Zero();
+  if (L::AllSet(L::Equal(L::SubSat(quick, min_threshold), zero))) {
+    L::Store(out, zero);
+    return;
+  }
+  V darker[kLaneCircle], brighter[kLaneCircle];
+  for (int k = 0; k < kLaneCircle; ++k) {
+    const V x = L::Load(p + steps[k]);
+    darker[k] = L::SubSat(v, x);
+    brighter[k] = L::SubSat(x, v);
+  }
+  const V best = L::Max(BestArcMinimum<L>(darker), BestArcMinimum<L>(brighter));
+  const V score = L::SubSat(best, L::Set(1));
+  const V kept = L::Equal(L::Max(score, min_threshold), score);  // score >= min_threshold
+  L::Store(out, L::And(score, kept));
+}
+
+// Scores the whole groups of L::kLanes pixels of a row of `width` from `pixels` into `out`;
+// returns the first x left over.
+template <class L>
+int ScoreRowLanes(const uint8_t* pixels, const int* steps, int width, int min_threshold, uint8_t* out) {
+  const typename L::V threshold = L::Set(min_threshold);
+  int x = 0;
+  for (; x + L::kLanes <= width; x += L::kLanes) ScoreLanes<L>(pixels + x, steps, threshold, out + x);
+  return x;
+}
+
+}  // namespace
+}  // namespace uavrecon::slam
+
+#endif  // UAVRECON_SIM_SLAM_FAST_CORNERS_LANES_H_
