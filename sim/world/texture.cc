@@ -28,8 +28,10 @@ int FloorPowerOfTwo(int n) {
 int Wrap(int i, int size) { return i & (size - 1); }
 
 #if defined(__SSE4_1__)
-// Bilinear samples of one level at four points: SampleLevel's arithmetic, lane by lane.
-__m128 SampleLevel4(const float* texels, int width, int height, float texels_per_m, __m128 u_m,
+// Bilinear samples of one level at four points: SampleLevel's arithmetic, lane by lane. Each
+// sample's two texels of a row are one 8-byte load (the padding column makes x0 + 1 the
+// wrapped neighbour).
+__m128 SampleLevel4(const float* texels, int width, int height, int stride, float texels_per_m, __m128 u_m,
                     __m128 v_m) {
   const __m128 scale = _mm_set1_ps(texels_per_m), half = _mm_set1_ps(0.5f);
   const __m128 x = _mm_sub_ps(_mm_mul_ps(u_m, scale), half);
@@ -37,21 +39,25 @@ __m128 SampleLevel4(const float* texels, int width, int height, float texels_per
   const __m128 fx = _mm_floor_ps(x), fy = _mm_floor_ps(y);
   const __m128 ax = _mm_sub_ps(x, fx), ay = _mm_sub_ps(y, fy);
   const __m128i ix = _mm_cvttps_epi32(fx), iy = _mm_cvttps_epi32(fy);
-  const __m128i one = _mm_set1_epi32(1);
   const __m128i x_mask = _mm_set1_epi32(width - 1), y_mask = _mm_set1_epi32(height - 1);
-  const __m128i stride = _mm_set1_epi32(width);
-  const __m128i x0 = _mm_and_si128(ix, x_mask), x1 = _mm_and_si128(_mm_add_epi32(ix, one), x_mask);
-  const __m128i row0 = _mm_mullo_epi32(_mm_and_si128(iy, y_mask), stride);
-  const __m128i row1 = _mm_mullo_epi32(_mm_and_si128(_mm_add_epi32(iy, one), y_mask), stride);
-  alignas(16) int i00[4], i01[4], i10[4], i11[4];
-  _mm_store_si128(reinterpret_cast<__m128i*>(i00), _mm_add_epi32(row0, x0));
-  _mm_store_si128(reinterpret_cast<__m128i*>(i01), _mm_add_epi32(row0, x1));
-  _mm_store_si128(reinterpret_cast<__m128i*>(i10), _mm_add_epi32(row1, x0));
-  _mm_store_si128(reinterpret_cast<__m128i*>(i11), _mm_add_epi32(row1, x1));
-  const __m128 t00 = _mm_setr_ps(texels[i00[0]], texels[i00[1]], texels[i00[2]], texels[i00[3]]);
-  const __m128 t01 = _mm_setr_ps(texels[i01[0]], texels[i01[1]], texels[i01[2]], texels[i01[3]]);
-  const __m128 t10 = _mm_setr_ps(texels[i10[0]], texels[i10[1]], texels[i10[2]], texels[i10[3]]);
-  const __m128 t11 = _mm_setr_ps(texels[i11[0]], texels[i11[1]], texels[i11[2]], texels[i11[3]]);
+  const __m128i row_stride = _mm_set1_epi32(stride);
+  const __m128i x0 = _mm_and_si128(ix, x_mask);
+  const __m128i row0 = _mm_mullo_epi32(_mm_and_si128(iy, y_mask), row_stride);
+  const __m128i row1 = _mm_mullo_epi32(_mm_and_si128(_mm_add_epi32(iy, _mm_set1_epi32(1)), y_mask), row_stride);
+  alignas(16) int i0[4], i1[4];
+  _mm_store_si128(reinterpret_cast<__m128i*>(i0), _mm_add_epi32(row0, x0));
+  _mm_store_si128(reinterpret_cast<__m128i*>(i1), _mm_add_epi32(row1, x0));
+  // (left, right) of samples 0 and 1, then of 2 and 3; split into left and right vectors.
+  auto pairs = [texels](int a, int b) {
+    const __m128 low = _mm_loadl_pi(_mm_setzero_ps(), reinterpret_cast<const __m64*>(texels + a));
+    return _mm_loadh_pi(low, reinterpret_cast<const __m64*>(texels + b));
+  };
+  const __m128 top01 = pairs(i0[0], i0[1]), top23 = pairs(i0[2], i0[3]);
+  const __m128 bottom01 = pairs(i1[0], i1[1]), bottom23 = pairs(i1[2], i1[3]);
+  const __m128 t00 = _mm_shuffle_ps(top01, top23, _MM_SHUFFLE(2, 0, 2, 0));
+  const __m128 t01 = _mm_shuffle_ps(top01, top23, _MM_SHUFFLE(3, 1, 3, 1));
+  const __m128 t10 = _mm_shuffle_ps(bottom01, bottom23, _MM_SHUFFLE(2, 0, 2, 0));
+  const __m128 t11 = _mm_shuffle_ps(bottom01, bottom23, _MM_SHUFFLE(3, 1, 3, 1));
   const __m128 top = _mm_add_ps(t00, _mm_mul_ps(ax, _mm_sub_ps(t01, t00)));
   const __m128 bottom = _mm_add_ps(t10, _mm_mul_ps(ax, _mm_sub_ps(t11, t10)));
   return _mm_add_ps(top, _mm_mul_ps(ay, _mm_sub_ps(bottom, top)));
@@ -71,14 +77,14 @@ void Texture::SampleAtLod4(const float* u_m, const float* v_m, const float* lod,
   if (_mm_movemask_epi8(_mm_cmpeq_epi32(fine, _mm_set1_epi32(level))) == 0xffff) {
     const __m128 u = _mm_loadu_ps(u_m), v = _mm_loadu_ps(v_m);
     const Level& l = levels_[level];
-    __m128 a = SampleLevel4(l.texels.data(), l.width, l.height, l.texels_per_m, u, v);
+    __m128 a = SampleLevel4(l.texels.data(), l.width, l.height, l.stride, l.texels_per_m, u, v);
     if (level + 1 < level_count()) {
       const __m128 blend = _mm_sub_ps(clamped, _mm_cvtepi32_ps(fine));
       // As SampleAtLod: blends under 1/64 keep the finer level alone.
       const __m128 blended = _mm_cmpge_ps(blend, _mm_set1_ps(1.0f / 64));
       if (_mm_movemask_ps(blended) != 0) {
         const Level& c = levels_[level + 1];
-        const __m128 b = SampleLevel4(c.texels.data(), c.width, c.height, c.texels_per_m, u, v);
+        const __m128 b = SampleLevel4(c.texels.data(), c.width, c.height, c.stride, c.texels_per_m, u, v);
         a = _mm_blendv_ps(a, _mm_add_ps(a, _mm_mul_ps(blend, _mm_sub_ps(b, a))), blended);
       }
     }
@@ -89,29 +95,43 @@ void Texture::SampleAtLod4(const float* u_m, const float* v_m, const float* lod,
   for (int i = 0; i < 4; ++i) albedo[i] = SampleAtLod(u_m[i], v_m[i], lod[i]);
 }
 
+Texture::Level Texture::PaddedLevel(int width, int height, float texels_per_m, const std::vector<float>& texels) {
+  Level level{width, height, texels_per_m, width + 1, {}};
+  level.texels.resize(static_cast<size_t>(level.stride) * height);
+  for (int y = 0; y < height; ++y) {
+    const float* row = texels.data() + static_cast<size_t>(y) * width;
+    float* padded = level.texels.data() + static_cast<size_t>(y) * level.stride;
+    std::copy(row, row + width, padded);
+    padded[width] = row[0];
+  }
+  return level;
+}
+
 Texture::Texture(std::vector<float> texels, int width, int height, double tile_width_m)
     : tile_width_m_(tile_width_m), texels_per_m_(static_cast<float>(width / tile_width_m)) {
   UAVRECON_CHECK(IsPowerOfTwo(width) && IsPowerOfTwo(height));
   UAVRECON_CHECK(texels.size() == static_cast<size_t>(width) * height);
-  levels_.push_back({width, height, texels_per_m_, std::move(texels)});
   // Box-filter each level from the previous one until a 1x1 level.
-  while (levels_.back().width > 1 || levels_.back().height > 1) {
-    const Level& fine = levels_.back();
-    Level coarse;
-    coarse.width = std::max(1, fine.width / 2);
-    coarse.height = std::max(1, fine.height / 2);
-    coarse.texels_per_m = fine.texels_per_m * coarse.width / fine.width;
-    coarse.texels.resize(static_cast<size_t>(coarse.width) * coarse.height);
-    for (int y = 0; y < coarse.height; ++y) {
-      for (int x = 0; x < coarse.width; ++x) {
-        const int x0 = Wrap(2 * x, fine.width), x1 = Wrap(2 * x + 1, fine.width);
-        const int y0 = Wrap(2 * y, fine.height), y1 = Wrap(2 * y + 1, fine.height);
-        coarse.texels[y * coarse.width + x] =
-            0.25f * (fine.texels[y0 * fine.width + x0] + fine.texels[y0 * fine.width + x1] +
-                     fine.texels[y1 * fine.width + x0] + fine.texels[y1 * fine.width + x1]);
+  std::vector<float> fine = std::move(texels);
+  int fine_width = width, fine_height = height;
+  float texels_per_m = texels_per_m_;
+  while (true) {
+    levels_.push_back(PaddedLevel(fine_width, fine_height, texels_per_m, fine));
+    if (fine_width == 1 && fine_height == 1) break;
+    const int coarse_width = std::max(1, fine_width / 2), coarse_height = std::max(1, fine_height / 2);
+    std::vector<float> coarse(static_cast<size_t>(coarse_width) * coarse_height);
+    for (int y = 0; y < coarse_height; ++y) {
+      for (int x = 0; x < coarse_width; ++x) {
+        const int x0 = Wrap(2 * x, fine_width), x1 = Wrap(2 * x + 1, fine_width);
+        const int y0 = Wrap(2 * y, fine_height), y1 = Wrap(2 * y + 1, fine_height);
+        coarse[y * coarse_width + x] = 0.25f * (fine[y0 * fine_width + x0] + fine[y0 * fine_width + x1] +
+                                                fine[y1 * fine_width + x0] + fine[y1 * fine_width + x1]);
       }
     }
-    levels_.push_back(std::move(coarse));
+    texels_per_m = texels_per_m * coarse_width / fine_width;
+    fine = std::move(coarse);
+    fine_width = coarse_width;
+    fine_height = coarse_height;
   }
 }
 

@@ -65,14 +65,15 @@ class Texture {
     const float y = v_m * l.texels_per_m - 0.5f;
     const float fx = std::floor(x), fy = std::floor(y);
     const float ax = x - fx, ay = y - fy;
-    // Masking wraps any (also negative) coordinate: the tile repeats.
+    // Masking wraps any (also negative) coordinate: the tile repeats. Column x0 + 1 is the
+    // wrapped neighbour, also at the last column (the padding column repeats column 0).
     const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
-    const int x0 = ix & (l.width - 1), x1 = (ix + 1) & (l.width - 1);
+    const int x0 = ix & (l.width - 1);
     const int y0 = iy & (l.height - 1), y1 = (iy + 1) & (l.height - 1);
-    const float* row0 = l.texels.data() + y0 * l.width;
-    const float* row1 = l.texels.data() + y1 * l.width;
-    const float top = row0[x0] + ax * (row0[x1] - row0[x0]);
-    const float bottom = row1[x0] + ax * (row1[x1] - row1[x0]);
+    const float* row0 = l.texels.data() + y0 * l.stride;
+    const float* row1 = l.texels.data() + y1 * l.stride;
+    const float top = row0[x0] + ax * (row0[x0 + 1] - row0[x0]);
+    const float bottom = row1[x0] + ax * (row1[x0 + 1] - row1[x0]);
     return top + ay * (bottom - top);
   }
 
@@ -82,15 +83,19 @@ class Texture {
   double tile_width_m() const { return tile_width_m_; }
   double tile_height_m() const { return tile_width_m_ * height() / width(); }
   // Texel at full resolution (for tests and image export).
-  float Texel(int x, int y) const { return levels_.front().texels[y * width() + x]; }
+  float Texel(int x, int y) const { return levels_.front().texels[y * levels_.front().stride + x]; }
 
  private:
   struct Level {
     int width;
     int height;
     float texels_per_m;
+    // Rows of width + 1 texels: the last repeats the row's first, so a bilinear lookup reads
+    // its two horizontal neighbours as one 8-byte pair, also across the wrap.
+    int stride;
     std::vector<float> texels;
   };
+  static Level PaddedLevel(int width, int height, float texels_per_m, const std::vector<float>& texels);
   std::vector<Level> levels_;
   double tile_width_m_;
   float texels_per_m_;  // at level 0, along u

@@ -94,6 +94,39 @@ TEST(TextureTest, FourWideSamplingEqualsScalarSampling) {
   }
 }
 
+// Level 0 sampled at points that straddle the tile's edges (the last column's neighbour is the
+// first, through the padding column) equals the bilinear formula over Texel() with wrapped
+// indices, scalar and four-wide.
+TEST(TextureTest, BilinearLookupsWrapAcrossTheTilesEdges) {
+  auto texture = Texture::FromSpec(Spec(uavrecon::v1::GRAVEL, 2.0), 4);
+  ASSERT_TRUE(texture.ok());
+  const int w = texture->width(), h = texture->height();
+  const float texels_per_m = static_cast<float>(w / texture->tile_width_m());
+  int across_the_edge = 0;
+  for (int i = 0; i < 400; ++i) {
+    float u[4], v[4], lod[4] = {0, 0, 0, 0}, four[4];
+    for (int j = 0; j < 4; ++j) {
+      // Around u = 0 and u = tile (x0 = w - 1), some v at the edge too, some far out.
+      u[j] = (i % 2 == 0 ? 0.0f : 2.0f) + 0.0009f * ((4 * i + j) % 7 - 3) + (i % 5 == 0 ? -6.0f : 0.0f);
+      v[j] = 0.0113f * (4 * i + j) - 1.0f;
+    }
+    texture->SampleAtLod4(u, v, lod, four);
+    for (int j = 0; j < 4; ++j) {
+      const float x = u[j] * texels_per_m - 0.5f, y = v[j] * texels_per_m - 0.5f;
+      const float fx = std::floor(x), fy = std::floor(y), ax = x - fx, ay = y - fy;
+      const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
+      const int x0 = ix & (w - 1), x1 = (ix + 1) & (w - 1), y0 = iy & (h - 1), y1 = (iy + 1) & (h - 1);
+      across_the_edge += x1 == 0 ? 1 : 0;
+      const float top = texture->Texel(x0, y0) + ax * (texture->Texel(x1, y0) - texture->Texel(x0, y0));
+      const float bottom = texture->Texel(x0, y1) + ax * (texture->Texel(x1, y1) - texture->Texel(x0, y1));
+      const float expected = top + ay * (bottom - top);
+      EXPECT_EQ(texture->SampleLevel(0, u[j], v[j]), expected) << i << " " << j;
+      EXPECT_EQ(four[j], expected) << i << " " << j;
+    }
+  }
+  EXPECT_GT(across_the_edge, 100);
+}
+
 TEST(TextureTest, ProceduralTexturesAreDeterministicPerSeed) {
   for (auto kind : {uavrecon::v1::SCRATCHED_METAL, uavrecon::v1::BARK, uavrecon::v1::GRAVEL}) {
     auto a = GenerateProceduralTexture(kind, 256, 5);
