@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numbers>
 #include <optional>
@@ -332,26 +333,43 @@ void StereoRenderer::AntiAliasEdges(const Eigen::Isometry3d& T_world_camera, int
                                     RenderedView* view) const {
   const geometry::StereoCameraModel& k = intrinsics_;
   const int width = k.width_px, height = k.height_px;
-  // Silhouette pixels: the class differs from a 4-neighbour's (a branch-free mask per row).
-  std::vector<uint8_t> mask(static_cast<size_t>(width) * height);
+  // Silhouette pixels: the class differs from a 4-neighbour's. Each mask byte is a function of
+  // its neighbours alone (no read-modify-write across columns), so the loop vectorises; the
+  // row is padded by one byte on each side (repeating the end pixels) for the left and right
+  // neighbours. The mask's rows are padded to a multiple of 4 bytes, for the tile test below.
+  const int mask_stride = (width + 3) / 4 * 4;
+  std::vector<uint8_t> mask(static_cast<size_t>(mask_stride) * height, 0);
+  std::vector<uint8_t> padded(width + 2);
   for (int y = 0; y < height; ++y) {
     const uint8_t* row = view->surface_class.ptr<uint8_t>(y);
     const uint8_t* next_row = y + 1 < height ? view->surface_class.ptr<uint8_t>(y + 1) : row;
     const uint8_t* previous_row = y > 0 ? view->surface_class.ptr<uint8_t>(y - 1) : row;
-    uint8_t* m = mask.data() + static_cast<size_t>(y) * width;
-    for (int x = 0; x < width; ++x) m[x] = (next_row[x] != row[x]) | (previous_row[x] != row[x]);
-    for (int x = 0; x + 1 < width; ++x) {
-      const uint8_t differs = row[x + 1] != row[x];
-      m[x] |= differs;
-      m[x + 1] |= differs;
+    std::copy(row, row + width, padded.begin() + 1);
+    padded[0] = row[0];
+    padded[width + 1] = row[width - 1];
+    const uint8_t* left = padded.data();
+    const uint8_t* right = padded.data() + 2;
+    uint8_t* m = mask.data() + static_cast<size_t>(y) * mask_stride;
+    for (int x = 0; x < width; ++x) {
+      m[x] = static_cast<uint8_t>((next_row[x] != row[x]) | (previous_row[x] != row[x]) | (left[x] != row[x]) |
+                                  (right[x] != row[x]));
     }
   }
-  // In 4x4 tile order, so a packet's samples are neighbours (coherent rays).
+  // In 4x4 tile order, so a packet's samples are neighbours (coherent rays); a tile's four
+  // rows of four mask bytes are tested as words first, and most tiles have no edge.
   std::vector<int> edges;
+  auto tile_row_word = [&](int y, int tx) {
+    uint32_t word;
+    std::memcpy(&word, mask.data() + static_cast<size_t>(y) * mask_stride + tx, sizeof(word));
+    return word;
+  };
   for (int ty = 0; ty < height; ty += kTile) {
     for (int tx = 0; tx < width; tx += kTile) {
+      uint32_t any = 0;
+      for (int y = ty; y < std::min(ty + kTile, height); ++y) any |= tile_row_word(y, tx);
+      if (any == 0) continue;
       for (int y = ty; y < std::min(ty + kTile, height); ++y) {
-        const uint8_t* m = mask.data() + static_cast<size_t>(y) * width;
+        const uint8_t* m = mask.data() + static_cast<size_t>(y) * mask_stride;
         for (int x = tx; x < std::min(tx + kTile, width); ++x) {
           if (m[x] != 0) edges.push_back(y * width + x);
         }
