@@ -4,6 +4,10 @@
 #include <cmath>
 #include <tuple>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
 
@@ -103,6 +107,54 @@ void RefinePoint(const StereoCameraModel& camera, const PyramidScales& scales,
   }
 }
 
+// The keypoints of a keyframe without a map point, with what the epipolar test reads of them
+// laid out by member (structure of arrays), so that the test runs two at a time.
+struct FreeKeypoints {
+  std::vector<int> index;
+  std::vector<double> x_px, y_px;
+  std::vector<double> threshold;  // kChi2Epipolar * scale^2 at the keypoint's octave
+};
+
+FreeKeypoints FreeKeypointsOf(const Frame& f, const PyramidScales& scales) {
+  FreeKeypoints free;
+  for (int j = 0; j < f.size(); ++j) {
+    if (f.map_point_ids[j] >= 0) continue;
+    const cv::KeyPoint& k = f.keypoints[j];
+    free.index.push_back(j);
+    free.x_px.push_back(k.pt.x);
+    free.y_px.push_back(k.pt.y);
+    free.threshold.push_back(kChi2Epipolar * scales.scale[k.octave] * scales.scale[k.octave]);
+  }
+  return free;
+}
+
+// The keypoints of `free` (their frame indices, ascending) within the 95% band of the epipolar
+// line (a, b, c) in pixels: (a x + b y + c)^2 / (a^2 + b^2) <= threshold, with
+// inv_norm2 = 1 / (a^2 + b^2). The scalar test's arithmetic, also on SSE2's two lanes.
+void NearEpipolarLine(const FreeKeypoints& free, const Eigen::Vector3d& line, double inv_norm2,
+                      std::vector<int>* near) {
+  near->clear();
+  const int n = static_cast<int>(free.index.size());
+  int k = 0;
+#if defined(__SSE2__)
+  const __m128d a = _mm_set1_pd(line.x()), b = _mm_set1_pd(line.y()), c = _mm_set1_pd(line.z());
+  const __m128d inverse = _mm_set1_pd(inv_norm2);
+  for (; k + 2 <= n; k += 2) {
+    const __m128d e = _mm_add_pd(_mm_add_pd(_mm_mul_pd(a, _mm_loadu_pd(&free.x_px[k])),
+                                            _mm_mul_pd(b, _mm_loadu_pd(&free.y_px[k]))),
+                                 c);
+    const __m128d distance = _mm_mul_pd(_mm_mul_pd(e, e), inverse);
+    const int pass = _mm_movemask_pd(_mm_cmpngt_pd(distance, _mm_loadu_pd(&free.threshold[k])));
+    if (pass & 1) near->push_back(free.index[k]);
+    if (pass & 2) near->push_back(free.index[k + 1]);
+  }
+#endif
+  for (; k < n; ++k) {
+    const double e = line.x() * free.x_px[k] + line.y() * free.y_px[k] + line.z();
+    if (!(e * e * inv_norm2 > free.threshold[k])) near->push_back(free.index[k]);
+  }
+}
+
 struct Candidate {
   double cos_parallax;
   int64_t keyframe_id;
@@ -153,23 +205,17 @@ std::vector<int64_t> TriangulateNewPoints(int64_t keyframe_id, const StereoCamer
     t_cross << 0, -t21.z(), t21.y(), t21.z(), 0, -t21.x(), -t21.y(), t21.x(), 0;
     const Eigen::Matrix3d E21 = t_cross * R21;
 
-    std::vector<int> free2;
-    for (int j = 0; j < f2.size(); ++j) {
-      if (f2.map_point_ids[j] < 0) free2.push_back(j);
-    }
+    const FreeKeypoints free2 = FreeKeypointsOf(f2, scales);
     // Best match of each free keypoint of kf1; kf2 keypoints claimed by several keep the best.
     std::vector<std::pair<int, int>> claim(f2.size(), {1 << 30, -1});  // (distance, i)
+    std::vector<int> near_line;
     for (int i : free1) {
       const cv::KeyPoint& k1 = f1.keypoints[i];
       const Eigen::Vector3d line = K_inv_T * (E21 * Normalised(camera, k1));  // pixels
       const double inv_norm2 = 1.0 / (line.x() * line.x() + line.y() * line.y());
+      NearEpipolarLine(free2, line, inv_norm2, &near_line);
       int best = options.max_descriptor_distance + 1, second = 256, best_j = -1;
-      for (int j : free2) {
-        const cv::KeyPoint& k2 = f2.keypoints[j];
-        const double e = line.x() * k2.pt.x + line.y() * k2.pt.y + line.z();
-        if (e * e * inv_norm2 > kChi2Epipolar * scales.scale[k2.octave] * scales.scale[k2.octave]) {
-          continue;
-        }
+      for (const int j : near_line) {
         const int d = HammingDistance(f1.descriptors[i], f2.descriptors[j]);
         if (d < best) {
           second = best;
@@ -182,7 +228,7 @@ std::vector<int64_t> TriangulateNewPoints(int64_t keyframe_id, const StereoCamer
       if (best_j < 0 || best > options.ratio * second) continue;
       if (best < claim[best_j].first) claim[best_j] = {best, i};
     }
-    for (int j : free2) {
+    for (int j : free2.index) {
       const int i = claim[j].second;
       if (i < 0) continue;
       const Eigen::Vector3d ray2 =
