@@ -10,6 +10,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/strip.h"
+#include "base/cpu_features.h"
 #include "sim/numerics/numerics_mode.h"
 #include "sim/numerics/portable_libm.h"
 
@@ -66,6 +67,7 @@ uavrecon::v1::NumericsInfo DescribeProcessNumerics() {
   info.set_cpu(CpuModel());
   info.set_cpu_features(ActiveCpuFeatures());
   info.set_opencv_dispatch(cv::getCPUFeaturesLine());
+  info.set_kernels(base::KernelIsa());
   return info;
 }
 

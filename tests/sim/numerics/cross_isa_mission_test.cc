@@ -7,9 +7,11 @@
 //   - OpenCV limited to its SSE2 baseline (OPENCV_CPU_DISABLE: no SSE4, AVX, AVX2, FMA3);
 //   - glibc shown a CPU without AVX, AVX2 and FMA (GLIBC_TUNABLES hwcaps masks, which the CLI
 //     keeps and adds its own to);
-//   - all three at once: what an x86-64-v2 machine offers.
+//   - all three at once, and our own run-time-chosen kernels kept on SSE4.1
+//     (UAVRECON_KERNELS_MAX_ISA): what an x86-64-v2 machine offers.
 // Each variant's summary.json must show that its limit took effect (ray kernels, OpenCV's
-// dispatch line, glibc's active features), so a variant cannot pass by changing nothing. A
+// dispatch line, glibc's active features, our kernels), so a variant cannot pass by changing
+// nothing. A
 // variant this CPU cannot differ in (it lacks the extension) is skipped, saying so.
 #include <sys/wait.h>
 #include <unistd.h>
@@ -64,7 +66,8 @@ const std::vector<Variant>& Variants() {
       {"opencv_sse2", {std::string("OPENCV_CPU_DISABLE=") + kOpenCvAboveBaseline}},
       {"glibc_v2", {kGlibcV2}},
       {"all_v2",
-       {kEmbreeSse42, std::string("OPENCV_CPU_DISABLE=") + kOpenCvAboveBaseline, kGlibcV2}},
+       {kEmbreeSse42, std::string("OPENCV_CPU_DISABLE=") + kOpenCvAboveBaseline, kGlibcV2,
+        "UAVRECON_KERNELS_MAX_ISA=sse4.1"}},
   };
   return *variants;
 }
@@ -192,6 +195,7 @@ TEST_F(CrossIsaMissionTest, AnX8664V2MachineGivesTheSameBytes) {
   }
   const nlohmann::json numerics = Numerics("all_v2");
   EXPECT_EQ(numerics.value("ray_kernels", ""), "sse");
+  EXPECT_EQ(numerics.value("kernels", ""), "sse4.1");
   EXPECT_THAT(numerics.value("cpu_features", ""), Not(HasSubstr("avx")));
   ExpectSameBytesAsReference("all_v2");
 }
