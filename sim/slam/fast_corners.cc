@@ -78,7 +78,7 @@ int ScoreFastRowSse2(const uint8_t* pixels, const int* steps, int width, int min
 }  // namespace internal
 
 FastScores::FastScores(const cv::Mat& image, const cv::Rect& area, int min_threshold)
-    : area_(area), scores_(area.height + 2, area.width + 2, CV_8UC1, cv::Scalar(0)) {
+    : area_(area), scores_(area.height + 2, area.width + 18, CV_8UC1, cv::Scalar(0)) {
   UAVRECON_CHECK(image.type() == CV_8UC1);
   UAVRECON_CHECK(area.x >= 3 && area.y >= 3 && area.x + area.width <= image.cols - 3 &&
                  area.y + area.height <= image.rows - 3);
@@ -126,15 +126,19 @@ void FastScores::AppendCorners(const cv::Rect& window, int threshold, std::vecto
     };
     int x = x0;
 #if defined(__SSE2__)
-    // 16 at a time: lanes reaching the threshold, and whether each beats all 8 neighbours.
-    // Inside the window that is the answer; on its border, where some neighbours do not
-    // count, `consider` decides.
+    // 16 at a time, the last block masked to the window: lanes reaching the threshold, and
+    // whether each beats all 8 neighbours. Inside the window that is the answer; on its border,
+    // where some neighbours do not count, `consider` decides. (Loads may run up to 16 bytes
+    // past the window, into the spare zero columns of scores_: those lanes are masked.)
     const bool border_row = y == y0 || y + 1 == y1;
     const __m128i t = _mm_set1_epi8(static_cast<char>(threshold));
     auto load = [](const uint8_t* p) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p)); };
-    for (; x + 16 <= x1; x += 16) {
+    for (; x < x1; x += 16) {
+      const int lanes = std::min(16, x1 - x);
+      const unsigned in_window = lanes == 16 ? 0xffffu : (1u << lanes) - 1;
       const __m128i s = load(row + x);
-      const unsigned candidates = static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(_mm_max_epu8(s, t), s)));
+      const unsigned candidates =
+          static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(_mm_max_epu8(s, t), s))) & in_window;
       if (candidates == 0) continue;
       unsigned on_border = 0xffffu;
       unsigned beats = 0;
@@ -146,7 +150,7 @@ void FastScores::AppendCorners(const cv::Rect& window, int threshold, std::vecto
         }
         const __m128i beaten = _mm_cmpeq_epi8(_mm_max_epu8(neighbours, s), neighbours);  // neighbour >= s
         beats = ~static_cast<unsigned>(_mm_movemask_epi8(beaten)) & 0xffffu;
-        on_border = (x == x0 ? 1u : 0u) | (x + 16 == x1 ? 0x8000u : 0u);
+        on_border = (x == x0 ? 1u : 0u) | (1u << (lanes - 1) & (x + lanes == x1 ? 0xffffu : 0u));
       }
       for (unsigned todo = candidates & (beats | on_border); todo != 0; todo &= todo - 1) {
         const int lane = __builtin_ctz(todo);
