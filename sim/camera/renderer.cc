@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 #include <limits>
 #include <numbers>
@@ -83,22 +84,13 @@ struct Packet {
 };
 
 // Samples `texture` for `count` textured hits and writes albedo * light as grey levels at
-// image_row[x[i]]. hits and x need room for three entries past count (four at a time).
-void SampleTextured(const world::Texture& texture, internal::TexturedHit* hits, int* x, int count,
-                    uint8_t* image_row) {
-  for (int i = count; i % 4 != 0; ++i) hits[i] = hits[i - 1];  // pad with a repeat
-  for (int i = 0; i < count; i += 4) {
-    alignas(16) float u[4], v[4], lod[4], albedo[4];
-    for (int j = 0; j < 4; ++j) {
-      u[j] = hits[i + j].u_m;
-      v[j] = hits[i + j].v_m;
-      lod[j] = hits[i + j].lod;
-    }
-    texture.SampleAtLod4(u, v, lod, albedo);
-    for (int j = 0; j < 4 && i + j < count; ++j) {
-      image_row[x[i + j]] = internal::ToGrey(albedo[j] * hits[i + j].light);
-    }
-  }
+// image_row[x[i]]. `albedo` needs room for `count` values.
+void SampleTextured(const world::Texture& texture, const internal::TexturedHit* hits, const int* x, int count,
+                    float* albedo, uint8_t* image_row) {
+  static_assert(sizeof(internal::TexturedHit) == 4 * sizeof(float) && offsetof(internal::TexturedHit, u_m) == 0 &&
+                offsetof(internal::TexturedHit, v_m) == 4 && offsetof(internal::TexturedHit, lod) == 8);
+  texture.SampleAtLodInterleaved(&hits[0].u_m, count, albedo);
+  for (int i = 0; i < count; ++i) image_row[x[i]] = internal::ToGrey(albedo[i] * hits[i].light);
 }
 
 }  // namespace
@@ -214,6 +206,7 @@ void StereoRenderer::RenderView(const Eigen::Isometry3d& T_world_camera, bool wi
   // Textured hits of one row, compacted per texture, sampled four at a time.
   std::vector<internal::TexturedHit> object_hits(width + 4), ground_hits(width + 4);
   std::vector<int> object_x(width + 4), ground_x(width + 4);
+  std::vector<float> albedo(width + 4);
   internal::RowRays row(width);
   const internal::RoundObject* round = shading_->round ? &*shading_->round : nullptr;
   internal::RowSurfaces round_surface(round != nullptr ? width : 0);
@@ -293,9 +286,11 @@ void StereoRenderer::RenderView(const Eigen::Isometry3d& T_world_camera, bool wi
         class_row[x] = static_cast<uint8_t>(surface);
         if (depth_row != nullptr) depth_row[x] = depth;
       }
-      SampleTextured(*shading_->shade.object_texture, object_hits.data(), object_x.data(), object_count, image_row);
+      SampleTextured(*shading_->shade.object_texture, object_hits.data(), object_x.data(), object_count,
+                     albedo.data(), image_row);
       if (ground_count > 0) {
-        SampleTextured(*shading_->shade.ground_texture, ground_hits.data(), ground_x.data(), ground_count, image_row);
+        SampleTextured(*shading_->shade.ground_texture, ground_hits.data(), ground_x.data(), ground_count,
+                       albedo.data(), image_row);
       }
       // Reset for the next row of tiles (only the traced span can hold hits).
       std::fill(row_t + std::min(tile_x0, width), row_t + std::min(rect_x1 + kTile, width), kInf);

@@ -66,33 +66,58 @@ __m128 SampleLevel4(const float* texels, int width, int height, int stride, floa
 
 }  // namespace
 
-void Texture::SampleAtLod4(const float* u_m, const float* v_m, const float* lod,
-                           float* albedo) const {
 #if defined(__SSE4_1__)
+bool Texture::SampleAtLod4(__m128 u, __m128 v, __m128 lod, __m128* albedo) const {
   // Fast path: the four samples share their finer level (the usual case for neighbours).
-  const __m128 clamped = _mm_min_ps(_mm_max_ps(_mm_loadu_ps(lod), _mm_setzero_ps()),
-                                    _mm_set1_ps(static_cast<float>(level_count() - 1)));
+  const __m128 clamped = _mm_min_ps(_mm_max_ps(lod, _mm_setzero_ps()), _mm_set1_ps(static_cast<float>(level_count() - 1)));
   const __m128i fine = _mm_cvttps_epi32(clamped);
   const int level = _mm_cvtsi128_si32(fine);
-  if (_mm_movemask_epi8(_mm_cmpeq_epi32(fine, _mm_set1_epi32(level))) == 0xffff) {
-    const __m128 u = _mm_loadu_ps(u_m), v = _mm_loadu_ps(v_m);
-    const Level& l = levels_[level];
-    __m128 a = SampleLevel4(l.texels.data(), l.width, l.height, l.stride, l.texels_per_m, u, v);
-    if (level + 1 < level_count()) {
-      const __m128 blend = _mm_sub_ps(clamped, _mm_cvtepi32_ps(fine));
-      // As SampleAtLod: blends under 1/64 keep the finer level alone.
-      const __m128 blended = _mm_cmpge_ps(blend, _mm_set1_ps(1.0f / 64));
-      if (_mm_movemask_ps(blended) != 0) {
-        const Level& c = levels_[level + 1];
-        const __m128 b = SampleLevel4(c.texels.data(), c.width, c.height, c.stride, c.texels_per_m, u, v);
-        a = _mm_blendv_ps(a, _mm_add_ps(a, _mm_mul_ps(blend, _mm_sub_ps(b, a))), blended);
-      }
+  if (_mm_movemask_epi8(_mm_cmpeq_epi32(fine, _mm_set1_epi32(level))) != 0xffff) return false;
+  const Level& l = levels_[level];
+  __m128 a = SampleLevel4(l.texels.data(), l.width, l.height, l.stride, l.texels_per_m, u, v);
+  if (level + 1 < level_count()) {
+    const __m128 blend = _mm_sub_ps(clamped, _mm_cvtepi32_ps(fine));
+    // As SampleAtLod: blends under 1/64 keep the finer level alone.
+    const __m128 blended = _mm_cmpge_ps(blend, _mm_set1_ps(1.0f / 64));
+    if (_mm_movemask_ps(blended) != 0) {
+      const Level& c = levels_[level + 1];
+      const __m128 b = SampleLevel4(c.texels.data(), c.width, c.height, c.stride, c.texels_per_m, u, v);
+      a = _mm_blendv_ps(a, _mm_add_ps(a, _mm_mul_ps(blend, _mm_sub_ps(b, a))), blended);
     }
+  }
+  *albedo = a;
+  return true;
+}
+#endif
+
+void Texture::SampleAtLod4(const float* u_m, const float* v_m, const float* lod, float* albedo) const {
+#if defined(__SSE4_1__)
+  __m128 a;
+  if (SampleAtLod4(_mm_loadu_ps(u_m), _mm_loadu_ps(v_m), _mm_loadu_ps(lod), &a)) {
     _mm_storeu_ps(albedo, a);
     return;
   }
 #endif
   for (int i = 0; i < 4; ++i) albedo[i] = SampleAtLod(u_m[i], v_m[i], lod[i]);
+}
+
+void Texture::SampleAtLodInterleaved(const float* samples, int count, float* albedo) const {
+  int i = 0;
+#if defined(__SSE4_1__)
+  for (; i + 4 <= count; i += 4) {
+    // Four (u, v, lod, any) samples, transposed into a vector of each.
+    __m128 u = _mm_loadu_ps(samples + 4 * i), v = _mm_loadu_ps(samples + 4 * i + 4);
+    __m128 lod = _mm_loadu_ps(samples + 4 * i + 8), rest = _mm_loadu_ps(samples + 4 * i + 12);
+    _MM_TRANSPOSE4_PS(u, v, lod, rest);
+    __m128 a;
+    if (SampleAtLod4(u, v, lod, &a)) {
+      _mm_storeu_ps(albedo + i, a);
+    } else {
+      for (int j = i; j < i + 4; ++j) albedo[j] = SampleAtLod(samples[4 * j], samples[4 * j + 1], samples[4 * j + 2]);
+    }
+  }
+#endif
+  for (; i < count; ++i) albedo[i] = SampleAtLod(samples[4 * i], samples[4 * i + 1], samples[4 * i + 2]);
 }
 
 Texture::Level Texture::PaddedLevel(int width, int height, float texels_per_m, const std::vector<float>& texels) {

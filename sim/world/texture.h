@@ -12,6 +12,10 @@
 #include <filesystem>
 #include <vector>
 
+#if defined(__SSE4_1__)
+#include <smmintrin.h>
+#endif
+
 #include "absl/status/statusor.h"
 #include "uavrecon/v1/mission.pb.h"
 
@@ -53,6 +57,9 @@ class Texture {
   // SampleAtLod for four samples at once (SSE4.1 where available): the same arithmetic, so the
   // same results as four SampleAtLod calls.
   void SampleAtLod4(const float* u_m, const float* v_m, const float* lod, float* albedo) const;
+  // SampleAtLod for `count` samples stored as interleaved quadruples of floats (u_m, v_m, lod,
+  // anything; 16 bytes each, as the renderer's hits), into albedo[0, count): the same bits.
+  void SampleAtLodInterleaved(const float* samples, int count, float* albedo) const;
 
   // log2 of the level-0 texels per metre along u.
   float log2_texels_per_m() const { return std::log2(texels_per_m_); }
@@ -96,6 +103,10 @@ class Texture {
     std::vector<float> texels;
   };
   static Level PaddedLevel(int width, int height, float texels_per_m, const std::vector<float>& texels);
+#if defined(__SSE4_1__)
+  // SampleAtLod4's fast path: false (and *albedo unset) unless the four share their finer level.
+  bool SampleAtLod4(__m128 u, __m128 v, __m128 lod, __m128* albedo) const;
+#endif
   std::vector<Level> levels_;
   double tile_width_m_;
   float texels_per_m_;  // at level 0, along u

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numeric>
+#include <vector>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -91,6 +92,26 @@ TEST(TextureTest, FourWideSamplingEqualsScalarSampling) {
     }
     texture->SampleAtLod4(u, v, lod, four);
     for (int j = 0; j < 4; ++j) EXPECT_EQ(four[j], texture->SampleAtLod(u[j], v[j], lod[j])) << i << " " << j;
+  }
+}
+
+// The interleaved batch the renderer uses gives SampleAtLod's values for every sample, whether
+// a group of four shares a level or not, and for a count that is not a multiple of four.
+TEST(TextureTest, InterleavedSamplingEqualsScalarSampling) {
+  auto texture = Texture::FromSpec(Spec(uavrecon::v1::GRAVEL, 2.0), 4);
+  ASSERT_TRUE(texture.ok());
+  const int count = 2003;
+  std::vector<float> samples(4 * count);
+  for (int i = 0; i < count; ++i) {
+    samples[4 * i] = -3.0f + 0.0131f * i;
+    samples[4 * i + 1] = 5.0f - 0.0077f * i;
+    samples[4 * i + 2] = i % 7 == 0 ? -1.0f + 0.37f * (i % 41) : 0.02f * (i % 600);
+    samples[4 * i + 3] = 0.5f;  // the renderer's light: not read
+  }
+  std::vector<float> albedo(count);
+  texture->SampleAtLodInterleaved(samples.data(), count, albedo.data());
+  for (int i = 0; i < count; ++i) {
+    EXPECT_EQ(albedo[i], texture->SampleAtLod(samples[4 * i], samples[4 * i + 1], samples[4 * i + 2])) << i;
   }
 }
 
