@@ -3,6 +3,7 @@ uavrecon_library(uavrecon_sim_slam
   SOURCES
     fast_corners.cc
     fast_corners_avx2.cc
+    intensity_centroid.cc
     orb_extractor.cc
     stereo_matcher.cc
     frame.cc

@@ -13,7 +13,6 @@
 namespace uavrecon::slam {
 namespace {
 
-constexpr int kHalfPatch = 15;          // orientation patch radius (ORB: 31x31 patch)
 constexpr int kEdge = 19;               // keypoints keep this margin from the level border
 constexpr int kFastCell_px = 30;        // threshold fallback cells (ORB-SLAM2)
 constexpr int kPatternRadius = 13;      // BRIEF tests stay inside this radius when steered
@@ -80,9 +79,6 @@ OrbExtractor::OrbExtractor(const OrbExtractorOptions& options)
         r[k + 1] = static_cast<int8_t>(std::lround(sa * x + ca * y));
       }
     }
-  }
-  for (int v = 0; v <= kHalfPatch; ++v) {
-    umax_.push_back(static_cast<int>(std::floor(std::sqrt(kHalfPatch * kHalfPatch - v * v + 0.5))));
   }
 }
 
@@ -224,21 +220,8 @@ void OrbExtractor::Describe(int l, const cv::Mat& level, const std::vector<cv::K
   for (const auto& k : kept) {
     const int cx = static_cast<int>(std::lround(k.pt.x));
     const int cy = static_cast<int>(std::lround(k.pt.y));
-    int m01 = 0, m10 = 0;
-    const uint8_t* centre = level.ptr<uint8_t>(cy) + cx;
-    for (int u = -kHalfPatch; u <= kHalfPatch; ++u) m10 += u * centre[u];
-    const int step = static_cast<int>(level.step1());
-    for (int v = 1; v <= kHalfPatch; ++v) {
-      int v_sum = 0;
-      const int d = umax_[v];
-      for (int u = -d; u <= d; ++u) {
-        const int plus = centre[u + v * step], minus = centre[u - v * step];
-        v_sum += plus - minus;
-        m10 += u * (plus + minus);
-      }
-      m01 += v * v_sum;
-    }
-    double angle_deg = std::atan2(static_cast<double>(m01), static_cast<double>(m10)) * 180.0 / M_PI;
+    const IntensityCentroid::Moments m = centroid_.Of(level, cx, cy);
+    double angle_deg = std::atan2(static_cast<double>(m.m01), static_cast<double>(m.m10)) * 180.0 / M_PI;
     if (angle_deg < 0) angle_deg += 360.0;
     // Steered BRIEF on the smoothed level, with the pattern rotated in advance per degree.
     const int bin = static_cast<int>(std::lround(angle_deg)) % 360;

@@ -12,6 +12,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "sim/slam/intensity_centroid.h"
 #include "sim/slam/types.h"
 
 namespace uavrecon::slam {
@@ -83,8 +84,7 @@ class OrbExtractor {
   std::vector<std::array<int8_t, 4>> pattern_;
   // pattern_ rotated by 0..359 degrees: 360 x 256 entries.
   std::vector<std::array<int8_t, 4>> rotated_patterns_;
-  // Half-width of the circular orientation patch per row offset.
-  std::vector<int> umax_;
+  IntensityCentroid centroid_;  // the orientation's moments
 };
 
 }  // namespace uavrecon::slam

@@ -1,0 +1,43 @@
+// The intensity centroid of ORB's circular patch (Rublee et al., ICCV 2011, section 3.2; the
+// row-pair form of ORB-SLAM2's IC_Angle): the moments m10 = sum x I(x, y) and m01 = sum y I(x, y)
+// over the pixels within radius 15 of a keypoint, whose angle atan2(m01, m10) orients the
+// keypoint. Integer sums, so the vector form (SSE2, 16 columns of two rows at a time) gives
+// exactly the scalar one's values; it took most of the descriptor stage's time per keypoint.
+#ifndef UAVRECON_SIM_SLAM_INTENSITY_CENTROID_H_
+#define UAVRECON_SIM_SLAM_INTENSITY_CENTROID_H_
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace uavrecon::slam {
+
+class IntensityCentroid {
+ public:
+  static constexpr int kHalfPatch = 15;  // ORB's 31x31 patch
+
+  IntensityCentroid();
+
+  struct Moments {
+    int m10 = 0, m01 = 0;
+    bool operator==(const Moments&) const = default;
+  };
+  // Moments of the patch centred at pixel (x, y) of `image` (CV_8UC1), which must lie at least
+  // kHalfPatch + 1 pixels from every border (the vector form reads one column beyond).
+  Moments Of(const cv::Mat& image, int x, int y) const;
+  // The same sums, one pixel at a time (the reference the vector form is tested against).
+  Moments OfScalar(const cv::Mat& image, int x, int y) const;
+
+ private:
+  // Half-width of the circle at each row offset v = 0..15.
+  std::array<int, kHalfPatch + 1> half_width_;
+  // Per row offset, 32 columns u = -16..15: u inside the circle (else 0), for m10, and v
+  // inside it (else 0), for m01.
+  std::vector<std::array<int16_t, 32>> u_weight_, v_weight_;
+};
+
+}  // namespace uavrecon::slam
+
+#endif  // UAVRECON_SIM_SLAM_INTENSITY_CENTROID_H_
