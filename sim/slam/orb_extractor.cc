@@ -180,25 +180,35 @@ std::vector<cv::KeyPoint> OrbExtractor::SpreadEvenly(const cv::Mat& level, const
   const int cell = std::max(8, static_cast<int>(std::sqrt(area / wanted)));
   const int cols = (level.cols + cell - 1) / cell;
   const int rows = (level.rows + cell - 1) / cell;
-  std::vector<std::vector<cv::KeyPoint>> cells(cols * rows);
-  for (const auto& k : candidates) {
-    cells[static_cast<int>(k.pt.y) / cell * cols + static_cast<int>(k.pt.x) / cell].push_back(k);
+  // The candidates bucketed by cell in one array (a counting sort), each cell's strongest first.
+  auto cell_of = [&](const cv::KeyPoint& k) {
+    return static_cast<int>(k.pt.y) / cell * cols + static_cast<int>(k.pt.x) / cell;
+  };
+  std::vector<int> start(cols * rows + 1, 0);
+  for (const auto& k : candidates) ++start[cell_of(k) + 1];
+  for (size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+  std::vector<cv::KeyPoint> by_cell(candidates.size());
+  {
+    std::vector<int> next(start.begin(), start.end() - 1);
+    for (const auto& k : candidates) by_cell[next[cell_of(k)]++] = k;
   }
   auto stronger = [](const cv::KeyPoint& a, const cv::KeyPoint& b) {
     if (a.response != b.response) return a.response > b.response;
     if (a.pt.y != b.pt.y) return a.pt.y < b.pt.y;
     return a.pt.x < b.pt.x;
   };
-  size_t max_rank = 0;
-  for (auto& c : cells) {
-    std::sort(c.begin(), c.end(), stronger);
-    max_rank = std::max(max_rank, c.size());
+  int max_rank = 0;
+  for (int c = 0; c < cols * rows; ++c) {
+    std::sort(by_cell.begin() + start[c], by_cell.begin() + start[c + 1], stronger);
+    max_rank = std::max(max_rank, start[c + 1] - start[c]);
   }
-  std::vector<cv::KeyPoint> kept;
-  for (size_t rank = 0; rank < max_rank && static_cast<int>(kept.size()) < wanted; ++rank) {
-    std::vector<cv::KeyPoint> round;
-    for (const auto& c : cells) {
-      if (rank < c.size()) round.push_back(c[rank]);
+  // Every cell's best, then every cell's second best, ...; the last round keeps its strongest.
+  std::vector<cv::KeyPoint> kept, round;
+  kept.reserve(wanted);
+  for (int rank = 0; rank < max_rank && static_cast<int>(kept.size()) < wanted; ++rank) {
+    round.clear();
+    for (int c = 0; c < cols * rows; ++c) {
+      if (rank < start[c + 1] - start[c]) round.push_back(by_cell[start[c] + rank]);
     }
     const int room = wanted - static_cast<int>(kept.size());
     if (static_cast<int>(round.size()) > room) {
