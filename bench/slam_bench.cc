@@ -11,9 +11,13 @@
 #include <vector>
 
 #include <benchmark/benchmark.h>
+#include <opencv2/imgproc.hpp>
+
+#include "base/cpu_features.h"
 
 #include "sim/camera/renderer.h"
 #include "sim/geometry/pose.h"
+#include "sim/slam/descriptor_blur.h"
 #include "sim/slam/orb_extractor.h"
 #include "sim/slam/stereo_slam.h"
 #include "sim/slam/tracking.h"
@@ -66,6 +70,31 @@ void BM_OrbOneImage(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(extractor.Extract(s.left[0]));
 }
 BENCHMARK(BM_OrbOneImage)->Unit(benchmark::kMillisecond);
+
+// The descriptors' smoothing of all 8 levels of one image: OpenCV's GaussianBlur (0) against
+// ours, which gives its bytes (descriptor_blur.h), with the SSE2 (1) and AVX2 (2) kernels.
+void BM_BlurPyramid(benchmark::State& state) {
+  const Sequence& s = HelixFrames();
+  const std::vector<cv::Mat> levels = slam::OrbExtractor(slam::OrbExtractorOptions{}).Extract(s.left[0]).pyramid;
+  const int which = static_cast<int>(state.range(0));
+  if (which == 2 && !base::CpuHasAvx2()) {
+    state.SkipWithError("no AVX2 here");
+    return;
+  }
+  for (auto _ : state) {
+    for (const cv::Mat& level : levels) {
+      cv::Mat out;
+      if (which == 0) {
+        cv::GaussianBlur(level, out, cv::Size(7, 7), 2, 2, cv::BORDER_REFLECT_101);
+      } else {
+        out = slam::internal::BlurForDescriptorsWith(
+            level, which == 1 ? slam::internal::BlurKernel::kSse2 : slam::internal::BlurKernel::kAvx2);
+      }
+      benchmark::DoNotOptimize(out.data);
+    }
+  }
+}
+BENCHMARK(BM_BlurPyramid)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 void BM_StereoFrame(benchmark::State& state) {
   const Sequence& s = HelixFrames();

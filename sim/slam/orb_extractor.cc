@@ -8,6 +8,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "sim/slam/descriptor_blur.h"
 #include "sim/slam/fast_corners.h"
 
 namespace uavrecon::slam {
@@ -224,8 +225,7 @@ void OrbExtractor::Describe(int l, const cv::Mat& level, const std::vector<cv::K
                             double ratio_y, std::vector<cv::KeyPoint>* keypoints,
                             std::vector<Descriptor>* descriptors) const {
   // Orientation by the intensity centroid of a circular patch (ORB, Rublee et al.).
-  cv::Mat blurred;
-  cv::GaussianBlur(level, blurred, cv::Size(7, 7), 2, 2, cv::BORDER_REFLECT_101);
+  const cv::Mat blurred = BlurForDescriptors(level);  // cv::GaussianBlur's bytes
   const double scale = scales_.scale[l];
   for (const auto& k : kept) {
     const int cx = static_cast<int>(std::lround(k.pt.x));
