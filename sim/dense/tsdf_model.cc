@@ -11,12 +11,13 @@
 #include <open3d/camera/PinholeCameraIntrinsic.h>
 #include <open3d/geometry/Image.h>
 #include <open3d/geometry/PointCloud.h>
-#include <open3d/geometry/RGBDImage.h>
 #include <open3d/geometry/TriangleMesh.h>
 #include <open3d/pipelines/integration/ScalableTSDFVolume.h>
 #include <open3d/pipelines/integration/UniformTSDFVolume.h>
 
 #include "absl/strings/str_cat.h"
+#include "base/cpu_features.h"
+#include "sim/dense/tsdf_fusion.h"
 
 namespace uavrecon::dense {
 
@@ -25,9 +26,12 @@ struct TsdfModel::Volume {
       : tsdf(options.voxel_size_m, options.truncation_m,
              open3d::pipelines::integration::TSDFVolumeColorType::NoColor),
         intrinsic(camera.width_px, camera.height_px, camera.fx_px, camera.fy_px, camera.cx_px,
-                  camera.cy_px) {}
+                  camera.cy_px),
+        distance_per_depth(open3d::geometry::Image::CreateDepthToCameraDistanceMultiplierFloatImage(intrinsic)) {}
   open3d::pipelines::integration::ScalableTSDFVolume tsdf;
   open3d::camera::PinholeCameraIntrinsic intrinsic;
+  // What Open3D's Integrate makes on every call (|ray| per unit depth of each pixel); made once.
+  std::shared_ptr<open3d::geometry::Image> distance_per_depth;
 };
 
 namespace {
@@ -101,14 +105,17 @@ absl::Status TsdfModel::Integrate(const cv::Mat& depth_m, const Eigen::Isometry3
     return absl::InvalidArgumentError("dense model: the camera pose is not finite");
   }
   if (absl::Status usable = CheckDepthValues(depth_m); !usable.ok()) return usable;
-  open3d::geometry::RGBDImage image;
-  image.depth_.Prepare(depth_m.cols, depth_m.rows, 1, 4);
+  open3d::geometry::Image depth;
+  depth.Prepare(depth_m.cols, depth_m.rows, 1, 4);
   for (int y = 0; y < depth_m.rows; ++y) {
-    std::memcpy(image.depth_.PointerAt<float>(0, y), depth_m.ptr<float>(y), sizeof(float) * depth_m.cols);
+    std::memcpy(depth.PointerAt<float>(0, y), depth_m.ptr<float>(y), sizeof(float) * depth_m.cols);
   }
-  // Open3D takes the extrinsic as world -> camera.
+  // Open3D takes the extrinsic as world -> camera. Its Integrate, with our voxel loop
+  // (tsdf_fusion.h): the same voxels, bit for bit.
   UseOneThread();
-  volume_->tsdf.Integrate(image, volume_->intrinsic, T_world_camera.inverse().matrix());
+  internal::FuseDepth(depth, volume_->intrinsic, T_world_camera.inverse().matrix(), *volume_->distance_per_depth,
+                      base::CpuHasAvx2() ? internal::FusionKernel::kAvx2 : internal::FusionKernel::kScalar,
+                      &volume_->tsdf);
   ++integrated_frames_;
   return absl::OkStatus();
 }
