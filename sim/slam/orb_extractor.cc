@@ -8,11 +8,39 @@
 
 #include <opencv2/imgproc.hpp>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "sim/slam/descriptor_blur.h"
 #include "sim/slam/fast_corners.h"
 
 namespace uavrecon::slam {
 namespace {
+
+// The pixel offsets (x + y step) of the two ends of each of the 256 tests of a rotated pattern,
+// for rows `step` bytes apart: 2 * 256 values, ends of test i at 2i and 2i + 1. SSE2 takes four
+// tests (16 bytes) at a time, sign-extends them to 16 bits and weighs (x, y) pairs by (1, step).
+void PatternOffsets(const std::array<int8_t, 4>* rotated, int step, int32_t* offsets) {
+  static_assert(sizeof(std::array<int8_t, 4>) == 4);
+  int test = 0;
+#if defined(__SSE2__)
+  const __m128i weights = _mm_set1_epi32(static_cast<int>((static_cast<uint32_t>(step) << 16) | 1u));
+  for (; test < 256; test += 4) {
+    const __m128i bytes = _mm_loadu_si128(reinterpret_cast<const __m128i*>(rotated + test));
+    const __m128i low = _mm_srai_epi16(_mm_unpacklo_epi8(bytes, bytes), 8);
+    const __m128i high = _mm_srai_epi16(_mm_unpackhi_epi8(bytes, bytes), 8);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(offsets + 2 * test), _mm_madd_epi16(low, weights));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(offsets + 2 * test + 4), _mm_madd_epi16(high, weights));
+  }
+#endif
+  for (; test < 256; ++test) {
+    const auto& p = rotated[test];
+    offsets[2 * test] = p[1] * step + p[0];
+    offsets[2 * test + 1] = p[3] * step + p[2];
+  }
+}
+
 
 constexpr int kEdge = 19;               // keypoints keep this margin from the level border
 constexpr int kFastCell_px = 30;        // threshold fallback cells (ORB-SLAM2)
@@ -226,6 +254,7 @@ void OrbExtractor::Describe(int l, const cv::Mat& level, const std::vector<cv::K
                             std::vector<Descriptor>* descriptors) const {
   // Orientation by the intensity centroid of a circular patch (ORB, Rublee et al.).
   const cv::Mat blurred = BlurForDescriptors(level);  // cv::GaussianBlur's bytes
+  alignas(16) int32_t offsets[2 * 256];
   const double scale = scales_.scale[l];
   for (const auto& k : kept) {
     const int cx = static_cast<int>(std::lround(k.pt.x));
@@ -240,12 +269,12 @@ void OrbExtractor::Describe(int l, const cv::Mat& level, const std::vector<cv::K
     // the time (80% of this function's time before).
     Descriptor desc{0, 0, 0, 0};
     const uint8_t* bc = blurred.ptr<uint8_t>(cy) + cx;
-    const int bstep = static_cast<int>(blurred.step1());
+    PatternOffsets(rotated, static_cast<int>(blurred.step1()), offsets);
     for (int word = 0; word < 4; ++word) {
       uint64_t bits = 0;
       for (int bit = 0; bit < 64; ++bit) {
-        const auto& p = rotated[word * 64 + bit];
-        bits |= static_cast<uint64_t>(bc[p[1] * bstep + p[0]] < bc[p[3] * bstep + p[2]]) << bit;
+        const int32_t* o = offsets + 2 * (word * 64 + bit);
+        bits |= static_cast<uint64_t>(bc[o[0]] < bc[o[1]]) << bit;
       }
       desc[word] = bits;
     }
