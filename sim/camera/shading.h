@@ -21,6 +21,8 @@
 #include <smmintrin.h>
 #endif
 
+#include "base/cpu_features.h"
+#include "sim/camera/ground_row_kernels.h"
 #include "sim/camera/round_object_types.h"
 #include "sim/world/mesh.h"
 #include "sim/world/texture.h"
@@ -221,13 +223,39 @@ inline __m128 FastLog2x4(__m128 x) {  // FastLog2 lane by lane, same arithmetic
 }
 #endif
 
+// Column x of TraceRowToGround, one ray (a_x = a[x]): its scalar form.
+inline void TraceColumnToGround(const ShadeParams& p, const float o[3], const float base[3], const float column0[3],
+                                float a_x, int x, RowRays* row) {
+  const bool ground_below = p.ground_texture != nullptr && o[2] > 0;
+  const float dx = base[0] + column0[0] * a_x, dy = base[1] + column0[1] * a_x;
+  const float dz = base[2] + column0[2] * a_x;
+  const float inverse_norm = 1.0f / std::sqrt(dx * dx + dy * dy + dz * dz);
+  const float t = ground_below && dz < 0 ? -o[2] / dz : kInf;
+  row->dx[x] = dx;
+  row->dy[x] = dy;
+  row->dz[x] = dz;
+  row->inverse_norm[x] = inverse_norm;
+  row->ground_t[x] = t;
+  row->ground_x[x] = o[0] + t * dx;
+  row->ground_y[x] = o[1] + t * dy;
+  row->ground_lod[x] = FootprintLog2(t, -dz * inverse_norm) + p.ground_lod_offset;
+}
+
 // Fills `row` for columns [0, width): direction base + column0 * a[x] from origin o, and the
 // ground hit as GroundDistance / PrepareGround compute it (the hit and LOD are meaningless
-// where ground_t is +inf). `a` needs room for three entries past width.
+// where ground_t is +inf). `a` needs room for three entries past width. Eight columns at a
+// time with AVX2 where the CPU has it (ground_row_avx2.cc), then four with SSE4.1: the same
+// arithmetic, so the same bits.
 inline void TraceRowToGround(const ShadeParams& p, const float o[3], const float base[3],
                              const float column0[3], const float* a, int width, RowRays* row) {
   const bool ground_below = p.ground_texture != nullptr && o[2] > 0;
   int x = 0;
+  if (base::CpuHasAvx2()) {
+    x = TraceRowToGroundAvx2(ground_below, p.ground_lod_offset, o, base, column0, a, width,
+                             {row->dx.data(), row->dy.data(), row->dz.data(), row->inverse_norm.data(),
+                              row->ground_t.data(), row->ground_x.data(), row->ground_y.data(),
+                              row->ground_lod.data()});
+  }
 #if defined(__SSE4_1__)
   const __m128 inf = _mm_set1_ps(kInf), one = _mm_set1_ps(1.0f);
   for (; x < width; x += 4) {
@@ -257,20 +285,7 @@ inline void TraceRowToGround(const ShadeParams& p, const float o[3], const float
     _mm_storeu_ps(&row->ground_lod[x], lod);
   }
 #endif
-  for (; x < width; ++x) {
-    const float dx = base[0] + column0[0] * a[x], dy = base[1] + column0[1] * a[x];
-    const float dz = base[2] + column0[2] * a[x];
-    const float inverse_norm = 1.0f / std::sqrt(dx * dx + dy * dy + dz * dz);
-    const float t = ground_below && dz < 0 ? -o[2] / dz : kInf;
-    row->dx[x] = dx;
-    row->dy[x] = dy;
-    row->dz[x] = dz;
-    row->inverse_norm[x] = inverse_norm;
-    row->ground_t[x] = t;
-    row->ground_x[x] = o[0] + t * dx;
-    row->ground_y[x] = o[1] + t * dy;
-    row->ground_lod[x] = FootprintLog2(t, -dz * inverse_norm) + p.ground_lod_offset;
-  }
+  for (; x < width; ++x) TraceColumnToGround(p, o, base, column0, a[x], x, row);
 }
 
 // A row's object surfaces, structure of arrays (index = column), and what PrepareSurfaceRow

@@ -81,5 +81,33 @@ TEST(ShadingTest, PrepareSurfaceRowGivesEachHitsBits) {
   }
 }
 
+// Every column of TraceRowToGround (AVX2 eight at a time where the CPU has it, SSE4.1 four at a
+// time, then scalar) against its scalar form, bit for bit: rows looking down at the ground,
+// along the horizon and up at the sky, from above and below the ground plane, of widths with
+// every tail.
+TEST(ShadingTest, TraceRowToGroundGivesEachColumnsScalarBits) {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
+  const world::Texture ground(std::vector<float>(16, 0.5f), 4, 4, 1.0);
+  ShadeParams p;
+  p.ground_texture = &ground;
+  p.ground_lod_offset = 2.3f;
+  for (int trial = 0; trial < 60; ++trial) {
+    const int width = 97 + trial % 11;
+    const float o[3] = {5 * unit(rng), 5 * unit(rng), trial % 6 == 0 ? -1.0f : 0.5f + 4 * (unit(rng) + 1)};
+    const float base[3] = {unit(rng), unit(rng), trial % 3 == 0 ? -0.02f * unit(rng) : unit(rng)};
+    const float column0[3] = {unit(rng), unit(rng), 0.3f * unit(rng)};
+    std::vector<float> a(width + 3);
+    for (int x = 0; x < width + 3; ++x) a[x] = (x - width / 2.0f) / 400.0f;
+    RowRays row(width), expected(width);
+    TraceRowToGround(p, o, base, column0, a.data(), width, &row);
+    for (int x = 0; x < width; ++x) TraceColumnToGround(p, o, base, column0, a[x], x, &expected);
+    for (const auto member : {&RowRays::dx, &RowRays::dy, &RowRays::dz, &RowRays::inverse_norm, &RowRays::ground_t,
+                              &RowRays::ground_x, &RowRays::ground_y, &RowRays::ground_lod}) {
+      ASSERT_EQ(std::memcmp((row.*member).data(), (expected.*member).data(), sizeof(float) * width), 0) << "trial " << trial;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace uavrecon::camera::internal
