@@ -1,6 +1,7 @@
 #include "sim/slam/orb_extractor.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -12,6 +13,7 @@
 #include <emmintrin.h>
 #endif
 
+#include "base/check.h"
 #include "sim/slam/descriptor_blur.h"
 #include "sim/slam/fast_corners.h"
 
@@ -210,29 +212,41 @@ std::vector<cv::KeyPoint> OrbExtractor::SpreadEvenly(const cv::Mat& level, const
   const int cols = (level.cols + cell - 1) / cell;
   const int rows = (level.rows + cell - 1) / cell;
   // The candidates bucketed by cell in one array (a counting sort), each cell's strongest first.
+  // They are sorted as 64-bit keys in the order "stronger" (below) defines: the response
+  // (non-negative, so its float bits order as its values do) descending, then y, then x
+  // ascending (FAST corners sit on whole pixels); each key carries its candidate's index.
   auto cell_of = [&](const cv::KeyPoint& k) {
     return static_cast<int>(k.pt.y) / cell * cols + static_cast<int>(k.pt.x) / cell;
+  };
+  struct Ranked {
+    uint64_t key;
+    int index;
+    bool operator<(const Ranked& other) const { return key < other.key; }
+  };
+  auto ranked = [&](int index) {
+    const cv::KeyPoint& k = candidates[index];
+    UAVRECON_CHECK(k.response >= 0 && k.pt.x >= 0 && k.pt.x < 65536 && k.pt.y >= 0 && k.pt.y < 65536 &&
+                   k.pt.x == std::floor(k.pt.x) && k.pt.y == std::floor(k.pt.y));
+    const uint64_t weaker = 0xffffffffu - std::bit_cast<uint32_t>(k.response);
+    return Ranked{weaker << 32 | static_cast<uint64_t>(k.pt.y) << 16 | static_cast<uint64_t>(k.pt.x), index};
   };
   std::vector<int> start(cols * rows + 1, 0);
   for (const auto& k : candidates) ++start[cell_of(k) + 1];
   for (size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
-  std::vector<cv::KeyPoint> by_cell(candidates.size());
+  std::vector<Ranked> by_cell(candidates.size());
   {
     std::vector<int> next(start.begin(), start.end() - 1);
-    for (const auto& k : candidates) by_cell[next[cell_of(k)]++] = k;
+    for (int i = 0; i < static_cast<int>(candidates.size()); ++i) by_cell[next[cell_of(candidates[i])]++] = ranked(i);
   }
-  auto stronger = [](const cv::KeyPoint& a, const cv::KeyPoint& b) {
-    if (a.response != b.response) return a.response > b.response;
-    if (a.pt.y != b.pt.y) return a.pt.y < b.pt.y;
-    return a.pt.x < b.pt.x;
-  };
   int max_rank = 0;
   for (int c = 0; c < cols * rows; ++c) {
-    std::sort(by_cell.begin() + start[c], by_cell.begin() + start[c + 1], stronger);
+    std::sort(by_cell.begin() + start[c], by_cell.begin() + start[c + 1]);
     max_rank = std::max(max_rank, start[c + 1] - start[c]);
   }
-  // Every cell's best, then every cell's second best, ...; the last round keeps its strongest.
-  std::vector<cv::KeyPoint> kept, round;
+  // Every cell's best, then every cell's second best, ...; the last round keeps its strongest
+  // (stronger: a higher response, then a lower y, then a lower x).
+  std::vector<cv::KeyPoint> kept;
+  std::vector<Ranked> round;
   kept.reserve(wanted);
   for (int rank = 0; rank < max_rank && static_cast<int>(kept.size()) < wanted; ++rank) {
     round.clear();
@@ -241,10 +255,10 @@ std::vector<cv::KeyPoint> OrbExtractor::SpreadEvenly(const cv::Mat& level, const
     }
     const int room = wanted - static_cast<int>(kept.size());
     if (static_cast<int>(round.size()) > room) {
-      std::sort(round.begin(), round.end(), stronger);
+      std::sort(round.begin(), round.end());
       round.resize(room);
     }
-    kept.insert(kept.end(), round.begin(), round.end());
+    for (const Ranked& r : round) kept.push_back(candidates[r.index]);
   }
   return kept;
 }
