@@ -1,11 +1,11 @@
 #!/bin/sh
-# A file built with -mavx2 (sim/camera/round_object_avx2.cc, sim/slam/fast_corners_avx2.cc)
+# A file built with -mavx2 (the *_avx2.cc files of sim/camera, sim/slam and sim/dense)
 # must define no symbol but its kernel: an inline function it emitted with external linkage
 # (a std:: template, a helper from a header) could be the copy the linker keeps for every
 # caller, and then a CPU without AVX2 would crash on it (the files' lanes headers). Nor may it
 # have a static initializer (a _GLOBAL__sub_I_ function), which would run AVX2 code at start-up
 # on every CPU.
-# Usage: avx2_file_exports_only_its_kernel.sh LIBRARY.a OBJECT.o KERNEL_NAME
+# Usage: avx2_file_exports_only_its_kernel.sh LIBRARY.a OBJECT.o KERNEL_NAME[|KERNEL_NAME...]
 set -eu
 library=$1
 object=$2
@@ -23,7 +23,7 @@ if [ -z "$symbols" ]; then
   echo "no external symbol from $object in $library: is it still in the library?" >&2
   exit 1
 fi
-others=$(printf '%s\n' "$symbols" | grep -v "$kernel(" || true)
+others=$(printf '%s\n' "$symbols" | grep -Ev "($kernel)\(" || true)
 if [ -n "$others" ]; then
   echo "$object defines symbols besides $kernel (AVX2 code other files may link to):" >&2
   printf '%s\n' "$others" >&2

@@ -22,7 +22,7 @@
 #endif
 
 #include "base/cpu_features.h"
-#include "sim/camera/ground_row_kernels.h"
+#include "sim/camera/shading_kernels.h"
 #include "sim/camera/round_object_types.h"
 #include "sim/world/mesh.h"
 #include "sim/world/texture.h"
@@ -244,7 +244,7 @@ inline void TraceColumnToGround(const ShadeParams& p, const float o[3], const fl
 // Fills `row` for columns [0, width): direction base + column0 * a[x] from origin o, and the
 // ground hit as GroundDistance / PrepareGround compute it (the hit and LOD are meaningless
 // where ground_t is +inf). `a` needs room for three entries past width. Eight columns at a
-// time with AVX2 where the CPU has it (ground_row_avx2.cc), then four with SSE4.1: the same
+// time with AVX2 where the CPU has it (shading_avx2.cc), then four with SSE4.1: the same
 // arithmetic, so the same bits.
 inline void TraceRowToGround(const ShadeParams& p, const float o[3], const float base[3],
                              const float column0[3], const float* a, int width, RowRays* row) {
@@ -310,6 +310,12 @@ struct RowSurfaces {
 inline void PrepareSurfaceRow(const ShadeParams& p, const RowRays& row, const float* t, int x0, int x1,
                               RowSurfaces* s) {
   int x = x0;
+  if (base::CpuHasAvx2()) {
+    const SurfaceLight light{{p.light[0], p.light[1], p.light[2]}, p.ambient, p.object_lod_offset};
+    x = PrepareSurfaceRowAvx2(light, row.dx.data(), row.dy.data(), row.dz.data(), row.inverse_norm.data(), t,
+                              s->normal_x.data(), s->normal_y.data(), s->normal_z.data(), x0, x1, s->lod.data(),
+                              s->light.data());
+  }
 #if defined(__SSE4_1__)
   const __m128 sign = _mm_set1_ps(-0.0f), one = _mm_set1_ps(1.0f), zero = _mm_setzero_ps();
   const __m128 light0 = _mm_set1_ps(p.light[0]), light1 = _mm_set1_ps(p.light[1]), light2 = _mm_set1_ps(p.light[2]);

@@ -5,7 +5,7 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   add_test(NAME uavrecon_sim_camera_avx2_file_exports_only_its_kernel
            COMMAND ${PROJECT_SOURCE_DIR}/tests/avx2_file_exports_only_its_kernel.sh $<TARGET_FILE:uavrecon_sim_camera>
                    round_object_avx2.cc.o IntersectRoundObjectRowAvx2)
-  add_test(NAME uavrecon_sim_camera_ground_avx2_file_exports_only_its_kernel
+  add_test(NAME uavrecon_sim_camera_shading_avx2_file_exports_only_its_kernels
            COMMAND ${PROJECT_SOURCE_DIR}/tests/avx2_file_exports_only_its_kernel.sh $<TARGET_FILE:uavrecon_sim_camera>
-                   ground_row_avx2.cc.o TraceRowToGroundAvx2)
+                   shading_avx2.cc.o "TraceRowToGroundAvx2|PrepareSurfaceRowAvx2")
 endif()
