@@ -203,10 +203,10 @@ void StereoRenderer::RenderView(const Eigen::Isometry3d& T_world_camera, bool wi
   std::vector<float> hit_u(object_t.size()), hit_v(object_t.size());
   std::vector<uint32_t> hit_prim(object_t.size());
   const int tile_x0 = rect_x0 / kTile * kTile;
-  // Textured hits of one row, compacted per texture, sampled four at a time.
-  std::vector<internal::TexturedHit> object_hits(width + 4), ground_hits(width + 4);
-  std::vector<int> object_x(width + 4), ground_x(width + 4);
-  std::vector<float> albedo(width + 4);
+  // Textured hits of one row, compacted per texture and sampled as a batch (SampleTextured).
+  std::vector<internal::TexturedHit> object_hits(width), ground_hits(width);
+  std::vector<int> object_x(width), ground_x(width);
+  std::vector<float> albedo(width);
   internal::RowRays row(width);
   const internal::RoundObject* round = shading_->round ? &*shading_->round : nullptr;
   internal::RowSurfaces round_surface(round != nullptr ? width : 0);

@@ -91,11 +91,13 @@ FastScores::FastScores(const cv::Mat& image, const cv::Rect& area, int min_thres
     const int width = area.width;
     int x = avx2 ? internal::ScoreFastRowAvx2(pixels, steps.data(), width, min_threshold, out) : 0;
     x += internal::ScoreFastRowSse2(pixels + x, steps.data(), width - x, min_threshold, out + x);
+#if defined(__SSE2__)
     // The row's tail: one more 16-pixel block ending at the row's end (it recomputes some).
-    if (x < width && width >= 16 && internal::ScoreFastRowSse2(pixels + width - 16, steps.data(), 16, min_threshold,
-                                                               out + width - 16) == 16) {
+    if (x < width && width >= 16) {
+      internal::ScoreFastRowSse2(pixels + width - 16, steps.data(), 16, min_threshold, out + width - 16);
       x = width;
     }
+#endif
     x += internal::ScoreFastRowScalar(pixels + x, steps.data(), width - x, min_threshold, out + x);
   }
 }
