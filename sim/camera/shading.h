@@ -22,8 +22,8 @@
 #endif
 
 #include "base/cpu_features.h"
-#include "sim/camera/shading_kernels.h"
 #include "sim/camera/round_object_types.h"
+#include "sim/camera/shading_kernels.h"
 #include "sim/world/mesh.h"
 #include "sim/world/texture.h"
 

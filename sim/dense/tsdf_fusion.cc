@@ -27,7 +27,7 @@ using open3d::pipelines::integration::ScalableTSDFVolume;
 using open3d::pipelines::integration::UniformTSDFVolume;
 
 // What IntegrateWithDepthToCameraDistanceMultiplier computes before its loop, for `volume`.
-UnitFusion UnitFusionOf(const UniformTSDFVolume& volume, const open3d::camera::PinholeCameraIntrinsic& intrinsic,
+UnitFusion UnitFusionOf(UniformTSDFVolume& volume, const open3d::camera::PinholeCameraIntrinsic& intrinsic,
                         const Eigen::Matrix4f& extrinsic_f, const open3d::geometry::Image& depth_m,
                         const open3d::geometry::Image& distance_per_depth) {
   UnitFusion u;
@@ -51,9 +51,11 @@ UnitFusion UnitFusionOf(const UniformTSDFVolume& volume, const open3d::camera::P
   u.width = depth_m.width_;
   u.depth_m = reinterpret_cast<const float*>(depth_m.data_.data());
   u.distance_per_depth = reinterpret_cast<const float*>(distance_per_depth.data_.data());
-  auto& voxels = const_cast<UniformTSDFVolume&>(volume).voxels_;
-  u.tsdf = &voxels[0].tsdf_;
-  u.voxel_stride = static_cast<ptrdiff_t>(sizeof(voxels[0]) / sizeof(float));
+  // tsdf_ and weight_ are the last two floats of each voxel (TSDFVoxel), voxels contiguous.
+  static_assert(sizeof(open3d::geometry::TSDFVoxel) % sizeof(float) == 0);
+  UAVRECON_CHECK(&volume.voxels_[0].weight_ == &volume.voxels_[0].tsdf_ + 1);
+  u.tsdf = &volume.voxels_[0].tsdf_;
+  u.voxel_stride = static_cast<ptrdiff_t>(sizeof(open3d::geometry::TSDFVoxel) / sizeof(float));
   return u;
 }
 

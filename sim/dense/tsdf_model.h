@@ -1,7 +1,8 @@
 // The dense surface model (issue 17): depth maps fused into a truncated signed distance field
 // (Curless and Levoy 1996; KinectFusion, Newcombe et al. 2011), with Open3D's
 // ScalableTSDFVolume (voxel blocks allocated where depth lands, so memory follows the observed
-// surface, not a bounding box). The surface is extracted as points with normals (the TSDF's
+// surface, not a bounding box), fused by our own copy of its voxel loop (tsdf_fusion.h: the
+// same voxels bit for bit, AVX2 where the CPU has it). The surface is extracted as points with normals (the TSDF's
 // zero crossings) or as a triangle mesh (marching cubes).
 //
 // Poses are whatever the caller gives: the mission gives SLAM's estimates, never the truth.

@@ -22,13 +22,14 @@ namespace {
 
 // The pixel offsets (x + y step) of the two ends of each of the 256 tests of a rotated pattern,
 // for rows `step` bytes apart: 2 * 256 values, ends of test i at 2i and 2i + 1. SSE2 takes four
-// tests (16 bytes) at a time, sign-extends them to 16 bits and weighs (x, y) pairs by (1, step).
+// tests (16 bytes) at a time, sign-extends them to 16 bits and weighs (x, y) pairs by (1, step),
+// for steps that fit a signed 16-bit weight.
 void PatternOffsets(const std::array<int8_t, 4>* rotated, int step, int32_t* offsets) {
   static_assert(sizeof(std::array<int8_t, 4>) == 4);
   int test = 0;
 #if defined(__SSE2__)
   const __m128i weights = _mm_set1_epi32(static_cast<int>((static_cast<uint32_t>(step) << 16) | 1u));
-  for (; test < 256; test += 4) {
+  for (; step <= INT16_MAX && test < 256; test += 4) {
     const __m128i bytes = _mm_loadu_si128(reinterpret_cast<const __m128i*>(rotated + test));
     const __m128i low = _mm_srai_epi16(_mm_unpacklo_epi8(bytes, bytes), 8);
     const __m128i high = _mm_srai_epi16(_mm_unpackhi_epi8(bytes, bytes), 8);
@@ -42,7 +43,6 @@ void PatternOffsets(const std::array<int8_t, 4>* rotated, int step, int32_t* off
     offsets[2 * test + 1] = p[3] * step + p[2];
   }
 }
-
 
 constexpr int kEdge = 19;               // keypoints keep this margin from the level border
 constexpr int kFastCell_px = 30;        // threshold fallback cells (ORB-SLAM2)
@@ -225,7 +225,7 @@ std::vector<cv::KeyPoint> OrbExtractor::SpreadEvenly(const cv::Mat& level, const
   };
   auto ranked = [&](int index) {
     const cv::KeyPoint& k = candidates[index];
-    UAVRECON_CHECK(k.response >= 0 && k.pt.x >= 0 && k.pt.x < 65536 && k.pt.y >= 0 && k.pt.y < 65536 &&
+    UAVRECON_CHECK(k.response >= 0 && !std::signbit(k.response) && k.pt.x >= 0 && k.pt.x < 65536 && k.pt.y >= 0 && k.pt.y < 65536 &&
                    k.pt.x == std::floor(k.pt.x) && k.pt.y == std::floor(k.pt.y));
     const uint64_t weaker = 0xffffffffu - std::bit_cast<uint32_t>(k.response);
     return Ranked{weaker << 32 | static_cast<uint64_t>(k.pt.y) << 16 | static_cast<uint64_t>(k.pt.x), index};
