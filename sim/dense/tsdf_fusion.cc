@@ -26,19 +26,13 @@ namespace {
 using open3d::pipelines::integration::ScalableTSDFVolume;
 using open3d::pipelines::integration::UniformTSDFVolume;
 
-// What IntegrateWithDepthToCameraDistanceMultiplier computes before its loop, for `volume`.
-UnitFusion UnitFusionOf(UniformTSDFVolume& volume, const open3d::camera::PinholeCameraIntrinsic& intrinsic,
-                        const Eigen::Matrix4f& extrinsic_f, const open3d::geometry::Image& depth_m,
-                        const open3d::geometry::Image& distance_per_depth) {
+// What IntegrateWithDepthToCameraDistanceMultiplier computes before its loop from the call's
+// arguments alone: the same for every unit of one fusion.
+UnitFusion FusionOfCall(const open3d::camera::PinholeCameraIntrinsic& intrinsic, const Eigen::Matrix4f& extrinsic_f,
+                        const open3d::geometry::Image& depth_m, const open3d::geometry::Image& distance_per_depth) {
   UnitFusion u;
-  u.resolution = volume.resolution_;
-  for (int axis = 0; axis < 3; ++axis) u.origin_m[axis] = volume.origin_(axis);
-  u.voxel_m = static_cast<float>(volume.voxel_length_);
-  u.half_voxel_m = u.voxel_m * 0.5f;
-  const Eigen::Matrix4f scaled = extrinsic_f * u.voxel_m;
   for (int k = 0; k < 3; ++k) {
     for (int j = 0; j < 4; ++j) u.rotation[k][j] = extrinsic_f(k, j);
-    u.z_step[k] = scaled(k, 2);
   }
   u.fx = static_cast<float>(intrinsic.GetFocalLength().first);
   u.fy = static_cast<float>(intrinsic.GetFocalLength().second);
@@ -46,11 +40,22 @@ UnitFusion UnitFusionOf(UniformTSDFVolume& volume, const open3d::camera::Pinhole
   u.cy = static_cast<float>(intrinsic.GetPrincipalPoint().second);
   u.safe_width = intrinsic.width_ - 0.0001f;
   u.safe_height = intrinsic.height_ - 0.0001f;
-  u.truncation_m = static_cast<float>(volume.sdf_trunc_);
-  u.inverse_truncation = 1.0f / u.truncation_m;
   u.width = depth_m.width_;
   u.depth_m = reinterpret_cast<const float*>(depth_m.data_.data());
   u.distance_per_depth = reinterpret_cast<const float*>(distance_per_depth.data_.data());
+  return u;
+}
+
+// `call` (FusionOfCall) completed with what that loop derives from `volume`.
+UnitFusion UnitFusionOf(const UnitFusion& call, const Eigen::Matrix4f& extrinsic_f, UniformTSDFVolume& volume) {
+  UnitFusion u = call;
+  u.resolution = volume.resolution_;
+  for (int axis = 0; axis < 3; ++axis) u.origin_m[axis] = volume.origin_(axis);
+  u.voxel_m = static_cast<float>(volume.voxel_length_);
+  u.half_voxel_m = u.voxel_m * 0.5f;
+  for (int k = 0; k < 3; ++k) u.z_step[k] = extrinsic_f(k, 2) * u.voxel_m;  // extrinsic_scaled_f(k, 2)
+  u.truncation_m = static_cast<float>(volume.sdf_trunc_);
+  u.inverse_truncation = 1.0f / u.truncation_m;
   // tsdf_ and weight_ are the last two floats of each voxel (TSDFVoxel), voxels contiguous.
   static_assert(sizeof(open3d::geometry::TSDFVoxel) % sizeof(float) == 0);
   UAVRECON_CHECK(&volume.voxels_[0].weight_ == &volume.voxels_[0].tsdf_ + 1);
@@ -89,6 +94,7 @@ void FuseDepth(const open3d::geometry::Image& depth_m, const open3d::camera::Pin
   const auto points = open3d::geometry::PointCloud::CreateFromDepthImage(depth_m, intrinsic, extrinsic, 1000.0,
                                                                          1000.0, tsdf->depth_sampling_stride_);
   const Eigen::Matrix4f extrinsic_f = extrinsic.cast<float>();
+  const UnitFusion call = FusionOfCall(intrinsic, extrinsic_f, depth_m, distance_per_depth);
   const Eigen::Vector3d reach(tsdf->sdf_trunc_, tsdf->sdf_trunc_, tsdf->sdf_trunc_);
   std::unordered_set<Eigen::Vector3i, open3d::utility::hash_eigen<Eigen::Vector3i>> touched;
   for (const Eigen::Vector3d& point : points->points_) {
@@ -97,13 +103,9 @@ void FuseDepth(const open3d::geometry::Image& depth_m, const open3d::camera::Pin
       for (int y = lo(1); y <= hi(1); ++y) {
         for (int z = lo(2); z <= hi(2); ++z) {
           if (!touched.insert(Eigen::Vector3i(x, y, z)).second) continue;
-          const UnitFusion unit =
-              UnitFusionOf(OpenUnit(tsdf, Eigen::Vector3i(x, y, z)), intrinsic, extrinsic_f, depth_m, distance_per_depth);
-          if (kernel == FusionKernel::kAvx2) {
-            UAVRECON_CHECK(FuseUnitAvx2(unit));
-          } else {
-            FuseUnitScalar(unit);
-          }
+          const UnitFusion unit = UnitFusionOf(call, extrinsic_f, OpenUnit(tsdf, Eigen::Vector3i(x, y, z)));
+          // The AVX2 kernel declines units whose edge is not a multiple of its eight lanes.
+          if (kernel != FusionKernel::kAvx2 || !FuseUnitAvx2(unit)) FuseUnitScalar(unit);
         }
       }
     }

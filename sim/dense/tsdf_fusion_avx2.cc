@@ -8,12 +8,7 @@ namespace uavrecon::dense::internal {
 
 bool FuseUnitAvx2(const UnitFusion& unit) {
 #if defined(__AVX2__)
-  if (unit.resolution % 8 != 0) {
-    for (int x = 0; x < unit.resolution; ++x) {
-      for (int y = 0; y < unit.resolution; ++y) FuseColumnScalar(unit, x, y);
-    }
-    return true;
-  }
+  if (unit.resolution % 8 != 0) return false;
   for (int x = 0; x < unit.resolution; ++x) {
     for (int y = 0; y < unit.resolution; y += 8) FuseColumnsAvx2(unit, x, y);
   }

@@ -29,7 +29,8 @@ struct UnitFusion {
 // Fuses the unit's voxels (index x * r * r + y * r + z) as Open3D's loop does, bit for bit.
 void FuseUnitScalar(const UnitFusion& unit);
 // The same, eight y columns at a time. Requires base::CpuHasAvx2(); returns false and does
-// nothing when the build cannot make it.
+// nothing when the build cannot make it or the resolution is not a multiple of 8 (the caller
+// then takes the scalar form).
 bool FuseUnitAvx2(const UnitFusion& unit);
 
 }  // namespace uavrecon::dense::internal

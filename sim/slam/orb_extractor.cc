@@ -28,13 +28,15 @@ void PatternOffsets(const std::array<int8_t, 4>* rotated, int step, int32_t* off
   static_assert(sizeof(std::array<int8_t, 4>) == 4);
   int test = 0;
 #if defined(__SSE2__)
-  const __m128i weights = _mm_set1_epi32(static_cast<int>((static_cast<uint32_t>(step) << 16) | 1u));
-  for (; step <= INT16_MAX && test < 256; test += 4) {
-    const __m128i bytes = _mm_loadu_si128(reinterpret_cast<const __m128i*>(rotated + test));
-    const __m128i low = _mm_srai_epi16(_mm_unpacklo_epi8(bytes, bytes), 8);
-    const __m128i high = _mm_srai_epi16(_mm_unpackhi_epi8(bytes, bytes), 8);
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(offsets + 2 * test), _mm_madd_epi16(low, weights));
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(offsets + 2 * test + 4), _mm_madd_epi16(high, weights));
+  if (step <= INT16_MAX) {
+    const __m128i weights = _mm_set1_epi32(static_cast<int>((static_cast<uint32_t>(step) << 16) | 1u));
+    for (; test < 256; test += 4) {
+      const __m128i bytes = _mm_loadu_si128(reinterpret_cast<const __m128i*>(rotated + test));
+      const __m128i low = _mm_srai_epi16(_mm_unpacklo_epi8(bytes, bytes), 8);
+      const __m128i high = _mm_srai_epi16(_mm_unpackhi_epi8(bytes, bytes), 8);
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(offsets + 2 * test), _mm_madd_epi16(low, weights));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(offsets + 2 * test + 4), _mm_madd_epi16(high, weights));
+    }
   }
 #endif
   for (; test < 256; ++test) {
