@@ -257,6 +257,11 @@ std::vector<SpecProblem> FindSpecProblems(const MissionSpec& spec,
   if (spec.planner().map_source() == uavrecon::v1::DENSE && !spec.dense().enabled()) {
     check.Add("planner.map_source", "DENSE needs the dense model: dense.enabled is false");
   }
+  if (spec.dense().enabled() &&
+      spec.dense().block_size_px() >= std::min(spec.camera().width_px(), spec.camera().height_px())) {
+    check.Add("dense.block_size_px", absl::StrCat("must be smaller than the camera's ", spec.camera().width_px(), " x ",
+                                                  spec.camera().height_px(), " px, got ", spec.dense().block_size_px()));
+  }
   if (spec.planner().strategy() == uavrecon::v1::COVERAGE_NBV && !spec.dense().enabled()) {
     check.Add("planner.strategy", "COVERAGE_NBV plans on the dense model's depth maps: dense.enabled is false");
   }

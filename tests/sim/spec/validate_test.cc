@@ -258,6 +258,16 @@ TEST(ValidateDenseTest, BadNumbersAreNamedWithTheRule) {
   EXPECT_THAT(ProblemPaths(spec), ::testing::Contains("dense.voxel_size_m"));
 }
 
+TEST(ValidateDenseTest, ABlockAsLargeAsTheImageIsNamed) {
+  MissionSpec spec = DefaultMissionSpec();
+  spec.mutable_camera()->set_width_px(64);
+  spec.mutable_camera()->set_height_px(21);
+  spec.mutable_dense()->set_block_size_px(21);
+  EXPECT_THAT(ProblemPaths(spec), ::testing::Contains("dense.block_size_px"));
+  spec.mutable_dense()->set_block_size_px(19);
+  EXPECT_THAT(ProblemPaths(spec), ::testing::Not(::testing::Contains("dense.block_size_px")));
+}
+
 TEST(ValidateDenseTest, AnOffSectionIsNotChecked) {
   MissionSpec spec = DefaultMissionSpec();
   spec.mutable_dense()->Clear();  // enabled false, every number 0
