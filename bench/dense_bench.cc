@@ -1,7 +1,8 @@
 // The dense model's cost (issue 17, docs/dense.md) on 48 rendered 640x480 views of the
 // reference cylinder: a ring of 24 views 4 m from the axis at 1.5 m and one at 3.5 m, facing
 // it, with the true poses. Run on one core: taskset -c 0 build/bench/dense_bench
-// BM_StereoDepth: one pair's depth (StereoBM and our filters). BM_FuseKeyFrames: per iteration
+// BM_StereoDepth: one pair's depth (block matching and our filters). BM_BlockMatch: the block
+// matching alone, OpenCV's StereoBM (0) against ours (1). BM_FuseKeyFrames: per iteration
 // a new model and all 48 keyframes (depth + crop + fusion), counter ms_per_keyframe.
 // BM_ExtractCloud / BM_ExtractMesh: the 48-view model as points with normals / marching cubes,
 // what the end of a mission pays. BM_ExtractPoints: the same points without normals, what
@@ -14,6 +15,8 @@
 #include <benchmark/benchmark.h>
 
 #include "sim/camera/renderer.h"
+#include "base/cpu_features.h"
+#include "sim/dense/block_matcher.h"
 #include "sim/dense/dense_mapper.h"
 #include "sim/dense/stereo_depth.h"
 #include "sim/geometry/pose.h"
@@ -81,6 +84,22 @@ void BM_StereoDepth(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(DepthFromStereo(v.left[0], v.right[0], v.camera, options));
 }
 BENCHMARK(BM_StereoDepth)->Unit(benchmark::kMillisecond);
+
+// The block matcher alone on one pair: arg 0 OpenCV's StereoBM, arg 1 ours (AVX2; skipped on a
+// CPU without it), the same bytes.
+void BM_BlockMatch(benchmark::State& state) {
+  const Views& v = CylinderViews();
+  const StereoDepthOptions depth = StereoDepthOptionsFromSpec(spec::DefaultMissionSpec().dense());
+  const BlockMatchOptions options{depth.num_disparities, depth.block_size_px, depth.uniqueness_ratio_percent,
+                                  depth.texture_threshold};
+  const auto kernel = state.range(0) == 0 ? internal::BlockMatchKernel::kOpenCv : internal::BlockMatchKernel::kAvx2;
+  if (kernel == internal::BlockMatchKernel::kAvx2 && !base::CpuHasAvx2()) {
+    state.SkipWithError("no AVX2 on this CPU");
+    return;
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(internal::MatchBlocksWith(v.left[0], v.right[0], options, kernel));
+}
+BENCHMARK(BM_BlockMatch)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_FuseKeyFrames(benchmark::State& state) {
   const Views& v = CylinderViews();

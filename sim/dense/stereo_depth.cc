@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "absl/strings/str_cat.h"
+#include "sim/dense/block_matcher.h"
 
 namespace uavrecon::dense {
 namespace {
@@ -20,14 +21,9 @@ absl::Status OutOfRange(const char* field, double value, const char* rule) {
       absl::StrCat("dense stereo: ", field, " = ", value, " must be ", rule));
 }
 
-cv::Ptr<cv::StereoBM> MakeMatcher(const StereoDepthOptions& options) {
-  cv::Ptr<cv::StereoBM> matcher = cv::StereoBM::create(options.num_disparities, options.block_size_px);
-  matcher->setMinDisparity(0);
-  matcher->setUniquenessRatio(options.uniqueness_ratio_percent);
-  matcher->setTextureThreshold(options.texture_threshold);
-  matcher->setSpeckleWindowSize(0);  // ours runs after the left-right check, below
-  matcher->setDisp12MaxDiff(-1);
-  return matcher;
+BlockMatchOptions MatcherOptions(const StereoDepthOptions& options) {
+  return BlockMatchOptions{options.num_disparities, options.block_size_px, options.uniqueness_ratio_percent,
+                           options.texture_threshold};
 }
 
 // Drops left disparities the right image's own match does not confirm: the right pixel a left
@@ -116,19 +112,23 @@ absl::StatusOr<cv::Mat> DepthFromStereo(const cv::Mat& left, const cv::Mat& righ
           camera.height_px, " px, got type ", image->type(), " of ", image->cols, "x", image->rows));
     }
   }
+  if (options.block_size_px >= std::min(camera.width_px, camera.height_px)) {  // StereoBM would throw
+    return absl::InvalidArgumentError(absl::StrCat("dense stereo: block_size_px = ", options.block_size_px,
+                                                   " must be smaller than the images' ", camera.width_px, "x",
+                                                   camera.height_px, " px"));
+  }
   if (!(camera.fx_px > 0) || !(camera.baseline_m > 0)) {
     return absl::InvalidArgumentError(absl::StrCat("dense stereo: camera fx_px = ", camera.fx_px,
                                                    " and baseline_m = ", camera.baseline_m,
                                                    " must be positive"));
   }
-  const cv::Ptr<cv::StereoBM> matcher = MakeMatcher(options);
-  cv::Mat disparity;
-  matcher->compute(left, right, disparity);
+  const BlockMatchOptions matcher = MatcherOptions(options);
+  cv::Mat disparity = MatchBlocks(left, right, matcher);
   if (options.max_left_right_difference_px >= 0) {
-    cv::Mat left_mirrored, right_mirrored, right_disparity_mirrored, right_disparity;
+    cv::Mat left_mirrored, right_mirrored, right_disparity;
     cv::flip(left, left_mirrored, 1);
     cv::flip(right, right_mirrored, 1);
-    matcher->compute(right_mirrored, left_mirrored, right_disparity_mirrored);
+    const cv::Mat right_disparity_mirrored = MatchBlocks(right_mirrored, left_mirrored, matcher);
     cv::flip(right_disparity_mirrored, right_disparity, 1);
     CheckLeftRight(right_disparity, options.max_left_right_difference_px, &disparity);
   }

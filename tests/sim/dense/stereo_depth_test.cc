@@ -149,6 +149,16 @@ TEST(StereoDepthTest, RejectsBadOptionsAndImagesNamingTheField) {
   auto wrong = DepthFromStereo(small, small, pair.camera, StereoDepthOptions{});
   ASSERT_FALSE(wrong.ok());
   EXPECT_NE(wrong.status().message().find("10x10"), std::string::npos);
+  // A block as large as a side of the images (which StereoBM would throw on) is an error.
+  geometry::StereoCameraModel tiny = pair.camera;
+  tiny.width_px = 40;
+  tiny.height_px = 21;
+  cv::Mat tiny_image(21, 40, CV_8UC1, cv::Scalar(0));
+  options = StereoDepthOptions{};
+  options.block_size_px = 21;
+  auto too_large = DepthFromStereo(tiny_image, tiny_image, tiny, options);
+  ASSERT_FALSE(too_large.ok());
+  EXPECT_NE(too_large.status().message().find("block_size_px = 21"), std::string::npos);
 }
 
 }  // namespace
