@@ -3,12 +3,17 @@
 #include <cmath>
 #include <algorithm>
 #include <cstdint>
+#include <vector>
 
-#include <opencv2/calib3d.hpp>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <opencv2/imgproc.hpp>
 
 #include "absl/strings/str_cat.h"
 #include "sim/dense/block_matcher.h"
+#include "sim/dense/speckle_filter.h"
 
 namespace uavrecon::dense {
 namespace {
@@ -45,30 +50,85 @@ void CheckLeftRight(const cv::Mat& right_disparity, double max_difference_px, cv
   }
 }
 
+// Whether disparity d has no value or a 4-neighbour n (with a value) more than one pixel off.
+inline bool IsEdge(int d, int left, int right, int up, int down) {
+  if (d <= 0) return true;
+  for (int n : {left, right, up, down}) {
+    if (n > 0 && std::abs(n - d) > kDisparityScale) return true;
+  }
+  return false;
+}
+
+#if defined(__SSE2__)
+// IsEdge for 8 pixels from x on (16-bit lanes; disparities are in [-16, 1024), so the
+// differences fit).
+inline __m128i EdgeLanes(const int16_t* row, const int16_t* up, const int16_t* down, int x) {
+  auto load = [](const int16_t* p) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p)); };
+  const __m128i d = load(row + x), zero = _mm_setzero_si128(), step = _mm_set1_epi16(kDisparityScale);
+  __m128i edge = _mm_cmpgt_epi16(_mm_set1_epi16(1), d);  // d <= 0
+  for (const __m128i n : {load(row + x - 1), load(row + x + 1), load(up + x), load(down + x)}) {
+    const __m128i far = _mm_or_si128(_mm_cmpgt_epi16(_mm_sub_epi16(n, d), step), _mm_cmpgt_epi16(_mm_sub_epi16(d, n), step));
+    edge = _mm_or_si128(edge, _mm_and_si128(_mm_cmpgt_epi16(n, zero), far));
+  }
+  return edge;
+}
+#endif
+
+// The pixels IsEdge marks (1, else 0); the rows beyond the first and last count as copies of
+// them, as do the columns.
+cv::Mat MarkEdges(const cv::Mat& disparity) {
+  cv::Mat edge(disparity.size(), CV_8UC1);
+  const int width = disparity.cols;
+  for (int y = 0; y < disparity.rows; ++y) {
+    const int16_t* row = disparity.ptr<int16_t>(y);
+    const int16_t* up = disparity.ptr<int16_t>(std::max(y - 1, 0));
+    const int16_t* down = disparity.ptr<int16_t>(std::min(y + 1, disparity.rows - 1));
+    uint8_t* e = edge.ptr<uint8_t>(y);
+    auto mark = [&](int x) {
+      e[x] = IsEdge(row[x], row[std::max(x - 1, 0)], row[std::min(x + 1, width - 1)], up[x], down[x]) ? 1 : 0;
+    };
+    mark(0);
+    int x = 1;
+#if defined(__SSE2__)
+    for (; x + 8 < width; x += 8) {
+      const __m128i lanes = EdgeLanes(row, up, down, x);
+      _mm_storel_epi64(reinterpret_cast<__m128i*>(e + x), _mm_and_si128(_mm_packs_epi16(lanes, lanes), _mm_set1_epi8(1)));
+    }
+#endif
+    for (; x < width; ++x) mark(x);
+  }
+  return edge;
+}
+
 // Drops disparities within `margin_px` of a pixel without one or of a step of more than one
 // pixel to a 4-neighbour (a silhouette: the nearer surface is smeared across it).
 void DropNearEdges(int margin_px, cv::Mat* disparity) {
-  cv::Mat edge(disparity->size(), CV_8UC1, cv::Scalar(0));
-  const int step = kDisparityScale;
-  for (int y = 0; y < disparity->rows; ++y) {
-    const int16_t* row = disparity->ptr<int16_t>(y);
-    const int16_t* up = disparity->ptr<int16_t>(std::max(y - 1, 0));
-    const int16_t* down = disparity->ptr<int16_t>(std::min(y + 1, disparity->rows - 1));
-    uint8_t* e = edge.ptr<uint8_t>(y);
-    for (int x = 0; x < disparity->cols; ++x) {
-      const int d = row[x];
-      if (d <= 0) {
-        e[x] = 1;
-        continue;
-      }
-      const int left = row[std::max(x - 1, 0)], right = row[std::min(x + 1, disparity->cols - 1)];
-      for (int n : {left, right, static_cast<int>(up[x]), static_cast<int>(down[x])}) {
-        if (n > 0 && std::abs(n - d) > step) e[x] = 1;
-      }
-    }
-  }
+  cv::Mat edge = MarkEdges(*disparity);
   cv::dilate(edge, edge, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * margin_px + 1, 2 * margin_px + 1)));
   disparity->setTo(kNoDisparity, edge);
+}
+
+// z = f b / d for each positive disparity d (in StereoBM's 1/16 px), 0 where outside
+// [min_depth_m, max_depth_m] or d <= 0: a table over every value StereoBM gives, filled with
+// the division the depth of each pixel used to take, so it is the same float.
+cv::Mat DepthFromDisparity(const cv::Mat& disparity, const geometry::StereoCameraModel& camera,
+                           const StereoDepthOptions& options) {
+  double max_value = 0;
+  cv::minMaxLoc(disparity, nullptr, &max_value);
+  const int top = std::max(static_cast<int>(max_value), 0);
+  std::vector<float> depth_of(static_cast<size_t>(top) + 1, 0.0f);
+  const double bf_scaled = camera.bf() * kDisparityScale;
+  for (int d = 1; d <= top; ++d) {
+    const double depth_m = bf_scaled / d;
+    if (depth_m >= options.min_depth_m && depth_m <= options.max_depth_m) depth_of[d] = static_cast<float>(depth_m);
+  }
+  cv::Mat depth(disparity.size(), CV_32FC1);
+  for (int y = 0; y < disparity.rows; ++y) {
+    const int16_t* d = disparity.ptr<int16_t>(y);
+    float* z = depth.ptr<float>(y);
+    for (int x = 0; x < disparity.cols; ++x) z[x] = depth_of[std::max<int>(d[x], 0)];
+  }
+  return depth;
 }
 
 }  // namespace
@@ -133,22 +193,10 @@ absl::StatusOr<cv::Mat> DepthFromStereo(const cv::Mat& left, const cv::Mat& righ
     CheckLeftRight(right_disparity, options.max_left_right_difference_px, &disparity);
   }
   if (options.speckle_window_px > 0) {
-    cv::filterSpeckles(disparity, kNoDisparity, options.speckle_window_px,
-                       options.speckle_range_px * kDisparityScale);
+    FilterSpeckles(kNoDisparity, options.speckle_window_px, options.speckle_range_px * kDisparityScale, &disparity);
   }
   if (options.edge_margin_px > 0) DropNearEdges(options.edge_margin_px, &disparity);
-  cv::Mat depth(disparity.size(), CV_32FC1, cv::Scalar(0));
-  const double bf_scaled = camera.bf() * kDisparityScale;
-  for (int y = 0; y < disparity.rows; ++y) {
-    const int16_t* d = disparity.ptr<int16_t>(y);
-    float* z = depth.ptr<float>(y);
-    for (int x = 0; x < disparity.cols; ++x) {
-      if (d[x] <= 0) continue;
-      const double depth_m = bf_scaled / d[x];
-      if (depth_m >= options.min_depth_m && depth_m <= options.max_depth_m) z[x] = static_cast<float>(depth_m);
-    }
-  }
-  return depth;
+  return DepthFromDisparity(disparity, camera, options);
 }
 
 }  // namespace uavrecon::dense

@@ -9,6 +9,9 @@
 #include <memory>
 #include <vector>
 
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
 #include "gtest/gtest.h"
 #include "tests/sim/dense/facing_views.h"
 
@@ -130,6 +133,59 @@ TEST(StereoDepthTest, SameImagesGiveTheSameDepthBitForBit) {
   auto b = DepthFromStereo(pair.frame.left, pair.frame.right, pair.camera, StereoDepthOptions{});
   ASSERT_TRUE(a.ok() && b.ok());
   EXPECT_EQ(cv::norm(*a, *b, cv::NORM_INF), 0.0);
+}
+
+// The plain form of DepthFromStereo without the left-right check: OpenCV's StereoBM and
+// speckle filter, the edge test pixel by pixel, a division per depth. Ours gives its bytes.
+cv::Mat ReferenceDepth(const cv::Mat& left, const cv::Mat& right, const geometry::StereoCameraModel& camera,
+                       const StereoDepthOptions& o) {
+  cv::Ptr<cv::StereoBM> matcher = cv::StereoBM::create(o.num_disparities, o.block_size_px);
+  matcher->setUniquenessRatio(o.uniqueness_ratio_percent);
+  matcher->setTextureThreshold(o.texture_threshold);
+  matcher->setSpeckleWindowSize(0);
+  cv::Mat d;
+  matcher->compute(left, right, d);
+  cv::filterSpeckles(d, -16, o.speckle_window_px, o.speckle_range_px * 16);
+  cv::Mat edge(d.size(), CV_8UC1, cv::Scalar(0));
+  for (int y = 0; y < d.rows; ++y) {
+    for (int x = 0; x < d.cols; ++x) {
+      const int v = d.at<int16_t>(y, x);
+      bool is_edge = v <= 0;
+      for (const cv::Point n : {cv::Point(x - 1, y), cv::Point(x + 1, y), cv::Point(x, y - 1), cv::Point(x, y + 1)}) {
+        const int w = d.at<int16_t>(std::clamp(n.y, 0, d.rows - 1), std::clamp(n.x, 0, d.cols - 1));
+        if (w > 0 && std::abs(w - v) > 16) is_edge = true;
+      }
+      edge.at<uint8_t>(y, x) = is_edge ? 1 : 0;
+    }
+  }
+  const int side = 2 * o.edge_margin_px + 1;
+  cv::dilate(edge, edge, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(side, side)));
+  d.setTo(-16, edge);
+  cv::Mat depth(d.size(), CV_32FC1, cv::Scalar(0));
+  for (int y = 0; y < d.rows; ++y) {
+    for (int x = 0; x < d.cols; ++x) {
+      const int v = d.at<int16_t>(y, x);
+      if (v <= 0) continue;
+      const double z = camera.bf() * 16 / v;
+      if (z >= o.min_depth_m && z <= o.max_depth_m) depth.at<float>(y, x) = static_cast<float>(z);
+    }
+  }
+  return depth;
+}
+
+TEST(StereoDepthTest, GivesTheBytesOfOpenCvsMatcherAndThePlainFilters) {
+  const Pair near = RenderPair(2.5, 1.5), far = RenderPair(4.0, 2.0);
+  for (const Pair* pair : {&near, &far}) {
+    for (int margin : {1, 5}) {
+      StereoDepthOptions options;
+      options.edge_margin_px = margin;
+      auto depth = DepthFromStereo(pair->frame.left, pair->frame.right, pair->camera, options);
+      ASSERT_TRUE(depth.ok());
+      const cv::Mat expected = ReferenceDepth(pair->frame.left, pair->frame.right, pair->camera, options);
+      EXPECT_EQ(cv::countNonZero(*depth != expected), 0) << "margin " << margin;
+      EXPECT_GT(cv::countNonZero(expected), 10000);
+    }
+  }
 }
 
 TEST(StereoDepthTest, RejectsBadOptionsAndImagesNamingTheField) {
