@@ -12,6 +12,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "sim/camera/round_object.h"
+#include "sim/camera/row_classes.h"
 #include "sim/camera/shading.h"
 #include "sim/spec/validate.h"
 
@@ -90,7 +91,21 @@ void SampleTextured(const world::Texture& texture, const internal::TexturedHit* 
   static_assert(sizeof(internal::TexturedHit) == 4 * sizeof(float) && offsetof(internal::TexturedHit, u_m) == 0 &&
                 offsetof(internal::TexturedHit, v_m) == 4 && offsetof(internal::TexturedHit, lod) == 8);
   texture.SampleAtLodInterleaved(&hits[0].u_m, count, albedo);
-  for (int i = 0; i < count; ++i) image_row[x[i]] = internal::ToGrey(albedo[i] * hits[i].light);
+  int i = 0;
+#if defined(__SSE4_1__)
+  for (; i + 4 <= count; i += 4) {  // ToGrey's arithmetic four at a time
+    const __m128 light = _mm_setr_ps(hits[i].light, hits[i + 1].light, hits[i + 2].light, hits[i + 3].light);
+    const __m128 level = _mm_min_ps(_mm_max_ps(_mm_mul_ps(_mm_set1_ps(255.0f), _mm_mul_ps(_mm_loadu_ps(albedo + i), light)),
+                                               _mm_setzero_ps()),
+                                    _mm_set1_ps(255.0f));
+    const __m128i grey = _mm_cvttps_epi32(_mm_add_ps(level, _mm_set1_ps(0.5f)));
+    image_row[x[i]] = static_cast<uint8_t>(_mm_cvtsi128_si32(grey));
+    image_row[x[i + 1]] = static_cast<uint8_t>(_mm_extract_epi32(grey, 1));
+    image_row[x[i + 2]] = static_cast<uint8_t>(_mm_extract_epi32(grey, 2));
+    image_row[x[i + 3]] = static_cast<uint8_t>(_mm_extract_epi32(grey, 3));
+  }
+#endif
+  for (; i < count; ++i) image_row[x[i]] = internal::ToGrey(albedo[i] * hits[i].light);
 }
 
 }  // namespace
@@ -209,7 +224,7 @@ void StereoRenderer::RenderView(const Eigen::Isometry3d& T_world_camera, bool wi
   std::vector<float> albedo(width);
   internal::RowRays row(width);
   const internal::RoundObject* round = shading_->round ? &*shading_->round : nullptr;
-  internal::RowSurfaces round_surface(round != nullptr ? width : 0);
+  internal::RowSurfaces surfaces(width);  // the object's hits of the row: round or a mesh's
   Packet packet;
   for (int ty = 0; ty < height; ty += kTile) {
     const int rows = std::min(kTile, height - ty);
@@ -251,41 +266,29 @@ void StereoRenderer::RenderView(const Eigen::Isometry3d& T_world_camera, bool wi
       internal::TraceRowToGround(shading_->shade, rays.origin, base, rays.column[0], a.data(), width, &row);
       if (round != nullptr && y >= rect_y0 && y < rect_y1) {
         internal::IntersectRoundObjectRow(*round, rays.origin, row.dx.data(), row.dy.data(), row.dz.data(), rect_x0,
-                                          rect_x1, row_t, &round_surface);
-        internal::PrepareSurfaceRow(shading_->shade, row, row_t, rect_x0, rect_x1, &round_surface);
+                                          rect_x1, row_t, &surfaces);
+        internal::PrepareSurfaceRow(shading_->shade, row, row_t, rect_x0, rect_x1, &surfaces);
       }
-      int object_count = 0, ground_count = 0;
-      for (int x = 0; x < width; ++x) {
-        const float ground_t = row.ground_t[x];
-        const float t = row_t[x];
-        SampleClass surface = SampleClass::kSky;
-        float depth = kInf;
-        if (t < ground_t) {
-          surface = SampleClass::kObject;
-          depth = t;
-          object_hits[object_count] =
-              round != nullptr
-                  ? internal::TexturedHit{round_surface.u_m[x], round_surface.v_m[x], round_surface.lod[x],
-                                          round_surface.light[x]}
-                  : internal::PrepareObject(shading_->shade, row.dx[x], row.dy[x], row.dz[x], row.inverse_norm[x], t,
-                                            row_prim[x], row_u[x], row_v[x]);
-          object_x[object_count++] = x;
-        } else if (ground_t < kInf) {
-          surface = SampleClass::kGround;
-          depth = ground_t;
-          const float gx = row.ground_x[x], gy = row.ground_y[x];
-          if (std::abs(gx) <= shading_->shade.ground_half_m && std::abs(gy) <= shading_->shade.ground_half_m) {
-            ground_hits[ground_count] = {gx, gy, row.ground_lod[x], shading_->shade.ground_light};
-            ground_x[ground_count++] = x;
-          } else {
-            image_row[x] = internal::ToGrey(shading_->shade.ground_plain_albedo * shading_->shade.ground_light);
-          }
-        } else {
-          image_row[x] = internal::ToGrey(shading_->shade.sky);
+      if (round == nullptr) {
+        // A mesh's hits, per column in front of the ground, laid out as the round object's.
+        for (int x = 0; rows_may_see_object && x < width; ++x) {
+          if (!(row_t[x] < row.ground_t[x])) continue;
+          const internal::TexturedHit hit = internal::PrepareObject(
+              shading_->shade, row.dx[x], row.dy[x], row.dz[x], row.inverse_norm[x], row_t[x], row_prim[x], row_u[x],
+              row_v[x]);
+          surfaces.u_m[x] = hit.u_m, surfaces.v_m[x] = hit.v_m, surfaces.lod[x] = hit.lod, surfaces.light[x] = hit.light;
         }
-        class_row[x] = static_cast<uint8_t>(surface);
-        if (depth_row != nullptr) depth_row[x] = depth;
       }
+      internal::ClassifiedRow classified;
+      classified.image_row = image_row;
+      classified.class_row = class_row;
+      classified.depth_row = depth_row;
+      classified.object_hits = object_hits.data();
+      classified.object_x = object_x.data();
+      classified.ground_hits = ground_hits.data();
+      classified.ground_x = ground_x.data();
+      internal::ClassifyRow(shading_->shade, row, row_t, &surfaces, width, true, &classified);
+      const int object_count = classified.object_count, ground_count = classified.ground_count;
       SampleTextured(*shading_->shade.object_texture, object_hits.data(), object_x.data(), object_count,
                      albedo.data(), image_row);
       if (ground_count > 0) {
