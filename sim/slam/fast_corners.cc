@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <vector>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -75,10 +76,22 @@ int ScoreFastRowSse2(const uint8_t* pixels, const int* steps, int width, int min
 #endif
 }
 
+int FastCornerMasksSse2(const uint8_t* row, const uint8_t* above, const uint8_t* below, int x0, int x1,
+                        int threshold, bool neighbours, uint32_t* candidates, uint32_t* beats) {
+#if defined(__SSE2__)
+  CornerMasksRowLanes<Sse2Bytes>(row, above, below, x0, x1, threshold, neighbours, candidates, beats);
+  return Sse2Bytes::kLanes;
+#else
+  (void)row, (void)above, (void)below, (void)x0, (void)x1, (void)threshold, (void)neighbours, (void)candidates,
+      (void)beats;
+  return 0;
+#endif
+}
+
 }  // namespace internal
 
 FastScores::FastScores(const cv::Mat& image, const cv::Rect& area, int min_threshold)
-    : area_(area), scores_(area.height + 2, area.width + 18, CV_8UC1, cv::Scalar(0)) {
+    : area_(area), scores_(area.height + 2, area.width + 2 + 32, CV_8UC1, cv::Scalar(0)) {
   UAVRECON_CHECK(image.type() == CV_8UC1);
   UAVRECON_CHECK(area.x >= 3 && area.y >= 3 && area.x + area.width <= image.cols - 3 &&
                  area.y + area.height <= image.rows - 3);
@@ -108,6 +121,15 @@ void FastScores::AppendCorners(const cv::Rect& window, int threshold, std::vecto
   // Window coordinates in scores_ (which has a 1 px frame).
   const int x0 = window.x - area_.x + 1, x1 = x0 + window.width;
   const int y0 = window.y - area_.y + 1, y1 = y0 + window.height;
+  const bool avx2 = base::CpuHasAvx2();
+  // The row's block masks: on the stack for windows up to 1008 px wide (a call per fallback
+  // cell must not allocate), else on the heap.
+  constexpr int kStackBlocks = 64;
+  const int blocks = window.width / 16 + 1;
+  uint32_t stack_masks[2 * kStackBlocks];
+  std::vector<uint32_t> heap_masks(blocks > kStackBlocks ? 2 * blocks : 0);
+  uint32_t* const candidates = blocks > kStackBlocks ? heap_masks.data() : stack_masks;
+  uint32_t* const beats = candidates + (blocks > kStackBlocks ? blocks : kStackBlocks);
   auto emit = [&](int x, int y, uint8_t s) {
     corners->emplace_back(static_cast<float>(x - 1 + area_.x), static_cast<float>(y - 1 + area_.y), 7.f, -1.f,
                           static_cast<float>(s));
@@ -127,34 +149,24 @@ void FastScores::AppendCorners(const cv::Rect& window, int threshold, std::vecto
       emit(x, y, s);
     };
     int x = x0;
-#if defined(__SSE2__)
-    // 16 at a time, the last block masked to the window: lanes reaching the threshold, and
-    // whether each beats all 8 neighbours. Inside the window that is the answer; on its border,
-    // where some neighbours do not count, `consider` decides. (Loads may run up to 16 bytes
-    // past the window, into the spare zero columns of scores_: those lanes are masked.)
+    // Block by block (32 or 16 columns), the last masked to the window: lanes reaching the
+    // threshold, and whether each beats all 8 neighbours. Inside the window that is the
+    // answer; on its border, where some neighbours do not count, `consider` decides. (Loads
+    // may run up to 32 bytes past the window, into the spare zero columns of scores_: those
+    // lanes are masked.)
     const bool border_row = y == y0 || y + 1 == y1;
-    const __m128i t = _mm_set1_epi8(static_cast<char>(threshold));
-    auto load = [](const uint8_t* p) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p)); };
-    for (; x < x1; x += 16) {
-      const int lanes = std::min(16, x1 - x);
-      const unsigned in_window = lanes == 16 ? 0xffffu : (1u << lanes) - 1;
-      const __m128i s = load(row + x);
-      const unsigned candidates =
-          static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(_mm_max_epu8(s, t), s))) & in_window;
-      if (candidates == 0) continue;
-      unsigned on_border = 0xffffu;
-      unsigned beats = 0;
-      if (!border_row) {
-        __m128i neighbours = _mm_max_epu8(load(row + x - 1), load(row + x + 1));
-        for (const uint8_t* r : {above, below}) {
-          neighbours = _mm_max_epu8(neighbours, _mm_max_epu8(load(r + x - 1), load(r + x)));
-          neighbours = _mm_max_epu8(neighbours, load(r + x + 1));
-        }
-        const __m128i beaten = _mm_cmpeq_epi8(_mm_max_epu8(neighbours, s), neighbours);  // neighbour >= s
-        beats = ~static_cast<unsigned>(_mm_movemask_epi8(beaten)) & 0xffffu;
-        on_border = (x == x0 ? 1u : 0u) | (1u << (lanes - 1) & (x + lanes == x1 ? 0xffffu : 0u));
-      }
-      for (unsigned todo = candidates & (beats | on_border); todo != 0; todo &= todo - 1) {
+    const int lanes = avx2 ? internal::FastCornerMasksAvx2(row, above, below, x0, x1, threshold, !border_row,
+                                                          candidates, beats)
+                           : internal::FastCornerMasksSse2(row, above, below, x0, x1, threshold, !border_row,
+                                                          candidates, beats);
+    for (int b = 0; lanes > 0 && x < x1; x += lanes, ++b) {
+      const int n = std::min(lanes, x1 - x);
+      const uint32_t in_window = n == 32 ? 0xffffffffu : (1u << n) - 1;
+      const uint32_t found = candidates[b] & in_window;
+      if (found == 0) continue;
+      const uint32_t on_border =
+          border_row ? 0xffffffffu : ((x == x0 ? 1u : 0u) | (x + n == x1 ? 1u << (n - 1) : 0u));
+      for (uint32_t todo = found & (beats[b] | on_border); todo != 0; todo &= todo - 1) {
         const int lane = __builtin_ctz(todo);
         if ((on_border >> lane) & 1u) {
           consider(x + lane);
@@ -163,7 +175,6 @@ void FastScores::AppendCorners(const cv::Rect& window, int threshold, std::vecto
         }
       }
     }
-#endif
     for (; x < x1; ++x) consider(x);
   }
 }

@@ -41,8 +41,8 @@ class FastScores {
 
  private:
   cv::Rect area_;
-  // CV_8UC1, area_'s size plus a 1 px frame of zeros and 16 more zero columns on the right, so
-  // that a pixel's 8 neighbours can be loaded 16 at a time anywhere in the area without
+  // CV_8UC1, area_'s size plus a 1 px frame of zeros and 32 more zero columns on the right, so
+  // that a pixel's 8 neighbours can be loaded 32 at a time anywhere in the area without
   // leaving their row.
   cv::Mat scores_;
 };

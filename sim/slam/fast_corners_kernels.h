@@ -15,6 +15,14 @@ int ScoreFastRowScalar(const uint8_t* pixels, const int* steps, int width, int m
 int ScoreFastRowSse2(const uint8_t* pixels, const int* steps, int width, int min_threshold, uint8_t* out);
 int ScoreFastRowAvx2(const uint8_t* pixels, const int* steps, int width, int min_threshold, uint8_t* out);
 
+// AppendCorners' per-block masks of one score row (CornerMasksRowLanes in
+// fast_corners_lanes.h); each returns its block width (16 for SSE2, 32 for AVX2), or 0, doing
+// nothing, when the build cannot make it. The AVX2 one requires base::CpuHasAvx2().
+int FastCornerMasksSse2(const uint8_t* row, const uint8_t* above, const uint8_t* below, int x0, int x1,
+                        int threshold, bool neighbours, uint32_t* candidates, uint32_t* beats);
+int FastCornerMasksAvx2(const uint8_t* row, const uint8_t* above, const uint8_t* below, int x0, int x1,
+                        int threshold, bool neighbours, uint32_t* candidates, uint32_t* beats);
+
 }  // namespace uavrecon::slam::internal
 
 #endif  // UAVRECON_SIM_SLAM_FAST_CORNERS_KERNELS_H_

@@ -1,4 +1,4 @@
-// FastScores' score kernel (fast_corners.h) written once over a lane type: SSE2's 16 bytes
+// FastScores' score and corner-mask kernels (fast_corners.h) written once over a lane type: SSE2's 16 bytes
 // (fast_corners.cc) and AVX2's 32 (fast_corners_avx2.cc, the one file built with -mavx2,
 // called only when the CPU has AVX2). Integer operations only, so every kernel gives the
 // scalar score's bits.
@@ -35,6 +35,7 @@ struct Sse2Bytes {
   static V And(V a, V b) { return _mm_and_si128(a, b); }
   static V Equal(V a, V b) { return _mm_cmpeq_epi8(a, b); }
   static bool AllSet(V mask) { return _mm_movemask_epi8(mask) == 0xffff; }
+  static uint32_t Bits(V mask) { return static_cast<uint32_t>(_mm_movemask_epi8(mask)); }
 };
 #endif
 
@@ -52,6 +53,7 @@ struct Avx2Bytes {
   static V And(V a, V b) { return _mm256_and_si256(a, b); }
   static V Equal(V a, V b) { return _mm256_cmpeq_epi8(a, b); }
   static bool AllSet(V mask) { return _mm256_movemask_epi8(mask) == -1; }
+  static uint32_t Bits(V mask) { return static_cast<uint32_t>(_mm256_movemask_epi8(mask)); }
 };
 #endif
 
@@ -111,6 +113,28 @@ int ScoreRowLanes(const uint8_t* pixels, const int* steps, int width, int min_th
   int x = 0;
   for (; x + L::kLanes <= width; x += L::kLanes) ScoreLanes<L>(pixels + x, steps, threshold, out + x);
   return x;
+}
+
+// AppendCorners' tests on blocks of L::kLanes columns of a score row: for the block from
+// column x0 + b * kLanes, bit i of candidates[b] says the score reaches `threshold`, and with
+// `neighbours` bit i of beats[b] says it exceeds all 8 neighbours (else beats[b] is 0). Blocks
+// [0, ceil((x1 - x0) / kLanes)); the last may run past x1 (its extra bits mean nothing), and
+// loads reach kLanes columns past x1 and one before x0 in all three rows.
+template <class L>
+void CornerMasksRowLanes(const uint8_t* row, const uint8_t* above, const uint8_t* below, int x0, int x1,
+                         int threshold, bool neighbours, uint32_t* candidates, uint32_t* beats) {
+  using V = typename L::V;
+  const V t = L::Set(threshold);
+  for (int x = x0, b = 0; x < x1; x += L::kLanes, ++b) {
+    const V s = L::Load(row + x);
+    candidates[b] = L::Bits(L::Equal(L::Max(s, t), s));
+    beats[b] = 0;
+    if (candidates[b] == 0 || !neighbours) continue;
+    V n = L::Max(L::Load(row + x - 1), L::Load(row + x + 1));
+    n = L::Max(n, L::Max(L::Max(L::Load(above + x - 1), L::Load(above + x)), L::Load(above + x + 1)));
+    n = L::Max(n, L::Max(L::Max(L::Load(below + x - 1), L::Load(below + x)), L::Load(below + x + 1)));
+    beats[b] = ~L::Bits(L::Equal(L::Max(n, s), n));  // not (a neighbour >= s)
+  }
 }
 
 }  // namespace

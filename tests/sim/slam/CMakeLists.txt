@@ -5,7 +5,7 @@ uavrecon_test(uavrecon_sim_slam_test
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   add_test(NAME uavrecon_sim_slam_avx2_file_exports_only_its_kernel
            COMMAND ${PROJECT_SOURCE_DIR}/tests/avx2_file_exports_only_its_kernel.sh $<TARGET_FILE:uavrecon_sim_slam>
-                   fast_corners_avx2.cc.o ScoreFastRowAvx2)
+                   fast_corners_avx2.cc.o "ScoreFastRowAvx2|FastCornerMasksAvx2")
   add_test(NAME uavrecon_sim_slam_blur_avx2_file_exports_only_its_kernel
            COMMAND ${PROJECT_SOURCE_DIR}/tests/avx2_file_exports_only_its_kernel.sh $<TARGET_FILE:uavrecon_sim_slam>
                    descriptor_blur_avx2.cc.o BlurImageAvx2)

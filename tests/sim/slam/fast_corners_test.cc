@@ -152,5 +152,44 @@ TEST(FastScoresTest, VectorKernelsScoreLikeTheScalarOne) {
   EXPECT_GT(compared, 80000);
 }
 
+TEST(FastScoresTest, CornerMaskKernelsFollowTheirDefinition) {
+  using Kernel = int (*)(const uint8_t*, const uint8_t*, const uint8_t*, int, int, int, bool, uint32_t*, uint32_t*);
+  std::vector<std::pair<std::string, Kernel>> kernels = {{"SSE2", &internal::FastCornerMasksSse2}};
+  if (base::CpuHasAvx2()) kernels.emplace_back("AVX2", &internal::FastCornerMasksAvx2);
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> score(0, 40);
+  constexpr int kWidth = 150, kPad = 40;
+  std::vector<uint8_t> rows(3 * (kWidth + 2 * kPad));
+  for (uint8_t& v : rows) v = static_cast<uint8_t>(score(rng) < 30 ? 0 : score(rng));  // sparse, tied scores
+  const uint8_t* above = rows.data() + kPad;
+  const uint8_t* row = above + kWidth + 2 * kPad;
+  const uint8_t* below = row + kWidth + 2 * kPad;
+  int checked = 0;
+  for (const auto& [name, kernel] : kernels) {
+    for (const auto& [x0, x1] : {std::pair{1, 149}, std::pair{5, 40}, std::pair{30, 33}, std::pair{17, 97}}) {
+      for (const int threshold : {1, 12, 35}) {
+        for (const bool neighbours : {false, true}) {
+          uint32_t candidates[16], beats[16];
+          const int lanes = kernel(row, above, below, x0, x1, threshold, neighbours, candidates, beats);
+          ASSERT_GT(lanes, 0) << name;
+          for (int x = x0; x < x1; ++x) {
+            const int b = (x - x0) / lanes, lane = (x - x0) % lanes;
+            const int s = row[x];
+            ASSERT_EQ((candidates[b] >> lane) & 1u, s >= threshold ? 1u : 0u) << name << " x " << x;
+            if (!neighbours || s < threshold) continue;
+            bool beats_all = true;
+            for (int n = x - 1; n <= x + 1; ++n) {
+              beats_all = beats_all && above[n] < s && below[n] < s && (n == x || row[n] < s);
+            }
+            ASSERT_EQ((beats[b] >> lane) & 1u, beats_all ? 1u : 0u) << name << " x " << x;
+            ++checked;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(checked, 200);
+}
+
 }  // namespace
 }  // namespace uavrecon::slam
