@@ -8,9 +8,9 @@
 // findStereoCorrespondenceBM_SIMD); the order of the work is ours:
 // - The sums are exact integers, so any order gives them. OpenCV walks each column over a
 //   stripe of rows and keeps the window's per-pixel differences in a ring of 12 columns
-//   (130 KiB at 64 disparities); we recompute the difference leaving the window instead (two
-//   instructions per 16 disparities) and walk bands of kBlockMatchBandRows rows, so the
-//   running column sums stay in the first-level cache.
+//   (130 KiB at 64 disparities); we recompute the difference leaving the window instead (a
+//   load, a subtraction and an absolute value per 16 disparities) and walk bands of
+//   kBlockMatchBandRows rows, so the running column sums stay in the first-level cache.
 // - 16 disparities per vector, the window's sum of every disparity held in registers.
 // - Ties: OpenCV's lanes keep the first (lowest index d, the largest disparity) of equal
 //   minima and its reduction takes the lowest index among them; we take the lowest set bit of
@@ -116,15 +116,19 @@ inline int FirstLaneEqualTo(const __m256i (&sad)[G], int minimum) {
 }
 
 // StereoBM's decision for one pixel from its window's sums `sad` of the G * 16 disparities
-// (index d: disparity G * 16 - 1 - d) and texture sum `texture`, without branches on the data
-// (which the CPU could not predict): every test is computed and the result selected.
+// (index d: disparity G * 16 - 1 - d) and texture sum `texture`, in StereoBM's order: the
+// texture test, the uniqueness test, the sub-pixel fit. (A branch-free form that computed all
+// three for every pixel and selected the result was slower: 4.12 against 3.79 ms a pair.)
+// Inlined, so that the sums stay in registers.
 template <int G>
 __attribute__((always_inline)) inline int16_t Decide(const __m256i (&sad)[G], int texture, const BlockMatchJob& job) {
+  constexpr int kTop = G * 16 - 1;
+  if (texture < job.texture_threshold) return kBlockMatchFiltered;
   __m256i lowest = sad[0];
   for (int g = 1; g < G; ++g) lowest = _mm256_min_epu16(lowest, sad[g]);
   const int minimum = ReduceMinU16(lowest);
-  const int best = FirstLaneEqualTo<G>(sad, minimum);
-  if (texture < job.texture_threshold) return kBlockMatchFiltered;
+  const int first = FirstLaneEqualTo<G>(sad, minimum);
+  const int best = first < kTop ? first : kTop;  // always `first`: a lane holds the minimum
   if (job.uniqueness_ratio_percent > 0) {
     // Filtered if a disparity other than the best and its two neighbours costs at most thresh.
     const int thresh = minimum + minimum * job.uniqueness_ratio_percent / 100;
@@ -141,7 +145,6 @@ __attribute__((always_inline)) inline int16_t Decide(const __m256i (&sad)[G], in
   // [-128, 128] (the best is the minimum, so the denominator is at least 2 |p - n|), and a
   // double division truncates to the same integer: a quotient that is not an integer is at
   // least 1 / denominator (> 1e-5) from one, far above the division's rounding error.
-  constexpr int kTop = G * 16 - 1;
   alignas(32) uint16_t costs[G * 16];
   for (int g = 0; g < G; ++g) _mm256_store_si256(reinterpret_cast<__m256i*>(costs + 16 * g), sad[g]);
   const bool inner = best > 0 && best < kTop;
@@ -150,8 +153,7 @@ __attribute__((always_inline)) inline int16_t Decide(const __m256i (&sad)[G], in
   const int fraction = denominator != 0
                            ? static_cast<int>(static_cast<double>((p - n) * 256) / static_cast<double>(denominator))
                            : 0;
-  const auto disparity = static_cast<int16_t>(((kTop - best) * 256 + fraction + 15) >> 4);
-  return disparity;
+  return static_cast<int16_t>(((kTop - best) * 256 + fraction + 15) >> 4);
 }
 
 // One column's pass down the band: the column sums take column `add` (and lose column `sub`
