@@ -2,6 +2,7 @@
 
 #include <utility>
 
+#include "absl/strings/str_cat.h"
 #include "sim/spec/validate.h"
 
 namespace uavrecon::dense {
@@ -64,18 +65,33 @@ cv::Mat DenseMapper::Metres(const cv::Mat& depth_mm) {
   return depth_m;
 }
 
+absl::StatusOr<cv::Mat> DenseMapper::StereoDepth(const cv::Mat& left, const cv::Mat& right) const {
+  return DepthFromStereo(left, right, camera_, depth_options_);
+}
+
 absl::Status DenseMapper::AddKeyFrame(double timestamp_s, const cv::Mat& left, const cv::Mat& right,
                                       const Eigen::Isometry3d& T_world_camera, cv::Mat* stereo_depth_m) {
   if (stereo_depth_m != nullptr) stereo_depth_m->release();
-  absl::StatusOr<cv::Mat> depth_m = DepthFromStereo(left, right, camera_, depth_options_);
+  absl::StatusOr<cv::Mat> depth_m = StereoDepth(left, right);
   if (!depth_m.ok()) return depth_m.status();
-  if (stereo_depth_m != nullptr) *stereo_depth_m = depth_m->clone();
+  return AddKeyFrameDepth(timestamp_s, *std::move(depth_m), T_world_camera, stereo_depth_m);
+}
+
+absl::Status DenseMapper::AddKeyFrameDepth(double timestamp_s, cv::Mat depth_m, const Eigen::Isometry3d& T_world_camera,
+                                           cv::Mat* stereo_depth_m) {
+  if (stereo_depth_m != nullptr) stereo_depth_m->release();
+  if (depth_m.type() != CV_32FC1 || depth_m.cols != camera_.width_px || depth_m.rows != camera_.height_px) {
+    return absl::InvalidArgumentError(absl::StrCat("dense keyframe: depth must be CV_32FC1 of the camera's ",
+                                                   camera_.width_px, "x", camera_.height_px, " px, got type ",
+                                                   depth_m.type(), " of ", depth_m.cols, "x", depth_m.rows));
+  }
+  if (stereo_depth_m != nullptr) *stereo_depth_m = depth_m.clone();
   // Kept in millimetres, and fused from the kept copy, so a re-fusion with the same poses
   // gives the same volume.
-  KeepInsideRegion(T_world_camera, &*depth_m);
-  if (cv::countNonZero(*depth_m) == 0) return absl::OkStatus();  // nothing of the object in view
+  KeepInsideRegion(T_world_camera, &depth_m);
+  if (cv::countNonZero(depth_m) == 0) return absl::OkStatus();  // nothing of the object in view
   KeptDepth kept{timestamp_s, T_world_camera, cv::Mat()};
-  depth_m->convertTo(kept.depth_mm, CV_16UC1, 1e3);
+  depth_m.convertTo(kept.depth_mm, CV_16UC1, 1e3);
   if (absl::Status s = model_->Integrate(Metres(kept.depth_mm), T_world_camera); !s.ok()) return s;
   if (!keep_depth_) kept.depth_mm.release();
   kept_.push_back(std::move(kept));

@@ -61,6 +61,18 @@ class DenseMapper {
   absl::Status AddKeyFrame(double timestamp_s, const cv::Mat& left, const cv::Mat& right,
                            const Eigen::Isometry3d& T_world_camera, cv::Mat* stereo_depth_m = nullptr);
 
+  // The pair's depth as AddKeyFrame makes it (DepthFromStereo with the spec's options, CV_32FC1
+  // metres, 0 where none), from the pair alone: const and safe beside AddKeyFrame and
+  // AddKeyFrameDepth on another thread, so that it can be made ahead of SLAM's pose (the
+  // mission makes it while a keyframe is mapped). The errors of AddKeyFrame's images.
+  absl::StatusOr<cv::Mat> StereoDepth(const cv::Mat& left, const cv::Mat& right) const;
+
+  // AddKeyFrame with the pair's StereoDepth already made (`depth_m`, which it consumes): the
+  // same model, bit for bit. INVALID_ARGUMENT for a depth map that is not CV_32FC1 of the
+  // camera's size.
+  absl::Status AddKeyFrameDepth(double timestamp_s, cv::Mat depth_m, const Eigen::Isometry3d& T_world_camera,
+                                cv::Mat* stereo_depth_m = nullptr);
+
   // With refuse_at_end (else a no-op): fuses every kept depth map again, in the order they
   // came, into a new volume: at
   // `final_pose(timestamp_s)` where it has one (the keyframe's final estimate), else at the

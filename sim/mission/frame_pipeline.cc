@@ -40,7 +40,7 @@ FramePipeline::~FramePipeline() {
 }
 
 bool FramePipeline::Process(const vehicle::VehicleState& state, double t_s, int64_t index,
-                            const ApplyTracking& apply, const SlamIdle& idle) {
+                            const ApplyTracking& apply, const SlamIdle& idle, const WhileSlamBusy& busy) {
   const Eigen::Isometry3d T_world_body = state.T_world_body();
   camera::StereoFrame& frame = frames_[buffer_];
   const Eigen::Isometry3d T_world_camera_true = T_world_body * renderer_->T_body_camera();
@@ -73,6 +73,9 @@ bool FramePipeline::Process(const vehicle::VehicleState& state, double t_s, int6
   slam::OrbFeatures left_features = slam_->ExtractFeatures(frame.left);
   times_->orb_s += SecondsSince(orb_start);
   right->Help();
+  // This thread has done the whole right image while the helper never came to it: the helper
+  // is still tracking the frame in flight (mapping a keyframe), so its time is free.
+  if (busy && in_flight_ && right->helpers_entered() == 1) busy(in_flight_->index, *in_flight_->images);
   // The helper's part is done (or it found nothing left), so every chunk is; rethrows the
   // helper's own failure. When it had not begun this image this waits for it to end frame k's
   // tracking, which Settle waits for anyway.

@@ -54,6 +54,12 @@ using ApplyTracking = std::function<bool(const TrackedFrame& frame)>;
 // two threads the helper tracks in the background otherwise). May be empty.
 using SlamIdle = std::function<void()>;
 
+// Called at most once per frame on the calling thread (threads = 2 only) when it has done its
+// share of the next frame while the helper is still tracking frame `index` (mostly: mapping a
+// keyframe), so it would otherwise wait idle. May read that frame's images, which stay valid
+// until the frame is applied, and must not touch SLAM. May be empty.
+using WhileSlamBusy = std::function<void(int64_t index, const camera::StereoFrame& images)>;
+
 class FramePipeline {
  public:
   // `renderer` and `slam` must outlive the pipeline; `times` (render, ORB and SLAM wall time)
@@ -66,9 +72,9 @@ class FramePipeline {
   // Renders frame `index` at sim time `t_s` from the vehicle's true state, calls `apply` for
   // the previous frame (if any), then `idle`, then passes this frame to the sink and to SLAM,
   // leaving its result in flight. Returns false, leaving this frame untracked, as soon as
-  // `apply` does.
+  // `apply` does. `busy` (WhileSlamBusy) may run before the previous frame is applied.
   bool Process(const vehicle::VehicleState& state, double t_s, int64_t index, const ApplyTracking& apply,
-               const SlamIdle& idle);
+               const SlamIdle& idle, const WhileSlamBusy& busy = WhileSlamBusy());
 
   // Waits for the frame in flight, if any, and applies it; returns what `apply` returned (true
   // when nothing was in flight). SLAM is idle afterwards.

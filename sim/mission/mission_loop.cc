@@ -252,7 +252,10 @@ bool MissionLoop::OnCameraFrame(int64_t step, const CancelToken* cancel) {
     }
     result_.stage_times.planner_s += SecondsSince(start);
   };
-  return pipeline_->Process(vehicle_->state(), t_s_, frame_index_++, apply_frame_, copy_map);
+  const WhileSlamBusy depth_ahead = [this](int64_t index, const camera::StereoFrame& images) {
+    if (dense_ != nullptr && dense_lane_->own_thread()) DepthAhead(index, images);
+  };
+  return pipeline_->Process(vehicle_->state(), t_s_, frame_index_++, apply_frame_, copy_map, depth_ahead);
 }
 
 bool MissionLoop::OnPlannerTick() {

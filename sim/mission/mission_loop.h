@@ -93,7 +93,13 @@ class MissionLoop {
   // A new keyframe's stereo depth into the dense model (and COVERAGE_NBV's occupancy map), at
   // SLAM's pose of the frame, through dense_lane_: at once with one thread, beside the frame
   // pipeline with two (the pair copied, as the pipeline renders into its buffer again).
+  // (With the pair's depth made ahead, when DepthAhead made it for this frame.)
   void FuseKeyFrame(const TrackedFrame& frame);
+  // The pipeline's WhileSlamBusy with two threads and the dense model on: the pair's stereo
+  // depth (DenseMapper::StereoDepth, a function of the pair alone) of frame `index`, made on
+  // the calling thread while SLAM maps, for FuseKeyFrame should that frame be a keyframe.
+  // The same depth the fusion job would make, so the same model; the job then only fuses it.
+  void DepthAhead(int64_t index, const camera::StereoFrame& images);
   // The dense model (spec.dense on) and COVERAGE_NBV's occupancy map (null otherwise) with
   // every keyframe given to FuseKeyFrame in them: each waits for dense_lane_ and books the
   // fusion time. Everything but the fusion jobs reads the two through these.
@@ -144,6 +150,12 @@ class MissionLoop {
   // dense_, occupancy_ and keyframe_depth_m_, which its jobs write: destroyed before them.
   std::unique_ptr<JobLane> dense_lane_;
   double dense_fusion_s_ = 0;  // fusion time not yet booked (written by dense_lane_'s jobs)
+  struct DepthMadeAhead {
+    int64_t index = -1;  // the frame's
+    absl::StatusOr<cv::Mat> depth_m;
+  };
+  std::optional<DepthMadeAhead> depth_ahead_;  // DepthAhead's last, until FuseKeyFrame takes it
+  double depth_ahead_s_ = 0;  // DepthAhead's time not yet booked (the calling thread's)
   // KNOWN_MODEL_COVERAGE's plan, made from the true mesh before the planner; empty otherwise.
   std::optional<known_model::KnownModelPlan> known_plan_;
   std::unique_ptr<planner::Planner> planner_;

@@ -16,16 +16,26 @@ namespace v1 = uavrecon::v1;
 }  // namespace
 
 void MissionLoop::FuseKeyFrame(const TrackedFrame& frame) {
-  const bool copy = dense_lane_->own_thread();
+  std::optional<cv::Mat> depth_m;
+  if (depth_ahead_ && depth_ahead_->index == frame.index && depth_ahead_->depth_m.ok()) {
+    depth_m = *std::move(depth_ahead_->depth_m);
+  }
+  depth_ahead_.reset();
+  const bool copy = dense_lane_->own_thread() && !depth_m;
   cv::Mat left = copy ? frame.images->left.clone() : frame.images->left;
   cv::Mat right = copy ? frame.images->right.clone() : frame.images->right;
+  if (depth_m) left = right = cv::Mat();  // not needed: the depth is made
   dense_lane_->Submit([this, timestamp_s = frame.slam.timestamp_s, left = std::move(left), right = std::move(right),
-                       T_world_camera = frame.slam.T_world_camera] {
+                       depth_m = std::move(depth_m), T_world_camera = frame.slam.T_world_camera]() mutable {
     const Clock::time_point start = Clock::now();
-    // The pair is the camera's own CV_8UC1 size and the pose is SLAM's valid estimate, the only
-    // things AddKeyFrame refuses.
-    (void)dense_->AddKeyFrame(timestamp_s, left, right, T_world_camera,
-                              occupancy_ != nullptr ? &keyframe_depth_m_ : nullptr);
+    // The pair is the camera's own CV_8UC1 size (and a depth made ahead is its StereoDepth),
+    // and the pose is SLAM's valid estimate: the only things AddKeyFrame refuses.
+    cv::Mat* whole_depth = occupancy_ != nullptr ? &keyframe_depth_m_ : nullptr;
+    if (depth_m) {
+      (void)dense_->AddKeyFrameDepth(timestamp_s, *std::move(depth_m), T_world_camera, whole_depth);
+    } else {
+      (void)dense_->AddKeyFrame(timestamp_s, left, right, T_world_camera, whole_depth);
+    }
     // The depth map is the camera's size with depths >= 0 and the pose SLAM's valid estimate:
     // nothing InsertDepth refuses.
     if (occupancy_ != nullptr && !keyframe_depth_m_.empty()) {
@@ -35,10 +45,17 @@ void MissionLoop::FuseKeyFrame(const TrackedFrame& frame) {
   });
 }
 
+void MissionLoop::DepthAhead(int64_t index, const camera::StereoFrame& images) {
+  const Clock::time_point start = Clock::now();
+  depth_ahead_ = DepthMadeAhead{index, dense_->StereoDepth(images.left, images.right)};
+  depth_ahead_s_ += SecondsSince(start);
+}
+
 dense::DenseMapper& MissionLoop::FusedDense() {
   if (dense_lane_ != nullptr) dense_lane_->Drain();
-  result_.stage_times.dense_s += dense_fusion_s_;
+  result_.stage_times.dense_s += dense_fusion_s_ + depth_ahead_s_;
   dense_fusion_s_ = 0;
+  depth_ahead_s_ = 0;
   return *dense_;
 }
 

@@ -60,6 +60,7 @@ void RightImageWork::Fail() {
 }
 
 void RightImageWork::Help() {
+  ++helpers_entered_;
   try {
     if (!render_claimed_.exchange(true)) {
       Render();

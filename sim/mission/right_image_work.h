@@ -42,6 +42,9 @@ class RightImageWork {
   // helper that was still mapping) finds nothing to do and returns.
   void Help();
 
+  // How many threads have called Help so far (a hint: another thread may be entering it).
+  int helpers_entered() const { return helpers_entered_; }
+
   // Waits until every chunk is extracted (by any thread) and returns the features. Call once,
   // after Help() on the same thread. Throws when a part failed (the failing thread reports
   // the exception itself).
@@ -64,6 +67,7 @@ class RightImageWork {
   camera::StereoFrame* frame_;
   std::vector<std::pair<int, int>> level_chunks_;
 
+  std::atomic<int> helpers_entered_{0};
   std::atomic<bool> render_claimed_{false};
   std::atomic<bool> rendered_{false};  // set (and notified) when the render is done or failed
   std::atomic<int> next_chunk_{0};

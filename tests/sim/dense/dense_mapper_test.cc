@@ -102,6 +102,28 @@ TEST(DenseMapperTest, RefusesPairsThatAreNotTheCamerasImages) {
   EXPECT_FALSE(DenseMapper::Create(bad, ring.camera).ok());
 }
 
+// The mission makes a keyframe's depth ahead of its pose while SLAM maps: StereoDepth then
+// AddKeyFrameDepth must build the model AddKeyFrame builds, point for point.
+TEST(DenseMapperTest, DepthMadeAheadGivesTheSameModel) {
+  const Keyframes& ring = Ring();
+  const auto spec = spec::DefaultMissionSpec().dense();
+  const std::unique_ptr<DenseMapper> whole = Fused(spec, FusionRegion{});
+  auto ahead = DenseMapper::Create(spec, ring.camera).value();
+  for (size_t i = 0; i < ring.frames.size(); ++i) {
+    absl::StatusOr<cv::Mat> depth = ahead->StereoDepth(ring.frames[i].left, ring.frames[i].right);
+    ASSERT_TRUE(depth.ok());
+    cv::Mat whole_depth;
+    ASSERT_TRUE(ahead->AddKeyFrameDepth(0.1 * i, *std::move(depth), ring.T_world_camera[i], &whole_depth).ok());
+    EXPECT_FALSE(whole_depth.empty());
+  }
+  EXPECT_EQ(ahead->keyframes(), whole->keyframes());
+  const std::vector<Eigen::Vector3f> expected = whole->ExtractPoints(), got = ahead->ExtractPoints();
+  ASSERT_EQ(got.size(), expected.size());
+  ASSERT_GT(got.size(), 1000u);
+  for (size_t i = 0; i < got.size(); ++i) ASSERT_EQ(got[i], expected[i]) << i;
+  EXPECT_FALSE(ahead->AddKeyFrameDepth(0, cv::Mat(10, 10, CV_32FC1, cv::Scalar(1)), ring.T_world_camera[0]).ok());
+}
+
 // A keyframe whose depth all lands outside the region (here a region far from the object)
 // is not fused or counted: an empty depth map is never integrated.
 TEST(DenseMapperTest, APairWithNoDepthInTheRegionIsSkipped) {
