@@ -1,8 +1,9 @@
-// Dense depth from a rectified stereo pair, for the dense surface model (issue 17): OpenCV's
-// block matcher (StereoBM) on the left image; optionally a left-right consistency check
-// against the match of the mirrored pair; OpenCV's speckle filter; a margin around
-// silhouettes, where block matching smears the nearer surface outwards; and depth
-// z = f b / d kept only inside the range where stereo depth is trustworthy at this baseline.
+// Dense depth from a rectified stereo pair, for the dense surface model (issue 17): block
+// matching on the left image (cv::StereoBM's disparities, block_matcher.h); optionally a
+// left-right consistency check against the match of the mirrored pair; the speckle filter
+// (cv::filterSpeckles' result, speckle_filter.h); a margin around silhouettes, where block
+// matching smears the nearer surface outwards; and depth z = f b / d kept only inside the
+// range where stereo depth is trustworthy at this baseline.
 //
 // StereoBM, not StereoSGBM: on our renders of the reference cylinder BM's depth is the more
 // accurate of the two at about a fifth of SGBM's cost (../shared/notes, docs/dense.md). The
@@ -10,7 +11,8 @@
 // (7 px: median error 1.2 instead of 0.9 cm), a 5 px edge margin (wrong depths beside
 // silhouettes 3-6% -> 0.1-0.6% of the depths given, for 5-8% less coverage), and no
 // left-right check (on top of the margin it removed almost nothing and doubles the cost).
-// Integer code without run-time dispatch: the same bytes on every x86-64 CPU.
+// Integer arithmetic (and one double division per disparity value): the same bytes on every
+// x86-64 CPU, whether the block matcher runs our AVX2 kernel or StereoBM.
 #ifndef UAVRECON_SIM_DENSE_STEREO_DEPTH_H_
 #define UAVRECON_SIM_DENSE_STEREO_DEPTH_H_
 
