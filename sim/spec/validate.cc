@@ -257,8 +257,9 @@ std::vector<SpecProblem> FindSpecProblems(const MissionSpec& spec,
   if (spec.planner().map_source() == uavrecon::v1::DENSE && !spec.dense().enabled()) {
     check.Add("planner.map_source", "DENSE needs the dense model: dense.enabled is false");
   }
-  if (spec.dense().enabled() &&
-      spec.dense().block_size_px() >= std::min(spec.camera().width_px(), spec.camera().height_px())) {
+  // Only for a camera whose own sides are valid (else camera.width_px or height_px is named).
+  const int camera_side_px = std::min(spec.camera().width_px(), spec.camera().height_px());
+  if (spec.dense().enabled() && camera_side_px >= 16 && spec.dense().block_size_px() >= camera_side_px) {
     check.Add("dense.block_size_px", absl::StrCat("must be smaller than the camera's ", spec.camera().width_px(), " x ",
                                                   spec.camera().height_px(), " px, got ", spec.dense().block_size_px()));
   }
