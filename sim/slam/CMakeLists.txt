@@ -3,6 +3,7 @@ uavrecon_library(uavrecon_sim_slam
   SOURCES
     descriptor_blur.cc
     descriptor_blur_avx2.cc
+    epipolar_avx2.cc
     fast_corners.cc
     fast_corners_avx2.cc
     intensity_centroid.cc
@@ -23,7 +24,7 @@ uavrecon_library(uavrecon_sim_slam
   PRIVATE_DEPS uavrecon_base opencv_imgproc opencv_calib3d absl::strings absl::flat_hash_map absl::flat_hash_set)
 target_include_directories(uavrecon_sim_slam SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 # The files with AVX2 code, called only on CPUs that have it (fast_corners_lanes.h,
-# descriptor_blur_lanes.h).
+# descriptor_blur_lanes.h, epipolar_kernels.h).
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  set_source_files_properties(fast_corners_avx2.cc descriptor_blur_avx2.cc PROPERTIES COMPILE_OPTIONS "-mavx2")
+  set_source_files_properties(fast_corners_avx2.cc descriptor_blur_avx2.cc epipolar_avx2.cc PROPERTIES COMPILE_OPTIONS "-mavx2")
 endif()

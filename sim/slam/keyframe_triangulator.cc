@@ -11,6 +11,8 @@
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
 
+#include "base/cpu_features.h"
+#include "sim/slam/epipolar_kernels.h"
 #include "sim/slam/reprojection_error.h"
 
 namespace uavrecon::slam {
@@ -130,12 +132,20 @@ FreeKeypoints FreeKeypointsOf(const Frame& f, const PyramidScales& scales) {
 
 // The keypoints of `free` (their frame indices, ascending) within the 95% band of the epipolar
 // line (a, b, c) in pixels: (a x + b y + c)^2 / (a^2 + b^2) <= threshold, with
-// inv_norm2 = 1 / (a^2 + b^2). The scalar test's arithmetic, also on SSE2's two lanes.
+// inv_norm2 = 1 / (a^2 + b^2). The scalar test's arithmetic, also on SSE2's two lanes and
+// AVX2's four (epipolar_avx2.cc).
 void NearEpipolarLine(const FreeKeypoints& free, const Eigen::Vector3d& line, double inv_norm2,
                       std::vector<int>* near) {
   near->clear();
   const int n = static_cast<int>(free.index.size());
   int k = 0;
+  if (base::CpuHasAvx2() && n >= 4) {  // four at a time, then the rest below
+    near->resize(n);
+    const int found = internal::NearEpipolarLineAvx2(free.x_px.data(), free.y_px.data(), free.threshold.data(),
+                                                      free.index.data(), n, line.x(), line.y(), line.z(), inv_norm2,
+                                                      near->data(), &k);
+    near->resize(found);
+  }
 #if defined(__SSE2__)
   const __m128d a = _mm_set1_pd(line.x()), b = _mm_set1_pd(line.y()), c = _mm_set1_pd(line.z());
   const __m128d inverse = _mm_set1_pd(inv_norm2);
