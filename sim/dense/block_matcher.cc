@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <opencv2/calib3d.hpp>
@@ -31,7 +32,8 @@ cv::Mat MatchWithOpenCv(const cv::Mat& left, const cv::Mat& right, const BlockMa
 cv::Mat MatchWithAvx2(const cv::Mat& left, const cv::Mat& right, const BlockMatchOptions& options) {
   const int width = left.cols, height = left.rows;
   cv::Mat disparity(left.size(), CV_16SC1);
-  std::vector<uint8_t> filtered(2 * static_cast<size_t>(width) * height);
+  // Every byte is written by the prefilter: no zero fill (0.6 MB a pair).
+  const auto filtered = std::make_unique_for_overwrite<uint8_t[]>(2 * static_cast<size_t>(width) * height);
   const size_t band_rows = static_cast<size_t>(kBlockMatchBandRows + options.block_size_px);
   std::vector<uint16_t> column_sums(band_rows * options.num_disparities);
   std::vector<int32_t> texture_sums(band_rows);
@@ -47,8 +49,8 @@ cv::Mat MatchWithAvx2(const cv::Mat& left, const cv::Mat& right, const BlockMatc
   job.uniqueness_ratio_percent = options.uniqueness_ratio_percent;
   job.texture_threshold = options.texture_threshold;
   job.prefilter_cap = kPrefilterCap;
-  job.filtered_left = filtered.data();
-  job.filtered_right = filtered.data() + static_cast<size_t>(width) * height;
+  job.filtered_left = filtered.get();
+  job.filtered_right = filtered.get() + static_cast<size_t>(width) * height;
   job.column_sums = column_sums.data();
   job.texture_sums = texture_sums.data();
   job.disparity = disparity.ptr<int16_t>();

@@ -109,24 +109,27 @@ void DropNearEdges(int margin_px, cv::Mat* disparity) {
 }
 
 // z = f b / d for each positive disparity d (in StereoBM's 1/16 px), 0 where outside
-// [min_depth_m, max_depth_m] or d <= 0: a table over every value StereoBM gives, filled with
-// the division the depth of each pixel used to take, so it is the same float.
+// [min_depth_m, max_depth_m] or d <= 0: a table over every value StereoBM gives (below
+// num_disparities * 16), filled with the division the depth of each pixel used to take, so
+// it is the same float.
 cv::Mat DepthFromDisparity(const cv::Mat& disparity, const geometry::StereoCameraModel& camera,
                            const StereoDepthOptions& options) {
-  double max_value = 0;
-  cv::minMaxLoc(disparity, nullptr, &max_value);
-  const int top = std::max(static_cast<int>(max_value), 0);
-  std::vector<float> depth_of(static_cast<size_t>(top) + 1, 0.0f);
   const double bf_scaled = camera.bf() * kDisparityScale;
-  for (int d = 1; d <= top; ++d) {
+  auto depth_of_value = [&](int d) {
     const double depth_m = bf_scaled / d;
-    if (depth_m >= options.min_depth_m && depth_m <= options.max_depth_m) depth_of[d] = static_cast<float>(depth_m);
-  }
+    return depth_m >= options.min_depth_m && depth_m <= options.max_depth_m ? static_cast<float>(depth_m) : 0.0f;
+  };
+  const int values = options.num_disparities * kDisparityScale;
+  std::vector<float> depth_of(values, 0.0f);
+  for (int d = 1; d < values; ++d) depth_of[d] = depth_of_value(d);
   cv::Mat depth(disparity.size(), CV_32FC1);
   for (int y = 0; y < disparity.rows; ++y) {
     const int16_t* d = disparity.ptr<int16_t>(y);
     float* z = depth.ptr<float>(y);
-    for (int x = 0; x < disparity.cols; ++x) z[x] = depth_of[std::max<int>(d[x], 0)];
+    for (int x = 0; x < disparity.cols; ++x) {
+      const int v = std::max<int>(d[x], 0);
+      z[x] = v < values ? depth_of[v] : depth_of_value(v);
+    }
   }
   return depth;
 }
