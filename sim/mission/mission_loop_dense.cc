@@ -21,10 +21,12 @@ void MissionLoop::FuseKeyFrame(const TrackedFrame& frame) {
     depth_m = *std::move(depth_ahead_->depth_m);
   }
   depth_ahead_.reset();
-  const bool copy = dense_lane_->own_thread() && !depth_m;
-  cv::Mat left = copy ? frame.images->left.clone() : frame.images->left;
-  cv::Mat right = copy ? frame.images->right.clone() : frame.images->right;
-  if (depth_m) left = right = cv::Mat();  // not needed: the depth is made
+  cv::Mat left, right;  // the pair, when the job must make the depth itself
+  if (!depth_m) {
+    const bool copy = dense_lane_->own_thread();
+    left = copy ? frame.images->left.clone() : frame.images->left;
+    right = copy ? frame.images->right.clone() : frame.images->right;
+  }
   dense_lane_->Submit([this, timestamp_s = frame.slam.timestamp_s, left = std::move(left), right = std::move(right),
                        depth_m = std::move(depth_m), T_world_camera = frame.slam.T_world_camera]() mutable {
     const Clock::time_point start = Clock::now();
