@@ -22,6 +22,10 @@ inline std::string Num(double value) {
   return absl::StrFormat("%.10g", value);
 }
 
+// camera.width_px and camera.height_px must lie in [kMinCameraSide_px, kMaxCameraSide_px].
+constexpr int kMinCameraSide_px = 16;
+constexpr int kMaxCameraSide_px = 4096;
+
 class Checker {
  public:
   explicit Checker(std::vector<SpecProblem>* problems) : problems_(problems) {}

@@ -95,8 +95,8 @@ void CheckVehicle(Checker& check, const uavrecon::v1::VehicleSpec& vehicle) {
 }
 
 void CheckCamera(Checker& check, const uavrecon::v1::CameraSpec& camera) {
-  check.IntInRange("camera.width_px", camera.width_px(), 16, 4096);
-  check.IntInRange("camera.height_px", camera.height_px(), 16, 4096);
+  check.IntInRange("camera.width_px", camera.width_px(), kMinCameraSide_px, kMaxCameraSide_px);
+  check.IntInRange("camera.height_px", camera.height_px(), kMinCameraSide_px, kMaxCameraSide_px);
   check.InRange("camera.horizontal_fov_deg", camera.horizontal_fov_deg(), 10.0, 160.0);
   check.AboveUpTo("camera.baseline_m", camera.baseline_m(), 0.0, 5.0);
   check.AboveUpTo("camera.frame_rate_hz", camera.frame_rate_hz(), 0.0, 1000.0);

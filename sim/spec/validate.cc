@@ -259,7 +259,8 @@ std::vector<SpecProblem> FindSpecProblems(const MissionSpec& spec,
   }
   // Only for a camera whose own sides are valid (else camera.width_px or height_px is named).
   const int camera_side_px = std::min(spec.camera().width_px(), spec.camera().height_px());
-  if (spec.dense().enabled() && camera_side_px >= 16 && spec.dense().block_size_px() >= camera_side_px) {
+  if (spec.dense().enabled() && camera_side_px >= internal::kMinCameraSide_px &&
+      spec.dense().block_size_px() >= camera_side_px) {
     check.Add("dense.block_size_px", absl::StrCat("must be smaller than the camera's ", spec.camera().width_px(), " x ",
                                                   spec.camera().height_px(), " px, got ", spec.dense().block_size_px()));
   }
