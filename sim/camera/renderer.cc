@@ -93,12 +93,9 @@ void SampleTextured(const world::Texture& texture, const internal::TexturedHit* 
   texture.SampleAtLodInterleaved(&hits[0].u_m, count, albedo);
   int i = 0;
 #if defined(__SSE4_1__)
-  for (; i + 4 <= count; i += 4) {  // ToGrey's arithmetic four at a time
+  for (; i + 4 <= count; i += 4) {
     const __m128 light = _mm_setr_ps(hits[i].light, hits[i + 1].light, hits[i + 2].light, hits[i + 3].light);
-    const __m128 level = _mm_min_ps(_mm_max_ps(_mm_mul_ps(_mm_set1_ps(255.0f), _mm_mul_ps(_mm_loadu_ps(albedo + i), light)),
-                                               _mm_setzero_ps()),
-                                    _mm_set1_ps(255.0f));
-    const __m128i grey = _mm_cvttps_epi32(_mm_add_ps(level, _mm_set1_ps(0.5f)));
+    const __m128i grey = internal::ToGrey4(_mm_mul_ps(_mm_loadu_ps(albedo + i), light));
     image_row[x[i]] = static_cast<uint8_t>(_mm_cvtsi128_si32(grey));
     image_row[x[i + 1]] = static_cast<uint8_t>(_mm_extract_epi32(grey, 1));
     image_row[x[i + 2]] = static_cast<uint8_t>(_mm_extract_epi32(grey, 2));

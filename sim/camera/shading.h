@@ -168,6 +168,15 @@ inline uint8_t ToGrey(float shade_01) {
   return static_cast<uint8_t>(static_cast<int>(level + 0.5f));
 }
 
+#if defined(__SSE4_1__)
+// ToGrey of four radiances, as int32 lanes: the same multiply, clamp, add and truncation.
+inline __m128i ToGrey4(__m128 shade_01) {
+  const __m128 full = _mm_set1_ps(255.0f);
+  const __m128 level = _mm_min_ps(_mm_max_ps(_mm_mul_ps(full, shade_01), _mm_setzero_ps()), full);
+  return _mm_cvttps_epi32(_mm_add_ps(level, _mm_set1_ps(0.5f)));
+}
+#endif
+
 // Conservative object bounds for culling rays before Embree: its box and the z-axis cylinder
 // around it (both enlarged by more than float rounding). A ray that passes may still miss.
 struct ObjectBound {
