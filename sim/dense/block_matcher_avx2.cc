@@ -118,7 +118,7 @@ inline int FirstLaneEqualTo(const __m256i (&sad)[G], int minimum) {
 // StereoBM's decision for one pixel from its window's sums `sad` of the G * 16 disparities
 // (index d: disparity G * 16 - 1 - d) and texture sum `texture`, in StereoBM's order: the
 // texture test, the uniqueness test, the sub-pixel fit. (A branch-free form that computed all
-// three for every pixel and selected the result was slower: 4.12 against 3.79 ms a pair.)
+// three for every pixel and selected the result was slower: 4.12 against 3.65 ms a pair.)
 // Inlined, so that the sums stay in registers.
 template <int G>
 __attribute__((always_inline)) inline int16_t Decide(const __m256i (&sad)[G], int texture, const BlockMatchJob& job) {
