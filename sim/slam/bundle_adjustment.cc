@@ -137,10 +137,12 @@ bool SolveStep(const NormalEquations& n, const Structure& s, const BundleProblem
       if (ia < 0) continue;
       W[ka].noalias() = n.H_pose_point[ka] * H_point_inverse[p];
       rhs.segment<6>(6 * ia).noalias() += W[ka] * n.g_point[p];
+      // Only the blocks on and below the diagonal (ib <= ia): the Cholesky reads the lower
+      // triangle alone, so the blocks above it, which would mirror these, stay zero unread.
       for (int b = s.point_begin[p]; b < s.point_begin[p + 1]; ++b) {
         const int kb = s.by_point[b];
         const int ib = s.free_index[problem.observations[kb].pose];
-        if (ib < 0) continue;
+        if (ib < 0 || ib > ia) continue;
         S.block<6, 6>(6 * ia, 6 * ib).noalias() -= W[ka] * n.H_pose_point[kb].transpose();
       }
     }

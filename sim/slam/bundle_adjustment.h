@@ -4,7 +4,9 @@
 // al., "Bundle Adjustment - A Modern Synthesis", 2000, section 6.1; ORB-SLAM2 does the same
 // through g2o): each point's 3x3 block is inverted on its own, and the reduced camera system,
 // 6 x (free poses) square, is dense and solved by Cholesky. Local BA has at most ~11 free
-// poses, so the reduced system is at most 66 x 66.
+// poses, so the reduced system is at most 66 x 66. Only its blocks on and below the diagonal
+// are formed (the Cholesky reads the lower triangle alone): 28% fewer instructions in the
+// solve, the same bits (issue 20).
 //
 // Step control follows Ceres's Levenberg-Marquardt (Madsen, Nielsen and Tingleff, "Methods
 // for non-linear least squares problems", 2004, section 3.2): the diagonal of the normal
