@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "absl/strings/str_cat.h"
+#include "sim/camera/ray_batch.h"
 #include "sim/camera/round_object.h"
 #include "sim/camera/row_classes.h"
 #include "sim/camera/shading.h"
@@ -103,6 +104,81 @@ void SampleTextured(const world::Texture& texture, const internal::TexturedHit* 
   }
 #endif
   for (; i < count; ++i) image_row[x[i]] = internal::ToGrey(albedo[i] * hits[i].light);
+}
+
+// The object hits of rays [first, first + n) of `batch` (n <= 16), one packet through Embree:
+// object_t (+inf for a miss) and, for a hit, the triangle's surface.
+void TraceMeshSamples(RTCScene scene, const internal::ObjectBound& bound, const internal::ShadeParams& shade,
+                      const float origin[3], int first, int n, RTCIntersectContext* context,
+                      internal::RayBatch* batch) {
+  Packet packet;
+  for (int i = 0; i < kPacket; ++i) {
+    const bool in = i < n;
+    packet.rays.ray.dir_x[i] = in ? batch->rays.dx[first + i] : 0.0f;
+    packet.rays.ray.dir_y[i] = in ? batch->rays.dy[first + i] : 0.0f;
+    packet.rays.ray.dir_z[i] = in ? batch->rays.dz[first + i] : 1.0f;
+    packet.valid[i] = in ? -1 : 0;
+  }
+  internal::CullRays(bound, origin, packet.rays.ray.dir_x, packet.rays.ray.dir_y,
+                     packet.rays.ray.dir_z, kPacket, packet.valid);
+  packet.Trace(scene, context, origin);
+  for (int i = 0; i < n; ++i) {
+    if (!packet.Hit(i)) {
+      batch->object_t[first + i] = kInf;
+      continue;
+    }
+    batch->object_t[first + i] = packet.rays.ray.tfar[i];
+    batch->surfaces.Set(first + i, internal::TriangleSurface(shade, packet.rays.hit.primID[i],
+                                                             packet.rays.hit.u[i], packet.rays.hit.v[i]));
+  }
+}
+
+// Silhouette pixels of `surface_class` (the class differs from a 4-neighbour's) as y * width
+// + x, in 4x4 tile order (so that a packet's samples are neighbours: coherent rays). Each mask
+// byte is a function of its neighbours alone (no read-modify-write across columns), so the
+// loop vectorises; the row is padded by one byte on each side (repeating the end pixels) for
+// the left and right neighbours, and the mask's rows to a multiple of 4 bytes, so that a
+// tile's four rows of four mask bytes are tested as words first: most tiles have no edge.
+std::vector<int> SilhouettePixels(const cv::Mat& surface_class) {
+  const int width = surface_class.cols, height = surface_class.rows;
+  const int mask_stride = (width + 3) / 4 * 4;
+  std::vector<uint8_t> mask(static_cast<size_t>(mask_stride) * height, 0);
+  std::vector<uint8_t> padded(width + 2);
+  for (int y = 0; y < height; ++y) {
+    const uint8_t* row = surface_class.ptr<uint8_t>(y);
+    const uint8_t* next_row = y + 1 < height ? surface_class.ptr<uint8_t>(y + 1) : row;
+    const uint8_t* previous_row = y > 0 ? surface_class.ptr<uint8_t>(y - 1) : row;
+    std::copy(row, row + width, padded.begin() + 1);
+    padded[0] = row[0];
+    padded[width + 1] = row[width - 1];
+    const uint8_t* left = padded.data();
+    const uint8_t* right = padded.data() + 2;
+    uint8_t* m = mask.data() + static_cast<size_t>(y) * mask_stride;
+    for (int x = 0; x < width; ++x) {
+      m[x] = static_cast<uint8_t>((next_row[x] != row[x]) | (previous_row[x] != row[x]) | (left[x] != row[x]) |
+                                  (right[x] != row[x]));
+    }
+  }
+  std::vector<int> edges;
+  auto tile_row_word = [&](int y, int tx) {
+    uint32_t word;
+    std::memcpy(&word, mask.data() + static_cast<size_t>(y) * mask_stride + tx, sizeof(word));
+    return word;
+  };
+  for (int ty = 0; ty < height; ty += kTile) {
+    for (int tx = 0; tx < width; tx += kTile) {
+      uint32_t any = 0;
+      for (int y = ty; y < std::min(ty + kTile, height); ++y) any |= tile_row_word(y, tx);
+      if (any == 0) continue;
+      for (int y = ty; y < std::min(ty + kTile, height); ++y) {
+        const uint8_t* m = mask.data() + static_cast<size_t>(y) * mask_stride;
+        for (int x = tx; x < std::min(tx + kTile, width); ++x) {
+          if (m[x] != 0) edges.push_back(y * width + x);
+        }
+      }
+    }
+  }
+  return edges;
 }
 
 }  // namespace
@@ -327,99 +403,54 @@ void StereoRenderer::RenderView(const Eigen::Isometry3d& T_world_camera, bool wi
 void StereoRenderer::AntiAliasEdges(const Eigen::Isometry3d& T_world_camera, int samples_per_axis,
                                     RenderedView* view) const {
   const geometry::StereoCameraModel& k = intrinsics_;
-  const int width = k.width_px, height = k.height_px;
-  // Silhouette pixels: the class differs from a 4-neighbour's. Each mask byte is a function of
-  // its neighbours alone (no read-modify-write across columns), so the loop vectorises; the
-  // row is padded by one byte on each side (repeating the end pixels) for the left and right
-  // neighbours. The mask's rows are padded to a multiple of 4 bytes, for the tile test below.
-  const int mask_stride = (width + 3) / 4 * 4;
-  std::vector<uint8_t> mask(static_cast<size_t>(mask_stride) * height, 0);
-  std::vector<uint8_t> padded(width + 2);
-  for (int y = 0; y < height; ++y) {
-    const uint8_t* row = view->surface_class.ptr<uint8_t>(y);
-    const uint8_t* next_row = y + 1 < height ? view->surface_class.ptr<uint8_t>(y + 1) : row;
-    const uint8_t* previous_row = y > 0 ? view->surface_class.ptr<uint8_t>(y - 1) : row;
-    std::copy(row, row + width, padded.begin() + 1);
-    padded[0] = row[0];
-    padded[width + 1] = row[width - 1];
-    const uint8_t* left = padded.data();
-    const uint8_t* right = padded.data() + 2;
-    uint8_t* m = mask.data() + static_cast<size_t>(y) * mask_stride;
-    for (int x = 0; x < width; ++x) {
-      m[x] = static_cast<uint8_t>((next_row[x] != row[x]) | (previous_row[x] != row[x]) | (left[x] != row[x]) |
-                                  (right[x] != row[x]));
-    }
-  }
-  // In 4x4 tile order, so a packet's samples are neighbours (coherent rays); a tile's four
-  // rows of four mask bytes are tested as words first, and most tiles have no edge.
-  std::vector<int> edges;
-  auto tile_row_word = [&](int y, int tx) {
-    uint32_t word;
-    std::memcpy(&word, mask.data() + static_cast<size_t>(y) * mask_stride + tx, sizeof(word));
-    return word;
-  };
-  for (int ty = 0; ty < height; ty += kTile) {
-    for (int tx = 0; tx < width; tx += kTile) {
-      uint32_t any = 0;
-      for (int y = ty; y < std::min(ty + kTile, height); ++y) any |= tile_row_word(y, tx);
-      if (any == 0) continue;
-      for (int y = ty; y < std::min(ty + kTile, height); ++y) {
-        const uint8_t* m = mask.data() + static_cast<size_t>(y) * mask_stride;
-        for (int x = tx; x < std::min(tx + kTile, width); ++x) {
-          if (m[x] != 0) edges.push_back(y * width + x);
-        }
-      }
-    }
-  }
-  // Every sample of every edge pixel, in order, 16 to a packet.
+  const int width = k.width_px;
+  const std::vector<int> edges = SilhouettePixels(view->surface_class);
+  // Every sample of every edge pixel, in order, in batches of whole packets: each batch's rays
+  // are made, their object hits found (analytically or by Embree, 16 to a packet), then shaded
+  // together (ray_batch.h). The sums add the samples of a pixel in order, as one at a time did.
   const ViewRays rays(T_world_camera);
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   const int per_pixel = samples_per_axis * samples_per_axis;
-  const size_t total = edges.size() * per_pixel;
   const float inverse_fx = static_cast<float>(1.0 / k.fx_px), inverse_fy = static_cast<float>(1.0 / k.fy_px);
   const float cx = static_cast<float>(k.cx_px), cy = static_cast<float>(k.cy_px);
   const float step = 1.0f / samples_per_axis;
   std::vector<float> sums(edges.size(), 0.0f);
   const internal::RoundObject* round = shading_->round ? &*shading_->round : nullptr;
-  Packet packet;
-  for (size_t start = 0; start < total; start += kPacket) {
-    const int n = static_cast<int>(std::min<size_t>(kPacket, total - start));
-    for (int i = 0; i < kPacket; ++i) {
-      float dx = 0, dy = 0, dz = 1;
-      if (i < n) {
-        const size_t sample = start + i;
-        const int pixel = edges[sample / per_pixel];
-        const int s = static_cast<int>(sample % per_pixel);
-        const float px = pixel % width - 0.5f + (s % samples_per_axis + 0.5f) * step;
-        const float py = pixel / width - 0.5f + (s / samples_per_axis + 0.5f) * step;
-        rays.Direction((px - cx) * inverse_fx, (py - cy) * inverse_fy, &dx, &dy, &dz);
+  constexpr int kBatch = 64 * kPacket;  // rays; a batch holds whole pixels' samples
+  const int pixels_per_batch = kBatch / per_pixel;
+  internal::RayBatch batch(kBatch);
+  std::vector<float> radiance(kBatch);
+  for (size_t first_edge = 0; first_edge < edges.size(); first_edge += pixels_per_batch) {
+    const int pixels = static_cast<int>(std::min<size_t>(pixels_per_batch, edges.size() - first_edge));
+    const int n = pixels * per_pixel;
+    float* dx = batch.rays.dx.data();
+    float* dy = batch.rays.dy.data();
+    float* dz = batch.rays.dz.data();
+    for (int j = 0, i = 0; j < pixels; ++j) {
+      const int pixel = edges[first_edge + j], x = pixel % width, y = pixel / width;
+      for (int sy = 0; sy < samples_per_axis; ++sy) {
+        const float py = y - 0.5f + (sy + 0.5f) * step;
+        for (int sx = 0; sx < samples_per_axis; ++sx, ++i) {
+          const float px = x - 0.5f + (sx + 0.5f) * step;
+          rays.Direction((px - cx) * inverse_fx, (py - cy) * inverse_fy, &dx[i], &dy[i], &dz[i]);
+        }
       }
-      packet.rays.ray.dir_x[i] = dx;
-      packet.rays.ray.dir_y[i] = dy;
-      packet.rays.ray.dir_z[i] = dz;
-      packet.valid[i] = i < n ? -1 : 0;
     }
-    if (round == nullptr) {
-      internal::CullRays(shading_->object_bound, rays.origin, packet.rays.ray.dir_x, packet.rays.ray.dir_y,
-                         packet.rays.ray.dir_z, kPacket, packet.valid);
-      packet.Trace(scene_->embree_scene(), &context, rays.origin);
-    }
-    for (int i = 0; i < n; ++i) {
-      const float dx = packet.rays.ray.dir_x[i], dy = packet.rays.ray.dir_y[i], dz = packet.rays.ray.dir_z[i];
-      internal::RoundHit hit;
-      if (round != nullptr) {
-        hit = internal::IntersectRoundObject(*round, rays.origin, dx, dy, dz);
-      } else if (packet.Hit(i)) {
-        hit.t = packet.rays.ray.tfar[i];
-        hit.surface = internal::TriangleSurface(shading_->shade, packet.rays.hit.primID[i], packet.rays.hit.u[i],
-                                                packet.rays.hit.v[i]);
+    if (round != nullptr) {
+      internal::IntersectRoundObjectRow(*round, rays.origin, dx, dy, dz, 0, n, batch.object_t.data(), &batch.surfaces);
+    } else {
+      for (int first = 0; first < n; first += kPacket) {
+        TraceMeshSamples(scene_->embree_scene(), shading_->object_bound, shading_->shade, rays.origin, first,
+                         std::min(kPacket, n - first), &context, &batch);
       }
-      SampleClass sample_class;
-      float depth;
-      sums[(start + i) / per_pixel] +=
-          internal::ShadeSample(shading_->shade, rays.origin, dx, dy, dz, hit.t, hit.surface, &sample_class, &depth);
+    }
+    internal::ShadeRayBatch(shading_->shade, rays.origin, n, &batch, radiance.data());
+    for (int j = 0; j < pixels; ++j) {
+      float sum = 0.0f;
+      for (int i = j * per_pixel; i < (j + 1) * per_pixel; ++i) sum += radiance[i];
+      sums[first_edge + j] = sum;
     }
   }
   for (size_t e = 0; e < edges.size(); ++e) {
