@@ -78,7 +78,7 @@ void ShadeRayBatch(const ShadeParams& shade, const float origin[3], int n, RayBa
   classified.object_x = batch->object_x.data();
   classified.ground_hits = batch->ground_hits.data();
   classified.ground_x = batch->ground_x.data();
-  ClassifyRow(shade, batch->rays, batch->object_t.data(), &batch->surfaces, n, true, &classified);
+  ClassifyRow(shade, batch->rays, batch->object_t.data(), &batch->surfaces, n, RowLanes::kBest, &classified);
   // ShadeSample's untextured radiances first (the ground beyond the patch and the sky); the
   // textured hits overwrite theirs below.
   const float plain_ground = shade.ground_plain_albedo * shade.ground_light;

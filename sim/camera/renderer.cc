@@ -360,7 +360,7 @@ void StereoRenderer::RenderView(const Eigen::Isometry3d& T_world_camera, bool wi
       classified.object_x = object_x.data();
       classified.ground_hits = ground_hits.data();
       classified.ground_x = ground_x.data();
-      internal::ClassifyRow(shading_->shade, row, row_t, &surfaces, width, true, &classified);
+      internal::ClassifyRow(shading_->shade, row, row_t, &surfaces, width, internal::RowLanes::kBest, &classified);
       const int object_count = classified.object_count, ground_count = classified.ground_count;
       SampleTextured(*shading_->shade.object_texture, object_hits.data(), object_x.data(), object_count,
                      albedo.data(), image_row);

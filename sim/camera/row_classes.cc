@@ -7,6 +7,9 @@
 #include <smmintrin.h>
 #endif
 
+#include "base/cpu_features.h"
+#include "sim/camera/row_classes_kernels.h"
+
 namespace uavrecon::camera::internal {
 namespace {
 
@@ -97,19 +100,56 @@ inline bool ClassifyFour(const ShadeParams& shade, const RowRays& row, const flo
 }
 #endif
 
+#if defined(__SSE4_1__)
+// Columns [x, x + 4): one block of four, or column by column when it is mixed.
+inline void ClassifyBlockOfFour(const ShadeParams& shade, const RowRays& row, const float* object_t,
+                                const RowSurfaces* round, int x, ClassifiedRow* out) {
+  if (ClassifyFour(shade, row, object_t, round, x, out)) return;
+  for (int i = x; i < x + 4; ++i) ClassifyColumn(shade, row, object_t, round, i, out);
+}
+
+// Blocks of eight from x on with AVX2 (row_classes_avx2.cc), each block it stops at done as
+// two blocks of four; returns the first column of the tail shorter than eight.
+int ClassifyByEights(const ShadeParams& shade, const RowRays& row, const float* object_t, const RowSurfaces* round,
+                     int width, ClassifiedRow* out) {
+  static_assert(sizeof(TexturedHit) == 4 * sizeof(float));
+  const ClassConstants constants{shade.ground_half_m, shade.ground_light, ToGrey(shade.sky)};
+  // `round` is read only where the object is in front, so it may be null when it is never.
+  const bool has_round = round != nullptr;
+  const ClassColumns in{row.ground_t.data(),
+                        row.ground_x.data(),
+                        row.ground_y.data(),
+                        row.ground_lod.data(),
+                        object_t,
+                        has_round ? round->u_m.data() : nullptr,
+                        has_round ? round->v_m.data() : nullptr,
+                        has_round ? round->lod.data() : nullptr,
+                        has_round ? round->light.data() : nullptr};
+  const ClassOutputs outputs{out->image_row,   out->class_row,           out->depth_row,
+                             &out->object_hits[0].u_m, out->object_x, &out->object_count,
+                             &out->ground_hits[0].u_m, out->ground_x, &out->ground_count};
+  int x = 0;
+  while (true) {
+    x = ClassifyRowBlocksAvx2(constants, in, x, width, outputs);
+    if (x + 8 > width) return x;
+    ClassifyBlockOfFour(shade, row, object_t, round, x, out);
+    ClassifyBlockOfFour(shade, row, object_t, round, x + 4, out);
+    x += 8;
+  }
+}
+#endif
+
 }  // namespace
 
 void ClassifyRow(const ShadeParams& shade, const RowRays& row, const float* object_t, const RowSurfaces* round,
-                 int width, bool lanes, ClassifiedRow* out) {
+                 int width, RowLanes lanes, ClassifiedRow* out) {
   out->object_count = 0;
   out->ground_count = 0;
   int x = 0;
 #if defined(__SSE4_1__)
-  if (lanes) {
-    for (; x + 4 <= width; x += 4) {
-      if (ClassifyFour(shade, row, object_t, round, x, out)) continue;
-      for (int i = x; i < x + 4; ++i) ClassifyColumn(shade, row, object_t, round, i, out);
-    }
+  if (lanes == RowLanes::kBest && base::CpuHasAvx2()) x = ClassifyByEights(shade, row, object_t, round, width, out);
+  if (lanes != RowLanes::kColumns) {
+    for (; x + 4 <= width; x += 4) ClassifyBlockOfFour(shade, row, object_t, round, x, out);
   }
 #else
   (void)lanes;

@@ -29,10 +29,12 @@ struct ClassifiedRow {
 // its hit from `round` (PrepareSurfaceRow's lod and light with the surface's u, v); else
 // ground where ground_t is finite, textured inside the patch and plain beyond; else sky. The
 // hits of each kind are appended in column order. `round` may be null only when no column
-// has object_t < ground_t. With `lanes` (the renderer's choice), runs of four columns of
-// one kind are done as one; the result is the same bytes either way (RowClassesTest).
+// has object_t < ground_t. `lanes` chooses how: column by column, blocks of four columns of
+// one kind done as one (SSE4.1), or (kBest, the renderer's choice) blocks of eight with AVX2
+// where the CPU has it, then of four; the result is the same bytes every way (RowClassesTest).
+enum class RowLanes { kColumns, kFours, kBest };
 void ClassifyRow(const ShadeParams& shade, const RowRays& row, const float* object_t, const RowSurfaces* round,
-                 int width, bool lanes, ClassifiedRow* out);
+                 int width, RowLanes lanes, ClassifiedRow* out);
 
 }  // namespace uavrecon::camera::internal
 

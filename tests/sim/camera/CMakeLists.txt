@@ -8,4 +8,7 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   add_test(NAME uavrecon_sim_camera_shading_avx2_file_exports_only_its_kernels
            COMMAND ${PROJECT_SOURCE_DIR}/tests/avx2_file_exports_only_its_kernel.sh $<TARGET_FILE:uavrecon_sim_camera>
                    shading_avx2.cc.o "TraceRowToGroundAvx2|PrepareSurfaceRowAvx2")
+  add_test(NAME uavrecon_sim_camera_row_classes_avx2_file_exports_only_its_kernel
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/avx2_file_exports_only_its_kernel.sh $<TARGET_FILE:uavrecon_sim_camera>
+                   row_classes_avx2.cc.o ClassifyRowBlocksAvx2)
 endif()

@@ -1,6 +1,6 @@
-// ClassifyRow's four-column blocks against its column-by-column form, byte for byte, on rows
-// that mix runs of object, textured and plain ground, and sky (and a NaN distance), at widths
-// with and without a partial block at the end.
+// ClassifyRow's blocks of four (SSE4.1) and of eight (AVX2, where the CPU has it) columns against
+// the column-by-column form, byte for byte, on rows that mix runs of object, textured and plain
+// ground, and sky (and a NaN distance), at widths with and without a partial block at the end.
 #include "sim/camera/row_classes.h"
 
 #include <cstring>
@@ -37,16 +37,16 @@ bool SameHits(const std::vector<TexturedHit>& a, const std::vector<TexturedHit>&
   return std::memcmp(a.data(), b.data(), sizeof(TexturedHit) * count) == 0;
 }
 
-TEST(RowClassesTest, FourColumnBlocksGiveTheColumnByColumnBytes) {
+TEST(RowClassesTest, BlocksOfFourAndOfEightGiveTheColumnByColumnBytes) {
   ShadeParams shade;
   shade.ground_half_m = 5;
   shade.ground_light = 0.8f;
   shade.ground_plain_albedo = 0.4f;
   shade.sky = 0.9f;
   std::mt19937 rng(3);
-  std::uniform_int_distribution<int> run_length(1, 11), kind_of(0, 4);
+  std::uniform_int_distribution<int> run_length(1, 23), kind_of(0, 4);
   std::uniform_real_distribution<float> value(-1, 1);
-  int blocks_of_each_kind[4] = {0, 0, 0, 0};
+  int blocks_of_each_kind[4] = {0, 0, 0, 0}, blocks_of_eight = 0;
   for (int width : {3, 4, 61, 640}) {
     for (int trial = 0; trial < 20; ++trial) {
       RowRays row(width);
@@ -65,9 +65,11 @@ TEST(RowClassesTest, FourColumnBlocksGiveTheColumnByColumnBytes) {
           surfaces.lod[x] = value(rng), surfaces.light[x] = value(rng);
         }
       }
-      Outputs scalar(width), lanes(width);
-      ClassifyRow(shade, row, object_t.data(), &surfaces, width, false, &scalar.row);
-      ClassifyRow(shade, row, object_t.data(), &surfaces, width, true, &lanes.row);
+      Outputs scalar(width);
+      ClassifyRow(shade, row, object_t.data(), &surfaces, width, RowLanes::kColumns, &scalar.row);
+      for (RowLanes mode : {RowLanes::kFours, RowLanes::kBest}) {
+      Outputs lanes(width);
+      ClassifyRow(shade, row, object_t.data(), &surfaces, width, mode, &lanes.row);
       ASSERT_EQ(lanes.image, scalar.image) << width;
       ASSERT_EQ(lanes.classes, scalar.classes) << width;
       ASSERT_EQ(std::memcmp(lanes.depth.data(), scalar.depth.data(), sizeof(float) * width), 0) << width;
@@ -77,6 +79,11 @@ TEST(RowClassesTest, FourColumnBlocksGiveTheColumnByColumnBytes) {
       ASSERT_TRUE(SameHits(lanes.ground_hits, scalar.ground_hits, scalar.row.ground_count));
       for (int i = 0; i < scalar.row.object_count; ++i) ASSERT_EQ(lanes.object_x[i], scalar.object_x[i]);
       for (int i = 0; i < scalar.row.ground_count; ++i) ASSERT_EQ(lanes.ground_x[i], scalar.ground_x[i]);
+      }
+      for (int x = 0; x + 8 <= width; x += 8) {
+        const uint8_t c = scalar.classes[x];
+        blocks_of_eight += std::memcmp(&scalar.classes[x], std::vector<uint8_t>(8, c).data(), 8) == 0;
+      }
       for (int x = 0; x + 4 <= width; x += 4) {
         const uint8_t c = scalar.classes[x];
         if (std::memcmp(&scalar.classes[x], std::vector<uint8_t>(4, c).data(), 4) == 0) ++blocks_of_each_kind[c];
@@ -89,6 +96,7 @@ TEST(RowClassesTest, FourColumnBlocksGiveTheColumnByColumnBytes) {
   EXPECT_GT(blocks_of_each_kind[1], 10);
   EXPECT_GT(blocks_of_each_kind[2], 10);
   EXPECT_GT(blocks_of_each_kind[3], 10);
+  EXPECT_GT(blocks_of_eight, 100);  // uniform blocks of eight, which AVX2 does as one
 }
 
 }  // namespace
