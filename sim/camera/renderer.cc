@@ -405,7 +405,7 @@ void StereoRenderer::AntiAliasEdges(const Eigen::Isometry3d& T_world_camera, int
   const geometry::StereoCameraModel& k = intrinsics_;
   const int width = k.width_px;
   const std::vector<int> edges = SilhouettePixels(view->surface_class);
-  // Every sample of every edge pixel, in order, in batches of whole packets: each batch's rays
+  // Every sample of every edge pixel, in order, a batch of whole pixels at a time: its rays
   // are made, their object hits found (analytically or by Embree, 16 to a packet), then shaded
   // together (ray_batch.h). The sums add the samples of a pixel in order, as one at a time did.
   const ViewRays rays(T_world_camera);
