@@ -1,8 +1,9 @@
 // Shading of rays that do not lie along one image row, in batches (internal to sim/camera):
 // the anti-aliasing sub-samples of silhouette pixels (renderer.cc). Each ray gets what
 // ShadeSample (shading.h) gives it one ray at a time, bit for bit, but through the row
-// kernels the primary rays use: the ground hits four rays at a time, PrepareSurfaceRow's
-// object lighting (AVX2 or SSE4.1), ClassifyRow's classes and the textures' batch samplers.
+// kernels the primary rays use: the ground hits four rays at a time (TraceRaysToGround),
+// PrepareSurfaceRow's object lighting (AVX2 or SSE4.1), ClassifyRow's classes and the
+// textures' batch samplers.
 // One ray at a time, the sub-samples were 0.6 ms of the reference pair's ~6 ms (issue 20).
 #ifndef UAVRECON_SIM_CAMERA_RAY_BATCH_H_
 #define UAVRECON_SIM_CAMERA_RAY_BATCH_H_
@@ -36,12 +37,6 @@ struct RayBatch {
  private:
   int capacity_;
 };
-
-// Fills the ground hits of rays [0, n) of `rays` (inverse_norm, ground_t, ground_x, ground_y,
-// ground_lod) from their directions dx, dy, dz and origin `o`, as TraceRowToGround does for a
-// row's rays: GroundDistance's and PrepareGround's arithmetic, four rays at a time where the
-// build has SSE4.1. `rays` needs room for n rays.
-void TraceRaysToGround(const ShadeParams& shade, const float o[3], int n, RowRays* rays);
 
 // radiance[i] for rays i in [0, n) of `batch` (filled as RayBatch says; n <= capacity):
 // what ShadeSample(shade, origin, dx[i], dy[i], dz[i], object_t[i], surfaces.Surface(i), ...)

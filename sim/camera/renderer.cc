@@ -407,7 +407,7 @@ void StereoRenderer::AntiAliasEdges(const Eigen::Isometry3d& T_world_camera, int
   const std::vector<int> edges = SilhouettePixels(view->surface_class);
   // Every sample of every edge pixel, in order, a batch of whole pixels at a time: its rays
   // are made, their object hits found (analytically or by Embree, 16 to a packet), then shaded
-  // together (ray_batch.h). The sums add the samples of a pixel in order, as one at a time did.
+  // together (ray_batch.h). A pixel's samples are summed in order, as one at a time did.
   const ViewRays rays(T_world_camera);
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
@@ -416,7 +416,6 @@ void StereoRenderer::AntiAliasEdges(const Eigen::Isometry3d& T_world_camera, int
   const float inverse_fx = static_cast<float>(1.0 / k.fx_px), inverse_fy = static_cast<float>(1.0 / k.fy_px);
   const float cx = static_cast<float>(k.cx_px), cy = static_cast<float>(k.cy_px);
   const float step = 1.0f / samples_per_axis;
-  std::vector<float> sums(edges.size(), 0.0f);
   const internal::RoundObject* round = shading_->round ? &*shading_->round : nullptr;
   constexpr int kBatch = 64 * kPacket;  // rays; a batch holds whole pixels' samples
   const int pixels_per_batch = kBatch / per_pixel;
@@ -447,14 +446,13 @@ void StereoRenderer::AntiAliasEdges(const Eigen::Isometry3d& T_world_camera, int
       }
     }
     internal::ShadeRayBatch(shading_->shade, rays.origin, n, &batch, radiance.data());
+    // Shading reads no image pixel, so each edge pixel's mean is written at once.
     for (int j = 0; j < pixels; ++j) {
       float sum = 0.0f;
       for (int i = j * per_pixel; i < (j + 1) * per_pixel; ++i) sum += radiance[i];
-      sums[first_edge + j] = sum;
+      const int pixel = edges[first_edge + j];
+      view->image.ptr<uint8_t>(pixel / width)[pixel % width] = internal::ToGrey(sum / per_pixel);
     }
-  }
-  for (size_t e = 0; e < edges.size(); ++e) {
-    view->image.ptr<uint8_t>(edges[e] / width)[edges[e] % width] = internal::ToGrey(sums[e] / per_pixel);
   }
 }
 

@@ -232,23 +232,52 @@ inline __m128 FastLog2x4(__m128 x) {  // FastLog2 lane by lane, same arithmetic
 }
 #endif
 
+// The ground hit of ray x of `rays` from its direction (dx, dy, dz)[x] and origin o, as
+// GroundDistance and PrepareGround compute it: inverse_norm, ground_t, ground_x, ground_y and
+// ground_lod at x. `ground_below`: p has a ground and o is above it.
+inline void GroundOfRay(const ShadeParams& p, const float o[3], bool ground_below, int x, RowRays* rays) {
+  const float dx = rays->dx[x], dy = rays->dy[x], dz = rays->dz[x];
+  const float inverse_norm = 1.0f / std::sqrt(dx * dx + dy * dy + dz * dz);
+  const float t = ground_below && dz < 0 ? -o[2] / dz : kInf;
+  rays->inverse_norm[x] = inverse_norm;
+  rays->ground_t[x] = t;
+  rays->ground_x[x] = o[0] + t * dx;
+  rays->ground_y[x] = o[1] + t * dy;
+  rays->ground_lod[x] = FootprintLog2(t, -dz * inverse_norm) + p.ground_lod_offset;
+}
+
 // Column x of TraceRowToGround, one ray (a_x = a[x]): its scalar form.
 inline void TraceColumnToGround(const ShadeParams& p, const float o[3], const float base[3], const float column0[3],
                                 float a_x, int x, RowRays* row) {
-  const bool ground_below = p.ground_texture != nullptr && o[2] > 0;
-  const float dx = base[0] + column0[0] * a_x, dy = base[1] + column0[1] * a_x;
-  const float dz = base[2] + column0[2] * a_x;
-  const float inverse_norm = 1.0f / std::sqrt(dx * dx + dy * dy + dz * dz);
-  const float t = ground_below && dz < 0 ? -o[2] / dz : kInf;
-  row->dx[x] = dx;
-  row->dy[x] = dy;
-  row->dz[x] = dz;
-  row->inverse_norm[x] = inverse_norm;
-  row->ground_t[x] = t;
-  row->ground_x[x] = o[0] + t * dx;
-  row->ground_y[x] = o[1] + t * dy;
-  row->ground_lod[x] = FootprintLog2(t, -dz * inverse_norm) + p.ground_lod_offset;
+  row->dx[x] = base[0] + column0[0] * a_x;
+  row->dy[x] = base[1] + column0[1] * a_x;
+  row->dz[x] = base[2] + column0[2] * a_x;
+  GroundOfRay(p, o, p.ground_texture != nullptr && o[2] > 0, x, row);
 }
+
+#if defined(__SSE4_1__)
+// GroundOfRay for rays [x, x + 4) with directions dx, dy, dz: the same arithmetic, four lanes.
+inline void GroundOfFourRays(const ShadeParams& p, const float o[3], bool ground_below, __m128 dx, __m128 dy,
+                             __m128 dz, int x, RowRays* rays) {
+  const __m128 inf = _mm_set1_ps(kInf);
+  const __m128 norm_sq = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
+  const __m128 inverse_norm = _mm_div_ps(_mm_set1_ps(1.0f), _mm_sqrt_ps(norm_sq));
+  __m128 t = inf;
+  if (ground_below) {
+    t = _mm_blendv_ps(inf, _mm_div_ps(_mm_set1_ps(-o[2]), dz), _mm_cmplt_ps(dz, _mm_setzero_ps()));
+  }
+  const __m128 cos_incidence =
+      _mm_max_ps(_mm_mul_ps(_mm_xor_ps(dz, _mm_set1_ps(-0.0f)), inverse_norm), _mm_set1_ps(0.05f));
+  const __m128 lod = _mm_add_ps(
+      _mm_mul_ps(_mm_set1_ps(0.5f), FastLog2x4(_mm_div_ps(_mm_mul_ps(t, t), cos_incidence))),
+      _mm_set1_ps(p.ground_lod_offset));
+  _mm_storeu_ps(&rays->inverse_norm[x], inverse_norm);
+  _mm_storeu_ps(&rays->ground_t[x], t);
+  _mm_storeu_ps(&rays->ground_x[x], _mm_add_ps(_mm_set1_ps(o[0]), _mm_mul_ps(t, dx)));
+  _mm_storeu_ps(&rays->ground_y[x], _mm_add_ps(_mm_set1_ps(o[1]), _mm_mul_ps(t, dy)));
+  _mm_storeu_ps(&rays->ground_lod[x], lod);
+}
+#endif
 
 // Fills `row` for columns [0, width): direction base + column0 * a[x] from origin o, and the
 // ground hit as GroundDistance / PrepareGround compute it (the hit and LOD are meaningless
@@ -266,35 +295,33 @@ inline void TraceRowToGround(const ShadeParams& p, const float o[3], const float
                               row->ground_lod.data()});
   }
 #if defined(__SSE4_1__)
-  const __m128 inf = _mm_set1_ps(kInf), one = _mm_set1_ps(1.0f);
   for (; x < width; x += 4) {
     const __m128 ax = _mm_loadu_ps(a + x);
     const __m128 dx = _mm_add_ps(_mm_set1_ps(base[0]), _mm_mul_ps(_mm_set1_ps(column0[0]), ax));
     const __m128 dy = _mm_add_ps(_mm_set1_ps(base[1]), _mm_mul_ps(_mm_set1_ps(column0[1]), ax));
     const __m128 dz = _mm_add_ps(_mm_set1_ps(base[2]), _mm_mul_ps(_mm_set1_ps(column0[2]), ax));
-    const __m128 norm_sq =
-        _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
-    const __m128 inverse_norm = _mm_div_ps(one, _mm_sqrt_ps(norm_sq));
-    __m128 t = inf;
-    if (ground_below) {
-      t = _mm_blendv_ps(inf, _mm_div_ps(_mm_set1_ps(-o[2]), dz), _mm_cmplt_ps(dz, _mm_setzero_ps()));
-    }
-    const __m128 cos_incidence =
-        _mm_max_ps(_mm_mul_ps(_mm_xor_ps(dz, _mm_set1_ps(-0.0f)), inverse_norm), _mm_set1_ps(0.05f));
-    const __m128 lod = _mm_add_ps(
-        _mm_mul_ps(_mm_set1_ps(0.5f), FastLog2x4(_mm_div_ps(_mm_mul_ps(t, t), cos_incidence))),
-        _mm_set1_ps(p.ground_lod_offset));
     _mm_storeu_ps(&row->dx[x], dx);
     _mm_storeu_ps(&row->dy[x], dy);
     _mm_storeu_ps(&row->dz[x], dz);
-    _mm_storeu_ps(&row->inverse_norm[x], inverse_norm);
-    _mm_storeu_ps(&row->ground_t[x], t);
-    _mm_storeu_ps(&row->ground_x[x], _mm_add_ps(_mm_set1_ps(o[0]), _mm_mul_ps(t, dx)));
-    _mm_storeu_ps(&row->ground_y[x], _mm_add_ps(_mm_set1_ps(o[1]), _mm_mul_ps(t, dy)));
-    _mm_storeu_ps(&row->ground_lod[x], lod);
+    GroundOfFourRays(p, o, ground_below, dx, dy, dz, x, row);
   }
 #endif
   for (; x < width; ++x) TraceColumnToGround(p, o, base, column0, a[x], x, row);
+}
+
+// The ground hits of rays [0, n) of `rays` from their directions dx, dy, dz (set by the
+// caller; rays that lie on no row, such as the anti-aliasing sub-samples): GroundOfRay for
+// each, four at a time where the build has SSE4.1, so the same bits.
+inline void TraceRaysToGround(const ShadeParams& p, const float o[3], int n, RowRays* rays) {
+  const bool ground_below = p.ground_texture != nullptr && o[2] > 0;
+  int x = 0;
+#if defined(__SSE4_1__)
+  for (; x + 4 <= n; x += 4) {
+    GroundOfFourRays(p, o, ground_below, _mm_loadu_ps(&rays->dx[x]), _mm_loadu_ps(&rays->dy[x]),
+                     _mm_loadu_ps(&rays->dz[x]), x, rays);
+  }
+#endif
+  for (; x < n; ++x) GroundOfRay(p, o, ground_below, x, rays);
 }
 
 // A row's object surfaces, structure of arrays (index = column), and what PrepareSurfaceRow
