@@ -21,7 +21,7 @@ uavrecon_library(uavrecon_sim_slam
     tracking.cc
     stereo_slam.cc
   DEPS uavrecon_proto uavrecon_sim_geometry uavrecon_sim_spec absl::status absl::statusor Eigen3::Eigen opencv_core
-  PRIVATE_DEPS uavrecon_base opencv_imgproc opencv_calib3d absl::strings absl::flat_hash_map absl::flat_hash_set)
+  PRIVATE_DEPS uavrecon_base opencv_imgproc opencv_calib3d absl::strings absl::flat_hash_map absl::flat_hash_set absl::inlined_vector)
 target_include_directories(uavrecon_sim_slam SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 # The files with AVX2 code, called only on CPUs that have it (fast_corners_lanes.h,
 # descriptor_blur_lanes.h, epipolar_kernels.h).

@@ -2,9 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
-#include "absl/container/flat_hash_map.h"
+#include "absl/strings/str_cat.h"
 #include "sim/slam/bundle_adjustment.h"
 #include "sim/slam/reprojection_error.h"
 
@@ -38,23 +39,25 @@ void SortUnique(std::vector<int64_t>* ids) {
 LocalBundleAdjustmentStats LocalBundleAdjust(int64_t keyframe_id, const StereoCameraModel& camera,
                                              const PyramidScales& scales, Map* map) {
   LocalBundleAdjustmentStats stats;
-  auto& keyframes = map->keyframes();
-  auto& points = map->points();
-
+  // Points and keyframes are reached through the map's id arrays (Map::FindPoint), not its
+  // trees: the same elements, found without walking ~20k nodes for each of ~10k ids (issue 20).
   // The window: sorted ids, so the problem (and so the result) depends on the map alone.
   std::vector<int64_t> local_kfs = map->BestCovisible(keyframe_id, kMaxLocalKeyFrames);
   local_kfs.push_back(keyframe_id);
   SortUnique(&local_kfs);
   std::vector<int64_t> local_points;
   for (int64_t kf_id : local_kfs) {
-    for (int64_t pid : keyframes.at(kf_id).frame.map_point_ids) {
-      if (pid >= 0 && points.count(pid)) local_points.push_back(pid);
+    for (int64_t pid : map->KeyFrameAt(kf_id).frame.map_point_ids) {
+      if (map->FindPoint(pid) != nullptr) local_points.push_back(pid);
     }
   }
   SortUnique(&local_points);
+  std::vector<MapPoint*> local_point_ptrs;  // local_points[i]'s point, until one is erased
+  local_point_ptrs.reserve(local_points.size());
+  for (int64_t pid : local_points) local_point_ptrs.push_back(map->FindPoint(pid));
   std::vector<int64_t> window_kfs = local_kfs;  // local, then the fixed ones that see a point
-  for (int64_t pid : local_points) {
-    for (const auto& [kf_id, index] : points.at(pid).observations) window_kfs.push_back(kf_id);
+  for (const MapPoint* point : local_point_ptrs) {
+    for (const auto& [kf_id, index] : point->observations) window_kfs.push_back(kf_id);
   }
   SortUnique(&window_kfs);
   // The anchor keyframe is never moved.
@@ -62,10 +65,13 @@ LocalBundleAdjustmentStats LocalBundleAdjust(int64_t keyframe_id, const StereoCa
     return id != 0 && std::binary_search(local_kfs.begin(), local_kfs.end(), id);
   };
   BundleProblem problem;
-  absl::flat_hash_map<int64_t, int> pose_index;
+  std::vector<int> pose_index(window_kfs.back() + 1, -1);  // keyframe id -> pose
+  std::vector<KeyFrame*> window;                           // pose -> keyframe
   for (int64_t id : window_kfs) {
     pose_index[id] = static_cast<int>(problem.T_camera_world.size());
-    problem.T_camera_world.push_back(keyframes.at(id).frame.T_camera_world);
+    window.push_back(map->FindKeyFrame(id));
+    if (window.back() == nullptr) throw std::out_of_range(absl::StrCat("no keyframe ", id));
+    problem.T_camera_world.push_back(window.back()->frame.T_camera_world);
     problem.pose_fixed.push_back(is_free(id) ? 0 : 1);
     if (is_free(id)) ++stats.local_keyframes;
   }
@@ -73,14 +79,14 @@ LocalBundleAdjustmentStats LocalBundleAdjust(int64_t keyframe_id, const StereoCa
   stats.points = static_cast<int>(local_points.size());
   if (stats.local_keyframes == 0) return stats;
 
-  for (int64_t pid : local_points) {
-    const MapPoint& point = points.at(pid);
+  for (const MapPoint* point : local_point_ptrs) {
     const int point_index = static_cast<int>(problem.points_world.size());
-    problem.points_world.push_back(point.position_world);
-    for (const auto& [kf_id, index] : point.observations) {
-      const Frame& frame = keyframes.at(kf_id).frame;
+    problem.points_world.push_back(point->position_world);
+    for (const auto& [kf_id, index] : point->observations) {
+      const int pose = pose_index[kf_id];
+      const Frame& frame = window[pose]->frame;
       const auto& k = frame.keypoints[index];
-      problem.observations.push_back({pose_index.at(kf_id), point_index, k.pt.x, k.pt.y,
+      problem.observations.push_back({pose, point_index, k.pt.x, k.pt.y,
                                       frame.u_right[index] >= 0 ? frame.u_right[index] : -1.0,
                                       std::sqrt(scales.inv_sigma2[k.octave])});
     }
@@ -89,25 +95,25 @@ LocalBundleAdjustmentStats LocalBundleAdjust(int64_t keyframe_id, const StereoCa
   SolveBundleAdjustment(camera, kMaxIterations, &problem);
 
   for (int64_t id : local_kfs) {
-    if (is_free(id)) keyframes.at(id).frame.T_camera_world = problem.T_camera_world[pose_index.at(id)];
+    if (is_free(id)) window[pose_index[id]]->frame.T_camera_world = problem.T_camera_world[pose_index[id]];
   }
-  for (size_t i = 0; i < local_points.size(); ++i) {
-    points.at(local_points[i]).position_world = problem.points_world[i];
-  }
+  for (size_t i = 0; i < local_points.size(); ++i) local_point_ptrs[i]->position_world = problem.points_world[i];
 
   // Remove observations that fail the chi-square test (ORB-SLAM2's outlier handling).
   std::vector<std::pair<int64_t, int64_t>> to_erase;  // (point, keyframe)
-  for (int64_t pid : local_points) {
-    for (const auto& [kf_id, index] : points.at(pid).observations) {
+  for (size_t i = 0; i < local_points.size(); ++i) {
+    const MapPoint* point = local_point_ptrs[i];
+    for (const auto& [kf_id, index] : point->observations) {
       bool stereo, behind;
-      const double chi2 = KeyFrameObservationChi2(keyframes.at(kf_id), index, points.at(pid).position_world,
-                                          camera, scales, &stereo, &behind);
-      if (behind || chi2 > (stereo ? kChi2Stereo : kChi2Mono)) to_erase.push_back({pid, kf_id});
+      const double chi2 = KeyFrameObservationChi2(*window[pose_index[kf_id]], index, point->position_world,
+                                                  camera, scales, &stereo, &behind);
+      if (behind || chi2 > (stereo ? kChi2Stereo : kChi2Mono)) to_erase.push_back({local_points[i], kf_id});
     }
   }
   for (const auto& [pid, kf_id] : to_erase) {
-    if (!points.count(pid)) continue;
-    if (points.at(pid).observations.size() <= 1) {
+    const MapPoint* point = map->FindPoint(pid);
+    if (point == nullptr) continue;
+    if (point->observations.size() <= 1) {
       map->EraseMapPoint(pid);
     } else {
       map->EraseObservation(pid, kf_id);
@@ -115,7 +121,7 @@ LocalBundleAdjustmentStats LocalBundleAdjust(int64_t keyframe_id, const StereoCa
   }
   stats.removed_observations = static_cast<int>(to_erase.size());
   for (int64_t pid : local_points) {
-    if (points.count(pid)) map->UpdatePoint(pid, scales);
+    if (map->FindPoint(pid) != nullptr) map->UpdatePoint(pid, scales);
   }
   return stats;
 }

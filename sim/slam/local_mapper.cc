@@ -8,18 +8,17 @@ namespace uavrecon::slam {
 LocalMappingStats LocalMapper::ProcessKeyFrame(int64_t keyframe_id,
                                                const std::set<int64_t>& new_point_ids) {
   LocalMappingStats stats;
-  auto& points = map_->points();
   // ORB-SLAM VI-A: tracked points gain this keyframe as an observation.
   KeyFrame& kf = map_->keyframes().at(keyframe_id);
   for (int i = 0; i < kf.frame.size(); ++i) {
     const int64_t pid = kf.frame.map_point_ids[i];
     if (pid < 0) continue;
-    auto it = points.find(pid);
-    if (it == points.end()) {
+    const MapPoint* point = map_->FindPoint(pid);
+    if (point == nullptr) {
       kf.frame.map_point_ids[i] = -1;
       continue;
     }
-    if (!it->second.observations.count(keyframe_id)) {
+    if (!point->observations.count(keyframe_id)) {
       map_->AddObservation(pid, keyframe_id, i);
       map_->UpdatePoint(pid, scales_);
     }

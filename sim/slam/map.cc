@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <stdexcept>
 
+#include "absl/container/inlined_vector.h"
 #include "absl/strings/str_cat.h"
 
 namespace uavrecon::slam {
@@ -38,14 +39,16 @@ MapPoint& Map::AddMapPoint(const Eigen::Vector3d& position_world, int64_t keyfra
 }
 
 void Map::AddObservation(int64_t point_id, int64_t keyframe_id, int index) {
-  points_.at(point_id).observations[keyframe_id] = index;
+  MapPoint* point = FindPoint(point_id);
+  if (point == nullptr) throw std::out_of_range(absl::StrCat("no map point ", point_id));
+  point->observations[keyframe_id] = index;
   keyframes_.at(keyframe_id).frame.map_point_ids[index] = point_id;
 }
 
 void Map::EraseObservation(int64_t point_id, int64_t keyframe_id) {
-  auto it = points_.find(point_id);
-  if (it == points_.end()) return;
-  MapPoint& p = it->second;
+  MapPoint* point = FindPoint(point_id);
+  if (point == nullptr) return;
+  MapPoint& p = *point;
   auto obs = p.observations.find(keyframe_id);
   if (obs == p.observations.end()) return;
   auto kf = keyframes_.find(keyframe_id);
@@ -86,10 +89,14 @@ void Map::EraseKeyFrame(int64_t keyframe_id) {
 }
 
 void Map::UpdatePoint(int64_t point_id, const PyramidScales& scales) {
-  MapPoint& p = points_.at(point_id);
+  MapPoint* point = FindPoint(point_id);
+  if (point == nullptr) throw std::out_of_range(absl::StrCat("no map point ", point_id));
+  MapPoint& p = *point;
   if (p.observations.empty()) return;
-  // Distinctive descriptor: least median distance to the others (ORB-SLAM III-C).
-  std::vector<const Descriptor*> descriptors;
+  // Distinctive descriptor: least median distance to the others (ORB-SLAM III-C). The
+  // buffers live on the stack for up to 16 observations (most points have fewer): this runs
+  // for every point of every local BA.
+  absl::InlinedVector<const Descriptor*, 16> descriptors;
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();
   for (const auto& [kf_id, index] : p.observations) {
     const Frame& f = KeyFrameAt(kf_id).frame;
@@ -101,7 +108,7 @@ void Map::UpdatePoint(int64_t point_id, const PyramidScales& scales) {
   // median is selected rather than sorted for (the same value: issue 20, the sorts were 1% of
   // a helix mission).
   const int n = static_cast<int>(descriptors.size());
-  std::vector<int> pairwise(static_cast<size_t>(n) * n, 0);
+  absl::InlinedVector<int, 256> pairwise(static_cast<size_t>(n) * n, 0);
   for (int i = 0; i < n; ++i) {
     for (int j = i + 1; j < n; ++j) {
       pairwise[static_cast<size_t>(i) * n + j] = pairwise[static_cast<size_t>(j) * n + i] =
@@ -109,7 +116,7 @@ void Map::UpdatePoint(int64_t point_id, const PyramidScales& scales) {
     }
   }
   int best = 0, best_median = 1 << 30;
-  std::vector<int> distances(n);
+  absl::InlinedVector<int, 16> distances(n);
   for (int i = 0; i < n; ++i) {
     std::copy_n(pairwise.begin() + static_cast<ptrdiff_t>(i) * n, n, distances.begin());
     std::nth_element(distances.begin(), distances.begin() + (n - 1) / 2, distances.end());

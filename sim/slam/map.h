@@ -94,6 +94,9 @@ class Map {
                ? keyframe_by_id_[keyframe_id]
                : nullptr;
   }
+  KeyFrame* FindKeyFrame(int64_t keyframe_id) {
+    return const_cast<KeyFrame*>(static_cast<const Map*>(this)->FindKeyFrame(keyframe_id));
+  }
   const KeyFrame& KeyFrameAt(int64_t keyframe_id) const;
 
  private:
