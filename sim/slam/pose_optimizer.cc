@@ -74,7 +74,7 @@ Eigen::Isometry3d Minimize(const StereoCameraModel& camera, const std::vector<Ob
       for (int i = 0; i < rows; ++i) s += r[i] * r[i];
       HuberCost(s, obs[k].stereo ? kChi2Stereo : kChi2Mono, &weight);
       for (int i = 0; i < rows; ++i) {
-        H.selfadjointView<Eigen::Upper>().rankUpdate(J.row(i).transpose(), weight);
+        AddRankOneUpper(J, i, weight, &H);
         g += weight * r[i] * J.row(i).transpose();
       }
     }
@@ -175,7 +175,7 @@ double PoseTranslationStd_m(const Map& map, const StereoCameraModel& camera, con
     const Observation o{i, point->position_world, k.pt.x, k.pt.y, frame.u_right[i], std::sqrt(inv_sigma2),
                         inv_sigma2, frame.u_right[i] >= 0};
     const int rows = Residual(camera, o, R, t, r, &J);
-    for (int row = 0; row < rows; ++row) H.selfadjointView<Eigen::Upper>().rankUpdate(J.row(row).transpose());
+    for (int row = 0; row < rows; ++row) AddRankOneUpper(J, row, 1.0, &H);
     used += rows > 0 ? 1 : 0;
   }
   if (used < 3) return std::numeric_limits<double>::infinity();

@@ -54,6 +54,22 @@ inline void PoseJacobian(const Eigen::Matrix3d& dr_dp, const Eigen::Vector3d& p,
   }
 }
 
+// Adds weight * J.row(row)' J.row(row) to the upper triangle of the 6x6 normal matrix H, with
+// the arithmetic of Eigen's selfadjointView<Upper>().rankUpdate(J.row(row).transpose(), weight)
+// (SelfadjointProduct.h, selfadjoint_rank1_update): column i gains (weight v_i) v_r for
+// r <= i, each product rounded and then added, so the bits are the same. Eigen's call copies
+// the strided row and runs a generic loop over runtime lengths: it was 15% of the tracking
+// thread's instructions (issue 20). The strictly lower triangle is not touched.
+inline void AddRankOneUpper(const Eigen::Matrix<double, 3, 6>& J, int row, double weight,
+                            Eigen::Matrix<double, 6, 6>* H) {
+  double v[6];
+  for (int c = 0; c < 6; ++c) v[c] = J(row, c);
+  for (int i = 0; i < 6; ++i) {
+    const double scaled = weight * v[i];
+    for (int r = 0; r <= i; ++r) (*H)(r, i) += scaled * v[r];
+  }
+}
+
 // Huber cost of one observation's squared whitened residual `s`, with a^2 = `chi2` (Ceres's
 // HuberLoss(a)): s below a^2, 2 a sqrt(s) - a^2 above. `weight` gets rho'(s), the IRLS weight
 // (for Huber the same as Ceres's residual correction, since rho'' <= 0).
