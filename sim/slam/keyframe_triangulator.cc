@@ -140,11 +140,20 @@ void NearEpipolarLine(const FreeKeypoints& free, const Eigen::Vector3d& line, do
   const int n = static_cast<int>(free.index.size());
   int k = 0;
   if (base::CpuHasAvx2() && n >= 4) {  // four at a time, then the rest below
-    near->resize(n);
-    const int found = internal::NearEpipolarLineAvx2(free.x_px.data(), free.y_px.data(), free.threshold.data(),
-                                                      free.index.data(), n, line.x(), line.y(), line.z(), inv_norm2,
-                                                      near->data(), &k);
-    near->resize(found);
+    // In parts through a buffer on the stack, appended: resizing `near` to n for the kernel's
+    // output zeroed n ints per call, 9% of the tracking thread's instructions (issue 20).
+    constexpr int kPart = 256;  // a multiple of 4
+    int part_found[kPart];
+    for (int start = 0; start + 4 <= n; start += kPart) {
+      const int length = std::min(kPart, n - start);
+      int done = 0;
+      const int found = internal::NearEpipolarLineAvx2(
+          free.x_px.data() + start, free.y_px.data() + start, free.threshold.data() + start,
+          free.index.data() + start, length, line.x(), line.y(), line.z(), inv_norm2, part_found, &done);
+      near->insert(near->end(), part_found, part_found + found);
+      k = start + done;
+      if (done < length) break;  // the last part's remainder (fewer than 4) goes below
+    }
   }
 #if defined(__SSE2__)
   const __m128d a = _mm_set1_pd(line.x()), b = _mm_set1_pd(line.y()), c = _mm_set1_pd(line.z());
