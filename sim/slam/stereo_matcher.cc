@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <utility>
+#include <vector>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -54,14 +56,25 @@ StereoMatches MatchStereo(const OrbFeatures& left, const OrbFeatures& right,
   const int rows = camera.height_px;
   if (n == 0 || rows <= 0) return out;
 
-  // Right keypoints indexed by every image row their band covers.
-  std::vector<std::vector<int>> by_row(rows);
-  for (int j = 0; j < static_cast<int>(right.keypoints.size()); ++j) {
+  // Right keypoints indexed by every image row their band covers, ascending in each row: row
+  // y's are by_row[row_begin[y] .. row_begin[y + 1]). One array counted first, not a vector
+  // per row grown by push_back (issue 20).
+  const int right_count = static_cast<int>(right.keypoints.size());
+  std::vector<std::pair<int, int>> bands(right_count);  // rows [lo, hi] of each right keypoint
+  std::vector<int> row_begin(rows + 1, 0);
+  for (int j = 0; j < right_count; ++j) {
     const auto& k = right.keypoints[j];
     const double r = 2.0 * scales.scale[k.octave];
     const int lo = std::max(0, static_cast<int>(std::floor(k.pt.y - r)));
     const int hi = std::min(rows - 1, static_cast<int>(std::ceil(k.pt.y + r)));
-    for (int y = lo; y <= hi; ++y) by_row[y].push_back(j);
+    bands[j] = {lo, hi};
+    for (int y = lo; y <= hi; ++y) ++row_begin[y + 1];
+  }
+  for (int y = 0; y < rows; ++y) row_begin[y + 1] += row_begin[y];
+  std::vector<int> by_row(row_begin[rows]);
+  std::vector<int> row_next(row_begin.begin(), row_begin.end() - 1);
+  for (int j = 0; j < right_count; ++j) {
+    for (int y = bands[j].first; y <= bands[j].second; ++y) by_row[row_next[y]++] = j;
   }
   const double min_disparity = 0.0;
   const double max_disparity = camera.fx_px;  // depth >= baseline (ORB-SLAM2's minZ)
@@ -74,7 +87,8 @@ StereoMatches MatchStereo(const OrbFeatures& left, const OrbFeatures& right,
     if (row < 0 || row >= rows) continue;
     const double ul = kl.pt.x;
     int best_distance = kStereoDescriptorDistance + 1, best_j = -1;
-    for (int j : by_row[row]) {
+    for (int b = row_begin[row]; b < row_begin[row + 1]; ++b) {
+      const int j = by_row[b];
       const auto& kr = right.keypoints[j];
       if (kr.octave < kl.octave - 1 || kr.octave > kl.octave + 1) continue;
       const double ur = kr.pt.x;
