@@ -18,20 +18,45 @@ constexpr int kSearchHalf = 5;  // +-5 px on the level around the descriptor mat
 // Between ORB-SLAM's high and low descriptor thresholds.
 constexpr int kStereoDescriptorDistance = (kDescriptorDistanceHigh + kDescriptorDistanceLow) / 2;
 
-int PatchSad(const cv::Mat& a, int ax, int ay, const cv::Mat& b, int bx, int by) {
+// The 11x11 patch of an image centred on (x, y), loaded once for the whole SAD search
+// (issue 20): with SSE2 each row's 11 bytes in a 16-byte register, the 5 bytes past the
+// patch masked to 0. `valid` is false without SSE2 and near the right border, where the
+// load would leave the row; PatchSad then runs its scalar loop.
+struct PatchRows {
 #if defined(__SSE2__)
-  // 11 bytes per row in a 16-byte load; the 5 bytes past the patch are masked to 0 in both.
-  // Near the right border (the load would leave the row) the scalar loop below runs.
+  __m128i rows[2 * kPatchHalf + 1];
+#endif
+  bool valid = false;
+};
+
+#if defined(__SSE2__)
+__m128i PatchRowMask() { return _mm_setr_epi8(-1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, 0, 0, 0, 0, 0); }
+#endif
+
+PatchRows LoadPatchRows(const cv::Mat& a, int ax, int ay) {
+  PatchRows p;
+#if defined(__SSE2__)
   static_assert(kPatchHalf == 5, "the SSE2 path assumes an 11-pixel row");
-  if (ax + kPatchHalf + 6 <= a.cols && bx + kPatchHalf + 6 <= b.cols) {
-    const __m128i mask = _mm_setr_epi8(-1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, 0, 0, 0, 0, 0);
+  p.valid = ax + kPatchHalf + 6 <= a.cols;
+  if (!p.valid) return p;
+  for (int dy = -kPatchHalf; dy <= kPatchHalf; ++dy) {
+    const auto* pa = reinterpret_cast<const __m128i*>(a.ptr<uint8_t>(ay + dy) + ax - kPatchHalf);
+    p.rows[dy + kPatchHalf] = _mm_and_si128(_mm_loadu_si128(pa), PatchRowMask());
+  }
+#endif
+  return p;
+}
+
+// SAD of the 11x11 patches of `a` at (ax, ay), whose rows `a_rows` holds (LoadPatchRows), and
+// of `b` at (bx, by). Integer sums, so both paths give the same value.
+int PatchSad(const cv::Mat& a, int ax, int ay, const PatchRows& a_rows, const cv::Mat& b, int bx, int by) {
+#if defined(__SSE2__)
+  if (a_rows.valid && bx + kPatchHalf + 6 <= b.cols) {
     __m128i sum = _mm_setzero_si128();
     for (int dy = -kPatchHalf; dy <= kPatchHalf; ++dy) {
-      const auto* pa = reinterpret_cast<const __m128i*>(a.ptr<uint8_t>(ay + dy) + ax - kPatchHalf);
       const auto* pb = reinterpret_cast<const __m128i*>(b.ptr<uint8_t>(by + dy) + bx - kPatchHalf);
-      const __m128i ra = _mm_and_si128(_mm_loadu_si128(pa), mask);
-      const __m128i rb = _mm_and_si128(_mm_loadu_si128(pb), mask);
-      sum = _mm_add_epi64(sum, _mm_sad_epu8(ra, rb));
+      const __m128i rb = _mm_and_si128(_mm_loadu_si128(pb), PatchRowMask());
+      sum = _mm_add_epi64(sum, _mm_sad_epu8(a_rows.rows[dy + kPatchHalf], rb));
     }
     return _mm_cvtsi128_si32(sum) + _mm_cvtsi128_si32(_mm_unpackhi_epi64(sum, sum));
   }
@@ -122,8 +147,9 @@ StereoMatches MatchStereo(const OrbFeatures& left, const OrbFeatures& right,
     std::vector<int>& sads = sad_buffer;
     sads.assign(2 * search_half + 1, 0);
     int best_sad = 1 << 30, best_inc = 0;
+    const PatchRows left_rows = LoadPatchRows(il, xl, yl);
     for (int inc = -search_half; inc <= search_half; ++inc) {
-      const int s = PatchSad(il, xl, yl, ir, xr0 + inc, yl);
+      const int s = PatchSad(il, xl, yl, left_rows, ir, xr0 + inc, yl);
       sads[inc + search_half] = s;
       if (s < best_sad) {
         best_sad = s;
