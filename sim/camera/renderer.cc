@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "absl/strings/str_cat.h"
+#include "base/check.h"
 #include "sim/camera/ray_batch.h"
 #include "sim/camera/round_object.h"
 #include "sim/camera/row_classes.h"
@@ -418,6 +419,9 @@ void StereoRenderer::AntiAliasEdges(const Eigen::Isometry3d& T_world_camera, int
   const float step = 1.0f / samples_per_axis;
   const internal::RoundObject* round = shading_->round ? &*shading_->round : nullptr;
   constexpr int kBatch = 64 * kPacket;  // rays; a batch holds whole pixels' samples
+  // The spec rules (camera.edge_samples_per_pixel <= 16, checked by Create) keep a pixel's
+  // samples far below a batch; a zero here would loop forever.
+  UAVRECON_CHECK(per_pixel <= kBatch);
   const int pixels_per_batch = kBatch / per_pixel;
   internal::RayBatch batch(kBatch);
   std::vector<float> radiance(kBatch);

@@ -79,7 +79,8 @@ LocalWindow MakeLocalWindow(int64_t keyframe_id, Map* map) {
   return w;
 }
 
-// The window's poses, and its points with all their observations when a pose is free.
+// The window's poses and, when at least one of them is free, its points with all their
+// observations. Fills `stats` but for removed_observations.
 BundleProblem MakeProblem(const LocalWindow& w, const PyramidScales& scales, LocalBundleAdjustmentStats* stats) {
   BundleProblem problem;
   for (size_t pose = 0; pose < w.window_kfs.size(); ++pose) {
