@@ -1,6 +1,7 @@
 #include "sim/world/texture.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #if defined(__SSE4_1__)
@@ -9,9 +10,11 @@
 
 #include "absl/strings/str_cat.h"
 #include "base/check.h"
+#include "base/cpu_features.h"
 #include "opencv2/imgcodecs.hpp"
 #include "opencv2/imgproc.hpp"
 #include "sim/world/procedural_textures.h"
+#include "sim/world/texture_kernels.h"
 
 namespace uavrecon::world {
 namespace {
@@ -104,7 +107,19 @@ void Texture::SampleAtLod4(const float* u_m, const float* v_m, const float* lod,
 void Texture::SampleAtLodInterleaved(const float* samples, int count, float* albedo) const {
   int i = 0;
 #if defined(__SSE4_1__)
-  for (; i + 4 <= count; i += 4) {
+  // Eight at a time with AVX2 where the CPU has it, else (and where eight span two levels)
+  // four at a time: every sample gets SampleAtLod's bits whichever group it falls in.
+  const bool eight_wide = count >= 8 && base::CpuHasAvx2();
+  std::array<internal::TextureLevelView, kMaxLevels> views;
+  if (eight_wide) {
+    for (int level = 0; level < level_count(); ++level) {
+      const Level& l = levels_[level];
+      views[level] = {l.texels.data(), l.width, l.height, l.stride, l.texels_per_m};
+    }
+  }
+  while (true) {
+    if (eight_wide) i = internal::SampleAtLodInterleavedAvx2(views.data(), level_count(), samples, i, count, albedo);
+    if (i + 4 > count) break;
     // Four (u, v, lod, any) samples, transposed into a vector of each.
     __m128 u = _mm_loadu_ps(samples + 4 * i), v = _mm_loadu_ps(samples + 4 * i + 4);
     __m128 lod = _mm_loadu_ps(samples + 4 * i + 8), rest = _mm_loadu_ps(samples + 4 * i + 12);
@@ -115,6 +130,7 @@ void Texture::SampleAtLodInterleaved(const float* samples, int count, float* alb
     } else {
       for (int j = i; j < i + 4; ++j) albedo[j] = SampleAtLod(samples[4 * j], samples[4 * j + 1], samples[4 * j + 2]);
     }
+    i += 4;
   }
 #endif
   for (; i < count; ++i) albedo[i] = SampleAtLod(samples[4 * i], samples[4 * i + 1], samples[4 * i + 2]);
@@ -136,6 +152,7 @@ Texture::Texture(std::vector<float> texels, int width, int height, double tile_w
     : tile_width_m_(tile_width_m), texels_per_m_(static_cast<float>(width / tile_width_m)) {
   UAVRECON_CHECK(IsPowerOfTwo(width) && IsPowerOfTwo(height));
   UAVRECON_CHECK(texels.size() == static_cast<size_t>(width) * height);
+  UAVRECON_CHECK(width <= (1 << (kMaxLevels - 1)) && height <= (1 << (kMaxLevels - 1)));
   // Box-filter each level from the previous one until a 1x1 level.
   std::vector<float> fine = std::move(texels);
   int fine_width = width, fine_height = height;

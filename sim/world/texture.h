@@ -24,7 +24,7 @@ namespace uavrecon::world {
 class Texture {
  public:
   // A texture from greyscale albedo texels in [0, 1], row-major `width` x `height` (each a power
-  // of two >= 1). Requires texels.size() == width * height.
+  // of two from 1 to 32768). Requires texels.size() == width * height.
   Texture(std::vector<float> texels, int width, int height, double tile_width_m);
 
   // The texture a spec names: procedural kinds are generated deterministically from `seed`;
@@ -59,6 +59,7 @@ class Texture {
   void SampleAtLod4(const float* u_m, const float* v_m, const float* lod, float* albedo) const;
   // SampleAtLod for `count` samples stored as interleaved quadruples of floats (u_m, v_m, lod,
   // anything; 16 bytes each, as the renderer's hits), into albedo[0, count): the same bits.
+  // Eight at a time with AVX2 where the CPU has it (texture_kernels.h), else four.
   void SampleAtLodInterleaved(const float* samples, int count, float* albedo) const;
 
   // log2 of the level-0 texels per metre along u.
@@ -102,6 +103,8 @@ class Texture {
     int stride;
     std::vector<float> texels;
   };
+  // Levels of the largest texture (2^(kMaxLevels - 1) texels a side) and so of any.
+  static constexpr int kMaxLevels = 16;
   static Level PaddedLevel(int width, int height, float texels_per_m, const std::vector<float>& texels);
 #if defined(__SSE4_1__)
   // SampleAtLod4's fast path: false (and *albedo unset) unless the four share their finer level.

@@ -115,6 +115,30 @@ TEST(TextureTest, InterleavedSamplingEqualsScalarSampling) {
   }
 }
 
+// Runs of samples that share their level, as a row of the renderer gives (the eight-wide
+// AVX2 path where the CPU has it), broken now and then by eights that span two levels, with
+// blends on both sides of the 1/64 threshold and coordinates on both sides of zero: every
+// sample still gets SampleAtLod's bits.
+TEST(TextureTest, EightWideInterleavedSamplingEqualsScalarSampling) {
+  auto texture = Texture::FromSpec(Spec(uavrecon::v1::SCRATCHED_METAL, 1.5), 5);
+  ASSERT_TRUE(texture.ok());
+  const int count = 4005;
+  std::vector<float> samples(4 * count);
+  for (int i = 0; i < count; ++i) {
+    samples[4 * i] = -2.0f + 0.0011f * i;
+    samples[4 * i + 1] = 1.0f - 0.0009f * i;
+    // From below level 0 to beyond the last (10) in steps of 0.003, so that most eights share
+    // a level and some of those blend on both sides of 1/64; a jump to level 3 at every 101st.
+    samples[4 * i + 2] = i % 101 == 0 ? 3.5f : -0.5f + 0.003f * i;
+    samples[4 * i + 3] = 0.0f;
+  }
+  std::vector<float> albedo(count);
+  texture->SampleAtLodInterleaved(samples.data(), count, albedo.data());
+  for (int i = 0; i < count; ++i) {
+    EXPECT_EQ(albedo[i], texture->SampleAtLod(samples[4 * i], samples[4 * i + 1], samples[4 * i + 2])) << i;
+  }
+}
+
 // Level 0 sampled at points that straddle the tile's edges (the last column's neighbour is the
 // first, through the padding column) equals the bilinear formula over Texel() with wrapped
 // indices, scalar and four-wide.
