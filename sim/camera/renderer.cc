@@ -270,11 +270,25 @@ void StereoRenderer::ObjectPixelRect(const Eigen::Isometry3d& T_world_camera, in
 
 void StereoRenderer::RenderView(const Eigen::Isometry3d& T_world_camera, bool with_depth,
                                 uint64_t noise_key, RenderedView* view) const {
+  BeginView(with_depth, view);
+  RenderViewRows(T_world_camera, with_depth, 0, intrinsics_.height_px, view);
+  FinishView(T_world_camera, noise_key, view);
+}
+
+void StereoRenderer::BeginView(bool with_depth, RenderedView* view) const {
+  const geometry::StereoCameraModel& k = intrinsics_;
+  view->image.create(k.height_px, k.width_px, CV_8UC1);
+  view->surface_class.create(k.height_px, k.width_px, CV_8UC1);
+  if (with_depth) view->depth_m.create(k.height_px, k.width_px, CV_32FC1);
+}
+
+void StereoRenderer::RenderViewRows(const Eigen::Isometry3d& T_world_camera, bool with_depth, int y0, int y1,
+                                    RenderedView* view) const {
   const geometry::StereoCameraModel& k = intrinsics_;
   const int width = k.width_px, height = k.height_px;
-  view->image.create(height, width, CV_8UC1);
-  view->surface_class.create(height, width, CV_8UC1);
-  if (with_depth) view->depth_m.create(height, width, CV_32FC1);
+  UAVRECON_CHECK(y0 >= 0 && y0 % kViewRowAlignment == 0 && y0 <= y1 && y1 <= height);
+  UAVRECON_CHECK(y1 % kViewRowAlignment == 0 || y1 == height);
+  static_assert(kViewRowAlignment % kTile == 0, "bands must hold whole rows of tiles");
   const ViewRays rays(T_world_camera);
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
@@ -300,8 +314,8 @@ void StereoRenderer::RenderView(const Eigen::Isometry3d& T_world_camera, bool wi
   const internal::RoundObject* round = shading_->round ? &*shading_->round : nullptr;
   internal::RowSurfaces surfaces(width);  // the object's hits of the row: round or a mesh's
   Packet packet;
-  for (int ty = 0; ty < height; ty += kTile) {
-    const int rows = std::min(kTile, height - ty);
+  for (int ty = y0; ty < y1; ty += kTile) {
+    const int rows = std::min(kTile, y1 - ty);
     const bool rows_may_see_object = ty + kTile > rect_y0 && ty < rect_y1;
     for (int tx = tile_x0; !round && rows_may_see_object && tx < rect_x1; tx += kTile) {
       float* dir_x = packet.rays.ray.dir_x;
@@ -374,6 +388,11 @@ void StereoRenderer::RenderView(const Eigen::Isometry3d& T_world_camera, bool wi
     }
   }
 
+}
+
+void StereoRenderer::FinishView(const Eigen::Isometry3d& T_world_camera, uint64_t noise_key,
+                                RenderedView* view) const {
+  const int width = intrinsics_.width_px, height = intrinsics_.height_px;
   // Anti-aliasing at silhouettes: stratified sub-samples where the class changes.
   const int samples_per_axis =
       std::max(1, static_cast<int>(std::lround(std::sqrt(spec_.edge_samples_per_pixel()))));
@@ -466,21 +485,26 @@ void StereoRenderer::RenderStereo(const Eigen::Isometry3d& T_world_body, double 
   RenderStereoSide(T_world_body, timestamp_s, frame_index, Side::kRight, false, frame);
 }
 
+Eigen::Isometry3d StereoRenderer::T_world_side(const Eigen::Isometry3d& T_world_body, Side side) const {
+  const Eigen::Isometry3d T_world_left = T_world_body * T_body_camera_;
+  if (side == Side::kLeft) return T_world_left;
+  Eigen::Isometry3d T_left_right = Eigen::Isometry3d::Identity();
+  T_left_right.translation().x() = intrinsics_.baseline_m;
+  return T_world_left * T_left_right;
+}
+
 void StereoRenderer::RenderStereoSide(const Eigen::Isometry3d& T_world_body, double timestamp_s,
                                       int64_t frame_index, Side side, bool with_depth, StereoFrame* frame) const {
-  const Eigen::Isometry3d T_world_left = T_world_body * T_body_camera_;
   RenderedView view;
   if (side == Side::kRight) {
-    Eigen::Isometry3d T_left_right = Eigen::Isometry3d::Identity();
-    T_left_right.translation().x() = intrinsics_.baseline_m;
     view.image = frame->right;
-    RenderView(T_world_left * T_left_right, false, 2 * static_cast<uint64_t>(frame_index) + 1, &view);
+    RenderView(T_world_side(T_world_body, side), false, SideNoiseKey(frame_index, side), &view);
     frame->right = view.image;
     return;
   }
   view.image = frame->left;
   view.depth_m = frame->left_depth_m;
-  RenderView(T_world_left, with_depth, 2 * static_cast<uint64_t>(frame_index), &view);
+  RenderView(T_world_side(T_world_body, side), with_depth, SideNoiseKey(frame_index, side), &view);
   frame->timestamp_s = timestamp_s;
   frame->frame_index = frame_index;
   frame->left = view.image;

@@ -67,6 +67,27 @@ class StereoRenderer {
   void RenderView(const Eigen::Isometry3d& T_world_camera, bool with_depth, uint64_t noise_key,
                   RenderedView* view) const;
 
+  // RenderView in parts, so that threads can share one image (sim/mission/image_work.h):
+  // BeginView sizes `view`'s buffers; RenderViewRows then renders the image rows [y0, y1);
+  // once bands of rows cover the image, FinishView anti-aliases the silhouettes and adds the
+  // noise. Bands write disjoint rows, so they may run in any order and at the same time on
+  // different threads (after BeginView, before FinishView, with the same T_world_camera and
+  // with_depth); the bytes are RenderView's. Requires y0 and y1 multiples of
+  // kViewRowAlignment (y1 may also be the image height) and 0 <= y0 <= y1 <= height.
+  static constexpr int kViewRowAlignment = 4;
+  void BeginView(bool with_depth, RenderedView* view) const;
+  void RenderViewRows(const Eigen::Isometry3d& T_world_camera, bool with_depth, int y0, int y1,
+                      RenderedView* view) const;
+  void FinishView(const Eigen::Isometry3d& T_world_camera, uint64_t noise_key, RenderedView* view) const;
+
+  // The optical frame and the noise key RenderStereoSide renders `side` of frame
+  // `frame_index` from, for the vehicle at `T_world_body` (for callers of the parts above).
+  enum class Side { kLeft, kRight };
+  Eigen::Isometry3d T_world_side(const Eigen::Isometry3d& T_world_body, Side side) const;
+  static uint64_t SideNoiseKey(int64_t frame_index, Side side) {
+    return 2 * static_cast<uint64_t>(frame_index) + (side == Side::kRight ? 1 : 0);
+  }
+
   // Renders the stereo pair for the vehicle at `T_world_body`.
   void RenderStereo(const Eigen::Isometry3d& T_world_body, double timestamp_s, int64_t frame_index,
                     bool with_depth, StereoFrame* frame) const;
@@ -74,7 +95,6 @@ class StereoRenderer {
   // One image of the pair RenderStereo renders, the same bytes, so that two threads can render
   // the two at once into one frame: kLeft writes `left`, `left_depth_m` (when `with_depth`),
   // `timestamp_s` and `frame_index`; kRight writes `right` alone.
-  enum class Side { kLeft, kRight };
   void RenderStereoSide(const Eigen::Isometry3d& T_world_body, double timestamp_s, int64_t frame_index, Side side,
                         bool with_depth, StereoFrame* frame) const;
 

@@ -13,6 +13,10 @@ namespace {
 // finishes its own work first can share the rest (each about a quarter of an image's 4.7 ms
 // extraction on the reference mission).
 constexpr int kRightImageChunks = 4;
+// The right image is rendered in this many bands of rows, so that a thread that would wait
+// for the other's render joins in instead (the object's rows cost the most, so more bands
+// than threads even out the share).
+constexpr int kRightImageBands = 8;
 
 // SLAM's own stage timings of one frame (orb_ms is 0 for TrackFeatures: the pipeline timed it).
 void AddSlamTimes(const slam::FrameResult& r, StageTimes* times) {
@@ -33,6 +37,7 @@ FramePipeline::FramePipeline(const camera::StereoRenderer* renderer, slam::Stere
       sink_(std::move(sink)),
       times_(times),
       helper_(threads == 2 ? std::make_unique<SerialWorker>() : nullptr),
+      row_bands_(RowBands(renderer->intrinsics().height_px, kRightImageBands, camera::StereoRenderer::kViewRowAlignment)),
       level_chunks_(LevelChunks(slam->extractor().scales().scale, kRightImageChunks)) {}
 
 FramePipeline::~FramePipeline() {
@@ -59,12 +64,12 @@ bool FramePipeline::Process(const vehicle::VehicleState& state, double t_s, int6
     return true;
   }
 
-  // The right image, rendered and its levels extracted, by whichever thread comes to them
-  // first: the helper after the previous frame's tracking, this one after the left image
+  // The right image, its bands rendered and its levels extracted by whichever thread comes to
+  // them first: the helper after the previous frame's tracking, this one after the left image
   // (local mapping comes in bursts at keyframes, when this thread does it all). Rendering and
   // extraction are pure functions of the pose and the image, so the bytes are the same.
-  auto right = std::make_shared<RightImageWork>(renderer_, &slam_->extractor(), T_world_body, t_s, index, &frame,
-                                                level_chunks_);
+  auto right = std::make_shared<RightImageWork>(renderer_, &slam_->extractor(), T_world_body, index, &frame,
+                                                row_bands_, level_chunks_);
   std::future<void> helper_helped = helper_->Submit([right] { right->Help(); });
   const Clock::time_point render_start = Clock::now();
   renderer_->RenderStereoSide(T_world_body, t_s, index, camera::StereoRenderer::Side::kLeft, false, &frame);

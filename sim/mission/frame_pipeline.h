@@ -9,8 +9,8 @@
 // thread while one long-lived helper thread finishes tracking and mapping frame k and then
 // renders frame k+1's right image and extracts its features. The right image is work both
 // share (right_image_work.h): once the left image is done the calling thread renders the
-// right one if the helper has not begun it (the helper is still mapping a keyframe), and
-// otherwise extracts the pyramid levels the helper has not reached.
+// bands of rows of the right one the helper has not claimed (all of them while the helper is
+// still mapping a keyframe), then extracts the pyramid levels the helper has not reached.
 // (The dense model's fusion runs on a lane of its own, mission_loop.h.)
 // SLAM sees the same calls in the same order and results are applied at the same points either
 // way, so the results are the same bytes (docs/mission.md, "The pipeline"); nothing but the
@@ -99,6 +99,7 @@ class FramePipeline {
   int buffer_ = 0;
   std::optional<InFlight> in_flight_;
   std::unique_ptr<SerialWorker> helper_;  // threads = 2 only
+  std::vector<std::pair<int, int>> row_bands_;     // the right image's row ranges (RowBands)
   std::vector<std::pair<int, int>> level_chunks_;  // the right image's level ranges (LevelChunks)
 };
 

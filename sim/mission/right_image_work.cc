@@ -29,23 +29,50 @@ std::vector<std::pair<int, int>> LevelChunks(const std::vector<double>& scales, 
   return ranges;
 }
 
+std::vector<std::pair<int, int>> RowBands(int height, int bands, int alignment) {
+  // Band height: height / bands rounded up to the alignment.
+  const int rows = (height + bands - 1) / bands;
+  const int aligned = (rows + alignment - 1) / alignment * alignment;
+  std::vector<std::pair<int, int>> ranges;
+  for (int y0 = 0; y0 < height; y0 += aligned) ranges.push_back({y0, std::min(height, y0 + aligned)});
+  return ranges;
+}
+
 RightImageWork::RightImageWork(const camera::StereoRenderer* renderer, const slam::OrbExtractor* extractor,
-                               const Eigen::Isometry3d& T_world_body, double timestamp_s, int64_t frame_index,
-                               camera::StereoFrame* frame, std::vector<std::pair<int, int>> level_chunks)
+                               const Eigen::Isometry3d& T_world_body, int64_t frame_index, camera::StereoFrame* frame,
+                               std::vector<std::pair<int, int>> row_bands, std::vector<std::pair<int, int>> level_chunks)
     : renderer_(renderer),
       extractor_(extractor),
-      T_world_body_(T_world_body),
-      timestamp_s_(timestamp_s),
-      frame_index_(frame_index),
+      T_world_right_(renderer->T_world_side(T_world_body, camera::StereoRenderer::Side::kRight)),
+      noise_key_(camera::StereoRenderer::SideNoiseKey(frame_index, camera::StereoRenderer::Side::kRight)),
       frame_(frame),
+      row_bands_(std::move(row_bands)),
       level_chunks_(std::move(level_chunks)),
-      chunk_s_(level_chunks_.size(), 0.0) {}
+      band_s_(row_bands_.size(), 0.0),
+      chunk_s_(level_chunks_.size(), 0.0) {
+  view_.image = frame_->right;
+  renderer_->BeginView(false, &view_);
+  frame_->right = view_.image;
+}
 
-void RightImageWork::Render() {
-  const Clock::time_point render_start = Clock::now();
-  renderer_->RenderStereoSide(T_world_body_, timestamp_s_, frame_index_, camera::StereoRenderer::Side::kRight,
-                              false, frame_);
-  render_s_ = SecondsSince(render_start);
+void RightImageWork::RenderBands() {
+  const int bands = static_cast<int>(row_bands_.size());
+  for (int b = next_band_++; b < bands && !failed_; b = next_band_++) {
+    const Clock::time_point start = Clock::now();
+    renderer_->RenderViewRows(T_world_right_, false, row_bands_[b].first, row_bands_[b].second, &view_);
+    band_s_[b] = SecondsSince(start);
+    if (++bands_done_ == bands) {
+      FinishRender();
+      rendered_ = true;
+      rendered_.notify_all();
+    }
+  }
+}
+
+void RightImageWork::FinishRender() {
+  const Clock::time_point finish_start = Clock::now();
+  renderer_->FinishView(T_world_right_, noise_key_, &view_);
+  finish_s_ = SecondsSince(finish_start);
   const Clock::time_point pyramid_start = Clock::now();
   extraction_ = extractor_->BeginExtraction(frame_->right);
   pyramid_s_ = SecondsSince(pyramid_start);
@@ -62,13 +89,8 @@ void RightImageWork::Fail() {
 void RightImageWork::Help() {
   ++helpers_entered_;
   try {
-    if (!render_claimed_.exchange(true)) {
-      Render();
-      rendered_ = true;
-      rendered_.notify_all();
-    } else {
-      rendered_.wait(false);
-    }
+    RenderBands();
+    rendered_.wait(false);
     const int chunks = static_cast<int>(level_chunks_.size());
     for (int c = next_chunk_++; c < chunks && !failed_; c = next_chunk_++) {
       const Clock::time_point start = Clock::now();
@@ -90,6 +112,10 @@ slam::OrbFeatures RightImageWork::Finish() {
   for (int done = chunks_done_; done < chunks; done = chunks_done_) chunks_done_.wait(done);
   if (failed_) throw std::runtime_error("the right image's render or extraction failed on the other thread");
   return extractor_->FinishExtraction(std::move(extraction_));
+}
+
+double RightImageWork::render_s() const {
+  return finish_s_ + std::accumulate(band_s_.begin(), band_s_.end(), 0.0);
 }
 
 double RightImageWork::orb_s() const {

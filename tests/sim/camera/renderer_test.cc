@@ -5,6 +5,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <thread>
 #include <vector>
 
 #include <opencv2/calib3d.hpp>
@@ -157,6 +159,42 @@ TEST(RendererTest, SameSpecAndSeedGiveByteIdenticalImages) {
   EXPECT_EQ(cv::norm(fa.right, fb.right, cv::NORM_INF), 0.0);
   // A different frame index draws different noise.
   EXPECT_GT(cv::norm(fa.left, fc.left, cv::NORM_L1), 0.0);
+}
+
+// RenderView in parts (BeginView, bands of rows, FinishView), the bands on two threads in
+// reverse order, gives RenderView's bytes (image, classes, depth): for the analytic cylinder,
+// the cuboid through Embree, with noise, and with a band that ends at the image height.
+TEST(RendererTest, ViewRenderedInBandsOnTwoThreadsEqualsRenderView) {
+  for (auto shape : {uavrecon::v1::CYLINDER, uavrecon::v1::CUBOID}) {
+    auto spec = spec::DefaultMissionSpec();
+    spec.mutable_scene()->mutable_object()->set_shape(shape);
+    spec.mutable_camera()->set_noise_stddev_levels(2.0);
+    spec.mutable_camera()->set_height_px(238);  // the last band is 2 rows, not a whole tile
+    Rig rig;
+    ASSERT_NO_FATAL_FAILURE(MakeRig(spec, &rig));
+    const StereoRenderer& renderer = *rig.renderer;
+    const Eigen::Isometry3d T = FacingAxis({3.5, 0.5, 1.8}, 12) * renderer.T_body_camera();
+    RenderedView whole, parts;
+    renderer.RenderView(T, true, 7, &whole);
+    renderer.BeginView(true, &parts);
+    const int height = renderer.intrinsics().height_px, band = 12 * StereoRenderer::kViewRowAlignment;
+    std::vector<int> starts;
+    for (int y0 = 0; y0 < height; y0 += band) starts.push_back(y0);
+    auto render_every_other = [&](int parity) {
+      for (int i = static_cast<int>(starts.size()) - 1; i >= 0; --i) {
+        if (i % 2 == parity) renderer.RenderViewRows(T, true, starts[i], std::min(height, starts[i] + band), &parts);
+      }
+    };
+    std::thread other(render_every_other, 1);
+    render_every_other(0);
+    other.join();
+    renderer.FinishView(T, 7, &parts);
+    const std::string name = uavrecon::v1::ObjectShape_Name(shape);
+    EXPECT_EQ(cv::norm(whole.image, parts.image, cv::NORM_INF), 0.0) << name;
+    EXPECT_EQ(cv::norm(whole.surface_class, parts.surface_class, cv::NORM_INF), 0.0) << name;
+    EXPECT_EQ(cv::countNonZero(whole.depth_m != parts.depth_m), 0) << name;
+    EXPECT_GT(cv::countNonZero(whole.surface_class == static_cast<uint8_t>(SurfaceClass::kObject)), 5000) << name;
+  }
 }
 
 TEST(RendererTest, NoiseHasTheRequestedStandardDeviation) {

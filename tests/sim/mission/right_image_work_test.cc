@@ -49,6 +49,14 @@ TEST(LevelChunksTest, NeverMoreRangesThanLevelsAndEveryLevelOnce) {
   }
 }
 
+TEST(RowBandsTest, EqualAlignedBandsThatEndAtTheHeight) {
+  EXPECT_EQ(RowBands(480, 8, 4), (Chunks{{0, 60}, {60, 120}, {120, 180}, {180, 240}, {240, 300}, {300, 360},
+                                         {360, 420}, {420, 480}}));
+  EXPECT_EQ(RowBands(238, 4, 4), (Chunks{{0, 60}, {60, 120}, {120, 180}, {180, 238}}));
+  EXPECT_EQ(RowBands(10, 8, 4), (Chunks{{0, 4}, {4, 8}, {8, 10}}));  // fewer when the rows run out
+  EXPECT_EQ(RowBands(3, 1, 4), (Chunks{{0, 3}}));
+}
+
 class RightImageWorkTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -76,10 +84,12 @@ class RightImageWorkTest : public ::testing::Test {
     }
   }
 
-  // The work on `frame` for the test's pose, the levels in `chunks` parts.
-  std::shared_ptr<RightImageWork> MakeWork(camera::StereoFrame* frame, int chunks) const {
-    return std::make_shared<RightImageWork>(renderer_.get(), &extractor_, T_world_body_, 0.5, 5, frame,
-                                            LevelChunks(extractor_.scales().scale, chunks));
+  // The work on `frame` for the test's pose, the rows in `bands` and the levels in `chunks`.
+  std::shared_ptr<RightImageWork> MakeWork(camera::StereoFrame* frame, int chunks, int bands = 8) const {
+    return std::make_shared<RightImageWork>(
+        renderer_.get(), &extractor_, T_world_body_, 5, frame,
+        RowBands(renderer_->intrinsics().height_px, bands, camera::StereoRenderer::kViewRowAlignment),
+        LevelChunks(extractor_.scales().scale, chunks));
   }
 
   std::unique_ptr<world::Scene> scene_;
@@ -91,17 +101,19 @@ class RightImageWorkTest : public ::testing::Test {
 };
 
 TEST_F(RightImageWorkTest, OneThreadDoesEveryPart) {
-  camera::StereoFrame frame;
-  const auto work = MakeWork(&frame, 4);
-  work->Help();
-  const slam::OrbFeatures features = work->Finish();
-  ExpectTheSameBytes(frame, features);
-  EXPECT_GT(work->render_s(), 0);
-  EXPECT_GT(work->orb_s(), 0);
+  for (const int bands : {1, 8}) {
+    camera::StereoFrame frame;
+    const auto work = MakeWork(&frame, 4, bands);
+    work->Help();
+    const slam::OrbFeatures features = work->Finish();
+    ExpectTheSameBytes(frame, features);
+    EXPECT_GT(work->render_s(), 0);
+    EXPECT_GT(work->orb_s(), 0);
+  }
 }
 
-// Both threads help at once, many times over (which thread renders and which level goes
-// where changes from run to run): always the same bytes.
+// Both threads help at once, many times over (which thread renders which band and extracts
+// which level changes from run to run): always the same bytes.
 TEST_F(RightImageWorkTest, TwoThreadsSharingThePartsGiveTheSameBytes) {
   for (int run = 0; run < 20; ++run) {
     camera::StereoFrame frame;
