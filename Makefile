@@ -110,13 +110,13 @@ test-sanitize: deps
 	$(MAKE) test-tsan
 
 # The server's threaded tests (worker pool, watch fan-out, event streams, the HTTP face's
-# connection loop, missions with two threads, the dense-model lane, the shared right image)
+# connection loop, missions with two threads, the dense-model lane, the shared stereo images)
 # under ThreadSanitizer, in a build of its own.
 # tests/tsan.supp silences reports inside Debian's uninstrumented absl, gRPC and protobuf.
 TSAN_BUILD_DIR ?= build-tsan
 TSAN_TARGETS := uavrecon_server_test uavrecon_server_http_test uavrecon_sim_mission_test \
   uavrecon_sim_mission_job_lane_test uavrecon_sim_mission_two_threads_test \
-  uavrecon_sim_mission_right_image_work_test
+  uavrecon_sim_mission_image_work_test
 test-tsan: deps
 	cmake -S . -B $(TSAN_BUILD_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DUAVRECON_SANITIZE=thread \
 	  -DUAVRECON_BUILD_TESTS=ON -DUAVRECON_BUILD_BENCH=OFF $(CMAKE_FLAGS)

@@ -3,20 +3,20 @@
 #include <memory>
 #include <utility>
 
-#include "sim/mission/right_image_work.h"
+#include "sim/mission/image_work.h"
 #include "sim/mission/stage_clock.h"
 
 namespace uavrecon::mission::internal {
 namespace {
 
-// The right image's pyramid levels are extracted in this many parts, so that the thread that
+// Each image's pyramid levels are extracted in this many parts, so that the thread that
 // finishes its own work first can share the rest (each about a quarter of an image's 4.7 ms
 // extraction on the reference mission).
-constexpr int kRightImageChunks = 4;
-// The right image is rendered in this many bands of rows, so that a thread that would wait
-// for the other's render joins in instead (the object's rows cost the most, so more bands
-// than threads even out the share).
-constexpr int kRightImageBands = 8;
+constexpr int kImageChunks = 4;
+// Each image is rendered in this many bands of rows, so that a thread that would wait for the
+// other's render joins in instead (the object's rows cost the most, so more bands than
+// threads even out the share).
+constexpr int kImageBands = 8;
 
 // SLAM's own stage timings of one frame (orb_ms is 0 for TrackFeatures: the pipeline timed it).
 void AddSlamTimes(const slam::FrameResult& r, StageTimes* times) {
@@ -37,8 +37,8 @@ FramePipeline::FramePipeline(const camera::StereoRenderer* renderer, slam::Stere
       sink_(std::move(sink)),
       times_(times),
       helper_(threads == 2 ? std::make_unique<SerialWorker>() : nullptr),
-      row_bands_(RowBands(renderer->intrinsics().height_px, kRightImageBands, camera::StereoRenderer::kViewRowAlignment)),
-      level_chunks_(LevelChunks(slam->extractor().scales().scale, kRightImageChunks)) {}
+      row_bands_(RowBands(renderer->intrinsics().height_px, kImageBands, camera::StereoRenderer::kViewRowAlignment)),
+      level_chunks_(LevelChunks(slam->extractor().scales().scale, kImageChunks)) {}
 
 FramePipeline::~FramePipeline() {
   if (in_flight_) in_flight_->result.wait();
@@ -64,30 +64,33 @@ bool FramePipeline::Process(const vehicle::VehicleState& state, double t_s, int6
     return true;
   }
 
-  // The right image, its bands rendered and its levels extracted by whichever thread comes to
-  // them first: the helper after the previous frame's tracking, this one after the left image
-  // (local mapping comes in bursts at keyframes, when this thread does it all). Rendering and
+  // Both images, their bands rendered and their levels extracted by whichever thread comes to
+  // them first: this one starts on the left image, the helper on the right once it has
+  // tracked the previous frame (local mapping comes in bursts at keyframes, when this thread
+  // does it all), and each then joins the other's image for what is left. Rendering and
   // extraction are pure functions of the pose and the image, so the bytes are the same.
-  auto right = std::make_shared<RightImageWork>(renderer_, &slam_->extractor(), T_world_body, index, &frame,
-                                                row_bands_, level_chunks_);
-  std::future<void> helper_helped = helper_->Submit([right] { right->Help(); });
-  const Clock::time_point render_start = Clock::now();
-  renderer_->RenderStereoSide(T_world_body, t_s, index, camera::StereoRenderer::Side::kLeft, false, &frame);
-  times_->render_s += SecondsSince(render_start);
-  const Clock::time_point orb_start = Clock::now();
-  slam::OrbFeatures left_features = slam_->ExtractFeatures(frame.left);
-  times_->orb_s += SecondsSince(orb_start);
+  using Side = camera::StereoRenderer::Side;
+  auto left = std::make_shared<ImageWork>(renderer_, &slam_->extractor(), T_world_body, t_s, index, Side::kLeft,
+                                          &frame, row_bands_, level_chunks_);
+  auto right = std::make_shared<ImageWork>(renderer_, &slam_->extractor(), T_world_body, t_s, index, Side::kRight,
+                                           &frame, row_bands_, level_chunks_);
+  std::future<void> helper_helped = helper_->Submit([left, right] {
+    right->Help();
+    left->Help();
+  });
+  left->Help();
   right->Help();
-  // This thread has done the whole right image while the helper never came to it: the helper
-  // is still tracking the frame in flight (mapping a keyframe), so its time is free.
+  // This thread has done both images while the helper never came to them: the helper is
+  // still tracking the frame in flight (mapping a keyframe), so its time is free.
   if (busy && in_flight_ && right->helpers_entered() == 1) busy(in_flight_->index, *in_flight_->images);
-  // The helper's part is done (or it found nothing left), so every chunk is; rethrows the
-  // helper's own failure. When it had not begun this image this waits for it to end frame k's
+  // The helper's part is done (or it found nothing left), so every part is; rethrows the
+  // helper's own failure. When it had not begun, this waits for it to end frame k's
   // tracking, which Settle waits for anyway.
   helper_helped.get();
+  slam::OrbFeatures left_features = left->Finish();
   slam::OrbFeatures right_features = right->Finish();
-  times_->render_s += right->render_s();
-  times_->orb_s += right->orb_s();
+  times_->render_s += left->render_s() + right->render_s();
+  times_->orb_s += left->orb_s() + right->orb_s();
   if (!Settle(apply)) return false;
   if (idle) idle();
   if (sink_) sink_(frame, state, T_world_camera_true);

@@ -7,10 +7,10 @@
 // threads = 1: each frame is rendered and tracked on the calling thread; its result waits.
 // threads = 2: frame k+1's left image is rendered and its features extracted on the calling
 // thread while one long-lived helper thread finishes tracking and mapping frame k and then
-// renders frame k+1's right image and extracts its features. The right image is work both
-// share (right_image_work.h): once the left image is done the calling thread renders the
-// bands of rows of the right one the helper has not claimed (all of them while the helper is
-// still mapping a keyframe), then extracts the pyramid levels the helper has not reached.
+// renders frame k+1's right image and extracts its features. Both images are work both
+// threads share (image_work.h): each thread, done with its own image, renders the bands of
+// rows of the other that are not yet claimed (all of the right one while the helper is still
+// mapping a keyframe), then extracts the pyramid levels not yet reached.
 // (The dense model's fusion runs on a lane of its own, mission_loop.h.)
 // SLAM sees the same calls in the same order and results are applied at the same points either
 // way, so the results are the same bytes (docs/mission.md, "The pipeline"); nothing but the
@@ -99,8 +99,8 @@ class FramePipeline {
   int buffer_ = 0;
   std::optional<InFlight> in_flight_;
   std::unique_ptr<SerialWorker> helper_;  // threads = 2 only
-  std::vector<std::pair<int, int>> row_bands_;     // the right image's row ranges (RowBands)
-  std::vector<std::pair<int, int>> level_chunks_;  // the right image's level ranges (LevelChunks)
+  std::vector<std::pair<int, int>> row_bands_;     // an image's row ranges (RowBands)
+  std::vector<std::pair<int, int>> level_chunks_;  // an image's level ranges (LevelChunks)
 };
 
 }  // namespace uavrecon::mission::internal

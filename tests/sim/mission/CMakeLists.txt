@@ -47,6 +47,6 @@ uavrecon_test(uavrecon_sim_mission_known_model_test
   LABELS mission)
 
 # The right image's parts, shared by two threads, give one thread's bytes.
-uavrecon_test(uavrecon_sim_mission_right_image_work_test
-  SOURCES right_image_work_test.cc
+uavrecon_test(uavrecon_sim_mission_image_work_test
+  SOURCES image_work_test.cc
   DEPS uavrecon_sim_mission uavrecon_sim_spec uavrecon_sim_world uavrecon_sim_camera uavrecon_sim_slam)

@@ -1,4 +1,4 @@
-#include "sim/mission/right_image_work.h"
+#include "sim/mission/image_work.h"
 
 #include <algorithm>
 #include <numeric>
@@ -38,28 +38,34 @@ std::vector<std::pair<int, int>> RowBands(int height, int bands, int alignment) 
   return ranges;
 }
 
-RightImageWork::RightImageWork(const camera::StereoRenderer* renderer, const slam::OrbExtractor* extractor,
-                               const Eigen::Isometry3d& T_world_body, int64_t frame_index, camera::StereoFrame* frame,
-                               std::vector<std::pair<int, int>> row_bands, std::vector<std::pair<int, int>> level_chunks)
+ImageWork::ImageWork(const camera::StereoRenderer* renderer, const slam::OrbExtractor* extractor,
+                     const Eigen::Isometry3d& T_world_body, double timestamp_s, int64_t frame_index,
+                     camera::StereoRenderer::Side side, camera::StereoFrame* frame,
+                     std::vector<std::pair<int, int>> row_bands, std::vector<std::pair<int, int>> level_chunks)
     : renderer_(renderer),
       extractor_(extractor),
-      T_world_right_(renderer->T_world_side(T_world_body, camera::StereoRenderer::Side::kRight)),
-      noise_key_(camera::StereoRenderer::SideNoiseKey(frame_index, camera::StereoRenderer::Side::kRight)),
-      frame_(frame),
+      T_world_camera_(renderer->T_world_side(T_world_body, side)),
+      noise_key_(camera::StereoRenderer::SideNoiseKey(frame_index, side)),
+      image_(side == camera::StereoRenderer::Side::kLeft ? &frame->left : &frame->right),
       row_bands_(std::move(row_bands)),
       level_chunks_(std::move(level_chunks)),
       band_s_(row_bands_.size(), 0.0),
       chunk_s_(level_chunks_.size(), 0.0) {
-  view_.image = frame_->right;
+  view_.image = *image_;
   renderer_->BeginView(false, &view_);
-  frame_->right = view_.image;
+  *image_ = view_.image;
+  if (side == camera::StereoRenderer::Side::kLeft) {  // as RenderStereoSide without depth
+    frame->timestamp_s = timestamp_s;
+    frame->frame_index = frame_index;
+    frame->left_depth_m = cv::Mat();
+  }
 }
 
-void RightImageWork::RenderBands() {
+void ImageWork::RenderBands() {
   const int bands = static_cast<int>(row_bands_.size());
   for (int b = next_band_++; b < bands && !failed_; b = next_band_++) {
     const Clock::time_point start = Clock::now();
-    renderer_->RenderViewRows(T_world_right_, false, row_bands_[b].first, row_bands_[b].second, &view_);
+    renderer_->RenderViewRows(T_world_camera_, false, row_bands_[b].first, row_bands_[b].second, &view_);
     band_s_[b] = SecondsSince(start);
     if (++bands_done_ == bands) {
       FinishRender();
@@ -69,16 +75,16 @@ void RightImageWork::RenderBands() {
   }
 }
 
-void RightImageWork::FinishRender() {
+void ImageWork::FinishRender() {
   const Clock::time_point finish_start = Clock::now();
-  renderer_->FinishView(T_world_right_, noise_key_, &view_);
+  renderer_->FinishView(T_world_camera_, noise_key_, &view_);
   finish_s_ = SecondsSince(finish_start);
   const Clock::time_point pyramid_start = Clock::now();
-  extraction_ = extractor_->BeginExtraction(frame_->right);
+  extraction_ = extractor_->BeginExtraction(*image_);
   pyramid_s_ = SecondsSince(pyramid_start);
 }
 
-void RightImageWork::Fail() {
+void ImageWork::Fail() {
   failed_ = true;
   rendered_ = true;
   rendered_.notify_all();
@@ -86,7 +92,7 @@ void RightImageWork::Fail() {
   chunks_done_.notify_all();
 }
 
-void RightImageWork::Help() {
+void ImageWork::Help() {
   ++helpers_entered_;
   try {
     RenderBands();
@@ -107,18 +113,18 @@ void RightImageWork::Help() {
   }
 }
 
-slam::OrbFeatures RightImageWork::Finish() {
+slam::OrbFeatures ImageWork::Finish() {
   const int chunks = static_cast<int>(level_chunks_.size());
   for (int done = chunks_done_; done < chunks; done = chunks_done_) chunks_done_.wait(done);
-  if (failed_) throw std::runtime_error("the right image's render or extraction failed on the other thread");
+  if (failed_) throw std::runtime_error("the image's render or extraction failed on the other thread");
   return extractor_->FinishExtraction(std::move(extraction_));
 }
 
-double RightImageWork::render_s() const {
+double ImageWork::render_s() const {
   return finish_s_ + std::accumulate(band_s_.begin(), band_s_.end(), 0.0);
 }
 
-double RightImageWork::orb_s() const {
+double ImageWork::orb_s() const {
   return pyramid_s_ + std::accumulate(chunk_s_.begin(), chunk_s_.end(), 0.0);
 }
 

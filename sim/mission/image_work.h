@@ -1,5 +1,5 @@
-// The right image of one camera frame as work two threads share (internal to sim/mission,
-// frame_pipeline.h): render it in bands of rows, then (on the thread that ends the last
+// One image of a camera frame's stereo pair as work two threads share (internal to
+// sim/mission, frame_pipeline.h): render it in bands of rows, then (on the thread that ends the last
 // band) anti-alias it and build its ORB pyramid, then extract its pyramid levels in a few
 // chunks of about equal cost. Each band and chunk is done by whichever thread claims it
 // first, so the thread that comes free first starts and the other joins in for what is left.
@@ -7,8 +7,8 @@
 // writes its own rows or slot, so the image and the features are the same bytes whoever did
 // what (StereoRenderer::RenderViewRows; the levels are concatenated in order at the end, as
 // OrbExtractor::Extract does).
-#ifndef UAVRECON_SIM_MISSION_RIGHT_IMAGE_WORK_H_
-#define UAVRECON_SIM_MISSION_RIGHT_IMAGE_WORK_H_
+#ifndef UAVRECON_SIM_MISSION_IMAGE_WORK_H_
+#define UAVRECON_SIM_MISSION_IMAGE_WORK_H_
 
 #include <atomic>
 #include <cstdint>
@@ -33,15 +33,17 @@ std::vector<std::pair<int, int>> LevelChunks(const std::vector<double>& scales, 
 // ends at `height`. Requires height >= 1, bands >= 1 and alignment >= 1.
 std::vector<std::pair<int, int>> RowBands(int height, int bands, int alignment);
 
-class RightImageWork {
+class ImageWork {
  public:
-  // Renders frame `frame_index`'s right image of the vehicle at `T_world_body` into
-  // `frame->right` (the bytes of StereoRenderer::RenderStereoSide) in `row_bands` (RowBands)
-  // and extracts it with `extractor` in `level_chunks` (LevelChunks). Sizes frame->right at
-  // once. Everything passed must outlive the work.
-  RightImageWork(const camera::StereoRenderer* renderer, const slam::OrbExtractor* extractor,
-                 const Eigen::Isometry3d& T_world_body, int64_t frame_index, camera::StereoFrame* frame,
-                 std::vector<std::pair<int, int>> row_bands, std::vector<std::pair<int, int>> level_chunks);
+  // Renders `side` of frame `frame_index` (at `timestamp_s`) of the vehicle at `T_world_body`
+  // into `frame` (the bytes StereoRenderer::RenderStereoSide writes without depth) in
+  // `row_bands` (RowBands) and extracts it with `extractor` in `level_chunks` (LevelChunks).
+  // Sizes the side's image (and for kLeft sets the frame's timestamp and index, and empties
+  // its depth) at once. Everything passed must outlive the work.
+  ImageWork(const camera::StereoRenderer* renderer, const slam::OrbExtractor* extractor,
+            const Eigen::Isometry3d& T_world_body, double timestamp_s, int64_t frame_index,
+            camera::StereoRenderer::Side side, camera::StereoFrame* frame, std::vector<std::pair<int, int>> row_bands,
+            std::vector<std::pair<int, int>> level_chunks);
 
   // Called by each thread that may help, any number of times: renders bands until none is
   // left to claim (the thread that ends the last one also anti-aliases the image and builds
@@ -71,10 +73,10 @@ class RightImageWork {
 
   const camera::StereoRenderer* renderer_;
   const slam::OrbExtractor* extractor_;
-  Eigen::Isometry3d T_world_right_;
+  Eigen::Isometry3d T_world_camera_;
   uint64_t noise_key_;
-  camera::StereoFrame* frame_;
-  camera::RenderedView view_;  // its image is frame_->right's buffer
+  cv::Mat* image_;             // the frame's image of the side
+  camera::RenderedView view_;  // its image is *image_'s buffer
   std::vector<std::pair<int, int>> row_bands_;
   std::vector<std::pair<int, int>> level_chunks_;
 
@@ -93,4 +95,4 @@ class RightImageWork {
 
 }  // namespace uavrecon::mission::internal
 
-#endif  // UAVRECON_SIM_MISSION_RIGHT_IMAGE_WORK_H_
+#endif  // UAVRECON_SIM_MISSION_IMAGE_WORK_H_

@@ -1,4 +1,4 @@
-#include "sim/mission/right_image_work.h"
+#include "sim/mission/image_work.h"
 
 #include <memory>
 #include <thread>
@@ -17,6 +17,7 @@ namespace uavrecon::mission::internal {
 namespace {
 
 using Chunks = std::vector<std::pair<int, int>>;
+using Side = camera::StereoRenderer::Side;
 
 std::vector<double> Scales(int levels, double factor) {
   std::vector<double> scales;
@@ -57,7 +58,7 @@ TEST(RowBandsTest, EqualAlignedBandsThatEndAtTheHeight) {
   EXPECT_EQ(RowBands(3, 1, 4), (Chunks{{0, 3}}));
 }
 
-class RightImageWorkTest : public ::testing::Test {
+class ImageWorkTest : public ::testing::Test {
  protected:
   void SetUp() override {
     const uavrecon::v1::MissionSpec spec = spec::DefaultMissionSpec();
@@ -70,24 +71,28 @@ class RightImageWorkTest : public ::testing::Test {
     // Facing the cylinder from 4 m at 1.5 m height, as the first helix does.
     T_world_body_ = Eigen::Translation3d(4, 0, 1.5) * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ());
     renderer_->RenderStereo(T_world_body_, 0.5, 5, false, &reference_);
-    expected_ = extractor_.Extract(reference_.right);
+    expected_left_ = extractor_.Extract(reference_.left);
+    expected_right_ = extractor_.Extract(reference_.right);
   }
 
-  // What the work gave against RenderStereo's right image and Extract's features.
-  void ExpectTheSameBytes(const camera::StereoFrame& frame, const slam::OrbFeatures& features) {
-    EXPECT_EQ(cv::norm(frame.right, reference_.right, cv::NORM_INF), 0);
-    ASSERT_EQ(features.keypoints.size(), expected_.keypoints.size());
-    for (size_t i = 0; i < expected_.keypoints.size(); ++i) {
-      EXPECT_EQ(features.keypoints[i].pt, expected_.keypoints[i].pt) << i;
-      EXPECT_EQ(features.keypoints[i].octave, expected_.keypoints[i].octave) << i;
-      EXPECT_EQ(features.descriptors[i], expected_.descriptors[i]) << i;
+  // What the work on `side` gave against RenderStereo's image and Extract's features.
+  void ExpectTheSameBytes(Side side, const camera::StereoFrame& frame, const slam::OrbFeatures& features) {
+    const bool left = side == Side::kLeft;
+    EXPECT_EQ(cv::norm(left ? frame.left : frame.right, left ? reference_.left : reference_.right, cv::NORM_INF), 0);
+    const slam::OrbFeatures& expected = left ? expected_left_ : expected_right_;
+    ASSERT_EQ(features.keypoints.size(), expected.keypoints.size());
+    for (size_t i = 0; i < expected.keypoints.size(); ++i) {
+      EXPECT_EQ(features.keypoints[i].pt, expected.keypoints[i].pt) << i;
+      EXPECT_EQ(features.keypoints[i].octave, expected.keypoints[i].octave) << i;
+      EXPECT_EQ(features.descriptors[i], expected.descriptors[i]) << i;
     }
   }
 
-  // The work on `frame` for the test's pose, the rows in `bands` and the levels in `chunks`.
-  std::shared_ptr<RightImageWork> MakeWork(camera::StereoFrame* frame, int chunks, int bands = 8) const {
-    return std::make_shared<RightImageWork>(
-        renderer_.get(), &extractor_, T_world_body_, 5, frame,
+  // The work on `side` of `frame` for the test's pose, the rows in `bands` and the levels in
+  // `chunks`.
+  std::shared_ptr<ImageWork> MakeWork(Side side, camera::StereoFrame* frame, int chunks, int bands = 8) const {
+    return std::make_shared<ImageWork>(
+        renderer_.get(), &extractor_, T_world_body_, 0.5, 5, side, frame,
         RowBands(renderer_->intrinsics().height_px, bands, camera::StereoRenderer::kViewRowAlignment),
         LevelChunks(extractor_.scales().scale, chunks));
   }
@@ -97,41 +102,60 @@ class RightImageWorkTest : public ::testing::Test {
   const slam::OrbExtractor extractor_{slam::OrbExtractorOptions{}};
   Eigen::Isometry3d T_world_body_;
   camera::StereoFrame reference_;
-  slam::OrbFeatures expected_;
+  slam::OrbFeatures expected_left_, expected_right_;
 };
 
-TEST_F(RightImageWorkTest, OneThreadDoesEveryPart) {
-  for (const int bands : {1, 8}) {
-    camera::StereoFrame frame;
-    const auto work = MakeWork(&frame, 4, bands);
-    work->Help();
-    const slam::OrbFeatures features = work->Finish();
-    ExpectTheSameBytes(frame, features);
-    EXPECT_GT(work->render_s(), 0);
-    EXPECT_GT(work->orb_s(), 0);
+TEST_F(ImageWorkTest, OneThreadDoesEveryPart) {
+  for (const Side side : {Side::kLeft, Side::kRight}) {
+    for (const int bands : {1, 8}) {
+      camera::StereoFrame frame;
+      const auto work = MakeWork(side, &frame, 4, bands);
+      work->Help();
+      const slam::OrbFeatures features = work->Finish();
+      ExpectTheSameBytes(side, frame, features);
+      EXPECT_GT(work->render_s(), 0);
+      EXPECT_GT(work->orb_s(), 0);
+    }
   }
 }
 
-// Both threads help at once, many times over (which thread renders which band and extracts
-// which level changes from run to run): always the same bytes.
-TEST_F(RightImageWorkTest, TwoThreadsSharingThePartsGiveTheSameBytes) {
+// The left image's work sets the frame's timestamp and index, as RenderStereoSide does.
+TEST_F(ImageWorkTest, TheLeftImageStampsTheFrame) {
+  camera::StereoFrame frame;
+  frame.left_depth_m = cv::Mat::ones(4, 4, CV_32FC1);
+  const auto work = MakeWork(Side::kLeft, &frame, 4);
+  EXPECT_EQ(frame.timestamp_s, 0.5);
+  EXPECT_EQ(frame.frame_index, 5);
+  EXPECT_TRUE(frame.left_depth_m.empty());
+}
+
+// Both threads help with both images at once, in opposite orders as the pipeline's threads
+// do, many times over (which thread renders which band and extracts which level changes from
+// run to run): always the same bytes.
+TEST_F(ImageWorkTest, TwoThreadsSharingThePartsGiveTheSameBytes) {
   for (int run = 0; run < 20; ++run) {
     camera::StereoFrame frame;
-    const auto work = MakeWork(&frame, 8);
-    std::thread helper([work] { work->Help(); });
-    work->Help();
-    const slam::OrbFeatures features = work->Finish();
+    const auto left = MakeWork(Side::kLeft, &frame, 4);
+    const auto right = MakeWork(Side::kRight, &frame, 8);
+    std::thread helper([left, right] {
+      right->Help();
+      left->Help();
+    });
+    left->Help();
+    right->Help();
+    const slam::OrbFeatures left_features = left->Finish(), right_features = right->Finish();
     helper.join();
-    ASSERT_NO_FATAL_FAILURE(ExpectTheSameBytes(frame, features)) << "run " << run;
+    ASSERT_NO_FATAL_FAILURE(ExpectTheSameBytes(Side::kLeft, frame, left_features)) << "run " << run;
+    ASSERT_NO_FATAL_FAILURE(ExpectTheSameBytes(Side::kRight, frame, right_features)) << "run " << run;
   }
 }
 
 // A helper that comes after the work is done (it was still mapping) finds nothing to do: it
 // renders nothing into the frame (blanked after Finish) and extracts nothing (the extraction
 // was handed over by Finish).
-TEST_F(RightImageWorkTest, ALateHelperFindsNothingLeft) {
+TEST_F(ImageWorkTest, ALateHelperFindsNothingLeft) {
   camera::StereoFrame frame;
-  const auto work = MakeWork(&frame, 4);
+  const auto work = MakeWork(Side::kRight, &frame, 4);
   work->Help();
   const slam::OrbFeatures features = work->Finish();
   camera::StereoFrame rendered;
@@ -140,7 +164,7 @@ TEST_F(RightImageWorkTest, ALateHelperFindsNothingLeft) {
   std::thread late([work] { work->Help(); });
   late.join();
   EXPECT_EQ(cv::countNonZero(frame.right), 0);
-  ExpectTheSameBytes(rendered, features);
+  ExpectTheSameBytes(Side::kRight, rendered, features);
 }
 
 }  // namespace
