@@ -112,7 +112,7 @@ typename L::V AngleAboutZLanes(typename L::V x, typename L::V y) {
 }
 
 // The nearest hit of each lane's ray: IntersectRoundObject's candidates in its order, each
-// taken where t >= 0 and t < best. `wall` and `hemisphere` mark the lanes whose nearest hit
+// taken where t >= 0 and t < best. `origin_below_top`: oz < the wall's height. `wall` and `hemisphere` mark the lanes whose nearest hit
 // is on that part; the other lanes that hit are on the disk.
 template <class L>
 struct LaneHits {
@@ -120,8 +120,8 @@ struct LaneHits {
 };
 
 template <class L>
-LaneHits<L> IntersectLanes(const RoundObject& object, typename L::V ox, typename L::V oy, typename L::V oz,
-                           typename L::V dx, typename L::V dy, typename L::V dz) {
+LaneHits<L> IntersectLanes(const RoundObject& object, bool origin_below_top, typename L::V ox, typename L::V oy,
+                           typename L::V oz, typename L::V dx, typename L::V dy, typename L::V dz) {
   using V = typename L::V;
   const double r = object.radius_m, h = object.wall_height_m;
   const V zero = L::Zero(), height = L::Set(h), sign = L::Set(-0.0), r_sq = L::Set(r * r);
@@ -155,6 +155,10 @@ LaneHits<L> IntersectLanes(const RoundObject& object, typename L::V ox, typename
     consider_wall(t0);
     consider_wall(t1);
   }
+  // A ray from below the top (oz < h) that does not rise in any lane (no dz > 0) reaches
+  // z >= h at no t >= 0 (oz + t dz <= oz < h, also rounded), so neither the hemisphere nor the
+  // disk could take a hit: both are skipped, which changes no lane's result.
+  if (origin_below_top && L::Mask(L::Gt(dz, zero)) == 0) return hits;
   if (object.hemisphere_top) {
     const V cz = L::Sub(oz, height);
     V t0, t1;
@@ -205,10 +209,11 @@ int IntersectRowLanes(const RoundObject& object, const float origin[3], const fl
   constexpr int kLanes = L::kLanes;
   const V ox = L::Set(origin[0]), oy = L::Set(origin[1]), oz = L::Set(origin[2]);
   const V radius = L::Set(object.radius_m);
+  const bool origin_below_top = static_cast<double>(origin[2]) < object.wall_height_m;
   int x = x0;
   for (; x + kLanes <= x1; x += kLanes) {
     const V ddx = L::LoadFloats(dx + x), ddy = L::LoadFloats(dy + x), ddz = L::LoadFloats(dz + x);
-    const LaneHits<L> hits = IntersectLanes<L>(object, ox, oy, oz, ddx, ddy, ddz);
+    const LaneHits<L> hits = IntersectLanes<L>(object, origin_below_top, ox, oy, oz, ddx, ddy, ddz);
     double best[kLanes];
     L::Store(best, hits.best);
     for (int lane = 0; lane < kLanes; ++lane) t[x + lane] = static_cast<float>(best[lane]);
