@@ -41,7 +41,8 @@ std::vector<std::pair<int, int>> RowBands(int height, int bands, int alignment) 
 ImageWork::ImageWork(const camera::StereoRenderer* renderer, const slam::OrbExtractor* extractor,
                      const Eigen::Isometry3d& T_world_body, double timestamp_s, int64_t frame_index,
                      camera::StereoRenderer::Side side, camera::StereoFrame* frame,
-                     std::vector<std::pair<int, int>> row_bands, std::vector<std::pair<int, int>> level_chunks)
+                     std::vector<std::pair<int, int>> row_bands, std::vector<std::pair<int, int>> level_chunks,
+                     std::atomic<int>* renders_ended)
     : renderer_(renderer),
       extractor_(extractor),
       T_world_camera_(renderer->T_world_side(T_world_body, side)),
@@ -49,6 +50,7 @@ ImageWork::ImageWork(const camera::StereoRenderer* renderer, const slam::OrbExtr
       image_(side == camera::StereoRenderer::Side::kLeft ? &frame->left : &frame->right),
       row_bands_(std::move(row_bands)),
       level_chunks_(std::move(level_chunks)),
+      renders_ended_(renders_ended),
       band_s_(row_bands_.size(), 0.0),
       chunk_s_(level_chunks_.size(), 0.0) {
   view_.image = *image_;
@@ -69,8 +71,7 @@ void ImageWork::RenderBands() {
     band_s_[b] = SecondsSince(start);
     if (++bands_done_ == bands) {
       FinishRender();
-      rendered_ = true;
-      rendered_.notify_all();
+      MarkRendered();
     }
   }
 }
@@ -84,32 +85,61 @@ void ImageWork::FinishRender() {
   pyramid_s_ = SecondsSince(pyramid_start);
 }
 
-void ImageWork::Fail() {
-  failed_ = true;
+void ImageWork::MarkRendered() {
   rendered_ = true;
   rendered_.notify_all();
-  chunks_done_ = static_cast<int>(level_chunks_.size());
-  chunks_done_.notify_all();
+  if (renders_ended_ != nullptr) {
+    ++*renders_ended_;
+    renders_ended_->notify_all();
+  }
 }
 
-void ImageWork::Help() {
-  ++helpers_entered_;
+void ImageWork::Fail() {
+  failed_ = true;
+  chunks_done_ = static_cast<int>(level_chunks_.size());
+  chunks_done_.notify_all();
+  MarkRendered();
+}
+
+void ImageWork::ExtractChunks() {
+  const int chunks = static_cast<int>(level_chunks_.size());
+  for (int c = next_chunk_++; c < chunks && !failed_; c = next_chunk_++) {
+    const Clock::time_point start = Clock::now();
+    for (int level = level_chunks_[c].first; level < level_chunks_[c].second; ++level) {
+      extractor_->ExtractLevel(level, &extraction_);
+    }
+    chunk_s_[c] = SecondsSince(start);
+    ++chunks_done_;
+    chunks_done_.notify_all();
+  }
+}
+
+bool ImageWork::TryHelp() {
   try {
     RenderBands();
-    rendered_.wait(false);
-    const int chunks = static_cast<int>(level_chunks_.size());
-    for (int c = next_chunk_++; c < chunks && !failed_; c = next_chunk_++) {
-      const Clock::time_point start = Clock::now();
-      for (int level = level_chunks_[c].first; level < level_chunks_[c].second; ++level) {
-        extractor_->ExtractLevel(level, &extraction_);
-      }
-      chunk_s_[c] = SecondsSince(start);
-      ++chunks_done_;
-      chunks_done_.notify_all();
-    }
+    if (!rendered_) return false;
+    ExtractChunks();
+    return true;
   } catch (...) {
     Fail();
     throw;
+  }
+}
+
+void ImageWork::Help() {
+  while (!TryHelp()) rendered_.wait(false);
+}
+
+void HelpWithBoth(ImageWork* first, ImageWork* second, std::atomic<int>* renders_ended) {
+  bool first_done = false, second_done = false;
+  while (true) {
+    // Read before trying: a render that ends after this moves the count, so the wait below
+    // returns at once instead of missing it.
+    const int seen = renders_ended->load();
+    if (!first_done) first_done = first->TryHelp();
+    if (!second_done) second_done = second->TryHelp();
+    if (first_done && second_done) return;
+    renders_ended->wait(seen);
   }
 }
 

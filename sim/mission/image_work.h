@@ -39,21 +39,24 @@ class ImageWork {
   // into `frame` (the bytes StereoRenderer::RenderStereoSide writes without depth) in
   // `row_bands` (RowBands) and extracts it with `extractor` in `level_chunks` (LevelChunks).
   // Sizes the side's image (and for kLeft sets the frame's timestamp and index, and empties
-  // its depth) at once. Everything passed must outlive the work.
+  // its depth) at once. `renders_ended` (may be null; may be shared by several works) is
+  // incremented and notified when this image's render and pyramid are done or failed.
+  // Everything passed must outlive the work.
   ImageWork(const camera::StereoRenderer* renderer, const slam::OrbExtractor* extractor,
             const Eigen::Isometry3d& T_world_body, double timestamp_s, int64_t frame_index,
             camera::StereoRenderer::Side side, camera::StereoFrame* frame, std::vector<std::pair<int, int>> row_bands,
-            std::vector<std::pair<int, int>> level_chunks);
+            std::vector<std::pair<int, int>> level_chunks, std::atomic<int>* renders_ended = nullptr);
 
-  // Called by each thread that may help, any number of times: renders bands until none is
-  // left to claim (the thread that ends the last one also anti-aliases the image and builds
-  // its pyramid), waits until that is done, then extracts chunks until none is left to claim. Rethrows what its own parts threw; a part that threw on another thread makes the
-  // others stop claiming. A thread that comes after everything is done (even after Finish: a
-  // helper that was still mapping) finds nothing to do and returns.
+  // Does what a thread can do now, any number of times from any thread: renders bands until
+  // none is left to claim (the thread that ends the last one also anti-aliases the image and
+  // builds its pyramid), then, once that is done, extracts chunks until none is left to
+  // claim. Returns true when nothing is left to claim (also after Finish: a helper that was
+  // still mapping finds nothing to do), false when another thread is still ending the render
+  // (call again after `renders_ended` has moved). Rethrows what its own parts threw; a part
+  // that threw on another thread makes the others stop claiming.
+  bool TryHelp();
+  // TryHelp until it returns true, waiting for the render in between.
   void Help();
-
-  // How many threads have called Help so far (a hint: another thread may be entering it).
-  int helpers_entered() const { return helpers_entered_; }
 
   // Waits until every chunk is extracted (by any thread) and returns the features. Call once,
   // after Help() on the same thread. Throws when a part failed (the failing thread reports
@@ -69,6 +72,9 @@ class ImageWork {
   void RenderBands();
   // The last band's thread: anti-aliasing, noise and the pyramid.
   void FinishRender();
+  void ExtractChunks();
+  // rendered_ set and renders_ended_ moved, both notified.
+  void MarkRendered();
   void Fail();
 
   const camera::StereoRenderer* renderer_;
@@ -80,7 +86,7 @@ class ImageWork {
   std::vector<std::pair<int, int>> row_bands_;
   std::vector<std::pair<int, int>> level_chunks_;
 
-  std::atomic<int> helpers_entered_{0};
+  std::atomic<int>* renders_ended_;
   std::atomic<int> next_band_{0};
   std::atomic<int> bands_done_{0};
   std::atomic<bool> rendered_{false};  // set (and notified) when the render is done or failed
@@ -92,6 +98,12 @@ class ImageWork {
   double finish_s_ = 0, pyramid_s_ = 0;
   std::vector<double> band_s_, chunk_s_;
 };
+
+// One thread's help with both images of a frame (made with the same `renders_ended`): TryHelp
+// on `first`, then on `second`, over again until both return true, waiting for
+// `renders_ended` to move whenever neither has anything to claim. So a thread whose first
+// image is being ended by the other thread works on its second meanwhile. Rethrows as TryHelp.
+void HelpWithBoth(ImageWork* first, ImageWork* second, std::atomic<int>* renders_ended);
 
 }  // namespace uavrecon::mission::internal
 

@@ -1,5 +1,6 @@
 #include "sim/mission/image_work.h"
 
+#include <atomic>
 #include <memory>
 #include <thread>
 #include <utility>
@@ -90,11 +91,12 @@ class ImageWorkTest : public ::testing::Test {
 
   // The work on `side` of `frame` for the test's pose, the rows in `bands` and the levels in
   // `chunks`.
-  std::shared_ptr<ImageWork> MakeWork(Side side, camera::StereoFrame* frame, int chunks, int bands = 8) const {
+  std::shared_ptr<ImageWork> MakeWork(Side side, camera::StereoFrame* frame, int chunks, int bands = 8,
+                                      std::atomic<int>* renders_ended = nullptr) const {
     return std::make_shared<ImageWork>(
         renderer_.get(), &extractor_, T_world_body_, 0.5, 5, side, frame,
         RowBands(renderer_->intrinsics().height_px, bands, camera::StereoRenderer::kViewRowAlignment),
-        LevelChunks(extractor_.scales().scale, chunks));
+        LevelChunks(extractor_.scales().scale, chunks), renders_ended);
   }
 
   std::unique_ptr<world::Scene> scene_;
@@ -130,24 +132,33 @@ TEST_F(ImageWorkTest, TheLeftImageStampsTheFrame) {
 }
 
 // Both threads help with both images at once, in opposite orders as the pipeline's threads
-// do, many times over (which thread renders which band and extracts which level changes from
-// run to run): always the same bytes.
+// do (HelpWithBoth), many times over (which thread renders which band and extracts which
+// level changes from run to run): always the same bytes.
 TEST_F(ImageWorkTest, TwoThreadsSharingThePartsGiveTheSameBytes) {
   for (int run = 0; run < 20; ++run) {
     camera::StereoFrame frame;
-    const auto left = MakeWork(Side::kLeft, &frame, 4);
-    const auto right = MakeWork(Side::kRight, &frame, 8);
-    std::thread helper([left, right] {
-      right->Help();
-      left->Help();
-    });
-    left->Help();
-    right->Help();
+    std::atomic<int> renders_ended{0};
+    const auto left = MakeWork(Side::kLeft, &frame, 4, 8, &renders_ended);
+    const auto right = MakeWork(Side::kRight, &frame, 8, run % 2 == 0 ? 8 : 1, &renders_ended);
+    std::thread helper([&] { HelpWithBoth(right.get(), left.get(), &renders_ended); });
+    HelpWithBoth(left.get(), right.get(), &renders_ended);
     const slam::OrbFeatures left_features = left->Finish(), right_features = right->Finish();
     helper.join();
+    EXPECT_EQ(renders_ended, 2);
     ASSERT_NO_FATAL_FAILURE(ExpectTheSameBytes(Side::kLeft, frame, left_features)) << "run " << run;
     ASSERT_NO_FATAL_FAILURE(ExpectTheSameBytes(Side::kRight, frame, right_features)) << "run " << run;
   }
+}
+
+// One thread alone gets through both images with HelpWithBoth (it never waits on itself).
+TEST_F(ImageWorkTest, OneThreadHelpsWithBothImages) {
+  camera::StereoFrame frame;
+  std::atomic<int> renders_ended{0};
+  const auto left = MakeWork(Side::kLeft, &frame, 4, 8, &renders_ended);
+  const auto right = MakeWork(Side::kRight, &frame, 4, 8, &renders_ended);
+  HelpWithBoth(left.get(), right.get(), &renders_ended);
+  ExpectTheSameBytes(Side::kLeft, frame, left->Finish());
+  ExpectTheSameBytes(Side::kRight, frame, right->Finish());
 }
 
 // A helper that comes after the work is done (it was still mapping) finds nothing to do: it
