@@ -1,7 +1,7 @@
 // One image of a camera frame's stereo pair as work two threads share (internal to
-// sim/mission, frame_pipeline.h): render it in bands of rows, then (on the thread that ends the last
-// band) anti-alias it and build its ORB pyramid, then extract its pyramid levels in a few
-// chunks of about equal cost. Each band and chunk is done by whichever thread claims it
+// sim/mission, frame_pipeline.h): render it in bands of rows, then (on the thread that ends
+// the last band) anti-alias it and build its ORB pyramid, then extract its pyramid levels in
+// a few chunks of about equal cost. Each band and chunk is done by whichever thread claims it
 // first, so the thread that comes free first starts and the other joins in for what is left.
 // Rendering and extraction are pure functions of the pose and the image, and every part
 // writes its own rows or slot, so the image and the features are the same bytes whoever did
@@ -59,8 +59,8 @@ class ImageWork {
   void Help();
 
   // Waits until every chunk is extracted (by any thread) and returns the features. Call once,
-  // after Help() on the same thread. Throws when a part failed (the failing thread reports
-  // the exception itself).
+  // after Help() (or a TryHelp() that returned true, or HelpWithBoth) on the same thread.
+  // Throws when a part failed (the failing thread reports the exception itself).
   slam::OrbFeatures Finish();
 
   // Wall time of the render (every band and the anti-aliasing) and of the extraction
