@@ -387,7 +387,6 @@ void StereoRenderer::RenderViewRows(const Eigen::Isometry3d& T_world_camera, boo
       std::fill(row_t + std::min(tile_x0, width), row_t + std::min(rect_x1 + kTile, width), kInf);
     }
   }
-
 }
 
 void StereoRenderer::FinishView(const Eigen::Isometry3d& T_world_camera, uint64_t noise_key,
