@@ -71,17 +71,17 @@ bool FramePipeline::Process(const vehicle::VehicleState& state, double t_s, int6
   // does it all), and each then joins the other's image for what is left. Rendering and
   // extraction are pure functions of the pose and the image, so the bytes are the same.
   using Side = camera::StereoRenderer::Side;
-  auto renders_ended = std::make_shared<std::atomic<int>>(0);
+  auto progress = std::make_shared<std::atomic<int>>(0);
   auto left = std::make_shared<ImageWork>(renderer_, &slam_->extractor(), T_world_body, t_s, index, Side::kLeft,
-                                          &frame, row_bands_, level_chunks_, renders_ended.get());
+                                          &frame, row_bands_, level_chunks_, progress.get());
   auto right = std::make_shared<ImageWork>(renderer_, &slam_->extractor(), T_world_body, t_s, index, Side::kRight,
-                                           &frame, row_bands_, level_chunks_, renders_ended.get());
+                                           &frame, row_bands_, level_chunks_, progress.get());
   auto helper_began = std::make_shared<std::atomic<bool>>(false);
-  std::future<void> helper_helped = helper_->Submit([left, right, renders_ended, helper_began] {
+  std::future<void> helper_helped = helper_->Submit([left, right, progress, helper_began] {
     *helper_began = true;
-    HelpWithBoth(right.get(), left.get(), renders_ended.get());
+    HelpWithBoth(right.get(), left.get(), progress.get());
   });
-  HelpWithBoth(left.get(), right.get(), renders_ended.get());
+  HelpWithBoth(left.get(), right.get(), progress.get());
   // This thread has done both images while the helper never came to them: the helper is
   // still tracking the frame in flight (mapping a keyframe), so its time is free.
   if (busy && in_flight_ && !*helper_began) busy(in_flight_->index, *in_flight_->images);

@@ -42,7 +42,7 @@ ImageWork::ImageWork(const camera::StereoRenderer* renderer, const slam::OrbExtr
                      const Eigen::Isometry3d& T_world_body, double timestamp_s, int64_t frame_index,
                      camera::StereoRenderer::Side side, camera::StereoFrame* frame,
                      std::vector<std::pair<int, int>> row_bands, std::vector<std::pair<int, int>> level_chunks,
-                     std::atomic<int>* renders_ended)
+                     std::atomic<int>* progress)
     : renderer_(renderer),
       extractor_(extractor),
       T_world_camera_(renderer->T_world_side(T_world_body, side)),
@@ -50,7 +50,7 @@ ImageWork::ImageWork(const camera::StereoRenderer* renderer, const slam::OrbExtr
       image_(side == camera::StereoRenderer::Side::kLeft ? &frame->left : &frame->right),
       row_bands_(std::move(row_bands)),
       level_chunks_(std::move(level_chunks)),
-      renders_ended_(renders_ended),
+      progress_(progress),
       band_s_(row_bands_.size(), 0.0),
       chunk_s_(level_chunks_.size(), 0.0) {
   view_.image = *image_;
@@ -69,28 +69,30 @@ void ImageWork::RenderBands() {
     const Clock::time_point start = Clock::now();
     renderer_->RenderViewRows(T_world_camera_, false, row_bands_[b].first, row_bands_[b].second, &view_);
     band_s_[b] = SecondsSince(start);
-    if (++bands_done_ == bands) {
-      FinishRender();
-      MarkRendered();
-    }
+    if (++bands_done_ == bands) EndRender();
   }
 }
 
-void ImageWork::FinishRender() {
+void ImageWork::EndRender() {
   const Clock::time_point finish_start = Clock::now();
   renderer_->FinishView(T_world_camera_, noise_key_, &view_);
   finish_s_ = SecondsSince(finish_start);
   const Clock::time_point pyramid_start = Clock::now();
-  extraction_ = extractor_->BeginExtraction(*image_);
+  extraction_ = extractor_->StartExtraction(*image_);
+  // Level 0 is the image itself: another thread may extract it while this one builds the
+  // pyramid.
+  Advance(kImageReady);
+  extractor_->BuildPyramid(&extraction_);
   pyramid_s_ = SecondsSince(pyramid_start);
+  Advance(kPyramidReady);
 }
 
-void ImageWork::MarkRendered() {
-  rendered_ = true;
-  rendered_.notify_all();
-  if (renders_ended_ != nullptr) {
-    ++*renders_ended_;
-    renders_ended_->notify_all();
+void ImageWork::Advance(int stage) {
+  stage_ = stage;
+  stage_.notify_all();
+  if (progress_ != nullptr) {
+    ++*progress_;
+    progress_->notify_all();
   }
 }
 
@@ -98,27 +100,34 @@ void ImageWork::Fail() {
   failed_ = true;
   chunks_done_ = static_cast<int>(level_chunks_.size());
   chunks_done_.notify_all();
-  MarkRendered();
+  Advance(kPyramidReady);
 }
 
-void ImageWork::ExtractChunks() {
-  const int chunks = static_cast<int>(level_chunks_.size());
-  for (int c = next_chunk_++; c < chunks && !failed_; c = next_chunk_++) {
-    const Clock::time_point start = Clock::now();
-    for (int level = level_chunks_[c].first; level < level_chunks_[c].second; ++level) {
-      extractor_->ExtractLevel(level, &extraction_);
-    }
-    chunk_s_[c] = SecondsSince(start);
-    ++chunks_done_;
-    chunks_done_.notify_all();
+void ImageWork::ExtractChunk(int c) {
+  const Clock::time_point start = Clock::now();
+  for (int level = level_chunks_[c].first; level < level_chunks_[c].second; ++level) {
+    extractor_->ExtractLevel(level, &extraction_);
   }
+  chunk_s_[c] = SecondsSince(start);
+  ++chunks_done_;
+  chunks_done_.notify_all();
 }
 
 bool ImageWork::TryHelp() {
   try {
     RenderBands();
-    if (!rendered_) return false;
-    ExtractChunks();
+    const int stage = stage_;
+    if (stage == kRendering) return false;
+    const int chunks = static_cast<int>(level_chunks_.size());
+    if (stage == kImageReady) {
+      // Only a first chunk of level 0 alone can go before the pyramid.
+      int first = 0;
+      if (level_chunks_[0] == std::pair<int, int>{0, 1} && next_chunk_.compare_exchange_strong(first, 1)) {
+        ExtractChunk(0);
+      }
+      if (stage_ != kPyramidReady) return false;
+    }
+    for (int c = next_chunk_++; c < chunks && !failed_; c = next_chunk_++) ExtractChunk(c);
     return true;
   } catch (...) {
     Fail();
@@ -127,19 +136,23 @@ bool ImageWork::TryHelp() {
 }
 
 void ImageWork::Help() {
-  while (!TryHelp()) rendered_.wait(false);
+  while (true) {
+    const int stage = stage_;
+    if (TryHelp()) return;
+    stage_.wait(stage);
+  }
 }
 
-void HelpWithBoth(ImageWork* first, ImageWork* second, std::atomic<int>* renders_ended) {
+void HelpWithBoth(ImageWork* first, ImageWork* second, std::atomic<int>* progress) {
   bool first_done = false, second_done = false;
   while (true) {
-    // Read before trying: a render that ends after this moves the count, so the wait below
+    // Read before trying: a stage reached after this moves the count, so the wait below
     // returns at once instead of missing it.
-    const int seen = renders_ended->load();
+    const int seen = progress->load();
     if (!first_done) first_done = first->TryHelp();
     if (!second_done) second_done = second->TryHelp();
     if (first_done && second_done) return;
-    renders_ended->wait(seen);
+    progress->wait(seen);
   }
 }
 

@@ -122,26 +122,43 @@ OrbFeatures OrbExtractor::Extract(const cv::Mat& image) const {
 }
 
 OrbExtraction OrbExtractor::BeginExtraction(const cv::Mat& image) const {
+  OrbExtraction extraction = StartExtraction(image);
+  BuildPyramid(&extraction);
+  return extraction;
+}
+
+OrbExtraction OrbExtractor::StartExtraction(const cv::Mat& image) const {
   OrbExtraction extraction;
   OrbFeatures& out = extraction.features;
   const int levels = options_.pyramid_levels;
   out.pyramid.resize(levels);
   out.pyramid[0] = image;
-  for (int l = 1; l < levels; ++l) {
-    const cv::Size size(static_cast<int>(std::lround(image.cols / scales_.scale[l])),
-                        static_cast<int>(std::lround(image.rows / scales_.scale[l])));
-    // Bilinear from the previous level (ORB-SLAM). cv::resize maps destination x to source
-    // (x + 0.5) r - 0.5, and these maps compose, so level coordinates map to level 0 by the
-    // exact ratio of the image widths (heights).
-    cv::resize(out.pyramid[l - 1], out.pyramid[l], size, 0, 0, cv::INTER_LINEAR);
-  }
   for (int l = 0; l < levels; ++l) {
-    out.ratio_x.push_back(static_cast<double>(image.cols) / out.pyramid[l].cols);
-    out.ratio_y.push_back(static_cast<double>(image.rows) / out.pyramid[l].rows);
+    // The size BuildPyramid gives level l (cv::resize makes exactly the size asked for).
+    const cv::Size size = LevelSize(image.size(), l);
+    out.ratio_x.push_back(static_cast<double>(image.cols) / size.width);
+    out.ratio_y.push_back(static_cast<double>(image.rows) / size.height);
   }
   extraction.level_keypoints.resize(levels);
   extraction.level_descriptors.resize(levels);
   return extraction;
+}
+
+void OrbExtractor::BuildPyramid(OrbExtraction* extraction) const {
+  std::vector<cv::Mat>& pyramid = extraction->features.pyramid;
+  const cv::Size image_size = pyramid[0].size();
+  for (int l = 1; l < options_.pyramid_levels; ++l) {
+    // Bilinear from the previous level (ORB-SLAM). cv::resize maps destination x to source
+    // (x + 0.5) r - 0.5, and these maps compose, so level coordinates map to level 0 by the
+    // exact ratio of the image widths (heights).
+    cv::resize(pyramid[l - 1], pyramid[l], LevelSize(image_size, l), 0, 0, cv::INTER_LINEAR);
+  }
+}
+
+cv::Size OrbExtractor::LevelSize(const cv::Size& image_size, int level) const {
+  if (level == 0) return image_size;
+  return cv::Size(static_cast<int>(std::lround(image_size.width / scales_.scale[level])),
+                  static_cast<int>(std::lround(image_size.height / scales_.scale[level])));
 }
 
 void OrbExtractor::ExtractLevel(int l, OrbExtraction* extraction) const {

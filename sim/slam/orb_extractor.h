@@ -60,6 +60,14 @@ class OrbExtractor {
   // different levels write different slots and may run at the same time); FinishExtraction
   // concatenates the levels in order. The result is Extract's, bit for bit.
   OrbExtraction BeginExtraction(const cv::Mat& image) const;
+  // BeginExtraction in two parts, so that level 0 can be extracted while the pyramid is
+  // built: StartExtraction sizes the slots and sets level 0 (the image) and every level's
+  // ratio; BuildPyramid then makes levels 1 and up. ExtractLevel(0) may run between them or
+  // at the same time as BuildPyramid (it reads level 0 and the ratios alone, which
+  // BuildPyramid leaves as they are); the other levels only after BuildPyramid.
+  // BeginExtraction is StartExtraction then BuildPyramid.
+  OrbExtraction StartExtraction(const cv::Mat& image) const;
+  void BuildPyramid(OrbExtraction* extraction) const;
   void ExtractLevel(int level, OrbExtraction* extraction) const;
   OrbFeatures FinishExtraction(OrbExtraction extraction) const;
 
@@ -67,6 +75,8 @@ class OrbExtractor {
   const OrbExtractorOptions& options() const { return options_; }
 
  private:
+  // The size of pyramid level `level` of an image of `image_size`.
+  cv::Size LevelSize(const cv::Size& image_size, int level) const;
   // FAST corners of one level inside the edge margin: the initial threshold over the level,
   // the low one in fallback cells where it found none.
   std::vector<cv::KeyPoint> DetectCorners(const cv::Mat& level) const;

@@ -92,11 +92,11 @@ class ImageWorkTest : public ::testing::Test {
   // The work on `side` of `frame` for the test's pose, the rows in `bands` and the levels in
   // `chunks`.
   std::shared_ptr<ImageWork> MakeWork(Side side, camera::StereoFrame* frame, int chunks, int bands = 8,
-                                      std::atomic<int>* renders_ended = nullptr) const {
+                                      std::atomic<int>* progress = nullptr) const {
     return std::make_shared<ImageWork>(
         renderer_.get(), &extractor_, T_world_body_, 0.5, 5, side, frame,
         RowBands(renderer_->intrinsics().height_px, bands, camera::StereoRenderer::kViewRowAlignment),
-        LevelChunks(extractor_.scales().scale, chunks), renders_ended);
+        LevelChunks(extractor_.scales().scale, chunks), progress);
   }
 
   std::unique_ptr<world::Scene> scene_;
@@ -137,14 +137,14 @@ TEST_F(ImageWorkTest, TheLeftImageStampsTheFrame) {
 TEST_F(ImageWorkTest, TwoThreadsSharingThePartsGiveTheSameBytes) {
   for (int run = 0; run < 20; ++run) {
     camera::StereoFrame frame;
-    std::atomic<int> renders_ended{0};
-    const auto left = MakeWork(Side::kLeft, &frame, 4, 8, &renders_ended);
-    const auto right = MakeWork(Side::kRight, &frame, 8, run % 2 == 0 ? 8 : 1, &renders_ended);
-    std::thread helper([&] { HelpWithBoth(right.get(), left.get(), &renders_ended); });
-    HelpWithBoth(left.get(), right.get(), &renders_ended);
+    std::atomic<int> progress{0};
+    const auto left = MakeWork(Side::kLeft, &frame, 4, 8, &progress);
+    const auto right = MakeWork(Side::kRight, &frame, 8, run % 2 == 0 ? 8 : 1, &progress);
+    std::thread helper([&] { HelpWithBoth(right.get(), left.get(), &progress); });
+    HelpWithBoth(left.get(), right.get(), &progress);
     const slam::OrbFeatures left_features = left->Finish(), right_features = right->Finish();
     helper.join();
-    EXPECT_EQ(renders_ended, 2);
+    EXPECT_EQ(progress, 4);  // each image rendered, then its pyramid built
     ASSERT_NO_FATAL_FAILURE(ExpectTheSameBytes(Side::kLeft, frame, left_features)) << "run " << run;
     ASSERT_NO_FATAL_FAILURE(ExpectTheSameBytes(Side::kRight, frame, right_features)) << "run " << run;
   }
@@ -153,10 +153,10 @@ TEST_F(ImageWorkTest, TwoThreadsSharingThePartsGiveTheSameBytes) {
 // One thread alone gets through both images with HelpWithBoth (it never waits on itself).
 TEST_F(ImageWorkTest, OneThreadHelpsWithBothImages) {
   camera::StereoFrame frame;
-  std::atomic<int> renders_ended{0};
-  const auto left = MakeWork(Side::kLeft, &frame, 4, 8, &renders_ended);
-  const auto right = MakeWork(Side::kRight, &frame, 4, 8, &renders_ended);
-  HelpWithBoth(left.get(), right.get(), &renders_ended);
+  std::atomic<int> progress{0};
+  const auto left = MakeWork(Side::kLeft, &frame, 4, 8, &progress);
+  const auto right = MakeWork(Side::kRight, &frame, 4, 8, &progress);
+  HelpWithBoth(left.get(), right.get(), &progress);
   ExpectTheSameBytes(Side::kLeft, frame, left->Finish());
   ExpectTheSameBytes(Side::kRight, frame, right->Finish());
 }

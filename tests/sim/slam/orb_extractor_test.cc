@@ -29,6 +29,9 @@ void RenderLeft(cv::Mat* image) {
 
 OrbExtractorOptions Defaults() { return OrbExtractorOptions{}; }
 
+// The keypoints, descriptors, pyramid and ratios of `parts` are `whole`'s, bit for bit.
+void ExpectTheSameFeatures(const OrbFeatures& whole, const OrbFeatures& parts);
+
 TEST(OrbExtractorTest, KeepsTheBudgetOnEveryLevelAndIsDeterministic) {
   cv::Mat image;
   ASSERT_NO_FATAL_FAILURE(RenderLeft(&image));
@@ -49,19 +52,36 @@ TEST(OrbExtractorTest, KeepsTheBudgetOnEveryLevelAndIsDeterministic) {
 }
 
 // In parts, levels in reverse order and on two threads: the same keypoints, descriptors and
-// pyramid as Extract, bit for bit (FramePipeline shares the right image's levels this way).
+// pyramid as Extract, bit for bit (ImageWork shares an image's levels this way).
+// With the pyramid built by StartExtraction and BuildPyramid, level 0 extracted on one thread
+// while the other builds the pyramid (ImageWork does this): the same again.
 TEST(OrbExtractorTest, ExtractionInPartsGivesExtractsBits) {
   cv::Mat image;
   ASSERT_NO_FATAL_FAILURE(RenderLeft(&image));
   const OrbExtractor extractor(Defaults());
   const OrbFeatures whole = extractor.Extract(image);
-  OrbExtraction extraction = extractor.BeginExtraction(image);
-  std::thread odd([&] {
-    for (int l = 7; l >= 1; l -= 2) extractor.ExtractLevel(l, &extraction);
-  });
-  for (int l = 6; l >= 0; l -= 2) extractor.ExtractLevel(l, &extraction);
-  odd.join();
-  const OrbFeatures parts = extractor.FinishExtraction(std::move(extraction));
+  for (const bool level_0_beside_the_pyramid : {false, true}) {
+    SCOPED_TRACE(level_0_beside_the_pyramid);
+    OrbExtraction extraction;
+    if (level_0_beside_the_pyramid) {
+      extraction = extractor.StartExtraction(image);
+      std::thread level_0([&] { extractor.ExtractLevel(0, &extraction); });
+      extractor.BuildPyramid(&extraction);
+      level_0.join();
+      for (int l = 1; l < 8; ++l) extractor.ExtractLevel(l, &extraction);
+    } else {
+      extraction = extractor.BeginExtraction(image);
+      std::thread odd([&] {
+        for (int l = 7; l >= 1; l -= 2) extractor.ExtractLevel(l, &extraction);
+      });
+      for (int l = 6; l >= 0; l -= 2) extractor.ExtractLevel(l, &extraction);
+      odd.join();
+    }
+    ExpectTheSameFeatures(whole, extractor.FinishExtraction(std::move(extraction)));
+  }
+}
+
+void ExpectTheSameFeatures(const OrbFeatures& whole, const OrbFeatures& parts) {
   ASSERT_EQ(parts.keypoints.size(), whole.keypoints.size());
   for (size_t i = 0; i < whole.keypoints.size(); ++i) {
     EXPECT_EQ(parts.keypoints[i].pt, whole.keypoints[i].pt) << i;
