@@ -46,10 +46,6 @@ FrameResult StereoSlam::Track(const cv::Mat& left, const cv::Mat& right, double 
   return impl_->tracker.Track(left, right, timestamp_s);
 }
 
-OrbFeatures StereoSlam::ExtractFeatures(const cv::Mat& image) const {
-  return impl_->tracker.extractor().Extract(image);
-}
-
 const OrbExtractor& StereoSlam::extractor() const { return impl_->tracker.extractor(); }
 
 FrameResult StereoSlam::TrackFeatures(OrbFeatures left, OrbFeatures right, double timestamp_s) {

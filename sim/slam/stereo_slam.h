@@ -128,11 +128,10 @@ class StereoSlam {
   // increase; dropped frames are allowed (tracking then relocalises if it must).
   FrameResult Track(const cv::Mat& left, const cv::Mat& right, double timestamp_s);
 
-  // Track in two parts: ORB features of one image (thread-safe, no effect on the map), then
-  // the pair's stereo matching, tracking and mapping. timings.orb_ms is 0 in the result of
-  // TrackFeatures (the caller timed the extraction).
-  OrbFeatures ExtractFeatures(const cv::Mat& image) const;
-  // The extractor ExtractFeatures uses, for extraction in parts (OrbExtractor::BeginExtraction).
+  // Track in two parts: ORB features of each image with extractor() (const, thread-safe, no
+  // effect on the map; in parts if need be, OrbExtractor::BeginExtraction), then the pair's
+  // stereo matching, tracking and mapping. timings.orb_ms is 0 in the result of TrackFeatures
+  // (the caller timed the extraction).
   const OrbExtractor& extractor() const;
   FrameResult TrackFeatures(OrbFeatures left, OrbFeatures right, double timestamp_s);
 
