@@ -95,6 +95,17 @@ TEST(TextureTest, FourWideSamplingEqualsScalarSampling) {
   }
 }
 
+// SampleAtLodInterleaved over `samples` (quadruples u_m, v_m, lod, unused) gives every sample
+// SampleAtLod's bits.
+void ExpectInterleavedSamplingEqualsScalar(const Texture& texture, const std::vector<float>& samples) {
+  const int count = static_cast<int>(samples.size() / 4);
+  std::vector<float> albedo(count);
+  texture.SampleAtLodInterleaved(samples.data(), count, albedo.data());
+  for (int i = 0; i < count; ++i) {
+    EXPECT_EQ(albedo[i], texture.SampleAtLod(samples[4 * i], samples[4 * i + 1], samples[4 * i + 2])) << i;
+  }
+}
+
 // The interleaved batch the renderer uses gives SampleAtLod's values for every sample, whether
 // a group of four shares a level or not, and for a count that is not a multiple of four.
 TEST(TextureTest, InterleavedSamplingEqualsScalarSampling) {
@@ -108,11 +119,7 @@ TEST(TextureTest, InterleavedSamplingEqualsScalarSampling) {
     samples[4 * i + 2] = i % 7 == 0 ? -1.0f + 0.37f * (i % 41) : 0.02f * (i % 600);
     samples[4 * i + 3] = 0.5f;  // the renderer's light: not read
   }
-  std::vector<float> albedo(count);
-  texture->SampleAtLodInterleaved(samples.data(), count, albedo.data());
-  for (int i = 0; i < count; ++i) {
-    EXPECT_EQ(albedo[i], texture->SampleAtLod(samples[4 * i], samples[4 * i + 1], samples[4 * i + 2])) << i;
-  }
+  ExpectInterleavedSamplingEqualsScalar(*texture, samples);
 }
 
 // Runs of samples that share their level, as a row of the renderer gives (the eight-wide
@@ -132,11 +139,7 @@ TEST(TextureTest, EightWideInterleavedSamplingEqualsScalarSampling) {
     samples[4 * i + 2] = i % 101 == 0 ? 3.5f : -0.5f + 0.003f * i;
     samples[4 * i + 3] = 0.0f;
   }
-  std::vector<float> albedo(count);
-  texture->SampleAtLodInterleaved(samples.data(), count, albedo.data());
-  for (int i = 0; i < count; ++i) {
-    EXPECT_EQ(albedo[i], texture->SampleAtLod(samples[4 * i], samples[4 * i + 1], samples[4 * i + 2])) << i;
-  }
+  ExpectInterleavedSamplingEqualsScalar(*texture, samples);
 }
 
 // Level 0 sampled at points that straddle the tile's edges (the last column's neighbour is the
