@@ -57,17 +57,23 @@ struct Avx2Bytes {
 };
 #endif
 
-// max over the 16 arcs of 9 of the arc's minimum, per lane: minima of 2, 4, 8, then 9.
+// max over the 16 arcs of 9 of the arc's minimum, per lane. The arcs from k and k + 1 (k even)
+// share the 8 pixels k + 1 .. k + 8, whose minimum m comes from minima of 2 and 4 at odd
+// starts only; and min(m, d[k]) max min(m, d[k + 9]) = min(m, max(d[k], d[k + 9])), exactly.
+// So 48 min/max operations per sign where every arc on its own took 80 (OpenCV's
+// cornerScore<16> shares the middles the same way).
 template <class L>
 typename L::V BestArcMinimum(const typename L::V (&d)[kLaneCircle]) {
   using V = typename L::V;
-  V m2[kLaneCircle], m4[kLaneCircle];
-  for (int k = 0; k < kLaneCircle; ++k) m2[k] = L::Min(d[k], d[(k + 1) % kLaneCircle]);
-  for (int k = 0; k < kLaneCircle; ++k) m4[k] = L::Min(m2[k], m2[(k + 2) % kLaneCircle]);
+  constexpr int kHalf = kLaneCircle / 2;
+  V m2[kHalf], m4[kHalf];  // index j: the run from odd start 2 j + 1
+  for (int j = 0; j < kHalf; ++j) m2[j] = L::Min(d[2 * j + 1], d[(2 * j + 2) % kLaneCircle]);
+  for (int j = 0; j < kHalf; ++j) m4[j] = L::Min(m2[j], m2[(j + 1) % kHalf]);
   V best = L::Zero();
-  for (int k = 0; k < kLaneCircle; ++k) {
-    const V m8 = L::Min(m4[k], m4[(k + 4) % kLaneCircle]);
-    best = L::Max(best, L::Min(m8, d[(k + 8) % kLaneCircle]));
+  for (int j = 0; j < kHalf; ++j) {
+    const V m8 = L::Min(m4[j], m4[(j + 2) % kHalf]);  // pixels 2 j + 1 .. 2 j + 8
+    const V ends = L::Max(d[2 * j], d[(2 * j + 9) % kLaneCircle]);
+    best = L::Max(best, L::Min(m8, ends));
   }
   return best;
 }

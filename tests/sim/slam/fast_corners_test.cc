@@ -188,7 +188,8 @@ TEST(FastScoresTest, CornerMaskKernelsFollowTheirDefinition) {
       }
     }
   }
-  EXPECT_GT(checked, 200);
+  // 118 checks a kernel: the bound holds with the SSE2 kernel alone (a CPU without AVX2).
+  EXPECT_GT(checked, 100 * static_cast<int>(kernels.size()));
 }
 
 }  // namespace
