@@ -5,7 +5,6 @@
 #include <unordered_set>
 
 #include <open3d/geometry/PointCloud.h>
-#include <open3d/pipelines/integration/UniformTSDFVolume.h>
 #include <open3d/utility/Helper.h>
 
 #include "base/check.h"
@@ -22,9 +21,6 @@ void FuseUnitScalar(const UnitFusion& unit) {
 }
 
 namespace {
-
-using open3d::pipelines::integration::ScalableTSDFVolume;
-using open3d::pipelines::integration::UniformTSDFVolume;
 
 // What IntegrateWithDepthToCameraDistanceMultiplier computes before its loop from the call's
 // arguments alone: the same for every unit of one fusion.
@@ -46,64 +42,53 @@ UnitFusion FusionOfCall(const open3d::camera::PinholeCameraIntrinsic& intrinsic,
   return u;
 }
 
-// `call` (FusionOfCall) completed with what that loop derives from `volume`.
-UnitFusion UnitFusionOf(const UnitFusion& call, const Eigen::Matrix4f& extrinsic_f, UniformTSDFVolume& volume) {
+// `call` (FusionOfCall) completed with what that loop derives from the block's volume unit.
+UnitFusion UnitFusionOf(const UnitFusion& call, const Eigen::Matrix4f& extrinsic_f, const TsdfBlocks& blocks,
+                        TsdfBlocks::Block& block) {
   UnitFusion u = call;
-  u.resolution = volume.resolution_;
-  for (int axis = 0; axis < 3; ++axis) u.origin_m[axis] = volume.origin_(axis);
-  u.voxel_m = static_cast<float>(volume.voxel_length_);
+  u.resolution = blocks.resolution();
+  const Eigen::Vector3d origin_m = blocks.BlockOrigin(block.index);
+  for (int axis = 0; axis < 3; ++axis) u.origin_m[axis] = origin_m(axis);
+  u.voxel_m = static_cast<float>(blocks.block_voxel_length_m());
   u.half_voxel_m = u.voxel_m * 0.5f;
   for (int k = 0; k < 3; ++k) u.z_step[k] = extrinsic_f(k, 2) * u.voxel_m;  // extrinsic_scaled_f(k, 2)
-  u.truncation_m = static_cast<float>(volume.sdf_trunc_);
+  u.truncation_m = static_cast<float>(blocks.sdf_trunc_m());
   u.inverse_truncation = 1.0f / u.truncation_m;
-  // tsdf_ and weight_ are the last two floats of each voxel (TSDFVoxel), voxels contiguous.
-  static_assert(sizeof(open3d::geometry::TSDFVoxel) % sizeof(float) == 0);
-  UAVRECON_CHECK(&volume.voxels_[0].weight_ == &volume.voxels_[0].tsdf_ + 1);
-  u.tsdf = &volume.voxels_[0].tsdf_;
-  u.voxel_stride = static_cast<ptrdiff_t>(sizeof(open3d::geometry::TSDFVoxel) / sizeof(float));
+  u.tsdf = block.voxels.data();
+  u.voxel_stride = 2;
   return u;
 }
 
 // ScalableTSDFVolume::LocateVolumeUnit.
-Eigen::Vector3i LocateUnit(const ScalableTSDFVolume& tsdf, const Eigen::Vector3d& point) {
-  return Eigen::Vector3i(static_cast<int>(std::floor(point(0) / tsdf.volume_unit_length_)),
-                         static_cast<int>(std::floor(point(1) / tsdf.volume_unit_length_)),
-                         static_cast<int>(std::floor(point(2) / tsdf.volume_unit_length_)));
-}
-
-// ScalableTSDFVolume::OpenVolumeUnit.
-UniformTSDFVolume& OpenUnit(ScalableTSDFVolume* tsdf, const Eigen::Vector3i& index) {
-  auto& unit = tsdf->volume_units_[index];
-  if (!unit.volume_) {
-    unit.volume_ = std::make_shared<UniformTSDFVolume>(tsdf->volume_unit_length_, tsdf->volume_unit_resolution_,
-                                                       tsdf->sdf_trunc_, tsdf->color_type_,
-                                                       index.cast<double>() * tsdf->volume_unit_length_);
-    unit.index_ = index;
-  }
-  return *unit.volume_;
+Eigen::Vector3i LocateBlock(const TsdfBlocks& blocks, const Eigen::Vector3d& point) {
+  const double length_m = blocks.block_length_m();
+  return Eigen::Vector3i(static_cast<int>(std::floor(point(0) / length_m)),
+                         static_cast<int>(std::floor(point(1) / length_m)),
+                         static_cast<int>(std::floor(point(2) / length_m)));
 }
 
 }  // namespace
 
 void FuseDepth(const open3d::geometry::Image& depth_m, const open3d::camera::PinholeCameraIntrinsic& intrinsic,
                const Eigen::Matrix4d& extrinsic, const open3d::geometry::Image& distance_per_depth,
-               FusionKernel kernel, ScalableTSDFVolume* tsdf) {
+               FusionKernel kernel, TsdfBlocks* blocks) {
   UAVRECON_CHECK(depth_m.num_of_channels_ == 1 && depth_m.bytes_per_channel_ == 4 &&
                  depth_m.width_ == intrinsic.width_ && depth_m.height_ == intrinsic.height_);
   UAVRECON_CHECK(kernel != FusionKernel::kAvx2 || base::CpuHasAvx2());
   const auto points = open3d::geometry::PointCloud::CreateFromDepthImage(depth_m, intrinsic, extrinsic, 1000.0,
-                                                                         1000.0, tsdf->depth_sampling_stride_);
+                                                                         1000.0, blocks->depth_sampling_stride());
   const Eigen::Matrix4f extrinsic_f = extrinsic.cast<float>();
   const UnitFusion call = FusionOfCall(intrinsic, extrinsic_f, depth_m, distance_per_depth);
-  const Eigen::Vector3d reach(tsdf->sdf_trunc_, tsdf->sdf_trunc_, tsdf->sdf_trunc_);
+  const double trunc_m = blocks->sdf_trunc_m();
+  const Eigen::Vector3d reach(trunc_m, trunc_m, trunc_m);
   std::unordered_set<Eigen::Vector3i, open3d::utility::hash_eigen<Eigen::Vector3i>> touched;
   for (const Eigen::Vector3d& point : points->points_) {
-    const Eigen::Vector3i lo = LocateUnit(*tsdf, point - reach), hi = LocateUnit(*tsdf, point + reach);
+    const Eigen::Vector3i lo = LocateBlock(*blocks, point - reach), hi = LocateBlock(*blocks, point + reach);
     for (int x = lo(0); x <= hi(0); ++x) {
       for (int y = lo(1); y <= hi(1); ++y) {
         for (int z = lo(2); z <= hi(2); ++z) {
           if (!touched.insert(Eigen::Vector3i(x, y, z)).second) continue;
-          const UnitFusion unit = UnitFusionOf(call, extrinsic_f, OpenUnit(tsdf, Eigen::Vector3i(x, y, z)));
+          const UnitFusion unit = UnitFusionOf(call, extrinsic_f, *blocks, blocks->Open(Eigen::Vector3i(x, y, z)));
           // The AVX2 kernel declines units whose edge is not a multiple of its eight lanes.
           if (kernel != FusionKernel::kAvx2 || !FuseUnitAvx2(unit)) FuseUnitScalar(unit);
         }

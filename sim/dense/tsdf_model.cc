@@ -13,7 +13,6 @@
 #include <open3d/geometry/PointCloud.h>
 #include <open3d/geometry/TriangleMesh.h>
 #include <open3d/pipelines/integration/ScalableTSDFVolume.h>
-#include <open3d/pipelines/integration/UniformTSDFVolume.h>
 
 #include "absl/strings/str_cat.h"
 #include "base/cpu_features.h"
@@ -23,12 +22,11 @@ namespace uavrecon::dense {
 
 struct TsdfModel::Volume {
   Volume(const TsdfOptions& options, const geometry::StereoCameraModel& camera)
-      : tsdf(options.voxel_size_m, options.truncation_m,
-             open3d::pipelines::integration::TSDFVolumeColorType::NoColor),
+      : blocks(options.voxel_size_m, options.truncation_m),
         intrinsic(camera.width_px, camera.height_px, camera.fx_px, camera.fy_px, camera.cx_px,
                   camera.cy_px),
         distance_per_depth(open3d::geometry::Image::CreateDepthToCameraDistanceMultiplierFloatImage(intrinsic)) {}
-  open3d::pipelines::integration::ScalableTSDFVolume tsdf;
+  internal::TsdfBlocks blocks;  // Open3D's ScalableTSDFVolume's, 8 bytes a voxel (tsdf_blocks.h)
   open3d::camera::PinholeCameraIntrinsic intrinsic;
   // What Open3D's Integrate makes on every call (|ray| per unit depth of each pixel); made once.
   std::shared_ptr<open3d::geometry::Image> distance_per_depth;
@@ -63,6 +61,32 @@ absl::Status CheckDepthValues(const cv::Mat& depth_m) {
   }
   if (with_depth == 0) return absl::InvalidArgumentError("dense model: empty depth map (no pixel has depth)");
   return absl::OkStatus();
+}
+
+// Open3D's points with normals (ExtractPointCloud) as a DenseCloud.
+DenseCloud CloudOf(open3d::pipelines::integration::ScalableTSDFVolume& volume) {
+  DenseCloud cloud;
+  const std::shared_ptr<open3d::geometry::PointCloud> points = volume.ExtractPointCloud();
+  cloud.points_m.reserve(points->points_.size());
+  cloud.normals.reserve(points->points_.size());
+  for (size_t i = 0; i < points->points_.size(); ++i) {
+    cloud.points_m.push_back(points->points_[i].cast<float>());
+    const Eigen::Vector3d n = i < points->normals_.size() ? points->normals_[i] : Eigen::Vector3d::UnitZ();
+    cloud.normals.push_back(n.normalized().cast<float>());
+  }
+  return cloud;
+}
+
+// Open3D's marching cubes (ExtractTriangleMesh) with vertex normals as a DenseMesh.
+DenseMesh MeshOf(open3d::pipelines::integration::ScalableTSDFVolume& volume) {
+  DenseMesh mesh;
+  std::shared_ptr<open3d::geometry::TriangleMesh> triangles = volume.ExtractTriangleMesh();
+  triangles->ComputeVertexNormals();
+  mesh.vertices_m.reserve(triangles->vertices_.size());
+  for (const auto& v : triangles->vertices_) mesh.vertices_m.push_back(v.cast<float>());
+  for (const auto& n : triangles->vertex_normals_) mesh.normals.push_back(n.cast<float>());
+  mesh.triangles.assign(triangles->triangles_.begin(), triangles->triangles_.end());
+  return mesh;
 }
 
 }  // namespace
@@ -115,24 +139,15 @@ absl::Status TsdfModel::Integrate(const cv::Mat& depth_m, const Eigen::Isometry3
   UseOneThread();
   internal::FuseDepth(depth, volume_->intrinsic, T_world_camera.inverse().matrix(), *volume_->distance_per_depth,
                       base::CpuHasAvx2() ? internal::FusionKernel::kAvx2 : internal::FusionKernel::kScalar,
-                      &volume_->tsdf);
+                      &volume_->blocks);
   ++integrated_frames_;
   return absl::OkStatus();
 }
 
 DenseCloud TsdfModel::ExtractCloud() const {
-  DenseCloud cloud;
-  if (integrated_frames_ == 0) return cloud;
+  if (integrated_frames_ == 0) return DenseCloud{};
   UseOneThread();
-  const std::shared_ptr<open3d::geometry::PointCloud> points = volume_->tsdf.ExtractPointCloud();
-  cloud.points_m.reserve(points->points_.size());
-  cloud.normals.reserve(points->points_.size());
-  for (size_t i = 0; i < points->points_.size(); ++i) {
-    cloud.points_m.push_back(points->points_[i].cast<float>());
-    const Eigen::Vector3d n = i < points->normals_.size() ? points->normals_[i] : Eigen::Vector3d::UnitZ();
-    cloud.normals.push_back(n.normalized().cast<float>());
-  }
-  return cloud;
+  return CloudOf(*volume_->blocks.ToOpen3d());
 }
 
 // ScalableTSDFVolume::ExtractPointCloud's loop (Open3D 0.16) without GetNormalAt: for each
@@ -142,22 +157,21 @@ DenseCloud TsdfModel::ExtractCloud() const {
 std::vector<Eigen::Vector3f> TsdfModel::ExtractPoints() const {
   std::vector<Eigen::Vector3f> points;
   if (integrated_frames_ == 0) return points;
-  const auto& tsdf = volume_->tsdf;
-  const double voxel_m = tsdf.voxel_length_, half_voxel_m = voxel_m * 0.5;
-  auto observed = [](const open3d::geometry::TSDFVoxel& v) {
-    return v.weight_ != 0.0f && v.tsdf_ < 0.98f && v.tsdf_ >= -0.98f;
+  const internal::TsdfBlocks& blocks = volume_->blocks;
+  const double voxel_m = blocks.voxel_length_m(), half_voxel_m = voxel_m * 0.5;
+  const int resolution = blocks.resolution();
+  // A voxel's tsdf and weight (UniformTSDFVolume::IndexOf's order, two floats each).
+  auto voxel_at = [resolution](const internal::TsdfBlocks::Block& block, const Eigen::Vector3i& idx) {
+    return &block.voxels[2 * ((static_cast<size_t>(idx(0)) * resolution + idx(1)) * resolution + idx(2))];
   };
-  for (const auto& entry : tsdf.volume_units_) {
-    const auto& unit = entry.second;
-    if (!unit.volume_) continue;
-    const auto& volume = *unit.volume_;
-    const int resolution = volume.resolution_;
-    const Eigen::Vector3d unit_origin_m = unit.index_.cast<double>() * tsdf.volume_unit_length_;
+  auto observed = [](const float* v) { return v[1] != 0.0f && v[0] < 0.98f && v[0] >= -0.98f; };
+  for (const auto& [index, block] : blocks.blocks()) {
+    const Eigen::Vector3d unit_origin_m = blocks.BlockOrigin(index);
     for (int x = 0; x < resolution; ++x) {
       for (int y = 0; y < resolution; ++y) {
         for (int z = 0; z < resolution; ++z) {
           const Eigen::Vector3i idx0(x, y, z);
-          const open3d::geometry::TSDFVoxel& v0 = volume.voxels_[volume.IndexOf(idx0)];
+          const float* v0 = voxel_at(block, idx0);
           if (!observed(v0)) continue;
           const Eigen::Vector3d p0 =
               Eigen::Vector3d(half_voxel_m + voxel_m * x, half_voxel_m + voxel_m * y, half_voxel_m + voxel_m * z) +
@@ -165,20 +179,18 @@ std::vector<Eigen::Vector3f> TsdfModel::ExtractPoints() const {
           for (int i = 0; i < 3; ++i) {
             Eigen::Vector3i idx1 = idx0;
             idx1(i) += 1;
-            const open3d::geometry::TSDFVoxel* v1 = nullptr;
+            const float* v1 = nullptr;
             if (idx1(i) < resolution) {
-              v1 = &volume.voxels_[volume.IndexOf(idx1)];
+              v1 = voxel_at(block, idx1);
             } else {
               idx1(i) -= resolution;
-              Eigen::Vector3i index1 = unit.index_;
+              Eigen::Vector3i index1 = index;
               index1(i) += 1;
-              const auto neighbour = tsdf.volume_units_.find(index1);
-              if (neighbour != tsdf.volume_units_.end() && neighbour->second.volume_) {
-                v1 = &neighbour->second.volume_->voxels_[neighbour->second.volume_->IndexOf(idx1)];
-              }
+              const auto neighbour = blocks.blocks().find(index1);
+              if (neighbour != blocks.blocks().end()) v1 = voxel_at(neighbour->second, idx1);
             }
-            if (v1 == nullptr || !observed(*v1) || !(v0.tsdf_ * v1->tsdf_ < 0)) continue;
-            const float r0 = std::fabs(v0.tsdf_), r1 = std::fabs(v1->tsdf_);
+            if (v1 == nullptr || !observed(v1) || !(v0[0] * v1[0] < 0)) continue;
+            const float r0 = std::fabs(v0[0]), r1 = std::fabs(v1[0]);
             Eigen::Vector3d p = p0;
             const double p1_i = p0(i) + voxel_m;
             p(i) = (p0(i) * r1 + p1_i * r0) / (r0 + r1);
@@ -192,16 +204,24 @@ std::vector<Eigen::Vector3f> TsdfModel::ExtractPoints() const {
 }
 
 DenseMesh TsdfModel::ExtractMesh() const {
-  DenseMesh mesh;
-  if (integrated_frames_ == 0) return mesh;
+  if (integrated_frames_ == 0) return DenseMesh{};
   UseOneThread();
-  std::shared_ptr<open3d::geometry::TriangleMesh> triangles = volume_->tsdf.ExtractTriangleMesh();
-  triangles->ComputeVertexNormals();
-  mesh.vertices_m.reserve(triangles->vertices_.size());
-  for (const auto& v : triangles->vertices_) mesh.vertices_m.push_back(v.cast<float>());
-  for (const auto& n : triangles->vertex_normals_) mesh.normals.push_back(n.cast<float>());
-  mesh.triangles.assign(triangles->triangles_.begin(), triangles->triangles_.end());
-  return mesh;
+  return MeshOf(*volume_->blocks.ToOpen3d());
+}
+
+DenseSurface TsdfModel::ExtractSurface() const {
+  if (integrated_frames_ == 0) return DenseSurface{};
+  UseOneThread();
+  const std::unique_ptr<open3d::pipelines::integration::ScalableTSDFVolume> volume = volume_->blocks.ToOpen3d();
+  return DenseSurface{CloudOf(*volume), MeshOf(*volume)};
+}
+
+DenseSurface TsdfModel::TakeSurface() {
+  if (integrated_frames_ == 0) return DenseSurface{};
+  UseOneThread();
+  const std::unique_ptr<open3d::pipelines::integration::ScalableTSDFVolume> volume = volume_->blocks.MoveToOpen3d();
+  integrated_frames_ = 0;
+  return DenseSurface{CloudOf(*volume), MeshOf(*volume)};
 }
 
 }  // namespace uavrecon::dense

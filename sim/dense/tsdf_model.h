@@ -1,9 +1,10 @@
 // The dense surface model (issue 17): depth maps fused into a truncated signed distance field
-// (Curless and Levoy 1996; KinectFusion, Newcombe et al. 2011), with Open3D's
-// ScalableTSDFVolume (voxel blocks allocated where depth lands, so memory follows the observed
-// surface, not a bounding box), fused by our own copy of its voxel loop (tsdf_fusion.h: the
-// same voxels bit for bit, AVX2 where the CPU has it). The surface is extracted as points with normals (the TSDF's
-// zero crossings) or as a triangle mesh (marching cubes).
+// (Curless and Levoy 1996; KinectFusion, Newcombe et al. 2011) as Open3D's ScalableTSDFVolume
+// makes it (voxel blocks allocated where depth lands, so memory follows the observed surface,
+// not a bounding box), in our own blocks of 8-byte voxels (tsdf_blocks.h) fused by our own
+// copy of its voxel loop (tsdf_fusion.h: the same voxels bit for bit, AVX2 where the CPU has
+// it). The surface is extracted as points with normals (the TSDF's zero crossings) or as a
+// triangle mesh (marching cubes), by Open3D.
 //
 // Poses are whatever the caller gives: the mission gives SLAM's estimates, never the truth.
 // Integration runs on the calling thread only (Open3D's OpenMP loops are limited to one thread
@@ -46,6 +47,11 @@ struct DenseMesh {
   std::vector<Eigen::Vector3i> triangles;  // vertex indices, counter-clockwise seen from outside
 };
 
+struct DenseSurface {
+  DenseCloud cloud;
+  DenseMesh mesh;
+};
+
 class TsdfModel {
  public:
   // INVALID_ARGUMENT for invalid options or a camera without a positive size and focal length.
@@ -61,9 +67,16 @@ class TsdfModel {
   // depth that is negative or not finite) or an empty one (no pixel with depth).
   absl::Status Integrate(const cv::Mat& depth_m, const Eigen::Isometry3d& T_world_camera);
 
-  // The surface as it stands (both are empty before the first integration).
+  // The surface as it stands (both are empty before the first integration). Open3D's
+  // extraction runs on a copy of the voxels in its own form (tsdf_blocks.h), made per call.
   DenseCloud ExtractCloud() const;
   DenseMesh ExtractMesh() const;
+  // Both at once, the same values, from one copy.
+  DenseSurface ExtractSurface() const;
+  // ExtractSurface's values, the voxels freed as they are copied (so the two forms are never
+  // held whole at once; what the end of a mission takes). Leaves the model as Create made
+  // it, with no frames integrated.
+  DenseSurface TakeSurface();
   // ExtractCloud().points_m, the same values in the same order, without the normals: Open3D
   // estimates each normal from six trilinear TSDF lookups through its hash map of volume
   // units, 80% of the extraction's time (bench/dense_bench.cc), which the readers that only

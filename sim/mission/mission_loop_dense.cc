@@ -93,8 +93,9 @@ void MissionLoop::FinishDense() {
       return it->second;
     });
   }
-  result_.dense_cloud = dense.ExtractCloud();
-  result_.dense_mesh = dense.ExtractMesh();
+  dense::DenseSurface surface = dense.TakeSurface();  // the model is not read again
+  result_.dense_cloud = std::move(surface.cloud);
+  result_.dense_mesh = std::move(surface.mesh);
   result_.stage_times.dense_s += SecondsSince(start);
   v1::MissionSummary& summary = result_.summary;
   summary.set_dense_points(static_cast<int64_t>(result_.dense_cloud.points_m.size()));

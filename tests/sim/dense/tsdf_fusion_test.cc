@@ -1,6 +1,7 @@
 // FuseDepth against Open3D's own ScalableTSDFVolume::Integrate: after the same stereo depth
-// maps from the same poses, both volumes hold the same units in the same map order, and every
-// voxel's tsdf and weight are the same bits, for each of our kernels. Views from near and far,
+// maps from the same poses, our blocks (and the Open3D volume made from them) hold the same
+// units in the same map order, and every voxel's tsdf and weight are the same bits, for each
+// of our kernels. Views from near and far,
 // from above and with the camera rolled, so voxels fall on every side of the truncation band,
 // outside the image and behind the camera.
 #include "sim/dense/tsdf_fusion.h"
@@ -57,6 +58,17 @@ std::vector<DepthView> Views(open3d::camera::PinholeCameraIntrinsic* intrinsic) 
   return views;
 }
 
+// "" when `blocks` iterate over `expected`'s units in its order (the order ExtractPoints walks).
+std::string OrderDifference(const ScalableTSDFVolume& expected, const TsdfBlocks& blocks) {
+  if (expected.volume_units_.size() != blocks.blocks().size()) return "block count differs";
+  auto b = blocks.blocks().begin();
+  int64_t unit = 0;
+  for (auto e = expected.volume_units_.begin(); e != expected.volume_units_.end(); ++e, ++b, ++unit) {
+    if (e->first != b->first || b->second.index != b->first) return "block " + std::to_string(unit) + " is another";
+  }
+  return "";
+}
+
 // "" when both volumes hold the same units in the same order with the same voxel bits.
 std::string Difference(const ScalableTSDFVolume& expected, const ScalableTSDFVolume& actual) {
   if (expected.volume_units_.size() != actual.volume_units_.size()) {
@@ -89,17 +101,17 @@ TEST(TsdfFusionTest, EveryKernelGivesOpenThreeDsVoxelsAndUnitOrder) {
   if (base::CpuHasAvx2()) kernels.push_back(FusionKernel::kAvx2);
   // TsdfModel's voxel size and truncation (TsdfOptions).
   ScalableTSDFVolume expected(0.02, 0.08, TSDFVolumeColorType::NoColor);
-  std::vector<std::unique_ptr<ScalableTSDFVolume>> ours;
-  for (size_t k = 0; k < kernels.size(); ++k) {
-    ours.push_back(std::make_unique<ScalableTSDFVolume>(0.02, 0.08, TSDFVolumeColorType::NoColor));
-  }
+  std::vector<std::unique_ptr<TsdfBlocks>> ours;
+  for (size_t k = 0; k < kernels.size(); ++k) ours.push_back(std::make_unique<TsdfBlocks>(0.02, 0.08));
   for (size_t i = 0; i < views.size(); ++i) {
     open3d::geometry::RGBDImage image;
     image.depth_ = views[i].depth_m;
     expected.Integrate(image, intrinsic, views[i].extrinsic);
     for (size_t k = 0; k < kernels.size(); ++k) {
       FuseDepth(views[i].depth_m, intrinsic, views[i].extrinsic, *distance_per_depth, kernels[k], ours[k].get());
-      ASSERT_EQ(Difference(expected, *ours[k]), "") << "kernel " << static_cast<int>(kernels[k]) << " after view " << i;
+      ASSERT_EQ(Difference(expected, *ours[k]->ToOpen3d()), "")
+          << "kernel " << static_cast<int>(kernels[k]) << " after view " << i;
+      ASSERT_EQ(OrderDifference(expected, *ours[k]), "") << "kernel " << static_cast<int>(kernels[k]) << " after view " << i;
     }
   }
   // Something was fused: many units, and voxels both in front of the surface and behind it.

@@ -186,6 +186,38 @@ TEST(TsdfModelTest, ExtractPointsGivesTheCloudsPointsBitForBit) {
   }
 }
 
+// ExtractSurface (one copy of the voxels into Open3D's form) and TakeSurface give ExtractCloud's
+// and ExtractMesh's values, bit for bit; and nothing before the first fusion.
+TEST(TsdfModelTest, ExtractAndTakeSurfaceGiveTheCloudAndTheMeshBitForBit) {
+  const Views& views = RingViews();
+  auto model = TsdfModel::Create(TsdfOptions{}, views.camera).value();
+  const DenseSurface empty = model->ExtractSurface();
+  EXPECT_TRUE(empty.cloud.points_m.empty() && empty.mesh.triangles.empty());
+  for (int i = 0; i < 6; ++i) ASSERT_TRUE(model->Integrate(views.depth_m[i], views.T_world_camera[i]).ok());
+  const DenseSurface surface = model->ExtractSurface();
+  const DenseCloud cloud = model->ExtractCloud();
+  const DenseMesh mesh = model->ExtractMesh();
+  ASSERT_GT(cloud.points_m.size(), 1000u);
+  ASSERT_GT(mesh.triangles.size(), 1000u);
+  EXPECT_EQ(surface.cloud.points_m, cloud.points_m);
+  EXPECT_EQ(surface.cloud.normals, cloud.normals);
+  EXPECT_EQ(surface.mesh.vertices_m, mesh.vertices_m);
+  EXPECT_EQ(surface.mesh.normals, mesh.normals);
+  EXPECT_EQ(surface.mesh.triangles, mesh.triangles);
+  // TakeSurface: the same again, and then an empty model that fuses as a new one does.
+  const DenseSurface taken = model->TakeSurface();
+  EXPECT_EQ(taken.cloud.points_m, cloud.points_m);
+  EXPECT_EQ(taken.mesh.triangles, mesh.triangles);
+  EXPECT_EQ(model->integrated_frames(), 0);
+  EXPECT_TRUE(model->ExtractPoints().empty());
+  auto fresh = TsdfModel::Create(TsdfOptions{}, views.camera).value();
+  for (int i = 0; i < 2; ++i) {
+    ASSERT_TRUE(model->Integrate(views.depth_m[i], views.T_world_camera[i]).ok());
+    ASSERT_TRUE(fresh->Integrate(views.depth_m[i], views.T_world_camera[i]).ok());
+  }
+  EXPECT_EQ(model->ExtractPoints(), fresh->ExtractPoints());
+}
+
 // Open3D sizes its OpenMP loops by EstimateMaxThreads(): after a fusion it must say one
 // thread on the fusing thread, so a mission keeps to its core.
 TEST(TsdfModelTest, OpenThreeDLoopsRunOnTheCallingThreadOnly) {
