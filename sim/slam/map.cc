@@ -137,7 +137,7 @@ void Map::UpdatePoint(int64_t point_id, const PyramidScales& scales) {
 
 void Map::UpdateConnections(int64_t keyframe_id) {
   KeyFrame& kf = keyframes_.at(keyframe_id);
-  std::map<int64_t, int> counts;
+  SortedIdMap counts;  // in id order, as the loops and the tie below need
   for (int64_t pid : kf.frame.map_point_ids) {
     if (pid < 0) continue;
     const MapPoint* point = FindPoint(pid);

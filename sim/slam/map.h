@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include "sim/slam/frame.h"
+#include "sim/slam/sorted_id_map.h"
 #include "sim/slam/types.h"
 
 namespace uavrecon::slam {
@@ -21,7 +22,7 @@ struct MapPoint {
   Eigen::Vector3d position_world = Eigen::Vector3d::Zero();
   Descriptor descriptor{};               // the most distinctive of its observations
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // mean viewing direction (unit)
-  std::map<int64_t, int> observations;   // keyframe id -> keypoint index
+  SortedIdMap observations;              // keyframe id -> keypoint index
   int visible = 1;                       // frames whose frustum contained it
   int found = 1;                         // frames that matched it as an inlier
   int64_t first_keyframe_id = 0;
@@ -35,7 +36,7 @@ struct MapPoint {
 struct KeyFrame {
   int64_t id = 0;
   Frame frame;  // keypoints, descriptors, stereo, pose, map point ids (outlier flags unused)
-  std::map<int64_t, int> covisibility;  // other keyframe id -> shared map points
+  SortedIdMap covisibility;  // other keyframe id -> shared map points
 };
 
 class Map {

@@ -1,5 +1,5 @@
 uavrecon_test(uavrecon_sim_slam_test
-  SOURCES sequence.cc bundle_adjustment_test.cc descriptor_blur_test.cc epipolar_kernels_test.cc fast_corners_test.cc intensity_centroid_test.cc map_test.cc orb_extractor_test.cc pyramid_resize_test.cc reprojection_error_test.cc stereo_matcher_test.cc stereo_slam_test.cc
+  SOURCES sequence.cc bundle_adjustment_test.cc descriptor_blur_test.cc epipolar_kernels_test.cc fast_corners_test.cc intensity_centroid_test.cc map_test.cc orb_extractor_test.cc pyramid_resize_test.cc reprojection_error_test.cc sorted_id_map_test.cc stereo_matcher_test.cc stereo_slam_test.cc
   DEPS uavrecon_sim_slam uavrecon_sim_camera uavrecon_sim_world uavrecon_sim_spec
        uavrecon_sim_geometry opencv_features2d)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
