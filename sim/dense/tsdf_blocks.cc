@@ -69,8 +69,9 @@ std::unique_ptr<ScalableTSDFVolume> TsdfBlocks::MoveToOpen3d() {
     std::vector<float>& voxels = blocks_.at(made_order_[i]).voxels;
     AddUnit(made_order_[i], voxels, volume.get());
     std::vector<float>().swap(voxels);
-    // A block's 32 KiB come from the heap, Open3D's 192 KiB units from mmap: freed blocks
-    // would stay resident unless handed back (glibc releases the free pages inside its heap).
+    // A block's 32 KiB come from the heap and Open3D's 192 KiB units mostly do not reuse
+    // them, so the freed blocks stayed resident (the seed-1 mission's peak 457 MiB) until
+    // handed back: glibc's malloc_trim releases the free pages inside its heaps (428 MiB).
 #if defined(__GLIBC__)
     if (i % kBlocksPerTrim == kBlocksPerTrim - 1) malloc_trim(0);
 #endif
