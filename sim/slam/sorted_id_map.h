@@ -1,10 +1,9 @@
 // A small map from ids to ints kept as a vector sorted by id: std::map's order and the
 // operations the SLAM map uses, without a heap node per entry. A map point has 2-10
 // observations, a keyframe tens of covisible ones; walking their trees (a cache miss per
-// node) was a large part of SLAM's time,
-// which runs at a fraction of the instructions per second of the rest of a mission (issue 20,
-// docs/slam.md). Iteration is in increasing id, as std::map's, so every loop over it, and so
-// every result, is the same.
+// node) was a large part of SLAM's time, which runs at a fraction of the instructions per
+// second of the rest of a mission (issue 20, docs/slam.md). Iteration is in increasing id,
+// as std::map's, so every loop over it, and so every result, is the same.
 //
 // Inserting or erasing invalidates iterators and references, as a vector's (std::map's do
 // not): no caller holds one across a change.
