@@ -83,8 +83,8 @@ class DenseMapper {
   DenseCloud ExtractCloud() const { return model_->ExtractCloud(); }
   std::vector<Eigen::Vector3f> ExtractPoints() const { return model_->ExtractPoints(); }  // no normals
   DenseMesh ExtractMesh() const { return model_->ExtractMesh(); }
-  DenseSurface ExtractSurface() const { return model_->ExtractSurface(); }  // both, from one copy
-  // ExtractSurface, leaving the model empty (TsdfModel::TakeSurface); keyframes() unchanged.
+  // The cloud and the mesh, leaving the model empty (TsdfModel::TakeSurface); keyframes()
+  // unchanged.
   DenseSurface TakeSurface() { return model_->TakeSurface(); }
   int keyframes() const { return static_cast<int>(kept_.size()); }
 

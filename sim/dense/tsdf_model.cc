@@ -209,13 +209,6 @@ DenseMesh TsdfModel::ExtractMesh() const {
   return MeshOf(*volume_->blocks.ToOpen3d());
 }
 
-DenseSurface TsdfModel::ExtractSurface() const {
-  if (integrated_frames_ == 0) return DenseSurface{};
-  UseOneThread();
-  const std::unique_ptr<open3d::pipelines::integration::ScalableTSDFVolume> volume = volume_->blocks.ToOpen3d();
-  return DenseSurface{CloudOf(*volume), MeshOf(*volume)};
-}
-
 DenseSurface TsdfModel::TakeSurface() {
   if (integrated_frames_ == 0) return DenseSurface{};
   UseOneThread();

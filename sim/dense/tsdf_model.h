@@ -71,11 +71,9 @@ class TsdfModel {
   // extraction runs on a copy of the voxels in its own form (tsdf_blocks.h), made per call.
   DenseCloud ExtractCloud() const;
   DenseMesh ExtractMesh() const;
-  // Both at once, the same values, from one copy.
-  DenseSurface ExtractSurface() const;
-  // ExtractSurface's values, the voxels freed as they are copied (so the two forms are never
-  // held whole at once; what the end of a mission takes). Leaves the model as Create made
-  // it, with no frames integrated.
+  // Both, the same values, from one copy that frees the voxels as they are copied (so the two
+  // forms are never held whole at once; what the end of a mission takes). Leaves the model as
+  // Create made it, with no frames integrated.
   DenseSurface TakeSurface();
   // ExtractCloud().points_m, the same values in the same order, without the normals: Open3D
   // estimates each normal from six trilinear TSDF lookups through its hash map of volume

@@ -186,27 +186,24 @@ TEST(TsdfModelTest, ExtractPointsGivesTheCloudsPointsBitForBit) {
   }
 }
 
-// ExtractSurface (one copy of the voxels into Open3D's form) and TakeSurface give ExtractCloud's
-// and ExtractMesh's values, bit for bit; and nothing before the first fusion.
-TEST(TsdfModelTest, ExtractAndTakeSurfaceGiveTheCloudAndTheMeshBitForBit) {
+// TakeSurface (the voxels moved into Open3D's form once) gives ExtractCloud's and
+// ExtractMesh's values, bit for bit, and nothing before the first fusion; then leaves an empty
+// model that fuses as a new one does.
+TEST(TsdfModelTest, TakeSurfaceGivesTheCloudAndTheMeshBitForBit) {
   const Views& views = RingViews();
   auto model = TsdfModel::Create(TsdfOptions{}, views.camera).value();
-  const DenseSurface empty = model->ExtractSurface();
+  const DenseSurface empty = model->TakeSurface();
   EXPECT_TRUE(empty.cloud.points_m.empty() && empty.mesh.triangles.empty());
   for (int i = 0; i < 6; ++i) ASSERT_TRUE(model->Integrate(views.depth_m[i], views.T_world_camera[i]).ok());
-  const DenseSurface surface = model->ExtractSurface();
   const DenseCloud cloud = model->ExtractCloud();
   const DenseMesh mesh = model->ExtractMesh();
   ASSERT_GT(cloud.points_m.size(), 1000u);
   ASSERT_GT(mesh.triangles.size(), 1000u);
-  EXPECT_EQ(surface.cloud.points_m, cloud.points_m);
-  EXPECT_EQ(surface.cloud.normals, cloud.normals);
-  EXPECT_EQ(surface.mesh.vertices_m, mesh.vertices_m);
-  EXPECT_EQ(surface.mesh.normals, mesh.normals);
-  EXPECT_EQ(surface.mesh.triangles, mesh.triangles);
-  // TakeSurface: the same again, and then an empty model that fuses as a new one does.
   const DenseSurface taken = model->TakeSurface();
   EXPECT_EQ(taken.cloud.points_m, cloud.points_m);
+  EXPECT_EQ(taken.cloud.normals, cloud.normals);
+  EXPECT_EQ(taken.mesh.vertices_m, mesh.vertices_m);
+  EXPECT_EQ(taken.mesh.normals, mesh.normals);
   EXPECT_EQ(taken.mesh.triangles, mesh.triangles);
   EXPECT_EQ(model->integrated_frames(), 0);
   EXPECT_TRUE(model->ExtractPoints().empty());
