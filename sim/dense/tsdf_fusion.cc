@@ -23,9 +23,10 @@ void FuseUnitScalar(const UnitFusion& unit) {
 namespace {
 
 // What IntegrateWithDepthToCameraDistanceMultiplier computes before its loop from the call's
-// arguments alone: the same for every unit of one fusion.
+// arguments and the unit's size: the same for every unit of one fusion.
 UnitFusion FusionOfCall(const open3d::camera::PinholeCameraIntrinsic& intrinsic, const Eigen::Matrix4f& extrinsic_f,
-                        const open3d::geometry::Image& depth_m, const open3d::geometry::Image& distance_per_depth) {
+                        const open3d::geometry::Image& depth_m, const open3d::geometry::Image& distance_per_depth,
+                        const TsdfBlocks& blocks) {
   UnitFusion u;
   for (int k = 0; k < 3; ++k) {
     for (int j = 0; j < 4; ++j) u.rotation[k][j] = extrinsic_f(k, j);
@@ -39,23 +40,22 @@ UnitFusion FusionOfCall(const open3d::camera::PinholeCameraIntrinsic& intrinsic,
   u.width = depth_m.width_;
   u.depth_m = reinterpret_cast<const float*>(depth_m.data_.data());
   u.distance_per_depth = reinterpret_cast<const float*>(distance_per_depth.data_.data());
-  return u;
-}
-
-// `call` (FusionOfCall) completed with what that loop derives from the block's volume unit.
-UnitFusion UnitFusionOf(const UnitFusion& call, const Eigen::Matrix4f& extrinsic_f, const TsdfBlocks& blocks,
-                        TsdfBlocks::Block& block) {
-  UnitFusion u = call;
   u.resolution = blocks.resolution();
-  const Eigen::Vector3d origin_m = blocks.BlockOrigin(block.index);
-  for (int axis = 0; axis < 3; ++axis) u.origin_m[axis] = origin_m(axis);
   u.voxel_m = static_cast<float>(blocks.block_voxel_length_m());
   u.half_voxel_m = u.voxel_m * 0.5f;
   for (int k = 0; k < 3; ++k) u.z_step[k] = extrinsic_f(k, 2) * u.voxel_m;  // extrinsic_scaled_f(k, 2)
   u.truncation_m = static_cast<float>(blocks.sdf_trunc_m());
   u.inverse_truncation = 1.0f / u.truncation_m;
-  u.tsdf = block.voxels.data();
   u.voxel_stride = 2;
+  return u;
+}
+
+// `call` (FusionOfCall) completed with the block's corner and voxels.
+UnitFusion UnitFusionOf(const UnitFusion& call, const TsdfBlocks& blocks, TsdfBlocks::Block& block) {
+  UnitFusion u = call;
+  const Eigen::Vector3d origin_m = blocks.BlockOrigin(block.index);
+  for (int axis = 0; axis < 3; ++axis) u.origin_m[axis] = origin_m(axis);
+  u.tsdf = block.voxels.data();
   return u;
 }
 
@@ -78,7 +78,7 @@ void FuseDepth(const open3d::geometry::Image& depth_m, const open3d::camera::Pin
   const auto points = open3d::geometry::PointCloud::CreateFromDepthImage(depth_m, intrinsic, extrinsic, 1000.0,
                                                                          1000.0, blocks->depth_sampling_stride());
   const Eigen::Matrix4f extrinsic_f = extrinsic.cast<float>();
-  const UnitFusion call = FusionOfCall(intrinsic, extrinsic_f, depth_m, distance_per_depth);
+  const UnitFusion call = FusionOfCall(intrinsic, extrinsic_f, depth_m, distance_per_depth, *blocks);
   const double trunc_m = blocks->sdf_trunc_m();
   const Eigen::Vector3d reach(trunc_m, trunc_m, trunc_m);
   std::unordered_set<Eigen::Vector3i, open3d::utility::hash_eigen<Eigen::Vector3i>> touched;
@@ -88,7 +88,7 @@ void FuseDepth(const open3d::geometry::Image& depth_m, const open3d::camera::Pin
       for (int y = lo(1); y <= hi(1); ++y) {
         for (int z = lo(2); z <= hi(2); ++z) {
           if (!touched.insert(Eigen::Vector3i(x, y, z)).second) continue;
-          const UnitFusion unit = UnitFusionOf(call, extrinsic_f, *blocks, blocks->Open(Eigen::Vector3i(x, y, z)));
+          const UnitFusion unit = UnitFusionOf(call, *blocks, blocks->Open(Eigen::Vector3i(x, y, z)));
           // The AVX2 kernel declines units whose edge is not a multiple of its eight lanes.
           if (kernel != FusionKernel::kAvx2 || !FuseUnitAvx2(unit)) FuseUnitScalar(unit);
         }

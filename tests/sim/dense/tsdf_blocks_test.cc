@@ -42,6 +42,14 @@ TEST(TsdfBlocksTest, BlocksAreMadeZeroedOnceAndIterateInOpenThreeDsOrder) {
   EXPECT_DOUBLE_EQ(blocks.block_length_m(), open3d.volume_unit_length_);
   EXPECT_EQ(blocks.resolution(), open3d.volume_unit_resolution_);
   EXPECT_EQ(blocks.depth_sampling_stride(), open3d.depth_sampling_stride_);
+  // A block's voxel length and corner are what Open3D's unit for it holds, bit for bit.
+  const Eigen::Vector3i index(-3, 7, 2);
+  const open3d::pipelines::integration::UniformTSDFVolume unit(
+      open3d.volume_unit_length_, open3d.volume_unit_resolution_, open3d.sdf_trunc_, TSDFVolumeColorType::NoColor,
+      index.cast<double>() * open3d.volume_unit_length_);
+  EXPECT_EQ(blocks.block_voxel_length_m(), unit.voxel_length_);
+  EXPECT_EQ(blocks.BlockOrigin(index), unit.origin_);
+  EXPECT_EQ(blocks.sdf_trunc_m(), unit.sdf_trunc_);
   for (const Eigen::Vector3i& index : Openings()) {
     TsdfBlocks::Block& block = blocks.Open(index);
     ASSERT_EQ(block.index, index);
