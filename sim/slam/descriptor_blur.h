@@ -9,7 +9,12 @@
 #ifndef UAVRECON_SIM_SLAM_DESCRIPTOR_BLUR_H_
 #define UAVRECON_SIM_SLAM_DESCRIPTOR_BLUR_H_
 
+#include <span>
+#include <vector>
+
 #include <opencv2/core.hpp>
+
+#include "sim/slam/descriptor_blur_kernels.h"
 
 namespace uavrecon::slam {
 
@@ -19,11 +24,21 @@ namespace uavrecon::slam {
 // goes to OpenCV. Thread-safe.
 cv::Mat BlurForDescriptors(const cv::Mat& level);
 
+// The same bytes at the pixels of `spans` only: spans[y] are the columns wanted in row y
+// (spans.size() == level.rows, each span inside [0, level.cols) or empty). The other pixels
+// of the result are unspecified. The ORB extractor's descriptors read only the patches
+// around their keypoints, 45-60% of a level's pixels in the reference mission.
+cv::Mat BlurForDescriptors(const cv::Mat& level, std::span<const ColumnSpan> spans);
+
 namespace internal {
 // Which kernel BlurForDescriptors uses for the fast path; for tests.
 enum class BlurKernel { kScalar, kSse2, kAvx2 };
 // BlurForDescriptors with a chosen kernel. kAvx2 requires base::CpuHasAvx2().
 cv::Mat BlurForDescriptorsWith(const cv::Mat& level, BlurKernel kernel);
+cv::Mat BlurForDescriptorsWith(const cv::Mat& level, std::span<const ColumnSpan> spans, BlurKernel kernel);
+// The source rows' columns the kernels must sum for the output `spans` of an image of
+// `height` rows (descriptor_blur_kernels.h).
+std::vector<ColumnSpan> BlurSumSpans(std::span<const ColumnSpan> spans, int height);
 }  // namespace internal
 
 }  // namespace uavrecon::slam

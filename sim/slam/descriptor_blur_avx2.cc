@@ -6,13 +6,14 @@
 
 namespace uavrecon::slam::internal {
 
-bool BlurImageAvx2(const uint8_t* src, ptrdiff_t src_step, int width, int height, int16_t* rows,
-                   uint8_t* dst, ptrdiff_t dst_step) {
+bool BlurImageAvx2(const uint8_t* src, ptrdiff_t src_step, int width, int height, const ColumnSpan* out_spans,
+                   const ColumnSpan* sum_spans, int16_t* rows, uint8_t* dst, ptrdiff_t dst_step) {
 #if defined(__AVX2__)
-  BlurImageLanes<Avx2Words>(src, src_step, width, height, rows, dst, dst_step);
+  BlurImageLanes<Avx2Words>(src, src_step, width, height, out_spans, sum_spans, rows, dst, dst_step);
   return true;
 #else
-  (void)src, (void)src_step, (void)width, (void)height, (void)rows, (void)dst, (void)dst_step;
+  (void)src, (void)src_step, (void)width, (void)height, (void)out_spans, (void)sum_spans, (void)rows, (void)dst,
+      (void)dst_step;
   return false;
 #endif
 }

@@ -21,6 +21,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "sim/slam/descriptor_blur_kernels.h"
+
 #if defined(__SSE2__)
 #include <immintrin.h>
 #endif
@@ -120,12 +122,13 @@ struct Avx2Words {
 };
 #endif
 
-// The horizontal sums of one source row into `sums`; columns away from the borders L::kLanes
-// at a time.
+// The horizontal sums of columns [begin, end) of one source row of `width` pixels into `sums`
+// (indexed by column); columns away from the borders L::kLanes at a time. It may also write
+// other columns of `sums` (with their own sums).
 template <class L>
-void HorizontalRow(const uint8_t* row, int width, int16_t* sums) {
-  int x = 0;
-  for (; x < kBlurRadius; ++x) sums[x] = HorizontalSum(row, width, x);
+void HorizontalSpan(const uint8_t* row, int width, int begin, int end, int16_t* sums) {
+  int x = begin;
+  for (; x < end && x < kBlurRadius; ++x) sums[x] = HorizontalSum(row, width, x);
   if constexpr (L::kLanes > 0) {
     using V = typename L::V;
     const V t0 = L::Set(kBlurTaps[0]), t1 = L::Set(kBlurTaps[1]), t2 = L::Set(kBlurTaps[2]),
@@ -138,21 +141,24 @@ void HorizontalRow(const uint8_t* row, int width, int16_t* sums) {
       sum = L::Add(sum, L::Mul(t0, L::Add(L::LoadBytes(p - 3), L::LoadBytes(p + 3))));
       L::Store(sums + at, sum);
     };
-    for (; x + L::kLanes + kBlurRadius <= width; x += L::kLanes) block(x);
-    // The rest but the reflected border: one more block ending where that border begins (it
-    // redoes some columns, with the same sums).
-    if (x < width - kBlurRadius && width >= L::kLanes + 2 * kBlurRadius) {
-      block(width - kBlurRadius - L::kLanes);
-      x = width - kBlurRadius;
+    // Blocks whose taps stay inside the row: columns [kBlurRadius, width - kBlurRadius).
+    const int inner_end = end < width - kBlurRadius ? end : width - kBlurRadius;
+    for (; x + L::kLanes <= inner_end; x += L::kLanes) block(x);
+    // The rest before the reflected border: one more block ending there (it redoes some
+    // columns, with the same sums).
+    if (x < inner_end && inner_end - L::kLanes >= kBlurRadius) {
+      block(inner_end - L::kLanes);
+      x = inner_end;
     }
   }
-  for (; x < width; ++x) sums[x] = HorizontalSum(row, width, x);
+  for (; x < end; ++x) sums[x] = HorizontalSum(row, width, x);
 }
 
-// One output row from the horizontal sums of its 7 source rows (`rows[0]` the topmost).
+// Columns [begin, end) of one output row from the horizontal sums of its 7 source rows
+// (`rows[0]` the topmost), which must hold those columns.
 template <class L>
-void VerticalRow(const int16_t* const* rows, int width, uint8_t* out) {
-  int x = 0;
+void VerticalSpan(const int16_t* const* rows, int begin, int end, uint8_t* out) {
+  int x = begin;
   if constexpr (L::kLanes > 0) {
     using V = typename L::V;
     const V c01 = L::SetPair(kBlurTaps[0], kBlurTaps[1]), c23 = L::SetPair(kBlurTaps[2], kBlurTaps[3]),
@@ -166,34 +172,39 @@ void VerticalRow(const int16_t* const* rows, int width, uint8_t* out) {
       sum = L::Add(sum, L::MulAddPairs(L::Load(rows[6] + at), one, c6r));
       L::StoreShifted(out + at, sum);
     };
-    for (; x + L::kLanes <= width; x += L::kLanes) block(x);
-    // The tail: one more block ending at the row's end (it redoes some pixels).
-    if (x < width && width >= L::kLanes) {
-      block(width - L::kLanes);
-      x = width;
+    for (; x + L::kLanes <= end; x += L::kLanes) block(x);
+    // The tail: one more block ending at the span's end (it redoes some pixels).
+    if (x < end && end - begin >= L::kLanes) {
+      block(end - L::kLanes);
+      x = end;
     }
   }
-  for (; x < width; ++x) out[x] = VerticalSum(rows, x);
+  for (; x < end; ++x) out[x] = VerticalSum(rows, x);
 }
 
-// The whole image (see descriptor_blur_kernels.h): each source row's horizontal sums go into
-// ring row (y % kBlurRing) once, and each output row reads its 7, reflected at the top and
-// bottom, from there.
+// The pixels of `out_spans` (see descriptor_blur_kernels.h): each source row's horizontal
+// sums (its columns of `sum_spans`) go into ring row (y % kBlurRing) once, and each output row
+// reads its 7, reflected at the top and bottom, from there.
 template <class L>
-void BlurImageLanes(const uint8_t* src, ptrdiff_t src_step, int width, int height, int16_t* ring, uint8_t* dst,
-                    ptrdiff_t dst_step) {
+void BlurImageLanes(const uint8_t* src, ptrdiff_t src_step, int width, int height, const ColumnSpan* out_spans,
+                    const ColumnSpan* sum_spans, int16_t* ring, uint8_t* dst, ptrdiff_t dst_step) {
   int summed = -1;  // the last source row whose sums are in the ring
   for (int y = 0; y < height; ++y) {
     const int needed = y + kBlurRadius < height ? y + kBlurRadius : height - 1;
     while (summed < needed) {
       ++summed;
-      HorizontalRow<L>(src + summed * src_step, width, ring + (summed % kBlurRing) * width);
+      const ColumnSpan& sum = sum_spans[summed];
+      if (sum.begin < sum.end) {
+        HorizontalSpan<L>(src + summed * src_step, width, sum.begin, sum.end, ring + (summed % kBlurRing) * width);
+      }
     }
+    const ColumnSpan& span = out_spans[y];
+    if (span.begin >= span.end) continue;
     const int16_t* rows[2 * kBlurRadius + 1];
     for (int j = 0; j <= 2 * kBlurRadius; ++j) {
       rows[j] = ring + (Reflect101(y + j - kBlurRadius, height) % kBlurRing) * width;
     }
-    VerticalRow<L>(rows, width, dst + y * dst_step);
+    VerticalSpan<L>(rows, span.begin, span.end, dst + y * dst_step);
   }
 }
 

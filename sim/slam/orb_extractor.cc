@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <utility>
 
@@ -54,6 +55,27 @@ double Gaussian(std::mt19937* rng) {
   const double u1 = ((*rng)() + 1.0) / 4294967297.0;
   const double u2 = ((*rng)() + 1.0) / 4294967297.0;
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+}
+
+// For each row of a level of `size`, the hull of the columns the BRIEF tests of `keypoints` can
+// read there: kPatternRadius around each (whole-pixel) keypoint, clipped to the level.
+std::vector<ColumnSpan> PatchSpans(const cv::Size& size, const std::vector<cv::KeyPoint>& keypoints) {
+  // Hulls start empty as {INT_MAX, INT_MIN}, so that min and max grow them without a branch.
+  constexpr ColumnSpan kNone{std::numeric_limits<int>::max(), std::numeric_limits<int>::min()};
+  std::vector<ColumnSpan> spans(size.height, kNone);
+  for (const cv::KeyPoint& k : keypoints) {
+    const int cx = static_cast<int>(std::lround(k.pt.x)), cy = static_cast<int>(std::lround(k.pt.y));
+    const int begin = std::max(cx - kPatternRadius, 0), end = std::min(cx + kPatternRadius + 1, size.width);
+    const int y_end = std::min(cy + kPatternRadius + 1, size.height);
+    for (int y = std::max(cy - kPatternRadius, 0); y < y_end; ++y) {
+      spans[y].begin = std::min(spans[y].begin, begin);
+      spans[y].end = std::max(spans[y].end, end);
+    }
+  }
+  for (ColumnSpan& span : spans) {
+    if (span.begin >= span.end) span = ColumnSpan{0, 0};
+  }
+  return spans;
 }
 
 }  // namespace
@@ -109,6 +131,9 @@ OrbExtractor::OrbExtractor(const OrbExtractorOptions& options)
         const int x = pattern_[bit][k], y = pattern_[bit][k + 1];
         r[k] = static_cast<int8_t>(std::lround(ca * x - sa * y));
         r[k + 1] = static_cast<int8_t>(std::lround(sa * x + ca * y));
+        // What PatchSpans relies on: a rotation keeps |r| <= kPatternRadius, and so each
+        // coordinate, rounded.
+        UAVRECON_CHECK(std::abs(r[k]) <= kPatternRadius && std::abs(r[k + 1]) <= kPatternRadius);
       }
     }
   }
@@ -286,7 +311,9 @@ void OrbExtractor::Describe(int l, const cv::Mat& level, const std::vector<cv::K
                             double ratio_y, std::vector<cv::KeyPoint>* keypoints,
                             std::vector<Descriptor>* descriptors) const {
   // Orientation by the intensity centroid of a circular patch (ORB, Rublee et al.).
-  const cv::Mat blurred = BlurForDescriptors(level);  // cv::GaussianBlur's bytes
+  // The tests read the smoothed level (cv::GaussianBlur's bytes) only within kPatternRadius
+  // of a keypoint: each row is smoothed over the hull of the patches that cross it.
+  const cv::Mat blurred = BlurForDescriptors(level, PatchSpans(level.size(), kept));
   alignas(16) int32_t offsets[2 * 256];
   const double scale = scales_.scale[l];
   for (const auto& k : kept) {
