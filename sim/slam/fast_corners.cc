@@ -90,22 +90,34 @@ int FastCornerMasksSse2(const uint8_t* row, const uint8_t* above, const uint8_t*
 
 }  // namespace internal
 
-FastScores::FastScores(const cv::Mat& image, const cv::Rect& area, int min_threshold)
-    : area_(area), scores_(area.height + 2, area.width + 2 + 32, CV_8UC1, cv::Scalar(0)) {
+FastScores::FastScores(const cv::Mat& image, const cv::Rect& area, int min_threshold) : area_(area) {
   UAVRECON_CHECK(image.type() == CV_8UC1);
   UAVRECON_CHECK(area.x >= 3 && area.y >= 3 && area.x + area.width <= image.cols - 3 &&
                  area.y + area.height <= image.rows - 3);
   UAVRECON_CHECK(min_threshold >= 1 && min_threshold <= 255);
+  // Every score is written below; only the frame and the spare columns are zeroed (zeroing
+  // the whole image was 4% of an extraction's instructions).
+  constexpr int kSpareColumns = 32;
+  scores_.create(area.height + 2, area.width + 2 + kSpareColumns, CV_8UC1);
+  scores_.row(0).setTo(0);
+  scores_.row(area.height + 1).setTo(0);
   const std::array<int, kCircle> steps = CircleSteps(image.step);
   const bool avx2 = base::CpuHasAvx2();
   for (int r = 0; r < area.height; ++r) {
     const uint8_t* pixels = image.ptr<uint8_t>(area.y + r) + area.x;
     uint8_t* out = scores_.ptr<uint8_t>(r + 1) + 1;
     const int width = area.width;
+    out[-1] = 0;
+    std::fill(out + width, out + width + 1 + kSpareColumns, uint8_t{0});
     int x = avx2 ? internal::ScoreFastRowAvx2(pixels, steps.data(), width, min_threshold, out) : 0;
+    // The row's tail: one more block ending at the row's end (it recomputes some pixels, to
+    // the same scores); 32 wide when AVX2 has scored whole blocks (so width >= 32), else 16.
+    if (x > 0 && x < width) {
+      internal::ScoreFastRowAvx2(pixels + width - 32, steps.data(), 32, min_threshold, out + width - 32);
+      x = width;
+    }
     x += internal::ScoreFastRowSse2(pixels + x, steps.data(), width - x, min_threshold, out + x);
 #if defined(__SSE2__)
-    // The row's tail: one more 16-pixel block ending at the row's end (it recomputes some).
     if (x < width && width >= 16) {
       internal::ScoreFastRowSse2(pixels + width - 16, steps.data(), 16, min_threshold, out + width - 16);
       x = width;
