@@ -1,5 +1,5 @@
 uavrecon_library(uavrecon_sim_camera
-  SOURCES stereo_camera.cc shading.cc row_classes.cc row_classes_avx2.cc ray_batch.cc round_object.cc round_object_avx2.cc shading_avx2.cc renderer.cc
+  SOURCES stereo_camera.cc shading.cc row_classes.cc row_classes_avx2.cc ray_batch.cc round_object.cc round_object_avx2.cc shading_avx2.cc silhouette.cc renderer.cc
   DEPS uavrecon_sim_world uavrecon_sim_geometry opencv_core embree absl::statusor
   PRIVATE_DEPS uavrecon_base absl::strings)
 target_include_directories(uavrecon_sim_camera SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

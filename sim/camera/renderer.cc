@@ -7,8 +7,10 @@
 #include <cstddef>
 #include <cstring>
 #include <limits>
+#include <memory>
 #include <numbers>
 #include <optional>
+
 
 #include "absl/strings/str_cat.h"
 #include "base/check.h"
@@ -16,6 +18,7 @@
 #include "sim/camera/round_object.h"
 #include "sim/camera/row_classes.h"
 #include "sim/camera/shading.h"
+#include "sim/camera/silhouette.h"
 #include "sim/spec/validate.h"
 
 namespace uavrecon::camera {
@@ -26,6 +29,7 @@ using internal::SampleClass;
 
 constexpr int kTile = 4;  // 4x4 pixels = one 16-wide packet
 constexpr int kPacket = kTile * kTile;
+static_assert(kTile == internal::kSilhouetteTile, "anti-aliasing's packets are the silhouette's tiles");
 
 static_assert(static_cast<int>(SampleClass::kSky) == static_cast<int>(SurfaceClass::kSky) &&
               static_cast<int>(SampleClass::kGround) == static_cast<int>(SurfaceClass::kGround) &&
@@ -132,54 +136,6 @@ void TraceMeshSamples(RTCScene scene, const internal::ObjectBound& bound, const 
     batch->surfaces.Set(first + i, internal::TriangleSurface(shade, packet.rays.hit.primID[i],
                                                              packet.rays.hit.u[i], packet.rays.hit.v[i]));
   }
-}
-
-// Silhouette pixels of `surface_class` (the class differs from a 4-neighbour's) as y * width
-// + x, in 4x4 tile order (so that a packet's samples are neighbours: coherent rays). Each mask
-// byte is a function of its neighbours alone (no read-modify-write across columns), so the
-// loop vectorises; the row is padded by one byte on each side (repeating the end pixels) for
-// the left and right neighbours, and the mask's rows to a multiple of 4 bytes, so that a
-// tile's four rows of four mask bytes are tested as words first: most tiles have no edge.
-std::vector<int> SilhouettePixels(const cv::Mat& surface_class) {
-  const int width = surface_class.cols, height = surface_class.rows;
-  const int mask_stride = (width + 3) / 4 * 4;
-  std::vector<uint8_t> mask(static_cast<size_t>(mask_stride) * height, 0);
-  std::vector<uint8_t> padded(width + 2);
-  for (int y = 0; y < height; ++y) {
-    const uint8_t* row = surface_class.ptr<uint8_t>(y);
-    const uint8_t* next_row = y + 1 < height ? surface_class.ptr<uint8_t>(y + 1) : row;
-    const uint8_t* previous_row = y > 0 ? surface_class.ptr<uint8_t>(y - 1) : row;
-    std::copy(row, row + width, padded.begin() + 1);
-    padded[0] = row[0];
-    padded[width + 1] = row[width - 1];
-    const uint8_t* left = padded.data();
-    const uint8_t* right = padded.data() + 2;
-    uint8_t* m = mask.data() + static_cast<size_t>(y) * mask_stride;
-    for (int x = 0; x < width; ++x) {
-      m[x] = static_cast<uint8_t>((next_row[x] != row[x]) | (previous_row[x] != row[x]) | (left[x] != row[x]) |
-                                  (right[x] != row[x]));
-    }
-  }
-  std::vector<int> edges;
-  auto tile_row_word = [&](int y, int tx) {
-    uint32_t word;
-    std::memcpy(&word, mask.data() + static_cast<size_t>(y) * mask_stride + tx, sizeof(word));
-    return word;
-  };
-  for (int ty = 0; ty < height; ty += kTile) {
-    for (int tx = 0; tx < width; tx += kTile) {
-      uint32_t any = 0;
-      for (int y = ty; y < std::min(ty + kTile, height); ++y) any |= tile_row_word(y, tx);
-      if (any == 0) continue;
-      for (int y = ty; y < std::min(ty + kTile, height); ++y) {
-        const uint8_t* m = mask.data() + static_cast<size_t>(y) * mask_stride;
-        for (int x = tx; x < std::min(tx + kTile, width); ++x) {
-          if (m[x] != 0) edges.push_back(y * width + x);
-        }
-      }
-    }
-  }
-  return edges;
 }
 
 }  // namespace
@@ -423,7 +379,7 @@ void StereoRenderer::AntiAliasEdges(const Eigen::Isometry3d& T_world_camera, int
                                     RenderedView* view) const {
   const geometry::StereoCameraModel& k = intrinsics_;
   const int width = k.width_px;
-  const std::vector<int> edges = SilhouettePixels(view->surface_class);
+  const std::vector<int> edges = internal::SilhouettePixels(view->surface_class);
   // Every sample of every edge pixel, in order, a batch of whole pixels at a time: its rays
   // are made, their object hits found (analytically or by Embree, 16 to a packet), then shaded
   // together (ray_batch.h). A pixel's samples are summed in order, as one at a time did.

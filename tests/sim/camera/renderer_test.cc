@@ -197,6 +197,50 @@ TEST(RendererTest, ViewRenderedInBandsOnTwoThreadsEqualsRenderView) {
   }
 }
 
+// Edge anti-aliasing re-renders exactly the silhouette pixels: those whose surface class
+// differs from a 4-neighbour's (the image's end pixels count as their own neighbours). Found
+// here by a plain loop; the renderer's mask is vectorised. Pixels off the silhouette keep the
+// one-sample render's bytes, and many silhouette pixels change. An odd width (the mask's
+// vector tail and padding) and a height that is no whole number of tiles.
+TEST(RendererTest, EdgeSamplesChangeExactlyTheSilhouettePixels) {
+  for (auto shape : {uavrecon::v1::CYLINDER, uavrecon::v1::CUBOID}) {
+    auto spec = spec::DefaultMissionSpec();
+    spec.mutable_scene()->mutable_object()->set_shape(shape);
+    spec.mutable_camera()->set_noise_stddev_levels(0.0);
+    spec.mutable_camera()->set_width_px(301);
+    spec.mutable_camera()->set_height_px(226);
+    spec.mutable_camera()->set_edge_samples_per_pixel(1);
+    Rig plain_rig, smooth_rig;
+    ASSERT_NO_FATAL_FAILURE(MakeRig(spec, &plain_rig));
+    spec.mutable_camera()->set_edge_samples_per_pixel(9);
+    ASSERT_NO_FATAL_FAILURE(MakeRig(spec, &smooth_rig));
+    const Eigen::Isometry3d T = FacingAxis({3.5, 0.5, 1.8}, 12) * plain_rig.renderer->T_body_camera();
+    RenderedView plain, smooth;
+    plain_rig.renderer->RenderView(T, false, 3, &plain);
+    smooth_rig.renderer->RenderView(T, false, 3, &smooth);
+    ASSERT_EQ(cv::norm(plain.surface_class, smooth.surface_class, cv::NORM_INF), 0.0);
+    const cv::Mat& c = plain.surface_class;
+    int silhouette = 0, changed_on = 0, changed_off = 0;
+    for (int y = 0; y < c.rows; ++y) {
+      for (int x = 0; x < c.cols; ++x) {
+        const uint8_t v = c.at<uint8_t>(y, x);
+        const bool edge = c.at<uint8_t>(std::max(y - 1, 0), x) != v || c.at<uint8_t>(std::min(y + 1, c.rows - 1), x) != v ||
+                          c.at<uint8_t>(y, std::max(x - 1, 0)) != v || c.at<uint8_t>(y, std::min(x + 1, c.cols - 1)) != v;
+        const bool changed = plain.image.at<uint8_t>(y, x) != smooth.image.at<uint8_t>(y, x);
+        silhouette += edge;
+        changed_on += edge && changed;
+        changed_off += !edge && changed;
+      }
+    }
+    const std::string name = uavrecon::v1::ObjectShape_Name(shape);
+    EXPECT_EQ(changed_off, 0) << name;
+    EXPECT_GT(silhouette, 300) << name;
+    // About half change: where the samples average to the one-sample grey level, or the
+    // classes are sky and ground alike in grey, the byte stays.
+    EXPECT_GT(changed_on, silhouette / 3) << name << ": " << changed_on << " of " << silhouette;
+  }
+}
+
 TEST(RendererTest, NoiseHasTheRequestedStandardDeviation) {
   auto spec = spec::DefaultMissionSpec();
   Rig clean;
