@@ -11,6 +11,10 @@
 #include <numbers>
 #include <optional>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 
 #include "absl/strings/str_cat.h"
 #include "base/check.h"
@@ -59,6 +63,22 @@ struct ViewRays {
     *dx = column[0][0] * a + column[1][0] * b + column[2][0];
     *dy = column[0][1] * a + column[1][1] * b + column[2][1];
     *dz = column[0][2] * a + column[1][2] * b + column[2][2];
+  }
+  // Direction for (a[i], b[i], 1), i in [0, n): the same operations, four rays at a time with
+  // SSE (the same bits: a product and two sums in Direction's order, no fused multiply-add).
+  void Directions(const float* a, const float* b, int n, float* dx, float* dy, float* dz) const {
+    int i = 0;
+#if defined(__SSE2__)
+    for (; i + 4 <= n; i += 4) {
+      const __m128 va = _mm_loadu_ps(a + i), vb = _mm_loadu_ps(b + i);
+      float* out[3] = {dx, dy, dz};
+      for (int k = 0; k < 3; ++k) {
+        const __m128 sum = _mm_add_ps(_mm_mul_ps(_mm_set1_ps(column[0][k]), va), _mm_mul_ps(_mm_set1_ps(column[1][k]), vb));
+        _mm_storeu_ps(out[k] + i, _mm_add_ps(sum, _mm_set1_ps(column[2][k])));
+      }
+    }
+#endif
+    for (; i < n; ++i) Direction(a[i], b[i], &dx[i], &dy[i], &dz[i]);
   }
 };
 
@@ -398,7 +418,7 @@ void StereoRenderer::AntiAliasEdges(const Eigen::Isometry3d& T_world_camera, int
   UAVRECON_CHECK(per_pixel <= kBatch);
   const int pixels_per_batch = kBatch / per_pixel;
   internal::RayBatch batch(kBatch);
-  std::vector<float> radiance(kBatch);
+  std::vector<float> radiance(kBatch), sample_a(kBatch), sample_b(kBatch);
   for (size_t first_edge = 0; first_edge < edges.size(); first_edge += pixels_per_batch) {
     const int pixels = static_cast<int>(std::min<size_t>(pixels_per_batch, edges.size() - first_edge));
     const int n = pixels * per_pixel;
@@ -411,10 +431,12 @@ void StereoRenderer::AntiAliasEdges(const Eigen::Isometry3d& T_world_camera, int
         const float py = y - 0.5f + (sy + 0.5f) * step;
         for (int sx = 0; sx < samples_per_axis; ++sx, ++i) {
           const float px = x - 0.5f + (sx + 0.5f) * step;
-          rays.Direction((px - cx) * inverse_fx, (py - cy) * inverse_fy, &dx[i], &dy[i], &dz[i]);
+          sample_a[i] = (px - cx) * inverse_fx;
+          sample_b[i] = (py - cy) * inverse_fy;
         }
       }
     }
+    rays.Directions(sample_a.data(), sample_b.data(), n, dx, dy, dz);
     if (round != nullptr) {
       internal::IntersectRoundObjectRow(*round, rays.origin, dx, dy, dz, 0, n, batch.object_t.data(), &batch.surfaces);
     } else {
