@@ -46,19 +46,6 @@ DenseMapper::DenseMapper(const uavrecon::v1::DenseSpec& spec, const geometry::St
       keep_depth_(spec.refuse_at_end()),
       model_(std::move(model)) {}
 
-void DenseMapper::KeepInsideRegion(const Eigen::Isometry3d& T_world_camera, cv::Mat* depth_m) const {
-  for (int y = 0; y < depth_m->rows; ++y) {
-    float* row = depth_m->ptr<float>(y);
-    const double ray_y = (y - camera_.cy_px) / camera_.fy_px;
-    for (int x = 0; x < depth_m->cols; ++x) {
-      if (row[x] <= 0) continue;
-      const double z = row[x];
-      const Eigen::Vector3d p_camera((x - camera_.cx_px) / camera_.fx_px * z, ray_y * z, z);
-      if (!region_.Contains(T_world_camera * p_camera)) row[x] = 0;
-    }
-  }
-}
-
 cv::Mat DenseMapper::Metres(const cv::Mat& depth_mm) {
   cv::Mat depth_m;
   depth_mm.convertTo(depth_m, CV_32FC1, 1e-3);
@@ -88,7 +75,7 @@ absl::Status DenseMapper::AddKeyFrameDepth(double timestamp_s, cv::Mat depth_m, 
   if (stereo_depth_m != nullptr) *stereo_depth_m = depth_m.clone();
   // Kept in millimetres, and fused from the kept copy, so a re-fusion with the same poses
   // gives the same volume.
-  KeepInsideRegion(T_world_camera, &depth_m);
+  KeepInsideRegion(region_, camera_, T_world_camera, &depth_m);
   if (cv::countNonZero(depth_m) == 0) return absl::OkStatus();  // nothing of the object in view
   KeptDepth kept{timestamp_s, T_world_camera, cv::Mat()};
   depth_m.convertTo(kept.depth_mm, CV_16UC1, 1e3);

@@ -22,6 +22,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "sim/dense/fusion_region.h"
 #include "sim/dense/stereo_depth.h"
 #include "sim/dense/tsdf_model.h"
 #include "sim/geometry/stereo_camera_model.h"
@@ -32,17 +33,6 @@ namespace uavrecon::dense {
 // The library's options from a spec's dense section (validated by the spec's rules).
 StereoDepthOptions StereoDepthOptionsFromSpec(const uavrecon::v1::DenseSpec& spec);
 TsdfOptions TsdfOptionsFromSpec(const uavrecon::v1::DenseSpec& spec);
-
-// The part of the world the model is built in: a z-axis cylinder (the planner's crop box,
-// thesis 3.3). Depths landing outside it are not fused or kept, so the ground around the
-// object costs neither time nor memory.
-struct FusionRegion {
-  double radius_m = 1e9;
-  double min_z_m = -1e9, max_z_m = 1e9;
-  bool Contains(const Eigen::Vector3d& p_world) const {
-    return p_world.head<2>().norm() < radius_m && p_world.z() > min_z_m && p_world.z() < max_z_m;
-  }
-};
 
 class DenseMapper {
  public:
@@ -97,8 +87,6 @@ class DenseMapper {
   DenseMapper(const uavrecon::v1::DenseSpec& spec, const geometry::StereoCameraModel& camera,
               const FusionRegion& region, std::unique_ptr<TsdfModel> model);
   static cv::Mat Metres(const cv::Mat& depth_mm);
-  // Zeroes the depths whose points at `T_world_camera` fall outside the region.
-  void KeepInsideRegion(const Eigen::Isometry3d& T_world_camera, cv::Mat* depth_m) const;
 
   StereoDepthOptions depth_options_;
   TsdfOptions tsdf_options_;
