@@ -35,6 +35,11 @@ inline uint8_t SobelPixel(const uint8_t* up, const uint8_t* row, const uint8_t* 
   return static_cast<uint8_t>(d < -cap ? 0 : d > cap ? 2 * cap : d + cap);
 }
 
+inline __m256i LoadBytes(const uint8_t* p) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)); }
+
+// |a - b| per unsigned byte lane.
+inline __m256i AbsDiffBytes(__m256i a, __m256i b) { return _mm256_or_si256(_mm256_subs_epu8(a, b), _mm256_subs_epu8(b, a)); }
+
 inline __m256i Expand16(const uint8_t* p) {
   return _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)));
 }
@@ -174,15 +179,32 @@ void ColumnPass(const Band& band, int add, int sub) {
     const uint8_t* right = job.filtered_right + row_offset;
     uint16_t* sums = job.column_sums + static_cast<ptrdiff_t>(i) * kDisparities;
     const __m256i add_lanes = _mm256_set1_epi16(left[add]);
+    const __m256i add_bytes = _mm256_set1_epi8(static_cast<char>(left[add]));
     const uint8_t* add_right = right + add - (kDisparities - 1);
-    __m256i sub_lanes = _mm256_setzero_si256();
+    __m256i sub_lanes = _mm256_setzero_si256(), sub_bytes = _mm256_setzero_si256();
     const uint8_t* sub_right = right;
     if (kSubtract) {
       sub_lanes = _mm256_set1_epi16(left[sub]);
+      sub_bytes = _mm256_set1_epi8(static_cast<char>(left[sub]));
       sub_right = right + sub - (kDisparities - 1);
     }
     __m256i column[G];
-    for (int g = 0; g < G; ++g) {
+    // Two groups (32 disparities) at a time in bytes: the prefiltered values lie in
+    // [0, 2 cap] (cap <= 31), so each |difference| fits a byte and the entering one less the leaving one
+    // a signed byte, widened once to be added.
+    int g = 0;
+    for (; g + 2 <= G; g += 2) {
+      const __m256i entering = AbsDiffBytes(add_bytes, LoadBytes(add_right + 16 * g));
+      const __m256i change = kSubtract ? _mm256_sub_epi8(entering, AbsDiffBytes(sub_bytes, LoadBytes(sub_right + 16 * g)))
+                                       : entering;
+      const __m256i low = _mm256_cvtepi8_epi16(_mm256_castsi256_si128(change));
+      const __m256i high = _mm256_cvtepi8_epi16(_mm256_extracti128_si256(change, 1));
+      column[g] = _mm256_add_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(sums + 16 * g)), low);
+      column[g + 1] = _mm256_add_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(sums + 16 * g + 16)), high);
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(sums + 16 * g), column[g]);
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(sums + 16 * g + 16), column[g + 1]);
+    }
+    for (; g < G; ++g) {  // an odd last group: 16 disparities in 16-bit lanes
       __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(sums + 16 * g));
       v = _mm256_add_epi16(v, _mm256_abs_epi16(_mm256_sub_epi16(add_lanes, Expand16(add_right + 16 * g))));
       if (kSubtract) {
