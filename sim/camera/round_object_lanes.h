@@ -55,6 +55,8 @@ struct Sse41Lanes {
     return _mm_cvtps_pd(_mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(p))));
   }
   static void Store(double* p, V v) { _mm_storeu_pd(p, v); }
+  // The lanes rounded to float (as static_cast<float> rounds each), stored at p[0..kLanes).
+  static void StoreFloats(float* p, V v) { _mm_storel_pi(reinterpret_cast<__m64*>(p), _mm_cvtpd_ps(v)); }
 };
 #endif
 
@@ -83,6 +85,7 @@ struct Avx2Lanes {
   static int Mask(V m) { return _mm256_movemask_pd(m); }
   static V LoadFloats(const float* p) { return _mm256_cvtps_pd(_mm_loadu_ps(p)); }
   static void Store(double* p, V v) { _mm256_storeu_pd(p, v); }
+  static void StoreFloats(float* p, V v) { _mm_storeu_ps(p, _mm256_cvtpd_ps(v)); }
 };
 #endif
 
@@ -214,18 +217,27 @@ int IntersectRowLanes(const RoundObject& object, const float origin[3], const fl
   for (; x + kLanes <= x1; x += kLanes) {
     const V ddx = L::LoadFloats(dx + x), ddy = L::LoadFloats(dy + x), ddz = L::LoadFloats(dz + x);
     const LaneHits<L> hits = IntersectLanes<L>(object, origin_below_top, ox, oy, oz, ddx, ddy, ddz);
-    double best[kLanes];
-    L::Store(best, hits.best);
-    for (int lane = 0; lane < kLanes; ++lane) t[x + lane] = static_cast<float>(best[lane]);
+    L::StoreFloats(t + x, hits.best);
     const int hit_lanes = L::Mask(L::Lt(hits.best, L::Set(kLaneInf)));
     if (hit_lanes == 0) continue;
     const int wall = L::Mask(hits.wall), hemisphere = L::Mask(hits.hemisphere);
     // The hit point, and what the wall and hemisphere need of it, on every lane.
-    double px[kLanes], py[kLanes], pz[kLanes], x_over_r[kLanes] = {}, y_over_r[kLanes] = {}, angle[kLanes] = {};
     const V hx = L::Add(ox, L::Mul(hits.best, ddx)), hy = L::Add(oy, L::Mul(hits.best, ddy));
+    const V hz = L::Add(oz, L::Mul(hits.best, ddz));
+    if (wall == (1 << kLanes) - 1) {
+      // Every lane on the wall (the common case): WriteLaneSurface's wall branch in lanes,
+      // each value rounded to float as it rounds it.
+      L::StoreFloats(out.normal_x + x, L::Div(hx, radius));
+      L::StoreFloats(out.normal_y + x, L::Div(hy, radius));
+      L::StoreFloats(out.u_m + x, L::Mul(L::Set(object.u_radius_m), AngleAboutZLanes<L>(hx, hy)));
+      L::StoreFloats(out.normal_z + x, L::Zero());
+      L::StoreFloats(out.v_m + x, hz);
+      continue;
+    }
+    double px[kLanes], py[kLanes], pz[kLanes], x_over_r[kLanes] = {}, y_over_r[kLanes] = {}, angle[kLanes] = {};
     L::Store(px, hx);
     L::Store(py, hy);
-    L::Store(pz, L::Add(oz, L::Mul(hits.best, ddz)));
+    L::Store(pz, hz);
     if ((wall | hemisphere) != 0) {
       L::Store(x_over_r, L::Div(hx, radius));
       L::Store(y_over_r, L::Div(hy, radius));
