@@ -330,12 +330,14 @@ void OrbExtractor::Describe(int l, const cv::Mat& level, const std::vector<cv::K
     Descriptor desc{0, 0, 0, 0};
     const uint8_t* bc = blurred.ptr<uint8_t>(cy) + cx;
     PatternOffsets(rotated, static_cast<int>(blurred.step1()), offsets);
+    // Bit b of a word is test word * 64 + b; the tests are taken from the last down, each
+    // shifted in at the bottom (a compare and an add with carry, where a variable shift per
+    // bit took twice the instructions).
     for (int word = 0; word < 4; ++word) {
       uint64_t bits = 0;
-      for (int bit = 0; bit < 64; ++bit) {
-        const int32_t* o = offsets + 2 * (word * 64 + bit);
-        bits |= static_cast<uint64_t>(bc[o[0]] < bc[o[1]]) << bit;
-      }
+      const int32_t* o = offsets + 2 * (word * 64 + 63);
+#pragma GCC unroll 16
+      for (int bit = 63; bit >= 0; --bit, o -= 2) bits = bits * 2 + static_cast<uint64_t>(bc[o[0]] < bc[o[1]]);
       desc[word] = bits;
     }
     cv::KeyPoint out_kp = k;
