@@ -15,7 +15,6 @@
 #include <emmintrin.h>
 #endif
 
-
 #include "absl/strings/str_cat.h"
 #include "base/check.h"
 #include "sim/camera/ray_batch.h"

@@ -331,8 +331,8 @@ void OrbExtractor::Describe(int l, const cv::Mat& level, const std::vector<cv::K
     const uint8_t* bc = blurred.ptr<uint8_t>(cy) + cx;
     PatternOffsets(rotated, static_cast<int>(blurred.step1()), offsets);
     // Bit b of a word is test word * 64 + b; the tests are taken from the last down, each
-    // shifted in at the bottom (a compare and an add with carry, where a variable shift per
-    // bit took twice the instructions).
+    // shifted in at the bottom by doubling the word, unrolled by 16: 7 instructions a test,
+    // where a variable shift per bit and the loop's own count took 10.
     for (int word = 0; word < 4; ++word) {
       uint64_t bits = 0;
       const int32_t* o = offsets + 2 * (word * 64 + 63);
