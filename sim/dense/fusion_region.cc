@@ -20,7 +20,7 @@ void KeepInsideRegion(const FusionRegion& region, const geometry::StereoCameraMo
   // with SSE2 (no fused multiply-add; fusion_region_test.cc checks the bits against Eigen).
   std::vector<double> ray_x(depth_m->cols);
   for (int x = 0; x < depth_m->cols; ++x) ray_x[x] = (x - camera.cx_px) / camera.fx_px;
-  const Eigen::Matrix<double, 3, 4>& m = T_world_camera.matrix().topRows<3>();
+  const Eigen::Matrix<double, 3, 4> m = T_world_camera.matrix().topRows<3>();
   auto outside = [&](double px, double py, double z) {
     const double wx = ((m(0, 0) * px + m(0, 1) * py) + m(0, 2) * z) + m(0, 3);
     const double wy = ((m(1, 0) * px + m(1, 1) * py) + m(1, 2) * z) + m(1, 3);
@@ -38,7 +38,7 @@ void KeepInsideRegion(const FusionRegion& region, const geometry::StereoCameraMo
       return _mm_add_pd(_mm_add_pd(sum, _mm_mul_pd(set(m(i, 2)), z)), set(m(i, 3)));
     };
     for (; x + 2 <= depth_m->cols; x += 2) {
-      const __m128d z = _mm_cvtps_pd(_mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(row + x))));
+      const __m128d z = _mm_cvtps_pd(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(row + x))));
       const int valid = _mm_movemask_pd(_mm_cmpnle_pd(z, _mm_setzero_pd()));  // !(z <= 0)
       if (valid == 0) continue;
       const __m128d px = _mm_mul_pd(_mm_loadu_pd(ray_x.data() + x), z), py = _mm_mul_pd(set(ray_y), z);
