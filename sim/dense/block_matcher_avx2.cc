@@ -190,8 +190,8 @@ void ColumnPass(const Band& band, int add, int sub) {
     }
     __m256i column[G];
     // Two groups (32 disparities) at a time in bytes: the prefiltered values lie in
-    // [0, 2 cap] (cap <= 31), so each |difference| fits a byte and the entering one less the leaving one
-    // a signed byte, widened once to be added.
+    // [0, 2 cap] (cap <= 31), so each |difference| fits a byte, and the entering one less
+    // the leaving one a signed byte, widened once to be added.
     int g = 0;
     for (; g + 2 <= G; g += 2) {
       const __m256i entering = AbsDiffBytes(add_bytes, LoadBytes(add_right + 16 * g));
