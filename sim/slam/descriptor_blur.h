@@ -27,7 +27,8 @@ cv::Mat BlurForDescriptors(const cv::Mat& level);
 // The same bytes at the pixels of `spans` only: spans[y] are the columns wanted in row y
 // (spans.size() == level.rows, each span inside [0, level.cols) or empty). The other pixels
 // of the result are unspecified. The ORB extractor's descriptors read only the patches
-// around their keypoints, 45-60% of a level's pixels in the reference mission.
+// around their keypoints: 45% of the levels' pixels in the reference mission, 59% as each
+// row's hull (docs/slam.md).
 cv::Mat BlurForDescriptors(const cv::Mat& level, std::span<const ColumnSpan> spans);
 
 namespace internal {
