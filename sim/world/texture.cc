@@ -107,8 +107,8 @@ void Texture::SampleAtLod4(const float* u_m, const float* v_m, const float* lod,
 void Texture::SampleAtLodInterleaved(const float* samples, int count, float* albedo) const {
   int i = 0;
 #if defined(__SSE4_1__)
-  // Eight at a time with AVX2 where the CPU has it, else (and where eight span two levels)
-  // four at a time: every sample gets SampleAtLod's bits whichever group it falls in.
+  // Eight at a time with AVX2 where the CPU has it, else (and where eight span more than two
+  // levels) four at a time: every sample gets SampleAtLod's bits whichever group it falls in.
   const bool eight_wide = count >= 8 && base::CpuHasAvx2();
   std::array<internal::TextureLevelView, kMaxLevels> views;
   if (eight_wide) {

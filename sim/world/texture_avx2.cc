@@ -58,6 +58,14 @@ __m256 SampleLevel8(const TextureLevelView& l, __m256 u_m, __m256 v_m) {
   return _mm256_add_ps(top, _mm256_mul_ps(ay, _mm256_sub_ps(bottom, top)));
 }
 
+// The smallest of eight levels.
+int MinLane(__m256i levels) {
+  __m256i m = _mm256_min_epi32(levels, _mm256_permute2x128_si256(levels, levels, 1));
+  m = _mm256_min_epi32(m, _mm256_shuffle_epi32(m, _MM_SHUFFLE(1, 0, 3, 2)));
+  m = _mm256_min_epi32(m, _mm256_shuffle_epi32(m, _MM_SHUFFLE(2, 3, 0, 1)));
+  return _mm_cvtsi128_si32(_mm256_castsi256_si128(m));
+}
+
 // Four interleaved samples from `samples`, and the four after them in the upper lane.
 __m256 LoadSamples(const float* samples, int first) {
   return _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(samples + 4 * first)),
@@ -82,22 +90,39 @@ int SampleAtLodInterleavedAvx2(const TextureLevelView* levels, int level_count, 
     const __m256 u = _mm256_shuffle_ps(uv01, uv23, _MM_SHUFFLE(1, 0, 1, 0));
     const __m256 v = _mm256_shuffle_ps(uv01, uv23, _MM_SHUFFLE(3, 2, 3, 2));
     const __m256 lod = _mm256_shuffle_ps(lod01, lod23, _MM_SHUFFLE(1, 0, 1, 0));
-    // As SampleAtLod4: only eight that share their finer level.
     const __m256 clamped = _mm256_min_ps(_mm256_max_ps(lod, _mm256_setzero_ps()), top_level);
     const __m256i fine = _mm256_cvttps_epi32(clamped);
+    const __m256 blend = _mm256_sub_ps(clamped, _mm256_cvtepi32_ps(fine));
+    // Blends under 1/64 keep the finer level alone. (A lane at the top level has blend 0.)
+    const __m256 blended = _mm256_cmp_ps(blend, _mm256_set1_ps(1.0f / 64), _CMP_GE_OS);
     const int level = _mm_cvtsi128_si32(_mm256_castsi256_si128(fine));
-    if (_mm256_movemask_epi8(_mm256_cmpeq_epi32(fine, _mm256_set1_epi32(level))) != -1) break;
-    __m256 a = SampleLevel8(levels[level], u, v);
-    if (level + 1 < level_count) {
-      const __m256 blend = _mm256_sub_ps(clamped, _mm256_cvtepi32_ps(fine));
-      // Blends under 1/64 keep the finer level alone.
-      const __m256 blended = _mm256_cmp_ps(blend, _mm256_set1_ps(1.0f / 64), _CMP_GE_OS);
-      if (_mm256_movemask_ps(blended) != 0) {
+    if (_mm256_movemask_epi8(_mm256_cmpeq_epi32(fine, _mm256_set1_epi32(level))) == -1) {
+      // The usual case: the eight share their finer level.
+      __m256 a = SampleLevel8(levels[level], u, v);
+      if (level + 1 < level_count && _mm256_movemask_ps(blended) != 0) {
         const __m256 b = SampleLevel8(levels[level + 1], u, v);
         a = _mm256_blendv_ps(a, _mm256_add_ps(a, _mm256_mul_ps(blend, _mm256_sub_ps(b, a))), blended);
       }
+      _mm256_storeu_ps(albedo + i, a);
+      continue;
     }
-    _mm256_storeu_ps(albedo + i, a);
+    // Eight across a change of level: each lane's finer level is `lower` or lower + 1 (else
+    // they are left to the caller). Every level the eight need is sampled in all lanes and
+    // each lane takes its own two, so each gets the same arithmetic as above.
+    const int lower = MinLane(fine);
+    const __m256i upper_lanes = _mm256_cmpeq_epi32(fine, _mm256_set1_epi32(lower + 1));
+    const __m256i lower_lanes = _mm256_cmpeq_epi32(fine, _mm256_set1_epi32(lower));
+    if (_mm256_movemask_epi8(_mm256_or_si256(lower_lanes, upper_lanes)) != -1) break;
+    const __m256 upper = _mm256_castsi256_ps(upper_lanes);
+    // lower + 1 exists (some lane is there), and is the coarser level of the lower lanes.
+    const __m256 middle = SampleLevel8(levels[lower + 1], u, v);
+    const __m256 a = _mm256_blendv_ps(SampleLevel8(levels[lower], u, v), middle, upper);
+    __m256 coarser = middle;
+    if (lower + 2 < level_count && _mm256_movemask_ps(_mm256_and_ps(blended, upper)) != 0) {
+      coarser = _mm256_blendv_ps(middle, SampleLevel8(levels[lower + 2], u, v), upper);
+    }
+    _mm256_storeu_ps(albedo + i,
+                     _mm256_blendv_ps(a, _mm256_add_ps(a, _mm256_mul_ps(blend, _mm256_sub_ps(coarser, a))), blended));
   }
 #else
   (void)levels, (void)level_count, (void)samples, (void)count, (void)albedo;

@@ -14,11 +14,12 @@ struct TextureLevelView {
 };
 
 // Texture::SampleAtLodInterleaved's samples from `begin` on (interleaved quadruples u_m, v_m,
-// lod, unused), eight at a time in AVX2's lanes, as long as the next eight share their finer
-// level: the arithmetic of Texture's four-wide path lane for lane, so the same bits. Writes
+// lod, unused), eight at a time in AVX2's lanes, as long as the next eight's finer levels are
+// one level or two adjacent ones (where a row's level of detail crosses an integer): the
+// arithmetic of Texture's four-wide path lane for lane, so the same bits. Writes
 // albedo[begin, i) and returns i, the first sample not done (fewer than eight are left, or the
-// eight from i on span two levels). `levels` holds the texture's `level_count` levels, finest
-// first. Requires base::CpuHasAvx2(); returns `begin` and does nothing when the build cannot
+// eight from i on span more than two levels). `levels` holds the texture's `level_count`
+// levels, finest first. Requires base::CpuHasAvx2(); returns `begin` and does nothing when the build cannot
 // make AVX2 code.
 int SampleAtLodInterleavedAvx2(const TextureLevelView* levels, int level_count, const float* samples, int begin,
                                int count, float* albedo);

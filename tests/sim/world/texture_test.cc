@@ -142,6 +142,35 @@ TEST(TextureTest, EightWideInterleavedSamplingEqualsScalarSampling) {
   ExpectInterleavedSamplingEqualsScalar(*texture, samples);
 }
 
+// Eights whose finer levels are two adjacent ones, in every pattern of lanes and at every
+// pair of levels up to the top (where the upper lanes cannot blend), with blends on both sides
+// of 1/64 in both sets of lanes; and eights over three levels, which the eight-wide path
+// leaves to the four-wide one: every sample still gets SampleAtLod's bits.
+TEST(TextureTest, EightsAcrossTwoLevelsEqualScalarSampling) {
+  auto texture = Texture::FromSpec(Spec(uavrecon::v1::GRAVEL, 1.0), 6);
+  ASSERT_TRUE(texture.ok());
+  const int top = texture->level_count() - 1;
+  std::vector<float> samples;
+  const float blends[4] = {0.0f, 0.01f, 1.0f / 64, 0.7f};
+  for (int lower = 0; lower < top; ++lower) {
+    for (int pattern = 1; pattern < 255; pattern += 7) {  // which lanes are one level up
+      for (int lane = 0; lane < 8; ++lane) {
+        const int n = static_cast<int>(samples.size() / 4);
+        const bool up = (pattern >> lane) & 1;
+        samples.push_back(-1.3f + 0.0173f * n);
+        samples.push_back(0.7f - 0.0119f * n);
+        samples.push_back(static_cast<float>(lower + (up ? 1 : 0)) + blends[(n + lower) % 4]);
+        samples.push_back(0.0f);
+      }
+    }
+  }
+  for (int lane = 0; lane < 8; ++lane) {  // three levels, and lods clamped at both ends
+    const float lods[8] = {1.2f, 2.5f, 3.0f, 1.9f, -0.5f, 40.0f, 2.0f, 1.0f};
+    samples.insert(samples.end(), {0.31f * lane, -0.17f * lane, lods[lane], 0.0f});
+  }
+  ExpectInterleavedSamplingEqualsScalar(*texture, samples);
+}
+
 // Level 0 sampled at points that straddle the tile's edges (the last column's neighbour is the
 // first, through the padding column) equals the bilinear formula over Texel() with wrapped
 // indices, scalar and four-wide.
