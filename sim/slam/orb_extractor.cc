@@ -217,8 +217,10 @@ std::vector<cv::KeyPoint> OrbExtractor::DetectCorners(const cv::Mat& level) cons
   const int score_margin = kEdge - 1;
   const cv::Rect scored(score_margin, score_margin, level.cols - 2 * score_margin, level.rows - 2 * score_margin);
   const FastScores scores(level, scored, std::min(options_.fast_threshold_min, options_.fast_threshold_initial));
-  std::vector<cv::KeyPoint> strong;
-  scores.AppendCorners(scored, options_.fast_threshold_initial, &strong);
+  // The strong corners inside the edge margin, kept in place and in order; the fallback cells'
+  // corners are appended after them.
+  std::vector<cv::KeyPoint> candidates;
+  scores.AppendCorners(scored, options_.fast_threshold_initial, &candidates);
   const int fast_cols = (level.cols + kFastCell_px - 1) / kFastCell_px;
   const int fast_rows = (level.rows + kFastCell_px - 1) / kFastCell_px;
   std::vector<char> has_strong(fast_cols * fast_rows, 0);
@@ -226,13 +228,14 @@ std::vector<cv::KeyPoint> OrbExtractor::DetectCorners(const cv::Mat& level) cons
     return k.pt.x >= kEdge && k.pt.y >= kEdge && k.pt.x < level.cols - kEdge &&
            k.pt.y < level.rows - kEdge;
   };
-  std::vector<cv::KeyPoint> candidates;
-  for (const auto& k : strong) {
+  size_t strong = 0;
+  for (const cv::KeyPoint& k : candidates) {
     if (!inside(k)) continue;
     has_strong[static_cast<int>(k.pt.y) / kFastCell_px * fast_cols +
                static_cast<int>(k.pt.x) / kFastCell_px] = 1;
-    candidates.push_back(k);
+    candidates[strong++] = k;
   }
+  candidates.resize(strong);
   for (int cy = 0; cy < fast_rows; ++cy) {
     for (int cx = 0; cx < fast_cols; ++cx) {
       if (has_strong[cy * fast_cols + cx]) continue;
