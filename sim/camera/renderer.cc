@@ -110,7 +110,8 @@ struct Packet {
 };
 
 // Samples `texture` for `count` textured hits and writes albedo * light as grey levels at
-// image_row[x[i]]. `albedo` needs room for `count` values.
+// image_row[x[i]]; `x` is strictly increasing (the row's columns in order, as ClassifyRow
+// compacts them). `albedo` needs room for `count` values.
 void SampleTextured(const world::Texture& texture, const internal::TexturedHit* hits, const int* x, int count,
                     float* albedo, uint8_t* image_row) {
   static_assert(sizeof(internal::TexturedHit) == 4 * sizeof(float) && offsetof(internal::TexturedHit, u_m) == 0 &&
@@ -121,6 +122,14 @@ void SampleTextured(const world::Texture& texture, const internal::TexturedHit* 
   for (; i + 4 <= count; i += 4) {
     const __m128 light = _mm_setr_ps(hits[i].light, hits[i + 1].light, hits[i + 2].light, hits[i + 3].light);
     const __m128i grey = internal::ToGrey4(_mm_mul_ps(_mm_loadu_ps(albedo + i), light));
+    if (x[i + 3] - x[i] == 3) {
+      // Four neighbouring pixels (the usual case: the hits of a run of columns, in order): one
+      // 4-byte store of the four levels (each in 0..255, so the packs keep them).
+      const __m128i bytes = _mm_packus_epi16(_mm_packs_epi32(grey, grey), grey);
+      const int32_t four = _mm_cvtsi128_si32(bytes);
+      std::memcpy(image_row + x[i], &four, sizeof four);
+      continue;
+    }
     image_row[x[i]] = static_cast<uint8_t>(_mm_cvtsi128_si32(grey));
     image_row[x[i + 1]] = static_cast<uint8_t>(_mm_extract_epi32(grey, 1));
     image_row[x[i + 2]] = static_cast<uint8_t>(_mm_extract_epi32(grey, 2));
