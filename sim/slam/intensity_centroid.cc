@@ -8,10 +8,12 @@
 #endif
 
 #include "base/check.h"
+#include "base/cpu_features.h"
+#include "sim/slam/intensity_centroid_kernels.h"
 
 namespace uavrecon::slam {
 
-IntensityCentroid::IntensityCentroid() : u_weight_(kHalfPatch + 1), v_weight_(kHalfPatch + 1) {
+IntensityCentroid::IntensityCentroid() {
   for (int v = 0; v <= kHalfPatch; ++v) {
     half_width_[v] = static_cast<int>(std::floor(std::sqrt(kHalfPatch * kHalfPatch - v * v + 0.5)));
     for (int lane = 0; lane < 32; ++lane) {
@@ -44,6 +46,19 @@ IntensityCentroid::Moments IntensityCentroid::OfScalar(const cv::Mat& image, int
 }
 
 IntensityCentroid::Moments IntensityCentroid::Of(const cv::Mat& image, int x, int y) const {
+  UAVRECON_CHECK(image.type() == CV_8UC1 && x > kHalfPatch && y > kHalfPatch && x + kHalfPatch < image.cols &&
+                 y + kHalfPatch < image.rows);
+  const uint8_t* centre = image.ptr<uint8_t>(y) + x;
+  const int step = static_cast<int>(image.step1());
+  Moments avx2;
+  if (base::CpuHasAvx2() && internal::IntensityCentroidAvx2(centre, step, u_weight_[0].data(), v_weight_[0].data(),
+                                                            &avx2.m10, &avx2.m01)) {
+    return avx2;
+  }
+  return OfSse2(image, x, y);
+}
+
+IntensityCentroid::Moments IntensityCentroid::OfSse2(const cv::Mat& image, int x, int y) const {
 #if defined(__SSE2__)
   UAVRECON_CHECK(image.type() == CV_8UC1 && x > kHalfPatch && y > kHalfPatch && x + kHalfPatch < image.cols &&
                  y + kHalfPatch < image.rows);

@@ -1,14 +1,14 @@
 // The intensity centroid of ORB's circular patch (Rublee et al., ICCV 2011, section 3.2; the
 // row-pair form of ORB-SLAM2's IC_Angle): the moments m10 = sum x I(x, y) and m01 = sum y I(x, y)
 // over the pixels within radius 15 of a keypoint, whose angle atan2(m01, m10) orients the
-// keypoint. Integer sums, so the vector form (SSE2, 16 columns of two rows at a time) gives
-// exactly the scalar one's values; it took most of the descriptor stage's time per keypoint.
+// keypoint. Integer sums, so the vector forms (SSE2, 16 columns of two rows at a time; AVX2,
+// 32, where the CPU has it) give exactly the scalar one's values; it took most of the
+// descriptor stage's time per keypoint.
 #ifndef UAVRECON_SIM_SLAM_INTENSITY_CENTROID_H_
 #define UAVRECON_SIM_SLAM_INTENSITY_CENTROID_H_
 
 #include <array>
 #include <cstdint>
-#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -25,8 +25,11 @@ class IntensityCentroid {
     bool operator==(const Moments&) const = default;
   };
   // Moments of the patch centred at pixel (x, y) of `image` (CV_8UC1), which must lie at least
-  // kHalfPatch + 1 pixels from every border (the vector form reads one column beyond).
+  // kHalfPatch + 1 pixels from every border (the vector forms read one column beyond): the
+  // AVX2 form where the CPU has it (base::CpuHasAvx2), else the SSE2 one.
   Moments Of(const cv::Mat& image, int x, int y) const;
+  // The SSE2 form (the scalar one in a build without SSE2), whatever the CPU; for tests.
+  Moments OfSse2(const cv::Mat& image, int x, int y) const;
   // The same sums, one pixel at a time (the reference the vector form is tested against).
   Moments OfScalar(const cv::Mat& image, int x, int y) const;
 
@@ -35,7 +38,7 @@ class IntensityCentroid {
   std::array<int, kHalfPatch + 1> half_width_;
   // Per row offset, 32 columns u = -16..15: u inside the circle (else 0), for m10, and v
   // inside it (else 0), for m01.
-  std::vector<std::array<int16_t, 32>> u_weight_, v_weight_;
+  std::array<std::array<int16_t, 32>, kHalfPatch + 1> u_weight_, v_weight_;
 };
 
 }  // namespace uavrecon::slam

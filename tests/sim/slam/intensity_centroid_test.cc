@@ -1,5 +1,6 @@
-// The intensity centroid's vector form against its scalar form on noise (every sum term
-// matters), on saturated blocks (the largest sums) and at the nearest allowed centres.
+// The intensity centroid's vector forms (SSE2, and AVX2 where the CPU has it) against its
+// scalar form on noise (every sum term matters), on saturated blocks (the largest sums) and at
+// the nearest allowed centres.
 #include "sim/slam/intensity_centroid.h"
 
 #include <opencv2/core.hpp>
@@ -25,6 +26,9 @@ TEST(IntensityCentroidTest, VectorMomentsEqualTheScalarOnes) {
         const IntensityCentroid::Moments got = centroid.Of(image, x, y);
         ASSERT_EQ(got.m10, expected.m10) << x << ", " << y;
         ASSERT_EQ(got.m01, expected.m01) << x << ", " << y;
+        const IntensityCentroid::Moments sse2 = centroid.OfSse2(image, x, y);
+        ASSERT_EQ(sse2.m10, expected.m10) << x << ", " << y;
+        ASSERT_EQ(sse2.m01, expected.m01) << x << ", " << y;
         nonzero += expected.m10 != 0 && expected.m01 != 0 ? 1 : 0;
       }
     }
