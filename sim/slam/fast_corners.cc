@@ -56,6 +56,43 @@ uint8_t ScorePixel(const uint8_t* p, const std::array<int, kCircle>& steps, int 
   return static_cast<uint8_t>(score >= min_threshold ? score : 0);
 }
 
+// A row's block masks (FastCornerMasksSse2/Avx2) for a run of `width` columns: on the stack
+// for runs up to 1008 px (a call per row of fallback cells must not allocate), else on the heap.
+class BlockMasks {
+ public:
+  explicit BlockMasks(int width) : blocks_(width / 16 + 1), heap_(blocks_ > kStackBlocks ? 2 * blocks_ : 0) {}
+  uint32_t* candidates() { return blocks_ > kStackBlocks ? heap_.data() : stack_; }
+  uint32_t* beats() { return candidates() + (blocks_ > kStackBlocks ? blocks_ : kStackBlocks); }
+
+ private:
+  static constexpr int kStackBlocks = 64;
+  int blocks_;
+  uint32_t stack_[2 * kStackBlocks];
+  std::vector<uint32_t> heap_;
+};
+
+// One bit per column of a run of `width` columns, set where a window begins or ends; on the
+// stack for runs narrower than 1984 px, else on the heap.
+class WindowBorders {
+ public:
+  explicit WindowBorders(int width) : words_(width / 64 + 2), heap_(words_ > kStackWords ? words_ : 0, 0) {}
+  void Set(int column) { data()[column / 64] |= uint64_t{1} << (column % 64); }
+  // Columns [offset, offset + 32) as bits 0-31.
+  uint32_t Bits(int offset) const {
+    const uint64_t* words = data();
+    const int word = offset / 64, bit = offset % 64;
+    return static_cast<uint32_t>(bit == 0 ? words[word] : words[word] >> bit | words[word + 1] << (64 - bit));
+  }
+
+ private:
+  static constexpr int kStackWords = 32;
+  uint64_t* data() { return words_ > kStackWords ? heap_.data() : stack_; }
+  const uint64_t* data() const { return words_ > kStackWords ? heap_.data() : stack_; }
+  int words_;
+  uint64_t stack_[kStackWords] = {};
+  std::vector<uint64_t> heap_;
+};
+
 }  // namespace
 
 namespace internal {
@@ -128,66 +165,91 @@ FastScores::FastScores(const cv::Mat& image, const cv::Rect& area, int min_thres
 }
 
 void FastScores::AppendCorners(const cv::Rect& window, int threshold, std::vector<cv::KeyPoint>* corners) const {
-  UAVRECON_CHECK((window & area_) == window);
+  AppendCornersSideBySide(window.y, window.height, {&window.x, 1}, window.width, threshold, {&corners, 1});
+}
+
+void FastScores::AppendCornersSideBySide(int y, int height, std::span<const int> window_x, int last_width,
+                                         int threshold, std::span<std::vector<cv::KeyPoint>* const> corners) const {
+  UAVRECON_CHECK(!window_x.empty() && window_x.size() == corners.size() && height >= 1 && last_width >= 1);
+  for (size_t w = 1; w < window_x.size(); ++w) UAVRECON_CHECK(window_x[w] > window_x[w - 1]);
+  const cv::Rect whole(window_x.front(), y, window_x.back() + last_width - window_x.front(), height);
+  UAVRECON_CHECK((whole & area_) == whole);
   UAVRECON_CHECK(threshold >= 1 && threshold <= 255);
-  // Window coordinates in scores_ (which has a 1 px frame).
-  const int x0 = window.x - area_.x + 1, x1 = x0 + window.width;
-  const int y0 = window.y - area_.y + 1, y1 = y0 + window.height;
+  // Coordinates in scores_ (which has a 1 px frame): the run's columns [x0, x1), rows [y0, y1),
+  // and each window's first column.
+  const int x0 = whole.x - area_.x + 1, x1 = x0 + whole.width;
+  const int y0 = whole.y - area_.y + 1, y1 = y0 + whole.height;
+  const int windows = static_cast<int>(window_x.size());
+  auto window_begin = [&](int w) { return w < windows ? window_x[w] - area_.x + 1 : x1; };
   const bool avx2 = base::CpuHasAvx2();
-  // The row's block masks: on the stack for windows up to 1008 px wide (a call per fallback
-  // cell must not allocate), else on the heap.
-  constexpr int kStackBlocks = 64;
-  const int blocks = window.width / 16 + 1;
-  uint32_t stack_masks[2 * kStackBlocks];
-  std::vector<uint32_t> heap_masks(blocks > kStackBlocks ? 2 * blocks : 0);
-  uint32_t* const candidates = blocks > kStackBlocks ? heap_masks.data() : stack_masks;
-  uint32_t* const beats = candidates + (blocks > kStackBlocks ? blocks : kStackBlocks);
-  auto emit = [&](int x, int y, uint8_t s) {
-    corners->emplace_back(static_cast<float>(x - 1 + area_.x), static_cast<float>(y - 1 + area_.y), 7.f, -1.f,
-                          static_cast<float>(s));
+  BlockMasks masks(whole.width);
+  uint32_t* const candidates = masks.candidates();
+  uint32_t* const beats = masks.beats();
+  // The windows' first and last columns: where the block masks' "beats its neighbours" does
+  // not apply.
+  WindowBorders borders(whole.width);
+  for (int w = 0; w < windows; ++w) {
+    borders.Set(window_begin(w) - x0);
+    borders.Set(window_begin(w + 1) - 1 - x0);
+  }
+  auto emit = [&](int w, int x, int row_y, uint8_t s) {
+    corners[w]->emplace_back(static_cast<float>(x - 1 + area_.x), static_cast<float>(row_y - 1 + area_.y), 7.f, -1.f,
+                             static_cast<float>(s));
   };
-  for (int y = y0; y < y1; ++y) {
-    const uint8_t* row = scores_.ptr<uint8_t>(y);
-    const uint8_t* above = scores_.ptr<uint8_t>(y - 1);
-    const uint8_t* below = scores_.ptr<uint8_t>(y + 1);
-    // The suppression within the window: neighbours outside it count as 0.
-    auto consider = [&](int x) {
+  for (int row_y = y0; row_y < y1; ++row_y) {
+    const uint8_t* row = scores_.ptr<uint8_t>(row_y);
+    const uint8_t* above = scores_.ptr<uint8_t>(row_y - 1);
+    const uint8_t* below = scores_.ptr<uint8_t>(row_y + 1);
+    // The suppression within window w, whose columns are [begin, end): neighbours outside it
+    // count as 0.
+    auto consider = [&](int w, int begin, int end, int x) {
       const uint8_t s = row[x];
       if (s < threshold) return;
-      const int left = std::max(x - 1, x0), right = std::min(x + 1, x1 - 1);
+      const int left = std::max(x - 1, begin), right = std::min(x + 1, end - 1);
       for (int n = left; n <= right; ++n) {
-        if ((y > y0 && above[n] >= s) || (y + 1 < y1 && below[n] >= s) || (n != x && row[n] >= s)) return;
+        if ((row_y > y0 && above[n] >= s) || (row_y + 1 < y1 && below[n] >= s) || (n != x && row[n] >= s)) return;
       }
-      emit(x, y, s);
+      emit(w, x, row_y, s);
     };
-    int x = x0;
-    // Block by block (32 or 16 columns), the last masked to the window: lanes reaching the
-    // threshold, and whether each beats all 8 neighbours. Inside the window that is the
-    // answer; on its border, where some neighbours do not count, `consider` decides. (Loads
-    // may run up to 32 bytes past the window, into the spare zero columns of scores_: those
-    // lanes are masked.)
-    const bool border_row = y == y0 || y + 1 == y1;
+    // Block by block (32 or 16 columns), the last masked to the run: lanes reaching the
+    // threshold, and whether each beats all 8 neighbours. Inside a window that is the answer;
+    // on its border (its first and last column, and the run's first and last row), where some
+    // neighbours do not count, `consider` decides. (Loads may run up to 32 bytes past the run,
+    // into the spare zero columns of scores_: those lanes are masked.)
+    const bool border_row = row_y == y0 || row_y + 1 == y1;
     const int lanes = avx2 ? internal::FastCornerMasksAvx2(row, above, below, x0, x1, threshold, !border_row,
                                                           candidates, beats)
                            : internal::FastCornerMasksSse2(row, above, below, x0, x1, threshold, !border_row,
                                                           candidates, beats);
+    int w = 0, begin = window_begin(0), end = window_begin(1);
+    auto window_of = [&](int x) {
+      while (x >= end) {
+        ++w;
+        begin = end;
+        end = window_begin(w + 1);
+      }
+    };
+    int x = x0;
     for (int b = 0; lanes > 0 && x < x1; x += lanes, ++b) {
       const int n = std::min(lanes, x1 - x);
-      const uint32_t in_window = n == 32 ? 0xffffffffu : (1u << n) - 1;
-      const uint32_t found = candidates[b] & in_window;
+      const uint32_t in_run = n == 32 ? 0xffffffffu : (1u << n) - 1;
+      const uint32_t found = candidates[b] & in_run;
       if (found == 0) continue;
-      const uint32_t on_border =
-          border_row ? 0xffffffffu : ((x == x0 ? 1u : 0u) | (x + n == x1 ? 1u << (n - 1) : 0u));
+      const uint32_t on_border = border_row ? 0xffffffffu : borders.Bits(x - x0);
       for (uint32_t todo = found & (beats[b] | on_border); todo != 0; todo &= todo - 1) {
         const int lane = __builtin_ctz(todo);
+        window_of(x + lane);
         if ((on_border >> lane) & 1u) {
-          consider(x + lane);
+          consider(w, begin, end, x + lane);
         } else {
-          emit(x + lane, y, row[x + lane]);
+          emit(w, x + lane, row_y, row[x + lane]);
         }
       }
     }
-    for (; x < x1; ++x) consider(x);
+    for (; x < x1; ++x) {
+      window_of(x);
+      consider(w, begin, end, x);
+    }
   }
 }
 

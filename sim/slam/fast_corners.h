@@ -16,6 +16,7 @@
 #ifndef UAVRECON_SIM_SLAM_FAST_CORNERS_H_
 #define UAVRECON_SIM_SLAM_FAST_CORNERS_H_
 
+#include <span>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -38,6 +39,12 @@ class FastScores {
   // KeyPoint(x, y, 7, -1, score) in image coordinates: exactly cv::FAST(image(window grown by
   // 3 px on each side), threshold, true), shifted by the window's origin.
   void AppendCorners(const cv::Rect& window, int threshold, std::vector<cv::KeyPoint>* corners) const;
+  // AppendCorners for windows side by side on the same rows [y, y + height): window w spans
+  // columns [window_x[w], window_x[w + 1]) (the last `last_width` wide; window_x increasing)
+  // and its corners go to *corners[w]. The same corners as a call per window, in one pass over
+  // each row (ORB's fallback cells along a row of cells).
+  void AppendCornersSideBySide(int y, int height, std::span<const int> window_x, int last_width, int threshold,
+                               std::span<std::vector<cv::KeyPoint>* const> corners) const;
 
  private:
   cv::Rect area_;

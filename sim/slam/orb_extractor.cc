@@ -236,15 +236,38 @@ std::vector<cv::KeyPoint> OrbExtractor::DetectCorners(const cv::Mat& level) cons
     candidates[strong++] = k;
   }
   candidates.resize(strong);
+  // Each run of neighbouring fallback cells along a row of cells in one pass over its rows
+  // (each cell's suppression still looks at the cell alone), their corners then appended cell
+  // by cell: the order of a call per cell.
+  std::vector<int> run_x;
+  std::vector<std::vector<cv::KeyPoint>> run_corners;
+  std::vector<std::vector<cv::KeyPoint>*> run_outputs;
   for (int cy = 0; cy < fast_rows; ++cy) {
-    for (int cx = 0; cx < fast_cols; ++cx) {
-      if (has_strong[cy * fast_cols + cx]) continue;
-      // The cell's part inside the edge margin; its suppression looks at the cell alone.
-      const int x0 = std::max(cx * kFastCell_px, kEdge), y0 = std::max(cy * kFastCell_px, kEdge);
-      const int x1 = std::min((cx + 1) * kFastCell_px, level.cols - kEdge);
-      const int y1 = std::min((cy + 1) * kFastCell_px, level.rows - kEdge);
-      if (x1 <= x0 || y1 <= y0) continue;
-      scores.AppendCorners(cv::Rect(x0, y0, x1 - x0, y1 - y0), options_.fast_threshold_min, &candidates);
+    // The cells' part inside the edge margin.
+    const int y0 = std::max(cy * kFastCell_px, kEdge), y1 = std::min((cy + 1) * kFastCell_px, level.rows - kEdge);
+    if (y1 <= y0) continue;
+    for (int cx = 0; cx < fast_cols;) {
+      int end = cx;
+      run_x.clear();
+      for (; end < fast_cols && !has_strong[cy * fast_cols + end]; ++end) {
+        const int x0 = std::max(end * kFastCell_px, kEdge), x1 = std::min((end + 1) * kFastCell_px, level.cols - kEdge);
+        if (x1 > x0) run_x.push_back(x0);
+      }
+      if (!run_x.empty()) {
+        const int last_x1 = std::min(end * kFastCell_px, level.cols - kEdge);
+        run_corners.resize(std::max(run_corners.size(), run_x.size()));
+        run_outputs.clear();
+        for (size_t w = 0; w < run_x.size(); ++w) {
+          run_corners[w].clear();
+          run_outputs.push_back(&run_corners[w]);
+        }
+        scores.AppendCornersSideBySide(y0, y1 - y0, run_x, last_x1 - run_x.back(), options_.fast_threshold_min,
+                                       run_outputs);
+        for (size_t w = 0; w < run_x.size(); ++w) {
+          candidates.insert(candidates.end(), run_corners[w].begin(), run_corners[w].end());
+        }
+      }
+      cx = end + 1;  // past the run and the cell with strong corners that ends it
     }
   }
   return candidates;

@@ -103,6 +103,47 @@ TEST(FastScoresTest, EveryWindowSuppressesOnlyWithinItself) {
   }
 }
 
+// Windows side by side on the same rows (ORB's fallback cells along a row of cells) give each
+// window the corners of a call of its own, cv::FAST's, in the same order: windows 1 to 40 px
+// wide, runs of 1 to 12, from the area's left edge to its right.
+TEST(FastScoresTest, WindowsSideBySideGiveEachItsOwnCorners) {
+  std::mt19937 rng(12);
+  size_t corners_found = 0;
+  for (const cv::Mat& image : TestImages()) {
+    const cv::Rect area(3, 3, image.cols - 6, image.rows - 6);
+    const FastScores scores(image, area, 5);
+    for (int trial = 0; trial < 120; ++trial) {
+      const int threshold = 5 + trial % 30;
+      std::uniform_int_distribution<int> width(1, trial % 4 == 0 ? 3 : 40), count(1, 12);
+      std::vector<int> window_x{trial % 5 == 0 ? area.x : area.x + static_cast<int>(rng() % 60)};
+      const int windows = count(rng);
+      int end = window_x.back();
+      for (int w = 0; w < windows; ++w) {
+        const int next = std::min(end + width(rng), area.x + area.width);
+        if (next == end) break;
+        end = next;
+        if (w + 1 < windows && end < area.x + area.width) window_x.push_back(end);
+      }
+      if (end - window_x.back() < 1) window_x.pop_back();
+      if (window_x.empty()) continue;
+      const int y0 = area.y + static_cast<int>(rng() % (area.height - 1));
+      const int height = std::min(1 + static_cast<int>(rng() % 30), area.y + area.height - y0);
+      std::vector<std::vector<cv::KeyPoint>> side_by_side(window_x.size());
+      std::vector<std::vector<cv::KeyPoint>*> outputs;
+      for (auto& corners : side_by_side) outputs.push_back(&corners);
+      scores.AppendCornersSideBySide(y0, height, window_x, end - window_x.back(), threshold, outputs);
+      for (size_t w = 0; w < window_x.size(); ++w) {
+        const int x1 = w + 1 < window_x.size() ? window_x[w + 1] : end;
+        const cv::Rect window(window_x[w], y0, x1 - window_x[w], height);
+        ExpectSameCorners(OpenCvCorners(image, window, threshold), side_by_side[w],
+                          "trial " + std::to_string(trial) + " window " + std::to_string(w));
+        corners_found += side_by_side[w].size();
+      }
+    }
+  }
+  EXPECT_GT(corners_found, 1000u);  // the comparison is not between empty lists
+}
+
 // A narrow area has no 16-pixel block: the scalar scores must agree with the vector ones.
 TEST(FastScoresTest, NarrowAreasScoreLikeWideOnes) {
   for (const cv::Mat& image : TestImages()) {
