@@ -16,11 +16,11 @@ namespace uavrecon::slam {
 IntensityCentroid::IntensityCentroid() {
   for (int v = 0; v <= kHalfPatch; ++v) {
     half_width_[v] = static_cast<int>(std::floor(std::sqrt(kHalfPatch * kHalfPatch - v * v + 0.5)));
-    for (int lane = 0; lane < 32; ++lane) {
+    for (int lane = 0; lane < kColumns; ++lane) {
       const int u = lane - 16;
       const bool inside = std::abs(u) <= half_width_[v];
-      u_weight_[v][lane] = static_cast<int16_t>(inside ? u : 0);
-      v_weight_[v][lane] = static_cast<int16_t>(inside ? v : 0);
+      u_weight_[kColumns * v + lane] = static_cast<int16_t>(inside ? u : 0);
+      v_weight_[kColumns * v + lane] = static_cast<int16_t>(inside ? v : 0);
     }
   }
 }
@@ -51,7 +51,7 @@ IntensityCentroid::Moments IntensityCentroid::Of(const cv::Mat& image, int x, in
   const uint8_t* centre = image.ptr<uint8_t>(y) + x;
   const int step = static_cast<int>(image.step1());
   Moments avx2;
-  if (base::CpuHasAvx2() && internal::IntensityCentroidAvx2(centre, step, u_weight_[0].data(), v_weight_[0].data(),
+  if (base::CpuHasAvx2() && internal::IntensityCentroidAvx2(centre, step, u_weight_.data(), v_weight_.data(),
                                                             &avx2.m10, &avx2.m01)) {
     return avx2;
   }
@@ -77,15 +77,16 @@ IntensityCentroid::Moments IntensityCentroid::OfSse2(const cv::Mat& image, int x
   __m128i m10 = zero, m01 = zero;
   __m128i row[4];
   widen(centre, row);
-  for (int k = 0; k < 4; ++k) m10 = _mm_add_epi32(m10, _mm_madd_epi16(row[k], load(&u_weight_[0][8 * k])));
+  for (int k = 0; k < 4; ++k) m10 = _mm_add_epi32(m10, _mm_madd_epi16(row[k], load(&u_weight_[8 * k])));
   for (int v = 1; v <= kHalfPatch; ++v) {
     __m128i plus[4], minus[4];
     widen(centre + v * step, plus);
     widen(centre - v * step, minus);
     for (int k = 0; k < 4; ++k) {
       // 16-bit sums and differences (|.| <= 510), multiplied and paired into 32 bits.
-      m10 = _mm_add_epi32(m10, _mm_madd_epi16(_mm_add_epi16(plus[k], minus[k]), load(&u_weight_[v][8 * k])));
-      m01 = _mm_add_epi32(m01, _mm_madd_epi16(_mm_sub_epi16(plus[k], minus[k]), load(&v_weight_[v][8 * k])));
+      const int w = kColumns * v + 8 * k;
+      m10 = _mm_add_epi32(m10, _mm_madd_epi16(_mm_add_epi16(plus[k], minus[k]), load(&u_weight_[w])));
+      m01 = _mm_add_epi32(m01, _mm_madd_epi16(_mm_sub_epi16(plus[k], minus[k]), load(&v_weight_[w])));
     }
   }
   alignas(16) int32_t sums10[4], sums01[4];

@@ -36,9 +36,10 @@ class IntensityCentroid {
  private:
   // Half-width of the circle at each row offset v = 0..15.
   std::array<int, kHalfPatch + 1> half_width_;
-  // Per row offset, 32 columns u = -16..15: u inside the circle (else 0), for m10, and v
-  // inside it (else 0), for m01.
-  std::array<std::array<int16_t, 32>, kHalfPatch + 1> u_weight_, v_weight_;
+  // Per row offset v = 0..15, one after another, 32 columns u = -16..15: u inside the circle
+  // (else 0), for m10, and v inside it (else 0), for m01.
+  static constexpr int kColumns = 32;
+  std::array<int16_t, kColumns * (kHalfPatch + 1)> u_weight_, v_weight_;
 };
 
 }  // namespace uavrecon::slam

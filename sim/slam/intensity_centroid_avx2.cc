@@ -33,10 +33,14 @@ bool IntensityCentroidAvx2(const uint8_t* centre, int step, const int16_t* u_wei
     widen(centre + v * step, &plus_left, &plus_right);
     widen(centre - v * step, &minus_left, &minus_right);
     // 16-bit sums and differences (|.| <= 510), multiplied and paired into 32 bits.
-    sum10 = _mm256_add_epi32(sum10, _mm256_madd_epi16(_mm256_add_epi16(plus_left, minus_left), weights(u_weight, v, 0)));
-    sum10 = _mm256_add_epi32(sum10, _mm256_madd_epi16(_mm256_add_epi16(plus_right, minus_right), weights(u_weight, v, 1)));
-    sum01 = _mm256_add_epi32(sum01, _mm256_madd_epi16(_mm256_sub_epi16(plus_left, minus_left), weights(v_weight, v, 0)));
-    sum01 = _mm256_add_epi32(sum01, _mm256_madd_epi16(_mm256_sub_epi16(plus_right, minus_right), weights(v_weight, v, 1)));
+    const __m256i sum_left = _mm256_add_epi16(plus_left, minus_left);
+    const __m256i sum_right = _mm256_add_epi16(plus_right, minus_right);
+    const __m256i difference_left = _mm256_sub_epi16(plus_left, minus_left);
+    const __m256i difference_right = _mm256_sub_epi16(plus_right, minus_right);
+    sum10 = _mm256_add_epi32(sum10, _mm256_madd_epi16(sum_left, weights(u_weight, v, 0)));
+    sum10 = _mm256_add_epi32(sum10, _mm256_madd_epi16(sum_right, weights(u_weight, v, 1)));
+    sum01 = _mm256_add_epi32(sum01, _mm256_madd_epi16(difference_left, weights(v_weight, v, 0)));
+    sum01 = _mm256_add_epi32(sum01, _mm256_madd_epi16(difference_right, weights(v_weight, v, 1)));
   }
   alignas(32) int32_t lanes10[8], lanes01[8];
   _mm256_store_si256(reinterpret_cast<__m256i*>(lanes10), sum10);

@@ -19,8 +19,8 @@ struct TextureLevelView {
 // arithmetic of Texture's four-wide path lane for lane, so the same bits. Writes
 // albedo[begin, i) and returns i, the first sample not done (fewer than eight are left, or the
 // eight from i on span more than two levels). `levels` holds the texture's `level_count`
-// levels, finest first. Requires base::CpuHasAvx2(); returns `begin` and does nothing when the build cannot
-// make AVX2 code.
+// levels, finest first. Requires base::CpuHasAvx2(); returns `begin` and does nothing when
+// the build cannot make AVX2 code.
 int SampleAtLodInterleavedAvx2(const TextureLevelView* levels, int level_count, const float* samples, int begin,
                                int count, float* albedo);
 
