@@ -165,22 +165,23 @@ FastScores::FastScores(const cv::Mat& image, const cv::Rect& area, int min_thres
 }
 
 void FastScores::AppendCorners(const cv::Rect& window, int threshold, std::vector<cv::KeyPoint>* corners) const {
-  AppendCornersSideBySide(window.y, window.height, {&window.x, 1}, window.width, threshold, {&corners, 1});
+  const int bounds[2] = {window.x, window.x + window.width};
+  AppendCornersSideBySide(window.y, window.height, bounds, threshold, {corners, 1});
 }
 
-void FastScores::AppendCornersSideBySide(int y, int height, std::span<const int> window_x, int last_width,
-                                         int threshold, std::span<std::vector<cv::KeyPoint>* const> corners) const {
-  UAVRECON_CHECK(!window_x.empty() && window_x.size() == corners.size() && height >= 1 && last_width >= 1);
-  for (size_t w = 1; w < window_x.size(); ++w) UAVRECON_CHECK(window_x[w] > window_x[w - 1]);
-  const cv::Rect whole(window_x.front(), y, window_x.back() + last_width - window_x.front(), height);
+void FastScores::AppendCornersSideBySide(int y, int height, std::span<const int> column_bounds, int threshold,
+                                         std::span<std::vector<cv::KeyPoint>> corners) const {
+  UAVRECON_CHECK(column_bounds.size() >= 2 && column_bounds.size() == corners.size() + 1 && height >= 1);
+  for (size_t w = 1; w < column_bounds.size(); ++w) UAVRECON_CHECK(column_bounds[w] > column_bounds[w - 1]);
+  const cv::Rect whole(column_bounds.front(), y, column_bounds.back() - column_bounds.front(), height);
   UAVRECON_CHECK((whole & area_) == whole);
   UAVRECON_CHECK(threshold >= 1 && threshold <= 255);
   // Coordinates in scores_ (which has a 1 px frame): the run's columns [x0, x1), rows [y0, y1),
-  // and each window's first column.
+  // and window w's columns [bound(w), bound(w + 1)).
   const int x0 = whole.x - area_.x + 1, x1 = x0 + whole.width;
   const int y0 = whole.y - area_.y + 1, y1 = y0 + whole.height;
-  const int windows = static_cast<int>(window_x.size());
-  auto window_begin = [&](int w) { return w < windows ? window_x[w] - area_.x + 1 : x1; };
+  const int windows = static_cast<int>(corners.size());
+  auto bound = [&](int w) { return column_bounds[w] - area_.x + 1; };
   const bool avx2 = base::CpuHasAvx2();
   BlockMasks masks(whole.width);
   uint32_t* const candidates = masks.candidates();
@@ -189,11 +190,11 @@ void FastScores::AppendCornersSideBySide(int y, int height, std::span<const int>
   // not apply.
   WindowBorders borders(whole.width);
   for (int w = 0; w < windows; ++w) {
-    borders.Set(window_begin(w) - x0);
-    borders.Set(window_begin(w + 1) - 1 - x0);
+    borders.Set(bound(w) - x0);
+    borders.Set(bound(w + 1) - 1 - x0);
   }
   auto emit = [&](int w, int x, int row_y, uint8_t s) {
-    corners[w]->emplace_back(static_cast<float>(x - 1 + area_.x), static_cast<float>(row_y - 1 + area_.y), 7.f, -1.f,
+    corners[w].emplace_back(static_cast<float>(x - 1 + area_.x), static_cast<float>(row_y - 1 + area_.y), 7.f, -1.f,
                              static_cast<float>(s));
   };
   for (int row_y = y0; row_y < y1; ++row_y) {
@@ -221,12 +222,12 @@ void FastScores::AppendCornersSideBySide(int y, int height, std::span<const int>
                                                           candidates, beats)
                            : internal::FastCornerMasksSse2(row, above, below, x0, x1, threshold, !border_row,
                                                           candidates, beats);
-    int w = 0, begin = window_begin(0), end = window_begin(1);
+    int w = 0, begin = bound(0), end = bound(1);
     auto window_of = [&](int x) {
       while (x >= end) {
         ++w;
         begin = end;
-        end = window_begin(w + 1);
+        end = bound(w + 1);
       }
     };
     int x = x0;

@@ -40,11 +40,11 @@ class FastScores {
   // 3 px on each side), threshold, true), shifted by the window's origin.
   void AppendCorners(const cv::Rect& window, int threshold, std::vector<cv::KeyPoint>* corners) const;
   // AppendCorners for windows side by side on the same rows [y, y + height): window w spans
-  // columns [window_x[w], window_x[w + 1]) (the last `last_width` wide; window_x increasing)
-  // and its corners go to *corners[w]. The same corners as a call per window, in one pass over
-  // each row (ORB's fallback cells along a row of cells).
-  void AppendCornersSideBySide(int y, int height, std::span<const int> window_x, int last_width, int threshold,
-                               std::span<std::vector<cv::KeyPoint>* const> corners) const;
+  // columns [column_bounds[w], column_bounds[w + 1]) (increasing; one bound more than there
+  // are windows) and its corners are appended to corners[w]. The same corners as a call per
+  // window, in one pass over each row (ORB's fallback cells along a row of cells).
+  void AppendCornersSideBySide(int y, int height, std::span<const int> column_bounds, int threshold,
+                               std::span<std::vector<cv::KeyPoint>> corners) const;
 
  private:
   cv::Rect area_;

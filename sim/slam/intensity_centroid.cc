@@ -25,13 +25,34 @@ IntensityCentroid::IntensityCentroid() {
   }
 }
 
-IntensityCentroid::Moments IntensityCentroid::OfScalar(const cv::Mat& image, int x, int y) const {
+const uint8_t* IntensityCentroid::PatchCentre(const cv::Mat& image, int x, int y) {
   UAVRECON_CHECK(image.type() == CV_8UC1 && x > kHalfPatch && y > kHalfPatch && x + kHalfPatch < image.cols &&
                  y + kHalfPatch < image.rows);
-  Moments m;
-  const uint8_t* centre = image.ptr<uint8_t>(y) + x;
-  for (int u = -kHalfPatch; u <= kHalfPatch; ++u) m.m10 += u * centre[u];
+  return image.ptr<uint8_t>(y) + x;
+}
+
+IntensityCentroid::Moments IntensityCentroid::OfScalar(const cv::Mat& image, int x, int y) const {
+  return MomentsScalar(PatchCentre(image, x, y), static_cast<int>(image.step1()));
+}
+
+IntensityCentroid::Moments IntensityCentroid::OfSse2(const cv::Mat& image, int x, int y) const {
+  return MomentsSse2(PatchCentre(image, x, y), static_cast<int>(image.step1()));
+}
+
+IntensityCentroid::Moments IntensityCentroid::Of(const cv::Mat& image, int x, int y) const {
+  const uint8_t* centre = PatchCentre(image, x, y);
   const int step = static_cast<int>(image.step1());
+  Moments avx2;
+  if (base::CpuHasAvx2() &&
+      internal::IntensityCentroidAvx2(centre, step, u_weight_.data(), v_weight_.data(), &avx2.m10, &avx2.m01)) {
+    return avx2;
+  }
+  return MomentsSse2(centre, step);
+}
+
+IntensityCentroid::Moments IntensityCentroid::MomentsScalar(const uint8_t* centre, int step) const {
+  Moments m;
+  for (int u = -kHalfPatch; u <= kHalfPatch; ++u) m.m10 += u * centre[u];
   for (int v = 1; v <= kHalfPatch; ++v) {
     int v_sum = 0;
     const int d = half_width_[v];
@@ -45,25 +66,8 @@ IntensityCentroid::Moments IntensityCentroid::OfScalar(const cv::Mat& image, int
   return m;
 }
 
-IntensityCentroid::Moments IntensityCentroid::Of(const cv::Mat& image, int x, int y) const {
-  UAVRECON_CHECK(image.type() == CV_8UC1 && x > kHalfPatch && y > kHalfPatch && x + kHalfPatch < image.cols &&
-                 y + kHalfPatch < image.rows);
-  const uint8_t* centre = image.ptr<uint8_t>(y) + x;
-  const int step = static_cast<int>(image.step1());
-  Moments avx2;
-  if (base::CpuHasAvx2() && internal::IntensityCentroidAvx2(centre, step, u_weight_.data(), v_weight_.data(),
-                                                            &avx2.m10, &avx2.m01)) {
-    return avx2;
-  }
-  return OfSse2(image, x, y);
-}
-
-IntensityCentroid::Moments IntensityCentroid::OfSse2(const cv::Mat& image, int x, int y) const {
+IntensityCentroid::Moments IntensityCentroid::MomentsSse2(const uint8_t* centre, int step) const {
 #if defined(__SSE2__)
-  UAVRECON_CHECK(image.type() == CV_8UC1 && x > kHalfPatch && y > kHalfPatch && x + kHalfPatch < image.cols &&
-                 y + kHalfPatch < image.rows);
-  const uint8_t* centre = image.ptr<uint8_t>(y) + x;
-  const int step = static_cast<int>(image.step1());
   const __m128i zero = _mm_setzero_si128();
   auto load = [](const void* p) { return _mm_loadu_si128(static_cast<const __m128i*>(p)); };
   // Columns u = -16..15 of a row as four vectors of eight 16-bit values.
@@ -94,7 +98,7 @@ IntensityCentroid::Moments IntensityCentroid::OfSse2(const cv::Mat& image, int x
   _mm_store_si128(reinterpret_cast<__m128i*>(sums01), m01);
   return {sums10[0] + sums10[1] + sums10[2] + sums10[3], sums01[0] + sums01[1] + sums01[2] + sums01[3]};
 #else
-  return OfScalar(image, x, y);
+  return MomentsScalar(centre, step);
 #endif
 }
 

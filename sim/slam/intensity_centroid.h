@@ -34,6 +34,12 @@ class IntensityCentroid {
   Moments OfScalar(const cv::Mat& image, int x, int y) const;
 
  private:
+  // The patch's centre pixel in `image`, checking Of's preconditions.
+  static const uint8_t* PatchCentre(const cv::Mat& image, int x, int y);
+  // The two forms on the patch centred at `centre`, rows `step` bytes apart.
+  Moments MomentsScalar(const uint8_t* centre, int step) const;
+  Moments MomentsSse2(const uint8_t* centre, int step) const;
+
   // Half-width of the circle at each row offset v = 0..15.
   std::array<int, kHalfPatch + 1> half_width_;
   // Per row offset v = 0..15, one after another, 32 columns u = -16..15: u inside the circle

@@ -239,31 +239,27 @@ std::vector<cv::KeyPoint> OrbExtractor::DetectCorners(const cv::Mat& level) cons
   // Each run of neighbouring fallback cells along a row of cells in one pass over its rows
   // (each cell's suppression still looks at the cell alone), their corners then appended cell
   // by cell: the order of a call per cell.
-  std::vector<int> run_x;
+  std::vector<int> run_bounds;  // the run's cells' first columns, then its end
   std::vector<std::vector<cv::KeyPoint>> run_corners;
-  std::vector<std::vector<cv::KeyPoint>*> run_outputs;
   for (int cy = 0; cy < fast_rows; ++cy) {
     // The cells' part inside the edge margin.
     const int y0 = std::max(cy * kFastCell_px, kEdge), y1 = std::min((cy + 1) * kFastCell_px, level.rows - kEdge);
     if (y1 <= y0) continue;
     for (int cx = 0; cx < fast_cols;) {
       int end = cx;
-      run_x.clear();
+      run_bounds.clear();
       for (; end < fast_cols && !has_strong[cy * fast_cols + end]; ++end) {
         const int x0 = std::max(end * kFastCell_px, kEdge), x1 = std::min((end + 1) * kFastCell_px, level.cols - kEdge);
-        if (x1 > x0) run_x.push_back(x0);
+        if (x1 > x0) run_bounds.push_back(x0);
       }
-      if (!run_x.empty()) {
-        const int last_x1 = std::min(end * kFastCell_px, level.cols - kEdge);
-        run_corners.resize(std::max(run_corners.size(), run_x.size()));
-        run_outputs.clear();
-        for (size_t w = 0; w < run_x.size(); ++w) {
-          run_corners[w].clear();
-          run_outputs.push_back(&run_corners[w]);
-        }
-        scores.AppendCornersSideBySide(y0, y1 - y0, run_x, last_x1 - run_x.back(), options_.fast_threshold_min,
-                                       run_outputs);
-        for (size_t w = 0; w < run_x.size(); ++w) {
+      if (!run_bounds.empty()) {
+        run_bounds.push_back(std::min(end * kFastCell_px, level.cols - kEdge));
+        const size_t cells = run_bounds.size() - 1;
+        run_corners.resize(std::max(run_corners.size(), cells));
+        for (size_t w = 0; w < cells; ++w) run_corners[w].clear();
+        scores.AppendCornersSideBySide(y0, y1 - y0, run_bounds, options_.fast_threshold_min,
+                                       std::span(run_corners.data(), cells));
+        for (size_t w = 0; w < cells; ++w) {
           candidates.insert(candidates.end(), run_corners[w].begin(), run_corners[w].end());
         }
       }

@@ -115,26 +115,18 @@ TEST(FastScoresTest, WindowsSideBySideGiveEachItsOwnCorners) {
     for (int trial = 0; trial < 120; ++trial) {
       const int threshold = 5 + trial % 30;
       std::uniform_int_distribution<int> width(1, trial % 4 == 0 ? 3 : 40), count(1, 12);
-      std::vector<int> window_x{trial % 5 == 0 ? area.x : area.x + static_cast<int>(rng() % 60)};
-      const int windows = count(rng);
-      int end = window_x.back();
-      for (int w = 0; w < windows; ++w) {
-        const int next = std::min(end + width(rng), area.x + area.width);
-        if (next == end) break;
-        end = next;
-        if (w + 1 < windows && end < area.x + area.width) window_x.push_back(end);
+      // Window w spans [bounds[w], bounds[w + 1]); the run may reach the area's right edge.
+      std::vector<int> bounds{trial % 5 == 0 ? area.x : area.x + static_cast<int>(rng() % 60)};
+      for (int w = count(rng); w > 0 && bounds.back() < area.x + area.width; --w) {
+        bounds.push_back(std::min(bounds.back() + width(rng), area.x + area.width));
       }
-      if (end - window_x.back() < 1) window_x.pop_back();
-      if (window_x.empty()) continue;
+      if (bounds.size() < 2) continue;
       const int y0 = area.y + static_cast<int>(rng() % (area.height - 1));
       const int height = std::min(1 + static_cast<int>(rng() % 30), area.y + area.height - y0);
-      std::vector<std::vector<cv::KeyPoint>> side_by_side(window_x.size());
-      std::vector<std::vector<cv::KeyPoint>*> outputs;
-      for (auto& corners : side_by_side) outputs.push_back(&corners);
-      scores.AppendCornersSideBySide(y0, height, window_x, end - window_x.back(), threshold, outputs);
-      for (size_t w = 0; w < window_x.size(); ++w) {
-        const int x1 = w + 1 < window_x.size() ? window_x[w + 1] : end;
-        const cv::Rect window(window_x[w], y0, x1 - window_x[w], height);
+      std::vector<std::vector<cv::KeyPoint>> side_by_side(bounds.size() - 1);
+      scores.AppendCornersSideBySide(y0, height, bounds, threshold, side_by_side);
+      for (size_t w = 0; w + 1 < bounds.size(); ++w) {
+        const cv::Rect window(bounds[w], y0, bounds[w + 1] - bounds[w], height);
         ExpectSameCorners(OpenCvCorners(image, window, threshold), side_by_side[w],
                           "trial " + std::to_string(trial) + " window " + std::to_string(w));
         corners_found += side_by_side[w].size();
